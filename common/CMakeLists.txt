@@ -1,0 +1,8 @@
+# common/: what every process shares: logging setup and the robot model data.
+gs_embed_text(${PROJECT_SOURCE_DIR}/data/nao_model.json nao_model_json
+              ${PROJECT_BINARY_DIR}/generated/nao_model_json.cpp)
+
+gs_library(log SOURCES log.cpp DEPS spdlog::spdlog)
+gs_library(robot_model
+  SOURCES robot_model.cpp ${PROJECT_BINARY_DIR}/generated/nao_model_json.cpp
+  DEPS Eigen3::Eigen PRIVATE_DEPS nlohmann_json::nlohmann_json)
