@@ -71,11 +71,22 @@ std::optional<std::string> BlockingClient::take_buffered() {
 }
 
 std::optional<std::string> BlockingClient::try_receive(Duration timeout) {
-  if (auto f = take_buffered()) return f;
   if (!socket_.is_open()) throw NetError(NetError::Kind::closed, "connection to " + address_ + " is closed");
   const auto deadline = std::chrono::steady_clock::now() + timeout;
   std::array<char, 65536> buf{};
   for (;;) {
+    if (auto f = take_buffered()) return f;
+
+    // bytes that are already here are read without waiting (so a zero timeout still polls)
+    boost::system::error_code ec;
+    if (socket_.available(ec) > 0 && !ec) {
+      const std::size_t got = socket_.read_some(asio::buffer(buf), ec);
+      if (ec) throw NetError(NetError::Kind::io, "reading from " + address_ + " failed: " + ec.message());
+      pending_.append(buf.data(), got);
+      continue;
+    }
+
+    // otherwise wait for more, up to the deadline
     const auto now = std::chrono::steady_clock::now();
     if (now >= deadline) return std::nullopt;
     bool done = false;
@@ -90,7 +101,6 @@ std::optional<std::string> BlockingClient::try_receive(Duration timeout) {
     if (result == asio::error::eof) throw NetError(NetError::Kind::closed, address_ + " closed the connection");
     if (result) throw NetError(NetError::Kind::io, "reading from " + address_ + " failed: " + result.message());
     pending_.append(buf.data(), got);
-    if (auto f = take_buffered()) return f;
   }
 }
 
