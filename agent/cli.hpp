@@ -1,0 +1,13 @@
+// The subcommands of gaitswarm-agent. Each takes the arguments after its name and returns the
+// process exit code (0 on success, 1 on a usage error, 2 on a failure while running).
+#pragma once
+
+#include <string>
+#include <vector>
+
+namespace gs::agent {
+
+/// `gaitswarm-agent plan ...`: writes a planned walk as CSV (agent/cli_plan.cpp).
+int run_plan(const std::vector<std::string>& args);
+
+}  // namespace gs::agent

@@ -1,0 +1,30 @@
+#include "agent/walk/swing.hpp"
+
+#include <catch2/catch.hpp>
+
+TEST_CASE("the swing foot starts and lands flat with zero height and zero vertical velocity", "[unit][swing]") {
+  const gs::walk::Pose2 from{-0.07, 0.055, 0.0}, to{0.07, 0.06, 0.2};
+  const double h = 0.083, T = 0.168;
+  for (double tau : {0.0, T}) {
+    const auto s = gs::walk::swing_foot(from, to, h, T, tau);
+    INFO("tau = " << tau);
+    CHECK(s.pose.z == 0.0);
+    CHECK(s.velocity.norm() == Approx(0.0).margin(1e-15));
+  }
+  CHECK(gs::walk::swing_foot(from, to, h, T, 0.0).pose.x == from.x);
+  CHECK(gs::walk::swing_foot(from, to, h, T, T).pose.x == Approx(to.x));
+  CHECK(gs::walk::swing_foot(from, to, h, T, T).pose.yaw == Approx(0.2));
+  // highest at mid-swing, never above Hsw
+  CHECK(gs::walk::swing_foot(from, to, h, T, T / 2).pose.z == Approx(h));
+  for (int i = 0; i <= 100; ++i) CHECK(gs::walk::swing_foot(from, to, h, T, T * i / 100.0).pose.z <= h + 1e-15);
+  // the reported velocity is the derivative of the pose, and near the ends the vertical speed vanishes
+  const double e = 1e-6;
+  for (double tau : {0.01, 0.05, 0.1, 0.15}) {
+    const auto a = gs::walk::swing_foot(from, to, h, T, tau - e), b = gs::walk::swing_foot(from, to, h, T, tau + e);
+    const auto s = gs::walk::swing_foot(from, to, h, T, tau);
+    CHECK((b.pose.z - a.pose.z) / (2 * e) == Approx(s.velocity.z()).epsilon(1e-6));
+    CHECK((b.pose.x - a.pose.x) / (2 * e) == Approx(s.velocity.x()).epsilon(1e-6));
+  }
+  // near lift-off the vertical speed grows linearly from zero: dz/dt = 32 Hsw tau / Ts^2
+  CHECK(gs::walk::swing_foot(from, to, h, T, 1e-4).velocity.z() == Approx(32 * h * 1e-4 / (T * T)).epsilon(3e-3));
+}
