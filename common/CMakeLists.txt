@@ -6,3 +6,7 @@ gs_library(log SOURCES log.cpp DEPS spdlog::spdlog)
 gs_library(robot_model
   SOURCES robot_model.cpp ${PROJECT_BINARY_DIR}/generated/nao_model_json.cpp
   DEPS Eigen3::Eigen PRIVATE_DEPS nlohmann_json::nlohmann_json)
+add_subdirectory(swarm)
+if(proto IN_LIST GS_FOLDERS)
+  add_subdirectory(net)
+endif()

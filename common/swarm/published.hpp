@@ -1,0 +1,39 @@
+// The published 30-D results of CLPSO and of PSO with inertia weight (PSO-w), Liang, Qin,
+// Suganthan, Baskar, IEEE TEC 10(3):281-295, 2006, Table IV: ps = 40, 200 000 evaluations,
+// 30 runs, mean and standard deviation of f(x_best) - f(x*), as printed. Used by the tests and
+// the table program to compare our runs with the paper's.
+#pragma once
+
+#include <array>
+#include <string_view>
+
+namespace gs::swarm {
+
+/// One row of Table IV for one function.
+struct PublishedResult {
+  int number;                 ///< the function's number in the paper (1 to 13)
+  std::string_view function;  ///< its name in make_benchmark
+  double clpso_mean;
+  double clpso_std;
+  double psow_mean;
+  double psow_std;
+};
+
+/// Table IV's CLPSO and PSO-w rows for the 13 functions make_benchmark knows.
+inline constexpr std::array<PublishedResult, 13> published_table_iv{{
+    {1, "sphere", 4.46e-14, 1.73e-14, 9.78e-30, 2.50e-29},
+    {2, "rosenbrock", 2.10e+01, 2.98e+00, 2.93e+01, 2.51e+01},
+    {3, "ackley", 0.0, 0.0, 3.94e-14, 1.12e+00},
+    {4, "griewank", 3.14e-10, 4.64e-10, 8.13e-03, 7.16e-03},
+    {5, "weierstrass", 3.45e-07, 1.94e-07, 1.30e-04, 3.30e-04},
+    {6, "rastrigin", 4.85e-10, 3.63e-10, 2.90e+01, 7.70e+00},
+    {7, "noncont_rastrigin", 4.36e-10, 2.44e-10, 2.97e+01, 1.39e+01},
+    {8, "schwefel", 1.27e-12, 8.79e-13, 1.10e+03, 2.56e+02},
+    {9, "rot_ackley", 3.43e-04, 1.91e-04, 1.71e+00, 4.38e-01},
+    {10, "rot_griewank", 7.04e-10, 1.25e-11, 1.77e-02, 1.53e-02},
+    {11, "rot_weierstrass", 3.07e+00, 1.61e+00, 7.00e+00, 1.98e+00},
+    {12, "rot_rastrigin", 3.46e+01, 4.59e+00, 6.87e+01, 2.05e+01},
+    {13, "rot_noncont_rastrigin", 3.77e+01, 5.56e+00, 6.32e+01, 1.79e+01},
+}};
+
+}  // namespace gs::swarm
