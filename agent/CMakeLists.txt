@@ -11,8 +11,15 @@ gs_library(walk
     walk/walk_engine.cpp
   DEPS gs::robot_model Eigen3::Eigen nlohmann_json::nlohmann_json)
 
-gs_executable(gaitswarm-agent
-  SOURCES main.cpp cli_plan.cpp
-  DEPS gs::walk gs::log Boost::program_options)
 
 gs_executable(gs-bench-walk SOURCES bench/bench_walk.cpp DEPS gs::walk)
+
+# the runtime: a session with a server, joint control, the walk trial and its fitness
+gs_library(agent_runtime
+  SOURCES runtime/fitness.cpp runtime/robot_state.cpp runtime/joint_control.cpp runtime/session.cpp
+          runtime/trainer.cpp runtime/trial.cpp runtime/walk_objective.cpp
+  DEPS gs::walk gs::proto gs::net gs::robot_model Eigen3::Eigen nlohmann_json::nlohmann_json)
+
+gs_executable(gaitswarm-agent
+  SOURCES main.cpp cli_common.cpp cli_plan.cpp cli_trial.cpp
+  DEPS gs::agent_runtime gs::walk gs::log Boost::program_options)

@@ -10,4 +10,10 @@ namespace gs::agent {
 /// `gaitswarm-agent plan ...`: writes a planned walk as CSV (agent/cli_plan.cpp).
 int run_plan(const std::vector<std::string>& args);
 
+/// `gaitswarm-agent stand ...`: connects and holds the standing pose (agent/cli_trial.cpp).
+int run_stand(const std::vector<std::string>& args);
+
+/// `gaitswarm-agent trial ...`: runs walk trials and prints their fitness (agent/cli_trial.cpp).
+int run_trial_command(const std::vector<std::string>& args);
+
 }  // namespace gs::agent

@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "agent/cli.hpp"
+#include "agent/cli_common.hpp"
 #include "agent/walk/walk_engine.hpp"
 #include "common/log.hpp"
 #include "common/robot_model.hpp"
@@ -18,25 +19,6 @@ namespace {
 namespace po = boost::program_options;
 
 constexpr double deg = std::numbers::pi / 180.0;
-
-// a preset name or a JSON file of parameters (keys override the defaults)
-walk::GaitParams load_gait(const std::string& what) {
-  for (const auto& name : walk::gait_preset_names())
-    if (what == name) return walk::gait_preset(name);
-  std::ifstream in(what);
-  if (!in) throw std::invalid_argument("--gait '" + what + "' is neither a preset (default, table2, constant-height) nor a readable file");
-  nlohmann::json j;
-  try {
-    in >> j;
-  } catch (const nlohmann::json::exception& e) {
-    throw std::invalid_argument("--gait '" + what + "' is not valid JSON: " + e.what());
-  }
-  try {
-    return walk::gait_from_json(j);
-  } catch (const std::invalid_argument& e) {
-    throw std::invalid_argument("--gait '" + what + "': " + e.what());
-  }
-}
 
 void write_row(std::ostream& out, const walk::WalkTargets& w) {
   out << w.t << ',' << w.com.x() << ',' << w.com.y() << ',' << w.com.z() << ',' << w.zmp_ref.x() << ','

@@ -7,3 +7,4 @@ gs_add_test(references_test SOURCES references_test.cpp DEPS gs::walk LABELS uni
 gs_add_test(swing_test SOURCES swing_test.cpp DEPS gs::walk LABELS unit)
 gs_add_test(leg_kinematics_test SOURCES leg_kinematics_test.cpp DEPS gs::walk LABELS unit)
 gs_add_test(walk_engine_test SOURCES walk_engine_test.cpp DEPS gs::walk LABELS unit)
+gs_add_test(fitness_test SOURCES fitness_test.cpp DEPS gs::agent_runtime LABELS unit)

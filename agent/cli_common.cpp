@@ -1,0 +1,111 @@
+#include "agent/cli_common.hpp"
+
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <numbers>
+
+namespace gs::agent {
+
+namespace po = boost::program_options;
+
+walk::GaitParams load_gait(const std::string& what) {
+  for (const auto& name : walk::gait_preset_names())
+    if (what == name) return walk::gait_preset(name);
+  std::ifstream in(what);
+  if (!in)
+    throw std::invalid_argument("--gait '" + what +
+                                "' is neither a preset (default, table2, constant-height) nor a readable file");
+  nlohmann::json j;
+  try {
+    in >> j;
+  } catch (const nlohmann::json::exception& e) {
+    throw std::invalid_argument("--gait '" + what + "' is not valid JSON: " + e.what());
+  }
+  try {
+    // a best.json of the optimizer holds the gait under "gait"
+    if (j.is_object() && j.contains("gait") && j["gait"].is_object()) return walk::gait_from_json(j["gait"]);
+    return walk::gait_from_json(j);
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument("--gait '" + what + "': " + e.what());
+  }
+}
+
+void add_session_options(po::options_description& opts) {
+  opts.add_options()
+      ("host", po::value<std::string>()->default_value("127.0.0.1"), "server address")
+      ("port", po::value<unsigned short>()->default_value(3100), "server agent port")
+      ("monitor-port", po::value<unsigned short>()->default_value(3200), "server monitor (trainer) port")
+      ("team", po::value<std::string>()->default_value("gaitswarm"), "team name")
+      ("unum", po::value<int>()->default_value(0), "uniform number (0: the next free one)")
+      ("type", po::value<int>()->default_value(0), "robot type 0..4")
+      ("async", "real-time server: do not end cycles with (syn)")
+      ("timeout-ms", po::value<int>()->default_value(3000), "longest wait for a perception before giving up");
+}
+
+SessionOptions session_options(const po::variables_map& vm) {
+  SessionOptions o;
+  o.host = vm["host"].as<std::string>();
+  o.port = vm["port"].as<unsigned short>();
+  o.team = vm["team"].as<std::string>();
+  o.unum = vm["unum"].as<int>();
+  o.robot_type = vm["type"].as<int>();
+  o.sync = vm.count("async") == 0;
+  const int timeout = vm["timeout-ms"].as<int>();
+  if (timeout < 100 || timeout > 600000)
+    throw std::invalid_argument("--timeout-ms " + std::to_string(timeout) + " must be in 100..600000");
+  o.cycle_timeout = std::chrono::milliseconds(timeout);
+  o.connect_timeout = std::chrono::milliseconds(timeout);
+  o.first_perception_timeout = std::chrono::milliseconds(std::max(timeout, 10000));
+  o.validate();
+  return o;
+}
+
+unsigned short monitor_port(const po::variables_map& vm) {
+  return vm.count("no-trainer") ? 0 : vm["monitor-port"].as<unsigned short>();
+}
+
+void add_trial_options(po::options_description& opts) {
+  const TrialOptions d;
+  const FitnessOptions f;
+  opts.add_options()
+      ("duration", po::value<double>()->default_value(d.duration), "walking time of a trial, s")
+      ("settle", po::value<double>()->default_value(d.settle), "standing still at the start before walking, s")
+      ("x", po::value<double>()->default_value(d.start_x), "start position x on the field, m")
+      ("y", po::value<double>()->default_value(d.start_y), "start position y on the field, m")
+      ("heading", po::value<double>()->default_value(0.0), "start heading, degrees (0 faces +x)")
+      ("forward", po::value<double>(), "forward motion per step, m (default: the gait's Ds)")
+      ("lateral", po::value<double>()->default_value(0.0), "sideways motion per step, m, + to the left")
+      ("turn", po::value<double>()->default_value(0.0), "turn per step, degrees, + counter-clockwise")
+      ("gamma1", po::value<double>()->default_value(f.gamma1), "Eq. 23 weight of f_dis")
+      ("gamma2", po::value<double>()->default_value(f.gamma2), "Eq. 23 weight of f_zmp")
+      ("gamma3", po::value<double>()->default_value(f.gamma3), "Eq. 23 weight of f_shake")
+      ("shake-threshold", po::value<double>()->default_value(f.shake_threshold), "Eq. 22 threshold th, m")
+      ("shake-penalty", po::value<double>()->default_value(f.shake_penalty), "Eq. 22 penalty c per shaky double support")
+      ("fall-penalty", po::value<double>()->default_value(f.fall_penalty), "Eq. 23 f_falling when the robot falls")
+      ("kp", po::value<double>()->default_value(d.control.kp), "joint controller gain, 1/s")
+      ("no-trainer", "place the robot with beam instead of the monitor port's trainer commands");
+}
+
+TrialOptions trial_options(const po::variables_map& vm) {
+  constexpr double deg = std::numbers::pi / 180.0;
+  TrialOptions o;
+  o.duration = vm["duration"].as<double>();
+  o.settle = vm["settle"].as<double>();
+  o.start_x = vm["x"].as<double>();
+  o.start_y = vm["y"].as<double>();
+  o.start_heading = vm["heading"].as<double>() * deg;
+  if (vm.count("forward")) o.request.forward = vm["forward"].as<double>();
+  o.request.lateral = vm["lateral"].as<double>();
+  o.request.turn = vm["turn"].as<double>() * deg;
+  o.fitness.gamma1 = vm["gamma1"].as<double>();
+  o.fitness.gamma2 = vm["gamma2"].as<double>();
+  o.fitness.gamma3 = vm["gamma3"].as<double>();
+  o.fitness.shake_threshold = vm["shake-threshold"].as<double>();
+  o.fitness.shake_penalty = vm["shake-penalty"].as<double>();
+  o.fitness.fall_penalty = vm["fall-penalty"].as<double>();
+  o.control.kp = vm["kp"].as<double>();
+  o.validate();
+  return o;
+}
+
+}  // namespace gs::agent

@@ -1,0 +1,34 @@
+// What the gaitswarm-agent subcommands share: the gait argument and the flags of a session
+// with a server (--host --port --monitor-port --team --unum --type) and of a walk trial.
+#pragma once
+
+#include <boost/program_options.hpp>
+#include <string>
+
+#include "agent/runtime/session.hpp"
+#include "agent/runtime/trial.hpp"
+#include "agent/walk/gait_params.hpp"
+
+namespace gs::agent {
+
+/// A preset name (default, table2, constant-height) or a JSON file of parameters whose keys
+/// override the defaults. Throws std::invalid_argument naming the argument and what is wrong.
+[[nodiscard]] walk::GaitParams load_gait(const std::string& what);
+
+/// Adds the session flags: --host --port --monitor-port --team --unum --type --timeout-ms.
+void add_session_options(boost::program_options::options_description& opts);
+
+/// The session options the flags give. Throws std::invalid_argument naming the flag.
+[[nodiscard]] SessionOptions session_options(const boost::program_options::variables_map& vm);
+
+/// The monitor port, or 0 when --no-trainer was given.
+[[nodiscard]] unsigned short monitor_port(const boost::program_options::variables_map& vm);
+
+/// Adds the walk-trial flags: --duration --settle --x --y --heading --forward --lateral --turn
+/// --gamma1 --gamma2 --gamma3 --shake-threshold --shake-penalty --fall-penalty --kp --no-trainer.
+void add_trial_options(boost::program_options::options_description& opts);
+
+/// The trial options the flags give (validated). Throws std::invalid_argument naming the flag.
+[[nodiscard]] TrialOptions trial_options(const boost::program_options::variables_map& vm);
+
+}  // namespace gs::agent

@@ -1,0 +1,165 @@
+// `gaitswarm-agent stand` and `gaitswarm-agent trial`: one NAO on a server, standing, or walking
+// trials scored with the fitness of Eq. 19-23.
+#include <cmath>
+#include <csignal>
+#include <iostream>
+#include <nlohmann/json.hpp>
+
+#include "agent/cli.hpp"
+#include "agent/cli_common.hpp"
+#include "common/log.hpp"
+
+namespace gs::agent {
+namespace {
+
+namespace po = boost::program_options;
+
+volatile std::sig_atomic_t g_interrupted = 0;
+extern "C" void on_signal(int) { g_interrupted = 1; }
+
+// parses a subcommand's flags; returns the exit code to stop with, or -1 to go on
+int parse(const char* name, const po::options_description& opts, const std::vector<std::string>& args,
+          po::variables_map& vm) {
+  try {
+    po::store(po::command_line_parser(args).options(opts).run(), vm);
+    if (vm.count("help")) {
+      std::cout << opts << "\n";
+      return 0;
+    }
+    po::notify(vm);
+    gs::log::set_level(vm["log-level"].as<std::string>());
+  } catch (const std::exception& e) {
+    std::cerr << "gaitswarm-agent " << name << ": " << e.what() << "\n(see gaitswarm-agent " << name << " --help)\n";
+    return 1;
+  }
+  return -1;
+}
+
+nlohmann::json to_json(const TrialResult& r) {
+  nlohmann::json j{{"f_dis", r.terms.f_dis},     {"f_zmp", r.terms.f_zmp},   {"f_shake", r.terms.f_shake},
+                   {"f_falling", r.terms.f_falling}, {"F", r.terms.F},       {"speed", r.speed},
+                   {"steps", r.steps},           {"fell", r.fell},           {"walked", r.walked},
+                   {"feasible", r.feasible},     {"start", {r.start.x(), r.start.y()}},
+                   {"end", {r.end.x(), r.end.y()}}};
+  if (!r.infeasible_reason.empty()) j["infeasible_reason"] = r.infeasible_reason;
+  if (!r.error.empty()) j["error"] = r.error;
+  return j;
+}
+
+}  // namespace
+
+int run_stand(const std::vector<std::string>& args) {
+  po::options_description opts(
+      "usage: gaitswarm-agent stand [options]\n\n"
+      "Connects one NAO, places it at (--x, --y) and holds the walk's standing pose, printing a status line\n"
+      "each simulated second (time, torso height, tilt, foot forces). Stops after --duration simulated\n"
+      "seconds (0: until Ctrl-C) or when the robot falls (exit 3).\n\noptions");
+  opts.add_options()("help,h", "show this help")
+      ("gait", po::value<std::string>()->default_value("default"), "gait whose standing pose to hold")
+      ("duration", po::value<double>()->default_value(0.0), "simulated seconds to stand (0: until Ctrl-C)")
+      ("x", po::value<double>()->default_value(-10.0), "position x, m")
+      ("y", po::value<double>()->default_value(0.0), "position y, m")
+      ("no-trainer", "place the robot with beam instead of the monitor port's trainer commands")
+      ("log-level", po::value<std::string>()->default_value("info"), "trace, debug, info, warn, error, off");
+  add_session_options(opts);
+  po::variables_map vm;
+  if (int rc = parse("stand", opts, args, vm); rc >= 0) return rc;
+  auto log = gs::log::get("agent");
+  std::signal(SIGINT, on_signal);
+  std::signal(SIGTERM, on_signal);
+  try {
+    const auto gait = load_gait(vm["gait"].as<std::string>());
+    const double duration = vm["duration"].as<double>();
+    if (!(duration >= 0.0)) throw std::invalid_argument("--duration must be >= 0");
+    AgentSession session(session_options(vm));
+    std::optional<Trainer> trainer;
+    if (monitor_port(vm)) trainer.emplace(vm["host"].as<std::string>(), monitor_port(vm), std::chrono::seconds(3));
+
+    // place the robot with a zero-length trial (prepare, place, settle), then hold the pose
+    TrialOptions place;
+    place.duration = 0.02;
+    place.settle = 0.5;
+    place.start_x = vm["x"].as<double>();
+    place.start_y = vm["y"].as<double>();
+    place.request = walk::StepRequest{0.0, 0.0, 0.0};
+    (void)run_trial(session, trainer ? &*trainer : nullptr, gait, place);
+
+    const auto geometry = walk::LegGeometry::from_model(session.robot_type());
+    const auto stand = walk::standing_pose(gait, geometry);
+    JointController control(session.robot_type(), JointControlOptions{});
+    std::vector<double> targets(session.robot_type().joints.size(), 0.0);
+    for (std::size_t k = 0; k < 12; ++k)
+      targets[static_cast<std::size_t>(session.robot_type().joint_index(walk::leg_joint_names[k]))] = stand.joints[k];
+    const double t0 = session.state().time;
+    double next_status = t0;
+    while (!g_interrupted && (duration == 0.0 || session.state().time - t0 < duration - 1e-9)) {
+      const auto& s = session.state();
+      if (s.time >= next_status - 1e-9) {
+        const double force = (s.left_foot ? s.left_foot->force.z() : 0.0) + (s.right_foot ? s.right_foot->force.z() : 0.0);
+        const auto h = session.estimator().torso_height();
+        std::cout << "t " << s.time - t0 << " s  torso " << (h ? std::to_string(*h) : std::string("?")) << " m  up_z "
+                  << s.up_z << "  feet " << force << " N  " << (session.estimator().fallen() ? "FALLEN" : "standing")
+                  << std::endl;
+        next_status += 1.0;
+      }
+      if (session.estimator().fallen()) {
+        log->error("the robot fell after {:.2f} s", s.time - t0);
+        return 3;
+      }
+      session.step(control.commands(targets, s.joint_angle));
+      if (trainer) trainer->drain();
+    }
+    return 0;
+  } catch (const std::exception& e) {
+    log->error("stand: {}", e.what());
+    return 2;
+  }
+}
+
+int run_trial_command(const std::vector<std::string>& args) {
+  po::options_description opts(
+      "usage: gaitswarm-agent trial --gait FILE|table2|constant-height|default [options]\n\n"
+      "Runs walk trials on a server: place the robot, stand --settle s, walk --duration s, and score the walk\n"
+      "with the fitness of Eq. 19-23 (f_dis, f_zmp, f_shake, f_falling, F). The server must send ground truth\n"
+      "(gaitswarm-sim --sense-mypos). With --json the last line is one JSON object per trial.\n\noptions");
+  opts.add_options()("help,h", "show this help")
+      ("gait", po::value<std::string>()->required(), "gait parameters: a preset or a JSON file (a best.json works)")
+      ("trials", po::value<int>()->default_value(1), "trials in a row on one connection")
+      ("json", "print each result as one JSON object")
+      ("log-level", po::value<std::string>()->default_value("info"), "trace, debug, info, warn, error, off");
+  add_session_options(opts);
+  add_trial_options(opts);
+  po::variables_map vm;
+  if (int rc = parse("trial", opts, args, vm); rc >= 0) return rc;
+  auto log = gs::log::get("agent");
+  try {
+    const auto gait = load_gait(vm["gait"].as<std::string>());
+    const auto options = trial_options(vm);
+    const int trials = vm["trials"].as<int>();
+    if (trials < 1) throw std::invalid_argument("--trials must be at least 1");
+    AgentSession session(session_options(vm));
+    std::optional<Trainer> trainer;
+    if (monitor_port(vm)) trainer.emplace(vm["host"].as<std::string>(), monitor_port(vm), std::chrono::seconds(3));
+    int failed = 0;
+    for (int i = 0; i < trials; ++i) {
+      const TrialResult r = run_trial(session, trainer ? &*trainer : nullptr, gait, options);
+      if (!r.error.empty()) {
+        log->error("trial {}: {}", i + 1, r.error);
+        ++failed;
+      }
+      if (vm.count("json")) {
+        std::cout << to_json(r).dump() << std::endl;
+      } else {
+        std::printf("trial %d: F %.3f  f_dis %.3f m  f_zmp %.3f  f_shake %.1f  f_falling %.1f  speed %.3f m/s  %d steps%s\n",
+                    i + 1, r.terms.F, r.terms.f_dis, r.terms.f_zmp, r.terms.f_shake, r.terms.f_falling, r.speed,
+                    r.steps, r.fell ? "  FELL" : "");
+      }
+    }
+    return failed ? 2 : 0;
+  } catch (const std::exception& e) {
+    log->error("trial: {}", e.what());
+    return 2;
+  }
+}
+
+}  // namespace gs::agent

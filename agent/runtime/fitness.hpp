@@ -1,0 +1,60 @@
+// The fitness of a walk trial, paper Eq. 19-23:
+//   f_dis   = |phi_end - phi_start|                                   (19) distance walked, m
+//   f_zmp   = sum_k sqrt((p^x_k - p_x,k)^2 + (p^y_k - p_y,k)^2)       (20) measured vs expected ZMP, m
+//   x_f     = c_x - (x_footR + x_footL)/2                              (21) at each double-support start
+//   f_shake = sum over double supports of (|x_f| < th ? 0 : c)        (22)
+//   F       = gamma1 f_dis - gamma2 f_zmp - gamma3 f_shake - f_falling (23)
+// NOTE: Eq. 22 states the penalty for one double support; over a trial we add it up for every
+// double-support start, so a gait that shakes at every step scores worse than one that shakes once.
+// NOTE: Eq. 19 is the distance of the end point from the start in the plane (x, y); the optional
+// `direction` of FitnessOptions projects it onto the commanded direction instead (so walking
+// backwards or sideways does not count as progress for a forward walk).
+#pragma once
+
+#include <Eigen/Core>
+#include <optional>
+#include <vector>
+
+namespace gs::agent {
+
+/// Weights and penalties of Eq. 22-23. The defaults are ours (the paper gives none); they make
+/// one metre of walking worth as much as 1 cm of mean ZMP error over a 10 s walk at 50 Hz.
+struct FitnessOptions {
+  double gamma1 = 1.0;            ///< per m of f_dis
+  double gamma2 = 0.02;           ///< per m of summed ZMP error (500 samples over 10 s)
+  double gamma3 = 0.05;           ///< per unit of f_shake
+  double shake_threshold = 0.03;  ///< th_theta of Eq. 22, m
+  double shake_penalty = 1.0;     ///< c of Eq. 22
+  double fall_penalty = 5.0;      ///< f_falling of Eq. 23 when the robot fell
+  /// When set (a unit vector in the ground plane), f_dis is the signed progress along it
+  /// instead of the plain distance of Eq. 19.
+  std::optional<Eigen::Vector2d> direction;
+
+  /// Throws std::invalid_argument naming the field when a value is negative or not finite.
+  void validate() const;
+};
+
+/// What a trial recorded, in the world frame, SI units.
+struct TrialRecord {
+  Eigen::Vector2d start = Eigen::Vector2d::Zero();  ///< torso (x, y) when the walk began
+  Eigen::Vector2d end = Eigen::Vector2d::Zero();    ///< torso (x, y) when it ended
+  std::vector<Eigen::Vector2d> zmp_expected;        ///< per cycle: planned ZMP
+  std::vector<Eigen::Vector2d> zmp_measured;        ///< per cycle: ZMP from the foot sensors
+  std::vector<double> shake_xf;                     ///< x_f of Eq. 21 at each double-support start, m
+  bool fell = false;
+};
+
+/// The terms of Eq. 19-23 and F.
+struct FitnessTerms {
+  double f_dis = 0.0;
+  double f_zmp = 0.0;
+  double f_shake = 0.0;
+  double f_falling = 0.0;
+  double F = 0.0;
+};
+
+/// Scores a trial. Throws std::invalid_argument when the expected and measured ZMP series
+/// differ in length (they must be sampled on the same cycles).
+[[nodiscard]] FitnessTerms score(const TrialRecord& record, const FitnessOptions& options);
+
+}  // namespace gs::agent

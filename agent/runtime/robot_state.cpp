@@ -1,0 +1,109 @@
+#include "agent/runtime/robot_state.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <Eigen/Geometry>
+
+namespace gs::agent {
+
+StateEstimator::StateEstimator(const model::RobotType& type) : type_(type) {
+  const int head = type.body_index("head");
+  head_offset_ = head >= 0 ? type.bodies[static_cast<std::size_t>(head)].pos.z() : 0.155;
+  state_.joint_angle.assign(type.joints.size(), 0.0);
+  state_.joint_seen.assign(type.joints.size(), false);
+}
+
+void StateEstimator::update(const proto::Perception& p) {
+  RobotState& s = state_;
+  if (p.time) s.time = *p.time;
+  if (p.game) {
+    s.play_mode = p.game->play_mode;
+    s.game_time = p.game->game_time;
+    if (p.game->unum) s.unum = p.game->unum;
+    if (p.game->team) s.side = p.game->team;
+  }
+
+  // joints, by their perceptor names
+  std::fill(s.joint_seen.begin(), s.joint_seen.end(), false);
+  for (const auto& j : p.joints) {
+    const int i = type_.joint_index(j.name);
+    if (i < 0) continue;
+    s.joint_angle[static_cast<std::size_t>(i)] = j.angle;
+    s.joint_seen[static_cast<std::size_t>(i)] = true;
+  }
+
+  // IMU
+  if (!p.gyros.empty()) s.gyro = Eigen::Vector3d(p.gyros[0].rate[0], p.gyros[0].rate[1], p.gyros[0].rate[2]);
+  if (!p.accels.empty()) s.accel = Eigen::Vector3d(p.accels[0].accel[0], p.accels[0].accel[1], p.accels[0].accel[2]);
+
+  // foot forces: a foot without FRP this cycle is in the air
+  s.left_foot.reset();
+  s.right_foot.reset();
+  for (const auto& f : p.frps) {
+    FootForce ff{Eigen::Vector3d(f.centre[0], f.centre[1], f.centre[2]),
+                 Eigen::Vector3d(f.force[0], f.force[1], f.force[2])};
+    if (f.name == "lf") s.left_foot = ff;
+    if (f.name == "rf") s.right_foot = ff;
+  }
+
+  // ground truth, every third cycle when enabled
+  if (p.vision) {
+    if (p.vision->mypos) {
+      s.camera_pos = Eigen::Vector3d((*p.vision->mypos)[0], (*p.vision->mypos)[1], (*p.vision->mypos)[2]);
+      s.ground_truth_time = s.time;
+    }
+    if (p.vision->myorien) s.heading = *p.vision->myorien;
+  }
+
+  // tilt: the accelerometer's direction is the world's up seen from the torso (it reads -g
+  // rotated into the torso frame); low-pass it against the accelerations of walking
+  const double norm = s.accel.norm();
+  if (norm > 1.0) {
+    s.up = (0.7 * s.up + 0.3 * s.accel / norm).normalized();
+    s.up_z = s.up.z();
+  }
+}
+
+Eigen::Matrix3d StateEstimator::levelling() const {
+  return Eigen::Quaterniond::FromTwoVectors(state_.up, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+}
+
+std::optional<double> StateEstimator::torso_height() const {
+  if (!state_.camera_pos) return std::nullopt;
+  return state_.camera_pos->z() - head_offset_ * state_.up_z;
+}
+
+std::optional<Eigen::Vector2d> StateEstimator::torso_xy() const {
+  if (!state_.camera_pos) return std::nullopt;
+  // the torso's z axis in the levelled frame, turned to the world by the heading
+  const Eigen::Vector3d axis = levelling() * Eigen::Vector3d::UnitZ();
+  const double yaw = state_.heading.value_or(0.0);
+  const Eigen::Vector2d horizontal = Eigen::Rotation2Dd(yaw) * axis.head<2>();
+  return Eigen::Vector2d(state_.camera_pos->x(), state_.camera_pos->y()) - head_offset_ * horizontal;
+}
+
+bool StateEstimator::fallen() const {
+  if (state_.up_z < 0.6) return true;
+  const auto h = torso_height();
+  return h && *h < 0.25;
+}
+
+std::optional<Eigen::Vector3d> measured_zmp(const std::optional<FootForce>& left, const Eigen::Matrix3d& left_rot,
+                                            const Eigen::Vector3d& left_pos, const std::optional<FootForce>& right,
+                                            const Eigen::Matrix3d& right_rot, const Eigen::Vector3d& right_pos) {
+  Eigen::Vector3d moment = Eigen::Vector3d::Zero();
+  double total = 0.0;
+  auto add = [&](const std::optional<FootForce>& f, const Eigen::Matrix3d& rot, const Eigen::Vector3d& pos) {
+    if (!f) return;
+    const Eigen::Vector3d force = rot * f->force;
+    if (force.z() <= 0.0) return;
+    moment += force.z() * (pos + rot * f->centre);
+    total += force.z();
+  };
+  add(left, left_rot, left_pos);
+  add(right, right_rot, right_pos);
+  if (total < 1.0) return std::nullopt;
+  return moment / total;
+}
+
+}  // namespace gs::agent

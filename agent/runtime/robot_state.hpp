@@ -1,0 +1,88 @@
+// What the agent knows of its robot, rebuilt from each cycle's perception: joint angles, IMU,
+// foot forces, game state and (when the server sends it) ground truth, plus estimates derived
+// from them: torso tilt, measured ZMP and whether the robot has fallen. SI units throughout.
+#pragma once
+
+#include <Eigen/Core>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "common/robot_model.hpp"
+#include "proto/agent_messages.hpp"
+
+namespace gs::agent {
+
+/// One foot's pressure reading, in the foot's frame (model axes: x right, y forward, z up).
+struct FootForce {
+  Eigen::Vector3d centre = Eigen::Vector3d::Zero();  ///< m
+  Eigen::Vector3d force = Eigen::Vector3d::Zero();   ///< N
+};
+
+/// The robot's state after the latest perception.
+struct RobotState {
+  double time = 0.0;                 ///< server time, s
+  std::string play_mode;
+  double game_time = 0.0;            ///< s
+  std::optional<int> unum;           ///< as the server assigned it
+  std::optional<proto::Side> side;   ///< as the server assigned it
+  std::vector<double> joint_angle;   ///< rad, indexed like model::RobotType::joints
+  std::vector<bool> joint_seen;      ///< whether the server reported that joint this cycle
+  Eigen::Vector3d gyro = Eigen::Vector3d::Zero();   ///< torso frame, rad/s
+  Eigen::Vector3d accel = Eigen::Vector3d::Zero();  ///< torso frame, m/s^2
+  std::optional<FootForce> left_foot;               ///< none when the foot is in the air
+  std::optional<FootForce> right_foot;
+  std::optional<Eigen::Vector3d> camera_pos;        ///< `mypos` (head), world, m: latest seen
+  std::optional<double> heading;                    ///< `myorien`, rad: latest seen
+  double ground_truth_time = -1.0;                  ///< server time of camera_pos, s
+  /// The world's up direction seen in the torso frame (the accelerometer's direction, low-pass
+  /// filtered against the accelerations of walking): (0, 0, 1) when upright.
+  Eigen::Vector3d up = Eigen::Vector3d::UnitZ();
+  double up_z = 1.0;  ///< z of the torso's up vector in the world (1 upright, 0 lying)
+};
+
+/// Folds perceptions into a RobotState for one robot type.
+class StateEstimator {
+ public:
+  /// @param type the robot type, for the joint order and dimensions.
+  explicit StateEstimator(const model::RobotType& type);
+
+  /// Updates the state with one cycle's perception.
+  void update(const proto::Perception& p);
+
+  /// The state after the latest update.
+  [[nodiscard]] const RobotState& state() const { return state_; }
+
+  /// The torso centre's height above the ground estimated from the camera position (ground
+  /// truth) and the tilt, m; nothing when the server never sent `mypos`.
+  [[nodiscard]] std::optional<double> torso_height() const;
+
+  /// The torso centre's (x, y) in the world from the latest ground truth (the camera sits above
+  /// the torso centre; its offset is undone with the tilt and heading), m.
+  [[nodiscard]] std::optional<Eigen::Vector2d> torso_xy() const;
+
+  /// The rotation from the torso frame to the levelled frame (z up, x along the torso's
+  /// heading), from the estimated tilt.
+  [[nodiscard]] Eigen::Matrix3d levelling() const;
+
+  /// Whether the robot has fallen: torso up-vector z below 0.6, or torso below 0.25 m.
+  [[nodiscard]] bool fallen() const;
+
+ private:
+  const model::RobotType& type_;
+  double head_offset_;  // head centre above the torso centre, m
+  RobotState state_;
+};
+
+/// The centre of pressure of both feet in the frame the foot poses are given in: each foot's
+/// FRP centre is mapped by its pose (rotation and position of the foot body in that frame) and
+/// the centres are weighted by the vertical forces. Nothing when no foot touches (or carries
+/// less than 1 N). Foot frames are the model's (x right, y forward, z up).
+[[nodiscard]] std::optional<Eigen::Vector3d> measured_zmp(const std::optional<FootForce>& left,
+                                                          const Eigen::Matrix3d& left_rot,
+                                                          const Eigen::Vector3d& left_pos,
+                                                          const std::optional<FootForce>& right,
+                                                          const Eigen::Matrix3d& right_rot,
+                                                          const Eigen::Vector3d& right_pos);
+
+}  // namespace gs::agent

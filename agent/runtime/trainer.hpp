@@ -1,0 +1,31 @@
+// The trainer's side of the monitor port (3200): places robots between trials with the real
+// server's trainer commands, and drains the state stream the server sends to every monitor.
+#pragma once
+
+#include <chrono>
+#include <string>
+#include <vector>
+
+#include "common/net/blocking_client.hpp"
+#include "proto/monitor_messages.hpp"
+
+namespace gs::agent {
+
+/// A connection to a server's monitor port.
+class Trainer {
+ public:
+  /// Connects within `timeout`. Throws net::NetError naming the address.
+  Trainer(const std::string& host, unsigned short port, std::chrono::milliseconds timeout);
+
+  /// Sends trainer commands in one message. Throws net::NetError.
+  void send(const std::vector<proto::TrainerCommand>& commands);
+
+  /// Reads and discards every monitor message already waiting (the server streams one per
+  /// cycle; a monitor that never reads would fill its queue). Returns how many it read.
+  int drain();
+
+ private:
+  net::BlockingClient client_;
+};
+
+}  // namespace gs::agent

@@ -1,0 +1,227 @@
+#include "agent/runtime/trial.hpp"
+
+#include <Eigen/Geometry>
+#include <cmath>
+#include <numbers>
+#include <stdexcept>
+
+namespace gs::agent {
+namespace {
+
+constexpr double kCycle = 0.02;  // s, the server's cycle
+
+// Maps the walk's 12 leg joints to the robot type's joint indices.
+std::array<std::size_t, 12> leg_indices(const model::RobotType& type) {
+  std::array<std::size_t, 12> idx{};
+  for (std::size_t k = 0; k < 12; ++k) {
+    const int i = type.joint_index(walk::leg_joint_names[k]);
+    if (i < 0) throw std::runtime_error("robot type has no joint " + std::string(walk::leg_joint_names[k]));
+    idx[k] = static_cast<std::size_t>(i);
+  }
+  return idx;
+}
+
+// The sole frame of each foot in the torso frame, from the measured leg angles.
+struct MeasuredLegs {
+  walk::LegAngles left{}, right{};
+  Eigen::Isometry3d left_sole, right_sole;
+};
+
+MeasuredLegs measure_legs(const walk::LegGeometry& geometry, const std::array<std::size_t, 12>& idx,
+                          const RobotState& s) {
+  MeasuredLegs m;
+  for (std::size_t k = 0; k < 6; ++k) {
+    m.left[k] = s.joint_angle[idx[k]];
+    m.right[k] = s.joint_angle[idx[k + 6]];
+  }
+  m.left_sole = walk::leg_fk(geometry, walk::Side::left, m.left);
+  m.right_sole = walk::leg_fk(geometry, walk::Side::right, m.right);
+  return m;
+}
+
+// Foot-body centre relative to the sole centre, foot frame (torso axes), and the model-to-torso
+// axis change (model: x right, y forward, z up; torso: x forward, y left, z up).
+struct FootFrames {
+  Eigen::Vector3d left_offset, right_offset;
+  Eigen::Matrix3d model_to_torso;
+};
+
+FootFrames foot_frames(const model::RobotType& type, const walk::LegGeometry& geometry) {
+  FootFrames f;
+  f.model_to_torso << 0, 1, 0, -1, 0, 0, 0, 0, 1;
+  auto offset = [&](const char* body, walk::Side side) {
+    const int b = type.body_index(body);
+    if (b < 0) throw std::runtime_error(std::string("robot type has no body ") + body);
+    return Eigen::Vector3d(f.model_to_torso * type.bodies[static_cast<std::size_t>(b)].pos - geometry.leg(side).sole);
+  };
+  f.left_offset = offset("lfoot", walk::Side::left);
+  f.right_offset = offset("rfoot", walk::Side::right);
+  return f;
+}
+
+// The measured ZMP in the levelled torso frame, or nothing when no foot carries weight.
+std::optional<Eigen::Vector2d> zmp_measured(const RobotState& s, const MeasuredLegs& legs, const FootFrames& ff,
+                                            const Eigen::Matrix3d& level) {
+  auto in_torso = [&](const std::optional<FootForce>& f) -> std::optional<FootForce> {
+    if (!f) return std::nullopt;
+    return FootForce{ff.model_to_torso * f->centre, ff.model_to_torso * f->force};
+  };
+  const Eigen::Matrix3d lr = level * legs.left_sole.linear(), rr = level * legs.right_sole.linear();
+  const Eigen::Vector3d lp = level * (legs.left_sole * ff.left_offset);
+  const Eigen::Vector3d rp = level * (legs.right_sole * ff.right_offset);
+  const auto z = measured_zmp(in_torso(s.left_foot), lr, lp, in_torso(s.right_foot), rr, rp);
+  if (!z) return std::nullopt;
+  return z->head<2>();
+}
+
+// A world-frame point of the plan seen from the planned torso (its heading along x).
+Eigen::Vector2d plan_to_torso(const walk::WalkTargets& tg, const Eigen::Vector2d& p) {
+  return Eigen::Rotation2Dd(-tg.torso_yaw) * (p - tg.torso.head<2>());
+}
+
+}  // namespace
+
+void TrialOptions::validate() const {
+  auto bad = [](const char* name, double v, const char* range) {
+    throw std::invalid_argument(std::string("trial option ") + name + " = " + std::to_string(v) + " must be " + range);
+  };
+  if (!(duration > 0.0 && duration <= 600.0)) bad("duration", duration, "in (0, 600] s");
+  if (!(settle >= 0.0 && settle <= 60.0)) bad("settle", settle, "in [0, 60] s");
+  if (!(prepare >= 0.0 && prepare <= 10.0)) bad("prepare", prepare, "in [0, 10] s");
+  if (!(std::abs(start_x) <= 15.0 && std::abs(start_y) <= 10.0))
+    throw std::invalid_argument("trial start (" + std::to_string(start_x) + ", " + std::to_string(start_y) +
+                                ") is off the 30 m x 20 m field");
+  if (!std::isfinite(start_heading)) bad("start_heading", start_heading, "finite");
+  if (lead_cycles < 0 || lead_cycles > 5) bad("lead_cycles", lead_cycles, "in 0..5");
+  control.validate();
+  fitness.validate();
+}
+
+TrialResult run_trial(AgentSession& session, Trainer* trainer, const walk::GaitParams& gait,
+                      const TrialOptions& options) {
+  options.validate();
+  TrialResult result;
+  const model::RobotType& type = session.robot_type();
+  const auto geometry = walk::LegGeometry::from_model(type);
+  const auto idx = leg_indices(type);
+  const auto feet = foot_frames(type, geometry);
+
+  // the walk: enough steps to fill the trial, then the closing step
+  walk::StepRequest request = options.request;
+  if (std::isnan(request.forward)) request.forward = gait.step_length;
+  const int steps = static_cast<int>(std::ceil(options.duration / (gait.step_period + gait.double_support))) + 2;
+  std::optional<walk::WalkEngine> engine;
+  walk::WalkTargets stand;
+  try {
+    engine.emplace(gait, geometry, request, steps, options.walk);
+    stand = walk::standing_pose(gait, geometry, options.walk);
+  } catch (const std::invalid_argument& e) {
+    result.error = std::string("gait rejected: ") + e.what();
+    result.fell = true;
+    result.terms.f_falling = options.fitness.fall_penalty;
+    result.terms.F = -options.fitness.fall_penalty;
+    return result;
+  }
+  result.feasible = engine->feasibility().feasible;
+  result.infeasible_reason = engine->feasibility().reason;
+
+  JointController control(type, options.control);
+  std::vector<double> targets(type.joints.size(), 0.0);
+  auto set_legs = [&](const walk::WalkTargets& tg) {
+    for (std::size_t k = 0; k < 12; ++k) targets[idx[k]] = tg.joints[k];
+  };
+  auto hold_stand = [&](double seconds) {
+    set_legs(stand);
+    const int cycles = static_cast<int>(std::lround(seconds / kCycle));
+    for (int c = 0; c < cycles; ++c) {
+      session.step(control.commands(targets, session.state().joint_angle));
+      if (trainer) trainer->drain();
+    }
+  };
+
+  // prepare: joints to the standing pose wherever the robot is
+  std::fill(targets.begin(), targets.end(), 0.0);
+  hold_stand(options.prepare);
+
+  // place the robot at the start pose, upright
+  if (trainer) {
+    proto::AgentCommand move;
+    move.unum = session.state().unum.value_or(session.options().unum);
+    move.team = session.state().side.value_or(proto::Side::left);
+    // the monitor's move measures the yaw from +y; the walk's heading from +x
+    move.move = proto::AgentMove{{options.start_x, options.start_y, stand.torso.z() + 0.005},
+                                 options.start_heading - std::numbers::pi / 2};
+    trainer->send({move});
+    session.step(control.commands(targets, session.state().joint_angle));
+  } else {
+    std::vector<proto::Command> beam{proto::BeamCommand{options.start_x, options.start_y, options.start_heading}};
+    const auto hinges = control.commands(targets, session.state().joint_angle);
+    beam.insert(beam.end(), hinges.begin(), hinges.end());
+    session.step(beam);
+  }
+
+  // settle, then take the start from fresh ground truth
+  const double placed_at = session.state().time;
+  hold_stand(options.settle);
+  for (int c = 0; c < 6 && session.state().ground_truth_time <= placed_at + kCycle; ++c) hold_stand(kCycle);
+  const auto start = session.estimator().torso_xy();
+  if (!start) {
+    result.error = "the server sends no ground truth (mypos): start gaitswarm-sim with --sense-mypos";
+    return result;
+  }
+  result.start = *start;
+
+  // walk
+  TrialRecord record;
+  record.start = *start;
+  const auto ds_starts = engine->double_support_starts();
+  std::size_t next_ds = 0;
+  const double t0 = session.state().time;
+  double t = 0.0;
+  control.reset();
+  while (t < options.duration - 1e-9) {
+    const RobotState& s = session.state();
+    t = s.time - t0;
+
+    // what the plan expects now, and what the robot measures
+    const walk::WalkTargets now = engine->targets_at(t);
+    const MeasuredLegs legs = measure_legs(geometry, idx, s);
+    const Eigen::Matrix3d level = session.estimator().levelling();
+    if (auto zm = zmp_measured(s, legs, feet, level)) {
+      record.zmp_measured.push_back(*zm);
+      record.zmp_expected.push_back(plan_to_torso(now, engine->expected_zmp(t)));
+    }
+    if (next_ds < ds_starts.size() && t >= ds_starts[next_ds]) {
+      const Eigen::Vector3d com = level * geometry.com(legs.left, legs.right);
+      const double feet_x = 0.5 * ((level * legs.left_sole.translation()).x() + (level * legs.right_sole.translation()).x());
+      record.shake_xf.push_back(com.x() - feet_x);
+      while (next_ds < ds_starts.size() && t >= ds_starts[next_ds]) ++next_ds;
+    }
+    result.steps = 0;
+    for (const auto& st : engine->footsteps().steps)
+      if (st.lift <= t) ++result.steps;
+    if (session.estimator().fallen()) {
+      record.fell = true;
+      break;
+    }
+
+    // command the targets one latency ahead
+    set_legs(engine->targets_at(t + options.lead_cycles * kCycle));
+    session.step(control.commands(targets, s.joint_angle));
+    if (trainer) trainer->drain();
+  }
+  result.walked = t;
+
+  // the end point: the latest ground truth (at most two cycles old)
+  const double walk_end = session.state().time;
+  for (int c = 0; c < 3 && session.state().ground_truth_time < walk_end - 1e-9; ++c)
+    session.step(control.commands(targets, session.state().joint_angle));
+  record.end = session.estimator().torso_xy().value_or(record.start);
+  result.end = record.end;
+  result.fell = record.fell;
+  result.terms = score(record, options.fitness);
+  result.speed = result.walked > 0.0 ? result.terms.f_dis / result.walked : 0.0;
+  return result;
+}
+
+}  // namespace gs::agent

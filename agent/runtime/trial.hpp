@@ -1,0 +1,70 @@
+// A walk trial (paper §3.2.2 and Alg. 3 lines 8-11): bring the robot to its start pose, stand
+// still for a settle time, walk with the given gait for the trial time, and score the walk
+// with the fitness of Eq. 19-23.
+//
+// Placement: with a trainer connection (the monitor port) the robot's joints are first driven
+// to the standing pose, then the trainer's `move` puts the torso upright at the start pose: this
+// works on gaitswarm-sim and on a real rcssserver3d, in any play mode, after a fall too.
+// Without a trainer the agent's own `beam` is used, which servers accept before kick-off only.
+//
+// Measured ZMP (Eq. 20): the FRP centres of both feet, mapped into the torso frame by the leg
+// forward kinematics of the measured joint angles, weighted by their vertical forces; the
+// expected ZMP is the walk's reference mapped into the same frame through the planned torso
+// pose. Both are levelled by the torso tilt estimated from the accelerometer. x_f of Eq. 21 is the
+// measured whole-body CoM's forward distance from the feet centre, in that levelled frame, at
+// the start of each double support. f_dis needs ground truth: the server must send `mypos`
+// (gaitswarm-sim --sense-mypos; rcssserver3d with its vision perceptor's SenseMyPos on).
+#pragma once
+
+#include <optional>
+#include <string>
+
+#include "agent/runtime/fitness.hpp"
+#include "agent/runtime/joint_control.hpp"
+#include "agent/runtime/session.hpp"
+#include "agent/runtime/trainer.hpp"
+#include "agent/walk/gait_params.hpp"
+#include "agent/walk/walk_engine.hpp"
+
+namespace gs::agent {
+
+/// How a trial runs.
+struct TrialOptions {
+  double duration = 10.0;  ///< walking time, s (the paper's 10 s)
+  double settle = 2.0;     ///< standing still at the start pose before walking, s
+  double prepare = 0.6;    ///< driving the joints to the standing pose before placing, s
+  double start_x = -10.0;  ///< start pose on the field, world frame, m
+  double start_y = 0.0;
+  double start_heading = 0.0;  ///< rad; 0 faces +x (the opponent's goal)
+  /// The walk per step; a forward of NaN means "the gait's own step length Ds".
+  walk::StepRequest request{std::numeric_limits<double>::quiet_NaN(), 0.0, 0.0};
+  int lead_cycles = 1;  ///< targets are taken this many cycles ahead (the server's latency)
+  JointControlOptions control;
+  walk::WalkOptions walk;
+  FitnessOptions fitness;
+
+  /// Throws std::invalid_argument naming the field when a value is out of range.
+  void validate() const;
+};
+
+/// What a trial found.
+struct TrialResult {
+  FitnessTerms terms;
+  double speed = 0.0;     ///< f_dis over the time walked, m/s
+  double walked = 0.0;    ///< time walked (less than the duration after a fall), s
+  int steps = 0;          ///< steps started during the walk
+  bool fell = false;
+  bool feasible = true;   ///< the gait's vertical CoM keeps g + cdd_z > 0 (see walk_engine.hpp)
+  std::string infeasible_reason;
+  Eigen::Vector2d start = Eigen::Vector2d::Zero();  ///< ground-truth torso (x, y) at the start, m
+  Eigen::Vector2d end = Eigen::Vector2d::Zero();    ///< and at the end
+  std::string error;      ///< non-empty when the trial could not run (bad gait, lost server)
+};
+
+/// Runs one trial on an open session. `trainer` may be null (then `beam` places the robot).
+/// A gait the walk engine rejects gives a result with `error` set and the fall penalty as F; a
+/// server that is lost or silent throws net::NetError (the session is unusable afterwards).
+[[nodiscard]] TrialResult run_trial(AgentSession& session, Trainer* trainer, const walk::GaitParams& gait,
+                                    const TrialOptions& options);
+
+}  // namespace gs::agent

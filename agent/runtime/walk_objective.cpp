@@ -1,0 +1,98 @@
+#include "agent/runtime/walk_objective.hpp"
+
+#include <cmath>
+#include <fstream>
+#include <numbers>
+#include <stdexcept>
+
+namespace gs::agent {
+namespace {
+
+using nlohmann::json;
+constexpr double deg = std::numbers::pi / 180.0;
+
+double number(const json& j, const char* key, double fallback) {
+  if (!j.contains(key) || j[key].is_null()) return fallback;
+  if (!j[key].is_number())
+    throw std::invalid_argument(std::string("objective_config.trial.") + key + " is not a number: " + j[key].dump());
+  return j[key].get<double>();
+}
+
+walk::GaitParams base_gait(const json& g) {
+  if (g.is_null()) return walk::gait_preset("default");
+  if (g.is_string()) {
+    const std::string name = g.get<std::string>();
+    for (const auto& preset : walk::gait_preset_names())
+      if (name == preset) return walk::gait_preset(name);
+    // a file (a previous run's best.json holds its gait under "gait")
+    std::ifstream in(name);
+    if (!in) throw std::invalid_argument("objective_config.gait '" + name + "' is neither a preset nor a readable file");
+    json j;
+    try {
+      in >> j;
+    } catch (const json::exception& e) {
+      throw std::invalid_argument("objective_config.gait '" + name + "' is not JSON: " + e.what());
+    }
+    return base_gait(j.is_object() && j.contains("gait") ? j["gait"] : j);
+  }
+  if (g.is_object()) return walk::gait_from_json(g.contains("gait") && g["gait"].is_object() ? g["gait"] : g);
+  throw std::invalid_argument("objective_config.gait must be a preset name, a file or an object, not " + g.dump());
+}
+
+}  // namespace
+
+WalkObjectiveConfig walk_objective_config(const std::vector<std::string>& names, const json& objective_config) {
+  if (!objective_config.is_null() && !objective_config.is_object())
+    throw std::invalid_argument("objective_config must be an object, not " + objective_config.dump());
+  const json none = json::object();
+  const json& oc = objective_config.is_object() ? objective_config : none;
+
+  WalkObjectiveConfig c;
+  for (const auto& n : names) (void)walk::GaitParams::info(n);  // throws naming an unknown parameter
+  c.names = names;
+  c.base = base_gait(oc.contains("gait") ? oc["gait"] : json());
+
+  const json& t = oc.contains("trial") ? oc["trial"] : none;
+  if (!t.is_object()) throw std::invalid_argument("objective_config.trial must be an object");
+  TrialOptions& o = c.trial;
+  o.duration = number(t, "duration", o.duration);
+  o.settle = number(t, "settle", o.settle);
+  o.start_x = number(t, "x", o.start_x);
+  o.start_y = number(t, "y", o.start_y);
+  o.start_heading = number(t, "heading_deg", 0.0) * deg;
+  if (t.contains("forward")) o.request.forward = number(t, "forward", 0.0);
+  o.request.lateral = number(t, "lateral", 0.0);
+  o.request.turn = number(t, "turn_deg", 0.0) * deg;
+  o.fitness.gamma1 = number(t, "gamma1", o.fitness.gamma1);
+  o.fitness.gamma2 = number(t, "gamma2", o.fitness.gamma2);
+  o.fitness.gamma3 = number(t, "gamma3", o.fitness.gamma3);
+  o.fitness.shake_threshold = number(t, "shake_threshold", o.fitness.shake_threshold);
+  o.fitness.shake_penalty = number(t, "shake_penalty", o.fitness.shake_penalty);
+  o.fitness.fall_penalty = number(t, "fall_penalty", o.fitness.fall_penalty);
+  o.control.kp = number(t, "kp", o.control.kp);
+  o.validate();
+  return c;
+}
+
+WalkObjective::WalkObjective(const SessionOptions& session, unsigned short monitor_port, WalkObjectiveConfig config)
+    : config_(std::move(config)), session_(std::make_unique<AgentSession>(session)) {
+  if (monitor_port != 0) trainer_ = std::make_unique<Trainer>(session.host, monitor_port, session.connect_timeout);
+}
+
+WalkObjective::~WalkObjective() = default;
+
+walk::GaitParams WalkObjective::gait_at(std::span<const double> position) const {
+  if (position.size() != config_.names.size())
+    throw std::invalid_argument("walk objective: " + std::to_string(position.size()) + " coordinates for " +
+                                std::to_string(config_.names.size()) + " parameters");
+  walk::GaitParams g = config_.base;
+  for (std::size_t i = 0; i < position.size(); ++i) g.set(config_.names[i], position[i]);
+  return g;
+}
+
+double WalkObjective::operator()(std::span<const double> position) {
+  last_ = run_trial(*session_, trainer_.get(), gait_at(position), config_.trial);
+  return -last_.terms.F;
+}
+
+}  // namespace gs::agent

@@ -1,0 +1,59 @@
+// The walk fitness as an optimizer objective: a particle's position (values of the optimized
+// gait parameters) becomes a gait, a walk trial runs on the simulator, and the minimised fitness
+// is -F (Eq. 23; the swarm core minimises). One objective holds one session with the server for
+// all its evaluations, so hundreds of trials run on one connection.
+#pragma once
+
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "agent/runtime/session.hpp"
+#include "agent/runtime/trial.hpp"
+#include "agent/walk/gait_params.hpp"
+
+namespace gs::agent {
+
+/// What a walk objective needs besides the server address.
+struct WalkObjectiveConfig {
+  std::vector<std::string> names;  ///< gait parameter names, one per position coordinate
+  walk::GaitParams base;           ///< values of the parameters that are not optimized
+  TrialOptions trial;              ///< how each trial runs
+};
+
+/// Reads the run config's "objective_config" object: {"gait": PRESET-NAME | {gait json},
+/// "trial": {"duration": 10, "settle": 2, "x": -10, "y": 0, "heading_deg": 0, "forward": Ds,
+/// "lateral": 0, "turn_deg": 0, "gamma1": ..., "gamma2": ..., "gamma3": ..., "shake_threshold": ...,
+/// "shake_penalty": ..., "fall_penalty": ..., "kp": ...}}; every key is optional. Throws
+/// std::invalid_argument naming the key when a value is bad.
+[[nodiscard]] WalkObjectiveConfig walk_objective_config(const std::vector<std::string>& names,
+                                                        const nlohmann::json& objective_config);
+
+/// A walk objective bound to one server session.
+class WalkObjective {
+ public:
+  /// Connects (session, and the trainer on `monitor_port` unless it is 0). Throws net::NetError
+  /// when the server cannot be reached.
+  WalkObjective(const SessionOptions& session, unsigned short monitor_port, WalkObjectiveConfig config);
+  ~WalkObjective();
+
+  /// Runs one trial with the gait at `position` and returns -F. A position the walk engine
+  /// rejects scores the fall penalty (F = -f_falling). Throws net::NetError when the server is lost.
+  [[nodiscard]] double operator()(std::span<const double> position);
+
+  /// The last trial's full result.
+  [[nodiscard]] const TrialResult& last() const { return last_; }
+
+  /// The gait a position stands for (the base with the optimized values set).
+  [[nodiscard]] walk::GaitParams gait_at(std::span<const double> position) const;
+
+ private:
+  WalkObjectiveConfig config_;
+  std::unique_ptr<AgentSession> session_;
+  std::unique_ptr<Trainer> trainer_;
+  TrialResult last_;
+};
+
+}  // namespace gs::agent
