@@ -1,8 +1,13 @@
 # Helpers shared by every folder's CMakeLists.
 
 # gs_warnings(target): the project's warning set, as errors, for our own code only.
+# NOTE: GCC 12 reports false -Wrestrict warnings inside libstdc++ for `"literal" + std::string`
+# at -O2 (GCC bug 105329); they stay warnings there, not errors.
 function(gs_warnings target)
   target_compile_options(${target} PRIVATE -Wall -Wextra -Wpedantic -Werror)
+  if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
+    target_compile_options(${target} PRIVATE -Wno-error=restrict)
+  endif()
 endfunction()
 
 # gs_library(name SOURCES ... [DEPS ...]): a static library gs_<name> with the alias gs::<name>.

@@ -1,0 +1,571 @@
+#include "proto/cluster_messages.hpp"
+
+#include <cmath>
+#include <limits>
+#include <nlohmann/json.hpp>
+#include <stdexcept>
+
+namespace gs::proto {
+
+using nlohmann::json;
+
+namespace {
+
+// ---- readers --------------------------------------------------------------------------------
+
+// Propagates an error out of a function returning a Result or an std::optional<Error>.
+#define GS_TRY(target, expr)          \
+  do {                                \
+    auto gs_r_ = (expr);              \
+    if (!gs_r_) return gs_r_.error(); \
+    target = std::move(gs_r_).value(); \
+  } while (false)
+
+Error field_error(std::string_view field, std::string reason) { return Error{0, std::string(field), std::move(reason)}; }
+
+std::string shown(const json& v) {
+  std::string s = v.dump();
+  if (s.size() > 60) s = s.substr(0, 57) + "...";
+  return s;
+}
+
+std::string join(std::string_view type, std::string_view key) { return std::string(type) + "." + std::string(key); }
+
+Result<const json*> member(const json& obj, std::string_view type, std::string_view key) {
+  auto it = obj.find(key);
+  if (it == obj.end()) return field_error(join(type, key), "missing");
+  return &*it;
+}
+
+Result<long long> get_int(const json& obj, std::string_view type, std::string_view key) {
+  const json* v = nullptr;
+  GS_TRY(v, member(obj, type, key));
+  if (v->is_number_integer()) return v->get<long long>();
+  return field_error(join(type, key), "expected an integer, got " + shown(*v));
+}
+
+Result<int> get_int32(const json& obj, std::string_view type, std::string_view key) {
+  long long v = 0;
+  GS_TRY(v, get_int(obj, type, key));
+  if (v < INT32_MIN || v > INT32_MAX) return field_error(join(type, key), "integer " + std::to_string(v) + " out of range");
+  return static_cast<int>(v);
+}
+
+Result<double> number_of(const json& v, const std::string& field) {
+  if (v.is_number()) return v.get<double>();
+  return field_error(field, "expected a finite number, got " + shown(v));
+}
+
+Result<double> get_double(const json& obj, std::string_view type, std::string_view key) {
+  const json* v = nullptr;
+  GS_TRY(v, member(obj, type, key));
+  return number_of(*v, join(type, key));
+}
+
+// a fitness: a number, or null for +inf ("not evaluated yet")
+Result<double> get_fitness(const json& obj, std::string_view type, std::string_view key) {
+  const json* v = nullptr;
+  GS_TRY(v, member(obj, type, key));
+  if (v->is_null()) return std::numeric_limits<double>::infinity();
+  return number_of(*v, join(type, key));
+}
+
+json fitness_json(double f) { return std::isinf(f) && f > 0 ? json(nullptr) : json(f); }
+
+Result<bool> get_bool(const json& obj, std::string_view type, std::string_view key) {
+  const json* v = nullptr;
+  GS_TRY(v, member(obj, type, key));
+  if (v->is_boolean()) return v->get<bool>();
+  return field_error(join(type, key), "expected true or false, got " + shown(*v));
+}
+
+Result<std::string> get_string(const json& obj, std::string_view type, std::string_view key) {
+  const json* v = nullptr;
+  GS_TRY(v, member(obj, type, key));
+  if (v->is_string()) return v->get<std::string>();
+  return field_error(join(type, key), "expected a string, got " + shown(*v));
+}
+
+Result<std::vector<double>> doubles_of(const json& v, const std::string& field) {
+  if (!v.is_array()) return field_error(field, "expected an array of numbers, got " + shown(v));
+  std::vector<double> out;
+  out.reserve(v.size());
+  for (std::size_t i = 0; i < v.size(); ++i) {
+    double x = 0.0;
+    GS_TRY(x, number_of(v[i], field + "[" + std::to_string(i) + "]"));
+    out.push_back(x);
+  }
+  return out;
+}
+
+Result<std::vector<double>> get_doubles(const json& obj, std::string_view type, std::string_view key) {
+  const json* v = nullptr;
+  GS_TRY(v, member(obj, type, key));
+  return doubles_of(*v, join(type, key));
+}
+
+// ---- bodies -------------------------------------------------------------------------------
+
+Result<ClusterBody> read_hello(const json& j) {
+  Hello h;
+  std::string role;
+  GS_TRY(role, get_string(j, "hello", "role"));
+  if (role == "master") {
+    h.role = Role::master;
+  } else if (role == "swap") {
+    h.role = Role::swap;
+  } else if (role == "client") {
+    h.role = Role::client;
+  } else {
+    return field_error("hello.role", "expected master, swap or client, got \"" + role + "\"");
+  }
+  GS_TRY(h.swarm_id, get_int32(j, "hello", "swarm"));
+  GS_TRY(h.client_id, get_int32(j, "hello", "client"));
+  return ClusterBody{h};
+}
+
+Result<Params> read_params_object(const json& j) {
+  if (!j.is_object()) return field_error("params", "expected an object, got " + shown(j));
+  Params p;
+  GS_TRY(p.n_swarms, get_int32(j, "params", "n"));
+  GS_TRY(p.k_particles, get_int32(j, "params", "k"));
+  GS_TRY(p.migration_period, get_int32(j, "params", "P"));
+  GS_TRY(p.refreshing_gap, get_int32(j, "params", "m"));
+  GS_TRY(p.w0, get_double(j, "params", "w0"));
+  GS_TRY(p.w1, get_double(j, "params", "w1"));
+  GS_TRY(p.c1, get_double(j, "params", "c1"));
+  GS_TRY(p.c2, get_double(j, "params", "c2"));
+  const json* names = nullptr;
+  GS_TRY(names, member(j, "params", "dimensions"));
+  if (!names->is_array()) return field_error("params.dimensions", "expected an array of strings, got " + shown(*names));
+  for (std::size_t i = 0; i < names->size(); ++i) {
+    const json& n = (*names)[i];
+    if (!n.is_string()) {
+      return field_error("params.dimensions[" + std::to_string(i) + "]", "expected a string, got " + shown(n));
+    }
+    p.dimension_names.push_back(n.get<std::string>());
+  }
+  GS_TRY(p.lower, get_doubles(j, "params", "lower"));
+  GS_TRY(p.upper, get_doubles(j, "params", "upper"));
+  const json* seed = nullptr;
+  GS_TRY(seed, member(j, "params", "seed"));
+  if (!seed->is_number_unsigned() && !(seed->is_number_integer() && seed->get<long long>() >= 0)) {
+    return field_error("params.seed", "expected a non-negative integer, got " + shown(*seed));
+  }
+  p.seed = seed->get<std::uint64_t>();
+  const json* stop = nullptr;
+  GS_TRY(stop, member(j, "params", "stop"));
+  if (!stop->is_object()) return field_error("params.stop", "expected an object, got " + shown(*stop));
+  GS_TRY(p.stop.max_iterations, get_int32(*stop, "params.stop", "max_iterations"));
+  if (stop->contains("max_evaluations")) GS_TRY(p.stop.max_evaluations, get_int(*stop, "params.stop", "max_evaluations"));
+  if (stop->contains("target_fitness")) GS_TRY(p.stop.target_fitness, get_double(*stop, "params.stop", "target_fitness"));
+  if (stop->contains("wall_seconds")) GS_TRY(p.stop.wall_seconds, get_double(*stop, "params.stop", "wall_seconds"));
+  GS_TRY(p.objective, get_string(j, "params", "objective"));
+  // the swarm core's settings; each may be left out and then has its default
+  if (j.contains("algorithm")) GS_TRY(p.algorithm, get_string(j, "params", "algorithm"));
+  if (j.contains("pc_formula")) GS_TRY(p.pc_formula, get_string(j, "params", "pc_formula"));
+  if (j.contains("reset_on_improvement")) GS_TRY(p.reset_on_improvement, get_bool(j, "params", "reset_on_improvement"));
+  if (j.contains("tournament_excludes_self"))
+    GS_TRY(p.tournament_excludes_self, get_bool(j, "params", "tournament_excludes_self"));
+  if (j.contains("adopt_migrant")) GS_TRY(p.adopt_migrant, get_bool(j, "params", "adopt_migrant"));
+  if (j.contains("vmax_fraction")) GS_TRY(p.vmax_fraction, get_double(j, "params", "vmax_fraction"));
+  if (j.contains("init_lower")) GS_TRY(p.init_lower, get_doubles(j, "params", "init_lower"));
+  if (j.contains("init_upper")) GS_TRY(p.init_upper, get_doubles(j, "params", "init_upper"));
+  if (j.contains("timeouts")) {
+    const json& t = j["timeouts"];
+    if (!t.is_object()) return field_error("params.timeouts", "expected an object, got " + shown(t));
+    if (t.contains("client_s")) GS_TRY(p.client_timeout_s, get_double(t, "params.timeouts", "client_s"));
+    if (t.contains("swap_s")) GS_TRY(p.swap_timeout_s, get_double(t, "params.timeouts", "swap_s"));
+    if (t.contains("master_s")) GS_TRY(p.master_timeout_s, get_double(t, "params.timeouts", "master_s"));
+  }
+  if (j.contains("objective_config")) {
+    const json& oc = j["objective_config"];
+    if (!oc.is_object()) return field_error("params.objective_config", "expected an object, got " + shown(oc));
+    p.objective_config = oc.dump();
+  }
+  return p;
+}
+
+Result<ClusterBody> read_params(const json& j) {
+  Params p;
+  GS_TRY(p, read_params_object(j));
+  return ClusterBody{std::move(p)};
+}
+
+Result<PoolEntry> read_entry(const json& e, const std::string& name) {
+  if (!e.is_object()) return field_error(name, "expected an object, got " + shown(e));
+  PoolEntry pe;
+  GS_TRY(pe.position, get_doubles(e, name, "position"));
+  GS_TRY(pe.fitness, get_fitness(e, name, "fitness"));
+  return pe;
+}
+
+Result<std::vector<PoolEntry>> read_entries(const json& j, std::string_view type, std::string_view key) {
+  const json* entries = nullptr;
+  GS_TRY(entries, member(j, type, key));
+  if (!entries->is_array()) return field_error(join(type, key), "expected an array, got " + shown(*entries));
+  std::vector<PoolEntry> out;
+  for (std::size_t i = 0; i < entries->size(); ++i) {
+    PoolEntry pe;
+    GS_TRY(pe, read_entry((*entries)[i], join(type, key) + "[" + std::to_string(i) + "]"));
+    out.push_back(std::move(pe));
+  }
+  return out;
+}
+
+Result<ClusterBody> read_welcome(const json& j) {
+  Welcome w;
+  GS_TRY(w.swarm_id, get_int32(j, "welcome", "swarm"));
+  GS_TRY(w.client_id, get_int32(j, "welcome", "client"));
+  GS_TRY(w.iteration, get_int32(j, "welcome", "iteration"));
+  const json* params = nullptr;
+  GS_TRY(params, member(j, "welcome", "params"));
+  GS_TRY(w.params, read_params_object(*params));
+  if (j.contains("pbest") && !j["pbest"].is_null()) {
+    PoolEntry pe;
+    GS_TRY(pe, read_entry(j["pbest"], "welcome.pbest"));
+    w.pbest = std::move(pe);
+  }
+  if (j.contains("pool")) GS_TRY(w.pool, read_entries(j, "welcome", "pool"));
+  return ClusterBody{std::move(w)};
+}
+
+Result<ClusterBody> read_body(const json& j, std::string_view type) {
+  if (type == "hello") return read_hello(j);
+  if (type == "params") return read_params(j);
+  if (type == "pbest") {
+    PBest b;
+    GS_TRY(b.client_id, get_int32(j, type, "client"));
+    GS_TRY(b.iteration, get_int32(j, type, "iteration"));
+    GS_TRY(b.position, get_doubles(j, type, "position"));
+    GS_TRY(b.fitness, get_fitness(j, type, "fitness"));
+    if (j.contains("evaluated")) GS_TRY(b.evaluated, get_bool(j, type, "evaluated"));
+    if (j.contains("seconds")) GS_TRY(b.seconds, get_double(j, type, "seconds"));
+    return ClusterBody{std::move(b)};
+  }
+  if (type == "local_pool") {
+    LocalPool b;
+    GS_TRY(b.iteration, get_int32(j, type, "iteration"));
+    GS_TRY(b.entries, read_entries(j, type, "entries"));
+    return ClusterBody{std::move(b)};
+  }
+  if (type == "lbest") {
+    LBest b;
+    GS_TRY(b.swarm_id, get_int32(j, type, "swarm"));
+    GS_TRY(b.round, get_int32(j, type, "round"));
+    GS_TRY(b.position, get_doubles(j, type, "position"));
+    GS_TRY(b.fitness, get_fitness(j, type, "fitness"));
+    if (j.contains("evaluations")) GS_TRY(b.evaluations, get_int(j, type, "evaluations"));
+    if (j.contains("wait_seconds")) GS_TRY(b.wait_seconds, get_double(j, type, "wait_seconds"));
+    if (j.contains("fitness_seconds")) GS_TRY(b.fitness_seconds, get_double(j, type, "fitness_seconds"));
+    return ClusterBody{std::move(b)};
+  }
+  if (type == "welcome") return read_welcome(j);
+  if (type == "gbest") {
+    GBest b;
+    GS_TRY(b.round, get_int32(j, type, "round"));
+    GS_TRY(b.position, get_doubles(j, type, "position"));
+    GS_TRY(b.fitness, get_fitness(j, type, "fitness"));
+    return ClusterBody{std::move(b)};
+  }
+  if (type == "stop") {
+    Stop b;
+    GS_TRY(b.reason, get_string(j, type, "reason"));
+    return ClusterBody{std::move(b)};
+  }
+  if (type == "heartbeat") return ClusterBody{Heartbeat{}};
+  if (type == "error") {
+    ErrorMessage b;
+    GS_TRY(b.reason, get_string(j, type, "reason"));
+    return ClusterBody{std::move(b)};
+  }
+  return field_error("type", "unknown message type \"" + std::string(type) + "\"");
+}
+
+// ---- validation -------------------------------------------------------------------------------
+
+std::string num(double v) {
+  if (std::isnan(v)) return "NaN";
+  if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
+  json j = v;
+  return j.dump();
+}
+
+// +inf is allowed (it is "not evaluated yet" and goes on the wire as null)
+std::optional<Error> check_fitness(double f, const std::string& field) {
+  if (std::isnan(f) || (std::isinf(f) && f < 0)) return field_error(field, "expected a finite number or +inf, got " + num(f));
+  return std::nullopt;
+}
+
+std::optional<Error> check_seconds(double s, const std::string& field) {
+  if (!std::isfinite(s) || s < 0.0) return field_error(field, "expected a finite number >= 0, got " + num(s));
+  return std::nullopt;
+}
+
+std::optional<Error> check_position(const std::vector<double>& x, const std::string& field, std::size_t dimension) {
+  if (x.empty()) return field_error(field, "position is empty");
+  if (dimension != 0 && x.size() != dimension) {
+    return field_error(field, "has " + std::to_string(x.size()) + " coordinates, expected " + std::to_string(dimension));
+  }
+  for (std::size_t i = 0; i < x.size(); ++i) {
+    if (!std::isfinite(x[i])) return field_error(field + "[" + std::to_string(i) + "]", "expected a finite number, got " + num(x[i]));
+  }
+  return std::nullopt;
+}
+
+std::optional<Error> check_at_least(long long v, long long min, std::string_view field) {
+  if (v < min) return field_error(field, "must be >= " + std::to_string(min) + ", got " + std::to_string(v));
+  return std::nullopt;
+}
+
+std::optional<Error> check_params(const Params& p) {
+  if (auto e = check_at_least(p.n_swarms, 1, "params.n")) return e;
+  if (auto e = check_at_least(p.k_particles, 1, "params.k")) return e;
+  if (auto e = check_at_least(p.migration_period, 1, "params.P")) return e;
+  if (auto e = check_at_least(p.refreshing_gap, 1, "params.m")) return e;
+  if (auto e = check_at_least(p.stop.max_iterations, 0, "params.stop.max_iterations")) return e;
+  if (auto e = check_at_least(p.stop.max_evaluations, 0, "params.stop.max_evaluations")) return e;
+  if (p.algorithm != "clpso" && p.algorithm != "pso")
+    return field_error("params.algorithm", "expected clpso or pso, got \"" + p.algorithm + "\"");
+  if (p.pc_formula != "paper" && p.pc_formula != "code")
+    return field_error("params.pc_formula", "expected paper or code, got \"" + p.pc_formula + "\"");
+  if (!std::isfinite(p.vmax_fraction) || p.vmax_fraction <= 0.0)
+    return field_error("params.vmax_fraction", "expected a finite number > 0, got " + num(p.vmax_fraction));
+  const std::pair<const char*, double> coeffs[] = {{"params.w0", p.w0}, {"params.w1", p.w1}, {"params.c1", p.c1}, {"params.c2", p.c2}};
+  for (const auto& [name, v] : coeffs) {
+    if (!std::isfinite(v) || v < 0.0) return field_error(name, "expected a finite number >= 0, got " + num(v));
+  }
+  const std::size_t d = p.dimension_names.size();
+  if (d == 0) return field_error("params.dimensions", "needs at least one dimension");
+  if (p.lower.size() != d) {
+    return field_error("params.lower", "has " + std::to_string(p.lower.size()) + " bounds for " + std::to_string(d) + " dimensions");
+  }
+  if (p.upper.size() != d) {
+    return field_error("params.upper", "has " + std::to_string(p.upper.size()) + " bounds for " + std::to_string(d) + " dimensions");
+  }
+  for (std::size_t i = 0; i < d; ++i) {
+    if (p.dimension_names[i].empty()) return field_error("params.dimensions[" + std::to_string(i) + "]", "is empty");
+    const std::string idx = "[" + std::to_string(i) + "]";
+    if (!std::isfinite(p.lower[i])) return field_error("params.lower" + idx, "expected a finite number, got " + num(p.lower[i]));
+    if (!std::isfinite(p.upper[i])) return field_error("params.upper" + idx, "expected a finite number, got " + num(p.upper[i]));
+    if (!(p.lower[i] < p.upper[i])) {
+      return field_error("params.upper" + idx, num(p.upper[i]) + " is not above the lower bound " + num(p.lower[i]) +
+                                                   " of " + p.dimension_names[i]);
+    }
+  }
+  if (p.stop.target_fitness && !std::isfinite(*p.stop.target_fitness)) {
+    return field_error("params.stop.target_fitness", "expected a finite number, got " + num(*p.stop.target_fitness));
+  }
+  if (p.stop.wall_seconds && !(std::isfinite(*p.stop.wall_seconds) && *p.stop.wall_seconds > 0.0)) {
+    return field_error("params.stop.wall_seconds", "expected a finite number > 0, got " + num(*p.stop.wall_seconds));
+  }
+  if (p.objective.empty()) return field_error("params.objective", "is empty");
+  // an initialisation range, when given, is finite, one per dimension, inside the search range
+  const std::pair<const char*, const std::vector<double>*> inits[] = {{"params.init_lower", &p.init_lower},
+                                                                      {"params.init_upper", &p.init_upper}};
+  for (const auto& [name, v] : inits) {
+    if (v->empty()) continue;
+    if (v->size() != d)
+      return field_error(name, "has " + std::to_string(v->size()) + " bounds for " + std::to_string(d) + " dimensions");
+    for (std::size_t i = 0; i < d; ++i)
+      if (!std::isfinite((*v)[i]) || (*v)[i] < p.lower[i] || (*v)[i] > p.upper[i])
+        return field_error(std::string(name) + "[" + std::to_string(i) + "]",
+                           "expected a number inside the search range, got " + num((*v)[i]));
+  }
+  const std::pair<const char*, double> timeouts[] = {{"params.timeouts.client_s", p.client_timeout_s},
+                                                     {"params.timeouts.swap_s", p.swap_timeout_s},
+                                                     {"params.timeouts.master_s", p.master_timeout_s}};
+  for (const auto& [name, v] : timeouts)
+    if (!std::isfinite(v) || v <= 0.0) return field_error(name, "expected a finite number > 0, got " + num(v));
+  const json oc = json::parse(p.objective_config, nullptr, false);
+  if (!oc.is_object()) return field_error("params.objective_config", "is not the text of a JSON object");
+  return std::nullopt;
+}
+
+std::optional<Error> check_entries(const std::vector<PoolEntry>& entries, const std::string& prefix, std::size_t dim) {
+  // every entry has the dimension of the first unless one was given
+  std::size_t d = dim;
+  for (std::size_t i = 0; i < entries.size(); ++i) {
+    const std::string name = prefix + "[" + std::to_string(i) + "]";
+    if (auto e = check_position(entries[i].position, name + ".position", d)) return e;
+    if (auto e = check_fitness(entries[i].fitness, name + ".fitness")) return e;
+    d = entries[i].position.size();
+  }
+  return std::nullopt;
+}
+
+std::optional<Error> check_body(const ClusterBody& body, std::size_t dim) {
+  if (const auto* p = std::get_if<Params>(&body)) return check_params(*p);
+  if (const auto* b = std::get_if<PBest>(&body)) {
+    if (auto e = check_position(b->position, "pbest.position", dim)) return e;
+    if (auto e = check_seconds(b->seconds, "pbest.seconds")) return e;
+    return check_fitness(b->fitness, "pbest.fitness");
+  }
+  if (const auto* b = std::get_if<LBest>(&body)) {
+    if (auto e = check_position(b->position, "lbest.position", dim)) return e;
+    if (auto e = check_at_least(b->evaluations, 0, "lbest.evaluations")) return e;
+    if (auto e = check_seconds(b->wait_seconds, "lbest.wait_seconds")) return e;
+    if (auto e = check_seconds(b->fitness_seconds, "lbest.fitness_seconds")) return e;
+    return check_fitness(b->fitness, "lbest.fitness");
+  }
+  if (const auto* b = std::get_if<Welcome>(&body)) {
+    if (auto e = check_params(b->params)) return e;
+    const std::size_t d = b->params.lower.size();
+    if (auto e = check_at_least(b->iteration, 0, "welcome.iteration")) return e;
+    if (b->client_id < 0 || b->client_id >= b->params.k_particles)
+      return field_error("welcome.client", "expected 0 to k - 1, got " + std::to_string(b->client_id));
+    if (b->pbest) {
+      if (auto e = check_position(b->pbest->position, "welcome.pbest.position", d)) return e;
+      if (auto e = check_fitness(b->pbest->fitness, "welcome.pbest.fitness")) return e;
+    }
+    if (b->iteration > 0 && (!b->pbest || b->pool.size() != static_cast<std::size_t>(b->params.k_particles)))
+      return field_error("welcome.pool", "a rejoin (iteration > 0) needs the pbest and k pool entries");
+    return check_entries(b->pool, "welcome.pool", d);
+  }
+  if (const auto* b = std::get_if<Hello>(&body)) {
+    if (b->client_id < -1) return field_error("hello.client", "must be >= -1, got " + std::to_string(b->client_id));
+    if (b->swarm_id < 0) return field_error("hello.swarm", "must be >= 0, got " + std::to_string(b->swarm_id));
+  }
+  if (const auto* b = std::get_if<GBest>(&body)) {
+    if (auto e = check_position(b->position, "gbest.position", dim)) return e;
+    return check_fitness(b->fitness, "gbest.fitness");
+  }
+  if (const auto* b = std::get_if<LocalPool>(&body)) return check_entries(b->entries, "local_pool.entries", dim);
+  return std::nullopt;
+}
+
+}  // namespace
+
+std::string_view cluster_type(const ClusterBody& body) {
+  static constexpr std::string_view kNames[] = {"hello", "params", "pbest", "local_pool", "lbest",
+                                                "gbest", "stop",   "heartbeat", "error", "welcome"};
+  static_assert(std::size(kNames) == std::variant_size_v<ClusterBody>);
+  return kNames[body.index()];
+}
+
+std::optional<Error> validate(const ClusterMessage& message, std::size_t dimension) {
+  if (message.version != kClusterProtocolVersion) {
+    return field_error("version", "expected " + std::to_string(kClusterProtocolVersion) + ", got " +
+                                      std::to_string(message.version));
+  }
+  if (message.token.empty()) return field_error("token", "is empty");
+  return check_body(message.body, dimension);
+}
+
+std::string to_json(const ClusterMessage& message) {
+  if (auto e = validate(message)) throw std::invalid_argument("to_json: " + e->message());
+  json j;
+  j["type"] = cluster_type(message.body);
+  j["version"] = message.version;
+  j["token"] = message.token;
+  struct Writer {
+    json& j;
+    static json entry(const PoolEntry& e) { return json{{"position", e.position}, {"fitness", fitness_json(e.fitness)}}; }
+    static json entries(const std::vector<PoolEntry>& es) {
+      json out = json::array();
+      for (const auto& e : es) out.push_back(entry(e));
+      return out;
+    }
+    static void params(json& j, const Params& p) {
+      j["n"] = p.n_swarms;
+      j["k"] = p.k_particles;
+      j["P"] = p.migration_period;
+      j["m"] = p.refreshing_gap;
+      j["w0"] = p.w0;
+      j["w1"] = p.w1;
+      j["c1"] = p.c1;
+      j["c2"] = p.c2;
+      j["dimensions"] = p.dimension_names;
+      j["lower"] = p.lower;
+      j["upper"] = p.upper;
+      j["seed"] = p.seed;
+      json stop = {{"max_iterations", p.stop.max_iterations}, {"max_evaluations", p.stop.max_evaluations}};
+      if (p.stop.target_fitness) stop["target_fitness"] = *p.stop.target_fitness;
+      if (p.stop.wall_seconds) stop["wall_seconds"] = *p.stop.wall_seconds;
+      j["stop"] = stop;
+      j["objective"] = p.objective;
+      j["algorithm"] = p.algorithm;
+      j["pc_formula"] = p.pc_formula;
+      j["reset_on_improvement"] = p.reset_on_improvement;
+      j["tournament_excludes_self"] = p.tournament_excludes_self;
+      j["adopt_migrant"] = p.adopt_migrant;
+      j["vmax_fraction"] = p.vmax_fraction;
+      if (!p.init_lower.empty()) j["init_lower"] = p.init_lower;
+      if (!p.init_upper.empty()) j["init_upper"] = p.init_upper;
+      j["objective_config"] = json::parse(p.objective_config);
+      j["timeouts"] = {{"client_s", p.client_timeout_s}, {"swap_s", p.swap_timeout_s}, {"master_s", p.master_timeout_s}};
+    }
+    void operator()(const Welcome& w) const {
+      j["swarm"] = w.swarm_id;
+      j["client"] = w.client_id;
+      j["iteration"] = w.iteration;
+      json p;
+      params(p, w.params);
+      j["params"] = p;
+      if (w.pbest) j["pbest"] = entry(*w.pbest);
+      j["pool"] = entries(w.pool);
+    }
+    void operator()(const Hello& h) const {
+      j["role"] = h.role == Role::master ? "master" : h.role == Role::swap ? "swap" : "client";
+      j["swarm"] = h.swarm_id;
+      j["client"] = h.client_id;
+    }
+    void operator()(const Params& p) const { params(j, p); }
+    void operator()(const PBest& b) const {
+      j["client"] = b.client_id;
+      j["iteration"] = b.iteration;
+      j["position"] = b.position;
+      j["fitness"] = fitness_json(b.fitness);
+      j["evaluated"] = b.evaluated;
+      j["seconds"] = b.seconds;
+    }
+    void operator()(const LocalPool& b) const {
+      j["iteration"] = b.iteration;
+      j["entries"] = entries(b.entries);
+    }
+    void operator()(const LBest& b) const {
+      j["swarm"] = b.swarm_id;
+      j["round"] = b.round;
+      j["position"] = b.position;
+      j["fitness"] = fitness_json(b.fitness);
+      j["evaluations"] = b.evaluations;
+      j["wait_seconds"] = b.wait_seconds;
+      j["fitness_seconds"] = b.fitness_seconds;
+    }
+    void operator()(const GBest& b) const {
+      j["round"] = b.round;
+      j["position"] = b.position;
+      j["fitness"] = fitness_json(b.fitness);
+    }
+    void operator()(const Stop& b) const { j["reason"] = b.reason; }
+    void operator()(const Heartbeat&) const {}
+    void operator()(const ErrorMessage& b) const { j["reason"] = b.reason; }
+  };
+  std::visit(Writer{j}, message.body);
+  return j.dump();
+}
+
+Result<ClusterMessage> parse_cluster_message(std::string_view json_text, std::size_t dimension) {
+  // JSON syntax, with the byte offset of a syntax error
+  json j;
+  try {
+    j = json::parse(json_text.begin(), json_text.end());
+  } catch (const json::parse_error& e) {
+    return Error{e.byte, "", std::string("not valid JSON: ") + e.what()};
+  } catch (const std::exception& e) {
+    return Error{0, "", std::string("not valid JSON: ") + e.what()};
+  }
+  if (!j.is_object()) return field_error("", "expected a JSON object, got " + shown(j));
+
+  // envelope, then the body its type names
+  ClusterMessage m;
+  std::string type;
+  GS_TRY(type, get_string(j, "", "type"));
+  GS_TRY(m.version, get_int32(j, "", "version"));
+  GS_TRY(m.token, get_string(j, "", "token"));
+  GS_TRY(m.body, read_body(j, type));
+  if (auto e = validate(m, dimension)) return std::move(*e);
+  return m;
+}
+
+}  // namespace gs::proto

@@ -1,0 +1,198 @@
+// The cluster's messages between master, swap and clients (PCLPSO, Algorithms 1-3 of the paper),
+// as JSON objects framed with the same 4-byte length prefix as the rcssserver3d ports
+// (proto/framing.hpp). Every object carries "type" (the message kind), "version" and "token".
+//
+// Example: {"type":"pbest","version":1,"token":"s3cret","client":4,"iteration":12,
+//           "position":[0.1,0.2],"fitness":-3.5,"evaluated":true,"seconds":0.8}
+//
+// Conversation (common/cluster/README of the design, kept here because the messages are it):
+//   swap -> master  hello{role swap, swarm s}; master -> swap params (after all n swaps came, or
+//                   at once on a resumed master); swap -> master lbest{round t} every P rounds
+//                   and at the last round; master -> swap gbest{round t} or stop.
+//   client -> swap  hello{role client, swarm s, client j or -1: assign}; swap -> client welcome
+//                   {swarm, client, iteration, params, pbest, pool}; client -> swap pbest{t};
+//                   swap -> client local_pool{iteration t + 1} (the pool to step with) or stop.
+//
+// NOTE: +inf (a pbest never evaluated yet) cannot be written in JSON; a fitness of +inf goes on
+// the wire as null and null reads back as +inf ("not yet"). NaN and -inf are refused.
+// NOTE: every double is written with the shortest text that reads back to the same bits, so a
+// distributed run reproduces the in-process one bit for bit.
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <variant>
+#include <vector>
+
+#include "proto/result.hpp"
+
+namespace gs::proto {
+
+/// The cluster protocol version this code speaks.
+inline constexpr int kClusterProtocolVersion = 1;
+
+/// Who a process is.
+enum class Role { master, swap, client };
+
+/// First message on every link: who is speaking. "hello".
+struct Hello {
+  Role role = Role::client;
+  int swarm_id = 0;   ///< the swarm a swap serves or a client belongs to (0 for the master)
+  /// The client's number within its swarm (0 for master and swap); -1: a client asking the
+  /// swap to assign the lowest free index.
+  int client_id = 0;
+  bool operator==(const Hello&) const = default;
+};
+
+/// When a run stops: whichever criterion is met first.
+struct StopCriterion {
+  int max_iterations = 1000;            ///< >= 0, moves (0: no limit)
+  std::int64_t max_evaluations = 0;     ///< >= 0, fitness values over all swarms (0: no limit)
+  std::optional<double> target_fitness;  ///< stop once the best fitness is at or below it
+  std::optional<double> wall_seconds;    ///< > 0, wall-clock budget
+  bool operator==(const StopCriterion&) const = default;
+};
+
+/// The run's parameters, master -> swap -> client. "params".
+struct Params {
+  int n_swarms = 1;          ///< n >= 1
+  int k_particles = 10;      ///< particles per swarm, k >= 1
+  int migration_period = 1;  ///< P >= 1, iterations between migrations
+  int refreshing_gap = 7;    ///< m >= 1, CLPSO's refreshing gap
+  double w0 = 0.9;           ///< inertia weight at the start
+  double w1 = 0.4;           ///< inertia weight at the end
+  double c1 = 1.49445;       ///< acceleration coefficients, finite and >= 0
+  double c2 = 1.49445;
+  std::vector<std::string> dimension_names;  ///< one per dimension, non-empty
+  std::vector<double> lower;  ///< lower bounds, one per dimension
+  std::vector<double> upper;  ///< upper bounds, each above its lower bound
+  std::uint64_t seed = 0;
+  StopCriterion stop;
+  std::string objective;  ///< e.g. "walk_forward", "sphere"; non-empty
+  // the rest of gs::swarm::Params, so that clients run bit for bit as the in-process runner
+  std::string algorithm = "clpso";      ///< "clpso" or "pso"
+  std::string pc_formula = "paper";     ///< "paper" or "code"
+  bool reset_on_improvement = true;
+  bool tournament_excludes_self = true;
+  bool adopt_migrant = true;
+  double vmax_fraction = 0.2;           ///< > 0
+  std::vector<double> init_lower;       ///< empty (the search range) or one per dimension
+  std::vector<double> init_upper;       ///< empty (the search range) or one per dimension
+  /// The objective's own settings as the text of one JSON object (e.g. the walk's base gait
+  /// and trial settings), passed to the clients untouched; "{}" when there are none.
+  std::string objective_config = "{}";
+  double client_timeout_s = 120.0;  ///< > 0, how long a swap waits for a client's pbest, s
+  double swap_timeout_s = 300.0;    ///< > 0, how long the master waits for a swap's lbest, s
+  double master_timeout_s = 600.0;  ///< > 0, how long a swap waits for (or retries) the master, s
+  bool operator==(const Params&) const = default;
+};
+
+/// A client's personal best after round `iteration`, client -> swap. "pbest".
+struct PBest {
+  int client_id = 0;
+  int iteration = 0;
+  std::vector<double> position;
+  double fitness = 0.0;    ///< +inf (null on the wire) until a first finite value
+  bool evaluated = true;   ///< whether the particle was evaluated this round (out of range: no)
+  double seconds = 0.0;    ///< >= 0, time spent in the objective this round, s
+  bool operator==(const PBest&) const = default;
+};
+
+/// One position and its fitness.
+struct PoolEntry {
+  std::vector<double> position;
+  double fitness = 0.0;
+  bool operator==(const PoolEntry&) const = default;
+};
+
+/// A swarm's pool of personal bests, swap -> clients. "local_pool".
+struct LocalPool {
+  int iteration = 0;
+  std::vector<PoolEntry> entries;
+  bool operator==(const LocalPool&) const = default;
+};
+
+/// A swarm's best after round `round` (t, 0 = the initial evaluation), swap -> master. "lbest".
+struct LBest {
+  int swarm_id = 0;
+  int round = 0;
+  std::vector<double> position;
+  double fitness = 0.0;
+  std::int64_t evaluations = 0;  ///< >= 0, fitness values computed in this swarm so far
+  double wait_seconds = 0.0;     ///< >= 0, swap time waiting for pbests since the last report, s
+  double fitness_seconds = 0.0;  ///< >= 0, sum over those rounds of the slowest client's objective time, s
+  bool operator==(const LBest&) const = default;
+};
+
+/// The best of all swarms, master -> swaps. "gbest".
+struct GBest {
+  int round = 0;
+  std::vector<double> position;
+  double fitness = 0.0;
+  bool operator==(const GBest&) const = default;
+};
+
+/// The run is over. "stop".
+struct Stop {
+  std::string reason;
+  bool operator==(const Stop&) const = default;
+};
+
+/// I am alive. "heartbeat".
+struct Heartbeat {
+  bool operator==(const Heartbeat&) const = default;
+};
+
+/// Something went wrong on the sender's side. "error".
+struct ErrorMessage {
+  std::string reason;
+  bool operator==(const ErrorMessage&) const = default;
+};
+
+/// The swap's answer to a client's hello, swap -> client. "welcome". A client with
+/// iteration 0 starts afresh; with iteration t > 0 it rejoins a running swarm: it takes `pbest`
+/// (the pbest the swap holds for it, Particle::rejoin), steps once with `pool` (the LocalPool
+/// of round t - 1) at move t and sends its pbest of round t.
+struct Welcome {
+  int swarm_id = 0;
+  int client_id = 0;        ///< the index the client is (assigned when it asked for -1)
+  int iteration = 0;        ///< the round the client delivers next
+  Params params;            ///< the run's parameters
+  std::optional<PoolEntry> pbest;  ///< the held pbest (rejoin only)
+  std::vector<PoolEntry> pool;     ///< the LocalPool to step with (rejoin only)
+  bool operator==(const Welcome&) const = default;
+};
+
+using ClusterBody = std::variant<Hello, Params, PBest, LocalPool, LBest, GBest, Stop, Heartbeat, ErrorMessage, Welcome>;
+
+/// One cluster message: the envelope fields every message carries plus its body.
+struct ClusterMessage {
+  int version = kClusterProtocolVersion;
+  std::string token;  ///< the shared run token; receivers compare it with their own
+  ClusterBody body;
+  bool operator==(const ClusterMessage&) const = default;
+};
+
+/// The "type" string of a body: "hello", "params", "pbest", "local_pool", "lbest", "gbest",
+/// "stop", "heartbeat", "error", "welcome".
+[[nodiscard]] std::string_view cluster_type(const ClusterBody& body);
+
+/// Checks a message as a receiver would (see parse_cluster_message).
+/// @param dimension when non-zero, the number of coordinates every position must have.
+/// @returns nothing when valid, else an Error naming the field and the bad value.
+[[nodiscard]] std::optional<Error> validate(const ClusterMessage& message, std::size_t dimension = 0);
+
+/// Writes the message as one line of JSON. Throws std::invalid_argument with validate's message
+/// when the message is not valid (e.g. a NaN fitness cannot be written as JSON).
+[[nodiscard]] std::string to_json(const ClusterMessage& message);
+
+/// Reads a message from JSON text and validates it. Never throws on bad input.
+/// @param dimension when non-zero, the number of coordinates every position must have.
+/// @returns the message, or an Error naming the field and the value found: not JSON (with the
+///          byte offset), missing field, wrong type, unknown "type", version mismatch, non-finite
+///          or null fitness, dimension mismatch, bounds out of order, ...
+[[nodiscard]] Result<ClusterMessage> parse_cluster_message(std::string_view json_text, std::size_t dimension = 0);
+
+}  // namespace gs::proto

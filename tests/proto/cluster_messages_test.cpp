@@ -1,0 +1,232 @@
+#include "proto/cluster_messages.hpp"
+
+#include <catch2/catch.hpp>
+#include <cmath>
+#include <limits>
+#include <random>
+
+#include "proto/framing.hpp"
+
+using namespace gs::proto;
+
+namespace {
+
+Params sample_params() {
+  Params p;
+  p.n_swarms = 4;
+  p.k_particles = 10;
+  p.migration_period = 5;
+  p.refreshing_gap = 7;
+  p.w0 = 0.9;
+  p.w1 = 0.4;
+  p.c1 = 1.49445;
+  p.c2 = 1.2;
+  p.dimension_names = {"step_length", "step_height", "period"};
+  p.lower = {0.0, 0.01, 0.2};
+  p.upper = {0.1, 0.05, 1.0};
+  p.seed = 18446744073709551615ull;  // the largest seed survives JSON
+  p.stop.max_iterations = 200;
+  p.stop.target_fitness = -1.25;
+  p.objective = "walk_forward";
+  p.algorithm = "pso";
+  p.pc_formula = "code";
+  p.reset_on_improvement = false;
+  p.tournament_excludes_self = false;
+  p.adopt_migrant = false;
+  p.vmax_fraction = 0.15;
+  p.init_lower = {0.0, 0.01, 0.3};
+  p.init_upper = {0.05, 0.02, 0.5};
+  p.stop.max_evaluations = 123456789012LL;
+  p.objective_config = R"({"gait":{"Ds":0.07},"trial":{"duration":10}})";
+  return p;
+}
+
+ClusterMessage msg(ClusterBody body) { return ClusterMessage{kClusterProtocolVersion, "tok", std::move(body)}; }
+
+}  // namespace
+
+TEST_CASE("every message kind survives to_json then parse", "[unit][cluster]") {
+  const std::vector<ClusterMessage> all = {
+      msg(Hello{Role::swap, 2, 0}),
+      msg(Hello{Role::client, 1, 7}),
+      msg(sample_params()),
+      msg(PBest{7, 12, {0.05, 0.02, 0.5}, -3.5}),
+      msg(LocalPool{12, {{{0.05, 0.02, 0.5}, -3.5}, {{0.01, 0.03, 0.7}, 1e-300}}}),
+      msg(LBest{2, 3, {0.05, 0.02, 0.5}, -3.5}),
+      msg(GBest{3, {0.05, 0.02, 0.5}, -4.0}),
+      msg(Stop{"max iterations reached"}),
+      msg(Heartbeat{}),
+      msg(ErrorMessage{"objective \"x\" unknown"}),
+      msg(PBest{3, 0, {0.05, 0.02, 0.5}, std::numeric_limits<double>::infinity(), false, 0.0}),
+      msg(PBest{3, 4, {0.05, 0.02, 0.5}, -1.0, true, 0.75}),
+      msg(LBest{1, 9, {0.05, 0.02, 0.5}, -3.5, 400, 1.5, 1.25}),
+      msg(LocalPool{1, {{{0.05, 0.02, 0.5}, std::numeric_limits<double>::infinity()}, {{0.01, 0.03, 0.7}, 2.0}}}),
+      msg(Welcome{1, 2, 0, sample_params(), std::nullopt, {}}),
+      msg(Welcome{1, 2, 7, sample_params(), PoolEntry{{0.05, 0.02, 0.5}, -2.0},
+                  std::vector<PoolEntry>(10, PoolEntry{{0.01, 0.03, 0.7}, 1.0})}),
+      msg(Hello{Role::client, 1, -1}),
+  };
+  for (const auto& m : all) {
+    const std::string text = to_json(m);
+    CAPTURE(text);
+    auto back = parse_cluster_message(text, 3);
+    REQUIRE(back.ok());
+    CHECK(back.value() == m);
+    CHECK_THAT(text, Catch::Contains("\"type\":\"" + std::string(cluster_type(m.body)) + "\"") &&
+                         Catch::Contains("\"token\":\"tok\"") && Catch::Contains("\"version\":1"));
+  }
+}
+
+TEST_CASE("random positions and fitnesses round-trip exactly through framed JSON", "[property][cluster]") {
+  const auto seed = GENERATE(range<std::uint64_t>(1, 31));
+  CAPTURE(seed);
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> x(-1e6, 1e6);
+  std::uniform_int_distribution<std::size_t> dim(1, 40);
+  PBest b{static_cast<int>(seed), static_cast<int>(seed * 3), {}, x(rng)};
+  b.position.resize(dim(rng));
+  for (auto& v : b.position) v = x(rng);
+  const ClusterMessage m = msg(b);
+  FrameDecoder d;
+  const std::string frame = encode_frame(to_json(m));
+  auto r = d.feed(frame);
+  REQUIRE(r.status == FrameStatus::complete);
+  auto back = parse_cluster_message(r.payload, b.position.size());
+  REQUIRE(back.ok());
+  CHECK(back.value() == m);
+}
+
+TEST_CASE("the example in the header parses", "[unit][cluster]") {
+  auto m = parse_cluster_message(
+      R"({"type":"pbest","version":1,"token":"s3cret","client":4,"iteration":12,"position":[0.1,0.2],"fitness":-3.5})");
+  REQUIRE(m.ok());
+  CHECK(m.value().token == "s3cret");
+  CHECK(std::get<PBest>(m.value().body) == PBest{4, 12, {0.1, 0.2}, -3.5});
+}
+
+TEST_CASE("bad messages name the field and the value", "[unit][cluster]") {
+  struct Case {
+    const char* json;
+    const char* field;
+    const char* says;
+  };
+  const Case cases[] = {
+      {R"({"type":"pbest","version":1,"token":"t","client":4,"iteration":12,"position":[0.1],"fitness":true})",
+       "pbest.fitness", "got true"},
+      {R"({"type":"pbest","version":1,"token":"t","client":4,"iteration":1,"position":[0.1],"fitness":1,"evaluated":1})",
+       "pbest.evaluated", "expected true or false"},
+      {R"({"type":"welcome","version":1,"token":"t","swarm":0,"client":0,"iteration":3,"params":5})", "params",
+       "expected an object"},
+      {R"({"type":"pbest","version":1,"token":"t","client":"4","iteration":12,"position":[0.1],"fitness":1})",
+       "pbest.client", "got \"4\""},
+      {R"({"type":"pbest","version":1,"token":"t","client":4,"position":[0.1],"fitness":1})", "pbest.iteration",
+       "missing"},
+      {R"({"type":"pbest","version":1,"token":"t","client":4,"iteration":1.5,"position":[0.1],"fitness":1})",
+       "pbest.iteration", "got 1.5"},
+      {R"({"type":"pbest","version":1,"token":"t","client":4,"iteration":1,"position":[0.1,"a"],"fitness":1})",
+       "pbest.position[1]", "got \"a\""},
+      {R"({"type":"pbest","version":1,"token":"t","client":4,"iteration":1,"position":[],"fitness":1})",
+       "pbest.position", "empty"},
+      {R"({"type":"gbest","version":1,"token":"t","round":1,"position":[0.1,0.2],"fitness":1})", "gbest.position",
+       "has 2 coordinates, expected 3"},
+      {R"({"type":"local_pool","version":1,"token":"t","iteration":1,"entries":[{"position":[1,2,3],"fitness":1},{"position":[1,2],"fitness":1}]})",
+       "local_pool.entries[1].position", "has 2 coordinates"},
+      {R"({"type":"lbest","version":1,"token":"t","swarm":1,"round":1,"position":[1,2,3],"fitness":"NaN"})",
+       "lbest.fitness", "got \"NaN\""},
+      {R"({"type":"hello","version":1,"token":"t","role":"boss","swarm":1,"client":0})", "hello.role", "\"boss\""},
+      {R"({"type":"dance","version":1,"token":"t"})", "type", "unknown message type \"dance\""},
+      {R"({"version":1,"token":"t"})", ".type", "missing"},
+      {R"({"type":"stop","version":2,"token":"t","reason":"x"})", "version", "expected 1, got 2"},
+      {R"({"type":"stop","version":1,"token":"","reason":"x"})", "token", "empty"},
+      {R"({"type":"stop","version":1,"reason":"x"})", ".token", "missing"},
+      {R"([1,2])", "", "expected a JSON object"},
+  };
+  for (const auto& c : cases) {
+    CAPTURE(c.json);
+    auto r = parse_cluster_message(c.json, 3);
+    REQUIRE_FALSE(r.ok());
+    CHECK(r.error().field == c.field);
+    CHECK_THAT(r.error().reason, Catch::Contains(c.says));
+  }
+  auto syntax = parse_cluster_message(R"({"type": "stop", )");
+  REQUIRE_FALSE(syntax.ok());
+  CHECK_THAT(syntax.error().reason, Catch::Contains("not valid JSON"));
+  CHECK(syntax.error().offset == 18);
+}
+
+TEST_CASE("params are validated field by field", "[unit][cluster]") {
+  struct Case {
+    const char* field;
+    const char* says;
+    void (*spoil)(Params&);
+  };
+  const Case cases[] = {
+      {"params.n", "must be >= 1, got 0", [](Params& p) { p.n_swarms = 0; }},
+      {"params.k", "got -3", [](Params& p) { p.k_particles = -3; }},
+      {"params.P", ">= 1", [](Params& p) { p.migration_period = 0; }},
+      {"params.m", ">= 1", [](Params& p) { p.refreshing_gap = 0; }},
+      {"params.c1", "got -1", [](Params& p) { p.c1 = -1.0; }},
+      {"params.w0", "got NaN", [](Params& p) { p.w0 = std::nan(""); }},
+      {"params.lower", "has 2 bounds for 3 dimensions", [](Params& p) { p.lower.pop_back(); }},
+      {"params.upper[1]", "not above the lower bound", [](Params& p) { p.upper[1] = p.lower[1]; }},
+      {"params.upper[2]", "got inf", [](Params& p) { p.upper[2] = std::numeric_limits<double>::infinity(); }},
+      {"params.dimensions", "at least one", [](Params& p) {
+         p.dimension_names.clear();
+         p.lower.clear();
+         p.upper.clear();
+       }},
+      {"params.stop.max_iterations", "got -1", [](Params& p) { p.stop.max_iterations = -1; }},
+      {"params.algorithm", "\"cma\"", [](Params& p) { p.algorithm = "cma"; }},
+      {"params.pc_formula", "\"x\"", [](Params& p) { p.pc_formula = "x"; }},
+      {"params.vmax_fraction", "got 0", [](Params& p) { p.vmax_fraction = 0.0; }},
+      {"params.init_lower", "has 1 bounds", [](Params& p) { p.init_lower = {0.0}; }},
+      {"params.init_upper[0]", "inside the search range", [](Params& p) {
+         p.init_lower = {0.0, 0.01, 0.2};
+         p.init_upper = {0.5, 0.05, 1.0};
+       }},
+      {"params.objective_config", "JSON object", [](Params& p) { p.objective_config = "[1]"; }},
+      {"params.stop.wall_seconds", "> 0", [](Params& p) { p.stop.wall_seconds = -5.0; }},
+      {"params.objective", "empty", [](Params& p) { p.objective.clear(); }},
+  };
+  CHECK_FALSE(validate(msg(sample_params())).has_value());
+  for (const auto& c : cases) {
+    CAPTURE(c.field);
+    Params p = sample_params();
+    c.spoil(p);
+    auto e = validate(msg(p));
+    REQUIRE(e);
+    CHECK(e->field == c.field);
+    CHECK_THAT(e->reason, Catch::Contains(c.says));
+    // the writer refuses what a reader would refuse
+    CHECK_THROWS_WITH(to_json(msg(p)), Catch::Contains(c.field));
+  }
+}
+
+TEST_CASE("a NaN fitness cannot be sent", "[unit][cluster]") {
+  const ClusterMessage m = msg(PBest{1, 1, {0.0}, std::nan("")});
+  auto e = validate(m);
+  REQUIRE(e);
+  CHECK(e->field == "pbest.fitness");
+  CHECK_THAT(e->reason, Catch::Contains("NaN"));
+  CHECK_THROWS_AS(to_json(m), std::invalid_argument);
+}
+
+TEST_CASE("+inf goes on the wire as null and reads back as +inf", "[unit][cluster]") {
+  const std::string text = to_json(msg(PBest{3, 0, {0.5}, std::numeric_limits<double>::infinity(), false, 0.0}));
+  CHECK_THAT(text, Catch::Contains("\"fitness\":null") && Catch::Contains("\"evaluated\":false"));
+  auto back = parse_cluster_message(text);
+  REQUIRE(back.ok());
+  CHECK(std::isinf(std::get<PBest>(back.value().body).fitness));
+  // -inf is refused by the writer
+  CHECK_THROWS_AS(to_json(msg(PBest{3, 0, {0.5}, -std::numeric_limits<double>::infinity(), true, 0.0})),
+                  std::invalid_argument);
+}
+
+TEST_CASE("a rejoin welcome needs the held pbest and the whole pool", "[unit][cluster]") {
+  auto e = validate(msg(Welcome{1, 2, 7, sample_params(), std::nullopt, {}}));
+  REQUIRE(e);
+  CHECK(e->field == "welcome.pool");
+  auto range = validate(msg(Welcome{1, 10, 0, sample_params(), std::nullopt, {}}));
+  REQUIRE(range);
+  CHECK(range->field == "welcome.client");
+}
