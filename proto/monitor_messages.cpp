@@ -67,8 +67,19 @@ Result<TrainerCommand> parse_agent(SexpNode root) {
         }
       }
       c.move = m;
+    } else if (h == "reset") {
+      if (item.size() != 4) return error_at(item, "agent.reset", "expected (reset X Y ROT)");
+      std::array<double, 3> v{};
+      auto it2 = item.begin();
+      for (std::size_t i = 0; i < 3; ++i) {
+        ++it2;
+        auto n = (*it2).to_double("agent.reset");
+        if (!n) return n.error();
+        v[i] = n.value();
+      }
+      c.reset = AgentReset{v[0], v[1], deg_to_rad(v[2])};
     } else {
-      return error_at(item, "agent", "expected (unum N), (team T), (pos X Y Z) or (move X Y Z ROT)");
+      return error_at(item, "agent", "expected (unum N), (team T), (pos X Y Z), (move X Y Z ROT) or (reset X Y ROT)");
     }
   }
   if (!have_unum) return error_at(root, "agent.unum", "missing");
@@ -169,6 +180,15 @@ void format_trainer_command(const TrainerCommand& command, std::string& out) {
       if (c.pos) {
         out += " (pos ";
         append_vec3_decimal(out, *c.pos);
+        out.push_back(')');
+      }
+      if (c.reset) {
+        out += " (reset ";
+        detail::append_decimal6(out, c.reset->x);
+        out.push_back(' ');
+        detail::append_decimal6(out, c.reset->y);
+        out.push_back(' ');
+        detail::append_decimal6(out, rad_to_deg(c.reset->yaw));
         out.push_back(')');
       }
       out.push_back(')');

@@ -30,12 +30,23 @@ struct AgentMove {
   double yaw = 0.0;
   bool operator==(const AgentMove&) const = default;
 };
-/// `(agent (unum N) (team Left) (move X Y Z ROT))` and/or `(pos X Y Z)` (position only).
+/// gaitswarm-sim's own `(reset X Y ROT)`: the robot back standing at (X, Y) on the ground, all
+/// joints at zero angle and velocity, turned to ROT (rad; degrees on the wire; the monitor's
+/// convention: 0 faces +y, -90 degrees faces +x). The real rcssserver3d does not know it.
+struct AgentReset {
+  double x = 0.0;
+  double y = 0.0;
+  double yaw = 0.0;
+  bool operator==(const AgentReset&) const = default;
+};
+/// `(agent (unum N) (team Left) (move X Y Z ROT))` and/or `(pos X Y Z)` (position only), or
+/// our `(reset X Y ROT)`.
 struct AgentCommand {
   int unum = 0;
   Side team = Side::left;  ///< `Left` or `Right` on the wire
   std::optional<AgentMove> move;
   std::optional<Vec3> pos;
+  std::optional<AgentReset> reset;
   bool operator==(const AgentCommand&) const = default;
 };
 /// `(ball (pos X Y Z))`, `(ball (vel X Y Z))` or both: m and m/s, world frame.

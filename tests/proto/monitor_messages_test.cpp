@@ -88,11 +88,17 @@ TEST_CASE("trainer commands format as the monitor port accepts them", "[unit][mo
   CHECK(format_trainer_commands(parse_trainer_commands(sent[1]).value()) == "(agent (unum 1) (team Left) (pos -6 1 0.4))");
   CHECK(format_trainer_commands(parse_trainer_commands(sent[6]).value()) == "(ball (pos 1 1 0.042) (vel 1 0 0))");
   const std::vector<TrainerCommand> cmds = {
-      AgentCommand{2, Side::right, AgentMove{{1.5, -2.0, 0.35}, deg_to_rad(-90.0)}, std::nullopt}, KickOffCommand{Side::right}};
+      AgentCommand{2, Side::right, AgentMove{{1.5, -2.0, 0.35}, deg_to_rad(-90.0)}, std::nullopt, std::nullopt}, KickOffCommand{Side::right}};
   const std::string text = format_trainer_commands(cmds);
   CHECK(text == "(agent (unum 2) (team Right) (move 1.5 -2 0.35 -90))(kickOff Right)");
   CHECK(parse_trainer_commands(text).value() == cmds);
   CHECK_THROWS_AS(format_trainer_commands({PlayModeCommand{"Play On"}}), std::invalid_argument);
+
+  // our reset extension: X Y ROT, ROT in degrees on the wire
+  AgentCommand reset{3, Side::left, std::nullopt, std::nullopt, AgentReset{-10.0, 2.5, deg_to_rad(-90.0)}};
+  const std::string rtext = format_trainer_commands({reset});
+  CHECK(rtext == "(agent (unum 3) (team Left) (reset -10 2.5 -90))");
+  CHECK(parse_trainer_commands(rtext).value() == std::vector<TrainerCommand>{reset});
 }
 
 TEST_CASE("bad trainer commands name the field", "[unit][monitor]") {
@@ -100,6 +106,8 @@ TEST_CASE("bad trainer commands name the field", "[unit][monitor]") {
       {"(agent (unum 1) (team Middle) (pos 0 0 0))", "agent.team"},
       {"(agent (team Left) (pos 0 0 0))", "agent.unum"},
       {"(agent (unum 1) (team Left) (move 1 2 3))", "agent.move"},
+      {"(agent (unum 1) (team Left) (reset 1 2))", "agent.reset"},
+      {"(agent (unum 1) (team Left) (reset 1 2 x))", "agent.reset"},
       {"(agent (unum 1) (team Left) (pos 1 2 z))", "agent.pos"},
       {"(ball (spin 1 2 3))", "ball"},
       {"(ball (vel 1 2))", "ball.vel"},
