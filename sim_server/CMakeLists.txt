@@ -1,0 +1,19 @@
+# sim_server/: the physics half of gaitswarm-sim (no networking) and the executable.
+gs_library(sim_physics
+  SOURCES physics/sim_model.cpp physics/world.cpp physics/robot_build.cpp physics/joints.cpp
+          physics/contacts.cpp physics/perceptors.cpp physics/vision.cpp physics/step.cpp
+          physics/world_set.cpp
+  DEPS gs::robot_model Eigen3::Eigen PkgConfig::ODE Threads::Threads)
+
+gs_library(sim_bench SOURCES bench.cpp DEPS gs::sim_physics)
+
+gs_executable(gaitswarm-sim SOURCES main.cpp DEPS gs::sim_bench gs::log Boost::program_options)
+
+# the network half: the rcssserver3d agent and monitor ports over Asio
+gs_library(sim_net SOURCES net/perception_wire.cpp net/monitor_view.cpp net/server.cpp serve.cpp
+  DEPS gs::sim_physics gs::proto gs::net gs::log)
+target_link_libraries(gaitswarm-sim PRIVATE gs::sim_net)
+
+# a load client for any rcssserver3d-compatible server (scripts/bench-sim.sh)
+gs_executable(gaitswarm-sim-load SOURCES load/load_main.cpp
+  DEPS gs::net gs::proto Boost::program_options nlohmann_json::nlohmann_json)

@@ -1,0 +1,131 @@
+// gaitswarm-sim-load: a small load client for any rcssserver3d-compatible server (gaitswarm-sim
+// or the real one). N agents create robots, join, beam, then each cycle answer their perception
+// with zero effectors (or, with --active, head and arm joints oscillating so the bodies stay
+// awake) and (syn). Prints one JSON line: cycles_per_s and real_time_factor (simulated seconds,
+// from the server's (time (now T)), per wall second), over the measured cycles.
+#include <boost/program_options.hpp>
+#include <chrono>
+#include <cmath>
+#include <iostream>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <numbers>
+#include <vector>
+
+#include "common/net/blocking_client.hpp"
+#include "proto/agent_messages.hpp"
+
+namespace po = boost::program_options;
+using namespace std::chrono_literals;
+
+namespace {
+
+struct LoadAgent {
+  std::unique_ptr<gs::net::BlockingClient> client;
+  gs::proto::Perception perception;
+  gs::proto::SexpTree scratch;
+};
+
+double receive(LoadAgent& a, std::chrono::milliseconds timeout) {
+  const std::string text = a.client->receive(timeout);
+  if (auto err = gs::proto::parse_perception_into(text, a.perception, a.scratch))
+    throw std::runtime_error("a perception does not parse: " + err->message());
+  return a.perception.time.value_or(0.0);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  try {
+    po::options_description desc(
+        "gaitswarm-sim-load: load an rcssserver3d-compatible server with N agents and print one JSON line\n"
+        "usage: gaitswarm-sim-load [options]");
+    desc.add_options()("help,h", "show this help")
+        ("host", po::value<std::string>()->default_value("127.0.0.1"), "server address")
+        ("port", po::value<unsigned short>()->default_value(3100), "agent port")
+        ("agents", po::value<int>()->default_value(1), "number of agents (1..22; 12 and up join a second team)")
+        ("cycles", po::value<int>()->default_value(1000), "cycles to measure")
+        ("warmup", po::value<int>()->default_value(50), "cycles before measuring (the robots land)")
+        ("type", po::value<int>()->default_value(0), "robot type 0..4")
+        ("active", "keep the head and arm joints oscillating (bodies stay awake)")
+        ("no-sync", "do not send (syn) (a server in real-time mode)")
+        ("timeout-ms", po::value<int>()->default_value(10000), "longest wait for any message");
+    po::variables_map vm;
+    po::store(po::parse_command_line(argc, argv, desc), vm);
+    if (vm.count("help")) {
+      std::cout << desc << "\n";
+      return 0;
+    }
+    po::notify(vm);
+    const int n = vm["agents"].as<int>();
+    const int cycles = vm["cycles"].as<int>();
+    const int warmup = vm["warmup"].as<int>();
+    const int type = vm["type"].as<int>();
+    const bool active = vm.count("active") > 0;
+    const bool sync = vm.count("no-sync") == 0;
+    const auto timeout = std::chrono::milliseconds(vm["timeout-ms"].as<int>());
+    if (n < 1 || n > 22) throw std::invalid_argument("--agents " + std::to_string(n) + " must be in 1..22");
+    if (cycles < 1) throw std::invalid_argument("--cycles must be at least 1");
+    if (warmup < 0) throw std::invalid_argument("--warmup must be at least 0");
+    if (type < 0 || type > 4) throw std::invalid_argument("--type " + std::to_string(type) + " must be in 0..4");
+
+    // connect every agent and create its robot
+    std::vector<LoadAgent> agents(static_cast<std::size_t>(n));
+    gs::proto::SceneCommand scene{type == 0 ? "rsg/agent/nao/nao.rsg" : "rsg/agent/nao/nao_hetero.rsg",
+                                  type == 0 ? std::nullopt : std::optional<int>(type)};
+    for (auto& a : agents) {
+      a.client = std::make_unique<gs::net::BlockingClient>(vm["host"].as<std::string>(), vm["port"].as<unsigned short>(),
+                                                           timeout);
+      a.client->send(gs::proto::format_commands({scene}), timeout);
+      receive(a, timeout);
+    }
+    // join (11 per team) and beam side by side on the own half
+    for (int i = 0; i < n; ++i) {
+      auto& a = agents[static_cast<std::size_t>(i)];
+      std::vector<gs::proto::Command> join{gs::proto::InitCommand{0, i < 11 ? "Load" : "Load2"}};
+      if (sync) join.emplace_back(gs::proto::SynCommand{});
+      a.client->send(gs::proto::format_commands(join), timeout);
+    }
+    for (int i = 0; i < n; ++i) {
+      auto& a = agents[static_cast<std::size_t>(i)];
+      receive(a, timeout);
+      std::vector<gs::proto::Command> beam{gs::proto::BeamCommand{-2.0 - (i % 11), -8.0 + 1.5 * (i % 11), 0.0}};
+      if (sync) beam.emplace_back(gs::proto::SynCommand{});
+      a.client->send(gs::proto::format_commands(beam), timeout);
+    }
+
+    // cycle: every agent reads its perception and answers
+    std::string out;
+    double sim_start = 0.0, sim_end = 0.0;
+    auto wall_start = std::chrono::steady_clock::now();
+    for (int c = 0; c < warmup + cycles; ++c) {
+      if (c == warmup) wall_start = std::chrono::steady_clock::now();
+      const double phase = 2.0 * std::numbers::pi * c / 50.0;
+      for (auto& a : agents) {
+        const double t = receive(a, timeout);
+        if (c == warmup && &a == &agents.front()) sim_start = t;
+        sim_end = t;
+        out.clear();
+        const double s = active ? std::sin(phase) : 0.0;
+        gs::proto::format_command(gs::proto::HingeCommand{"he1", s}, out);
+        gs::proto::format_command(gs::proto::HingeCommand{"lae1", 2.0 * s}, out);
+        gs::proto::format_command(gs::proto::HingeCommand{"rae1", -2.0 * s}, out);
+        gs::proto::format_command(gs::proto::HingeCommand{"lae2", s}, out);
+        gs::proto::format_command(gs::proto::HingeCommand{"rae2", -s}, out);
+        if (sync) gs::proto::format_command(gs::proto::SynCommand{}, out);
+        a.client->send(out, timeout);
+      }
+    }
+    const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+    const double simulated = sim_end - sim_start;
+    nlohmann::json j{{"agents", n},           {"cycles", cycles},
+                     {"active", active},      {"wall_s", wall},
+                     {"sim_s", simulated},    {"cycles_per_s", cycles / wall},
+                     {"real_time_factor", simulated / wall}};
+    std::cout << j.dump() << std::endl;
+    return 0;
+  } catch (const std::exception& e) {
+    std::cerr << "gaitswarm-sim-load: " << e.what() << "\n";
+    return 1;
+  }
+}

@@ -1,0 +1,86 @@
+// gaitswarm-sim: an rcssserver3d-compatible simulator of NAO robots. Serves the agent port and
+// the monitor port (sim_server/net/server.hpp), or with --bench steps the world headless and
+// prints its speed (sim_server/bench.hpp).
+#include <boost/program_options.hpp>
+#include <exception>
+#include <iostream>
+#include <vector>
+
+#include "common/log.hpp"
+#include "sim_server/bench.hpp"
+#include "sim_server/serve.hpp"
+
+namespace po = boost::program_options;
+
+int main(int argc, char** argv) {
+  try {
+    po::options_description desc(
+        "gaitswarm-sim: an rcssserver3d-compatible simulator of NAO robots (ODE physics)\n"
+        "usage: gaitswarm-sim [options]          serve agents on --agent-port and monitors on --monitor-port\n"
+        "       gaitswarm-sim --bench [options]  step the world headless and print its speed\n\noptions");
+    desc.add_options()("help,h", "show this help")
+        ("agent-port", po::value<unsigned short>()->default_value(3100), "agent port (0: any free port)")
+        ("monitor-port", po::value<unsigned short>()->default_value(3200), "monitor and trainer port")
+        ("bind", po::value<std::string>()->default_value("127.0.0.1"), "listen address of both ports")
+        ("sync", "sync mode: a cycle runs once every agent has sent (syn)")
+        ("real-time", "real-time mode: 50 cycles per wall second (the default)")
+        ("sync-timeout-ms", po::value<int>()->default_value(2000), "sync mode: how long to wait for an agent's (syn)")
+        ("monitor-interval", po::value<int>()->default_value(1), "a monitor update every this many cycles")
+        ("no-robot-collisions", "robots touch only the field and the ball (swarm training side by side)")
+        ("sense-mypos", "send ground truth in See: mypos, myorien, ballpos")
+        ("vision-noise", "add the real server's noise to See")
+        ("beam-noise", "add the real server's noise to beams")
+        ("threads", po::value<int>()->default_value(1), "physics threads (1 is deterministic)")
+        ("seed", po::value<std::uint64_t>()->default_value(1), "seed of the noise models")
+        ("bench", "step the world headless and print cycles/s, real-time factor and ODE share")
+        ("robots", po::value<std::vector<int>>()->multitoken(), "--bench: robot counts (default: 1 11 22)")
+        ("cycles", po::value<int>()->default_value(2000), "--bench: cycles per run")
+        ("log-level", po::value<std::string>()->default_value("info"), "trace, debug, info, warn, error, off");
+    po::variables_map vm;
+    po::store(po::parse_command_line(argc, argv, desc), vm);
+    if (vm.count("help")) {
+      std::cout << desc << "\n";
+      return 0;
+    }
+    po::notify(vm);
+    gs::log::set_level(vm["log-level"].as<std::string>());
+    if (vm.count("sync") && vm.count("real-time")) throw std::invalid_argument("--sync and --real-time exclude each other");
+    const gs::sim::SimModel model = gs::sim::make_sim_model();
+
+    // the headless benchmark: each robot count on one thread and on --threads (at least 2)
+    if (vm.count("bench")) {
+      const std::vector<int> counts = vm.count("robots") ? vm["robots"].as<std::vector<int>>() : std::vector<int>{1, 11, 22};
+      const int cycles = vm["cycles"].as<int>();
+      const int threads = std::max(2, vm["threads"].as<int>());
+      for (int n : counts) {
+        const auto one = gs::sim::run_bench(model, n, cycles, 1);
+        std::cout << gs::sim::format_bench(one) << "\n";
+        const auto many = gs::sim::run_bench(model, n, cycles, threads);
+        std::cout << gs::sim::format_bench(many) << "\n";
+        std::cout << "robots " << n << ": speed-up " << threads << " threads / 1 thread = "
+                  << many.cycles_per_second / one.cycles_per_second << "\n";
+      }
+      return 0;
+    }
+
+    // the server
+    gs::sim::WorldOptions world;
+    world.robot_collisions = vm.count("no-robot-collisions") == 0;
+    world.ground_truth = vm.count("sense-mypos") > 0;
+    world.vision_noise = vm.count("vision-noise") > 0;
+    world.beam_noise = vm.count("beam-noise") > 0;
+    world.threads = vm["threads"].as<int>();
+    world.seed = vm["seed"].as<std::uint64_t>();
+    gs::simnet::ServerOptions server;
+    server.bind = vm["bind"].as<std::string>();
+    server.agent_port = vm["agent-port"].as<unsigned short>();
+    server.monitor_port = vm["monitor-port"].as<unsigned short>();
+    server.sync = vm.count("sync") > 0;
+    server.sync_timeout = std::chrono::milliseconds(vm["sync-timeout-ms"].as<int>());
+    server.monitor_interval = vm["monitor-interval"].as<int>();
+    return gs::simnet::serve(model, world, server);
+  } catch (const std::exception& e) {
+    std::cerr << "gaitswarm-sim: " << e.what() << "\n";
+    return 1;
+  }
+}

@@ -1,0 +1,34 @@
+// Conversion between the physics' structs and the agent protocol's typed messages: the
+// session layer's only job besides moving bytes. Units stay SI on both sides (proto converts
+// to the wire's degrees when it formats).
+#pragma once
+
+#include <array>
+#include <optional>
+#include <string>
+
+#include "proto/agent_messages.hpp"
+#include "sim_server/physics/sensors.hpp"
+#include "sim_server/physics/world.hpp"
+
+namespace gs::simnet {
+
+/// Who a robot is, for the GS perceptor's first message after init.
+struct Identity {
+  int unum = 0;
+  sim::Team team = sim::Team::left;
+};
+
+/// The perception of one robot as the agent protocol carries it: time, GS (with unum and team
+/// when `announce` is set), GYR, ACC, every hinge by perceptor name in the model's order (the
+/// real server's), FRP of the feet in contact, See when the physics produced one, and `hears`.
+/// `type` names the joints; `team_names` gives the names of the left and right teams, which
+/// See uses for other players (as the real server does).
+[[nodiscard]] proto::Perception to_wire(const sim::Perception& p, const model::RobotType& type,
+                                        const std::optional<Identity>& announce,
+                                        const std::array<std::string, 2>& team_names);
+
+/// The wire's side of a team.
+[[nodiscard]] proto::Side to_wire(sim::Team team);
+
+}  // namespace gs::simnet

@@ -1,0 +1,513 @@
+#include "sim_server/net/server.hpp"
+
+#include <cmath>
+#include <spdlog/fmt/fmt.h>
+#include <numbers>
+#include <stdexcept>
+
+#include "proto/agent_messages.hpp"
+#include "proto/monitor_messages.hpp"
+#include "sim_server/net/monitor_view.hpp"
+#include "sim_server/net/perception_wire.hpp"
+
+namespace gs::simnet {
+
+namespace asio = net::asio;
+using tcp = net::tcp;
+
+constexpr auto kCycle = std::chrono::milliseconds(20);
+
+// ---- per-peer state ------------------------------------------------------------------------
+
+struct Server::Agent {
+  std::shared_ptr<net::FramedSession> session;
+  std::optional<sim::RobotId> robot;
+  int type = 0;
+  std::optional<Identity> identity;  // after init
+  bool announce = false;             // the next GS carries unum and team
+  bool synced = false;               // sent (syn) for this cycle
+  int missed = 0;                    // sync deadlines missed in a row
+  int messages_this_cycle = 0;
+  int warnings = 0;                  // logged about this agent (capped, see warn_agent)
+  std::vector<proto::Hear> hears;    // to deliver with the next perception
+  std::string out;                   // reused buffer
+};
+
+struct Server::Monitor {
+  std::shared_ptr<net::FramedSession> session;
+  std::uint64_t robots_version = ~std::uint64_t{0};  // of the last full state it got
+  bool full_next = true;
+  int messages_this_cycle = 0;
+};
+
+// ---- options ----------------------------------------------------------------------------------
+
+void ServerOptions::validate() const {
+  auto bad = [](const std::string& what) { throw std::invalid_argument(what); };
+  if (sync_timeout.count() < 10 || sync_timeout.count() > 600000)
+    bad("--sync-timeout-ms " + std::to_string(sync_timeout.count()) + " must be in 10..600000");
+  if (monitor_interval < 1 || monitor_interval > 1000)
+    bad("monitor interval " + std::to_string(monitor_interval) + " must be in 1..1000");
+  if (max_messages_per_cycle < 2) bad("max messages per cycle must be at least 2");
+  if (max_frame < 1024) bad("max frame must be at least 1024 bytes");
+  if (max_agents < 1 || max_agents > 1000) bad("max agents " + std::to_string(max_agents) + " must be in 1..1000");
+  if (agent_port != 0 && agent_port == monitor_port)
+    bad("agent port and monitor port are both " + std::to_string(agent_port));
+}
+
+// ---- setup ------------------------------------------------------------------------------------
+
+namespace {
+
+const ServerOptions& validated(const ServerOptions& o) {
+  o.validate();
+  return o;
+}
+
+// the robot type a scene asks for: nao.rsg is type 0, nao_hetero.rsg T is type T
+std::optional<int> scene_type(const proto::SceneCommand& scene) {
+  const std::string& p = scene.rsg_path;
+  if (p.find("nao_hetero") != std::string::npos) {
+    const int t = scene.robot_type.value_or(0);
+    if (t < 0 || t > 4) return std::nullopt;
+    return t;
+  }
+  if (p.find("nao") != std::string::npos) return scene.robot_type.value_or(0) == 0 ? std::optional<int>(0) : std::nullopt;
+  return std::nullopt;
+}
+
+// horizontal direction from `from` to `to` relative to `heading`, rad in (-pi, pi]
+double direction(const Eigen::Vector3d& from, const Eigen::Vector3d& to, double heading) {
+  const double a = std::atan2(to.y() - from.y(), to.x() - from.x()) - heading;
+  return std::remainder(a, 2.0 * std::numbers::pi);
+}
+
+}  // namespace
+
+Server::Server(asio::io_context& io, const sim::SimModel& model, const sim::WorldOptions& world_options,
+               const ServerOptions& options, std::shared_ptr<spdlog::logger> log)
+    : io_(io),
+      model_(model),
+      options_(validated(options)),
+      log_(std::move(log)),
+      world_(model, world_options),
+      agent_acceptor_(net::listen_on(io, options_.bind, options_.agent_port)),
+      monitor_acceptor_(net::listen_on(io, options_.bind, options_.monitor_port)),
+      sync_timer_(io),
+      realtime_timer_(io) {
+  on_killsim_ = [this] { stop(); };
+}
+
+Server::~Server() = default;
+
+unsigned short Server::agent_port() const { return agent_acceptor_.local_endpoint().port(); }
+unsigned short Server::monitor_port() const { return monitor_acceptor_.local_endpoint().port(); }
+
+void Server::start() {
+  log_->info("listening on {}:{} (agents) and {}:{} (monitors), {} mode", options_.bind, agent_port(), options_.bind,
+             monitor_port(), options_.sync ? "sync" : "real-time");
+  accept_agent();
+  accept_monitor();
+  if (!options_.sync) arm_realtime_timer();
+}
+
+void Server::stop() {
+  if (stopped_) return;
+  stopped_ = true;
+  boost::system::error_code ignored;
+  agent_acceptor_.close(ignored);
+  monitor_acceptor_.close(ignored);
+  sync_timer_.cancel();
+  realtime_timer_.cancel();
+  // close sessions outside the iteration: their close handlers erase them
+  std::vector<std::shared_ptr<net::FramedSession>> sessions;
+  for (auto& [id, a] : agents_) sessions.push_back(a->session);
+  for (auto& [id, m] : monitors_) sessions.push_back(m->session);
+  for (auto& s : sessions) s->close("server stopping");
+  log_->info("stopped after {} cycles", stats_.cycles);
+}
+
+// ---- agents -----------------------------------------------------------------------------------
+
+void Server::accept_agent() {
+  agent_acceptor_.async_accept([this](const boost::system::error_code& ec, tcp::socket socket) {
+    if (ec || stopped_) return;
+    const std::uint64_t id = next_id_++;
+    if (agents_.size() >= static_cast<std::size_t>(options_.max_agents)) {
+      log_->warn("refusing an agent: already {} agents (the limit)", agents_.size());
+      boost::system::error_code ignored;
+      socket.close(ignored);
+      accept_agent();
+      return;
+    }
+    auto agent = std::make_unique<Agent>();
+    agent->session = std::make_shared<net::FramedSession>(
+        std::move(socket), net::SessionLimits{options_.max_frame, 16u << 20, options_.stall_timeout});
+    agent->session->on_frame([this, id](std::string_view text) { on_agent_message(id, text); });
+    agent->session->on_close([this, id](const std::string& reason) {
+      auto it = agents_.find(id);
+      if (it == agents_.end()) return;
+      log_->info("agent {} ({}) left: {}", id, it->second->session->peer(), reason);
+      if (it->second->robot) {
+        world_.remove_robot(*it->second->robot);
+        ++robots_version_;
+      }
+      agents_.erase(it);
+      stats_.agents = agents_.size();
+      maybe_step();
+    });
+    log_->info("agent {} connected from {}", id, agent->session->peer());
+    auto session = agent->session;
+    agents_.emplace(id, std::move(agent));
+    stats_.agents = agents_.size();
+    ++stats_.agents_connected;
+    session->start();
+    accept_agent();
+  });
+}
+
+void Server::warn_agent(std::uint64_t id, Agent& agent, const std::string& what) {
+  // a misbehaving peer must not flood the log: the first few warnings, then one line
+  constexpr int kMaxWarnings = 10;
+  if (agent.warnings < kMaxWarnings)
+    log_->warn("agent {} ({}): {}", id, agent.session->peer(), what);
+  else if (agent.warnings == kMaxWarnings)
+    log_->warn("agent {} ({}): further warnings about this agent are not logged", id, agent.session->peer());
+  ++agent.warnings;
+}
+
+void Server::drop_agent(std::uint64_t id, const std::string& reason) {
+  auto it = agents_.find(id);
+  if (it == agents_.end()) return;
+  log_->warn("dropping agent {} ({}): {}", id, it->second->session->peer(), reason);
+  ++stats_.agents_dropped;
+  it->second->session->close(reason);  // the close handler removes it
+}
+
+bool Server::assign_identity(Agent& agent, int unum, const std::string& team) {
+  // the first team name plays left, the second right
+  int side = -1;
+  for (int s = 0; s < 2; ++s)
+    if (team_names_[static_cast<std::size_t>(s)] == team) side = s;
+  for (int s = 0; s < 2 && side < 0; ++s)
+    if (team_names_[static_cast<std::size_t>(s)].empty()) {
+      team_names_[static_cast<std::size_t>(s)] = team;
+      side = s;
+    }
+  if (side < 0) return false;
+  const sim::Team t = side == 0 ? sim::Team::left : sim::Team::right;
+
+  // numbers 1..11 per team (more when more robots train side by side); 0 takes the next free one
+  auto taken = [&](int n) {
+    for (const auto& [id, a] : agents_)
+      if (a.get() != &agent && a->identity && a->identity->team == t && a->identity->unum == n) return true;
+    return false;
+  };
+  if (unum == 0) {
+    unum = 1;
+    while (taken(unum)) ++unum;
+  } else if (taken(unum)) {
+    return false;
+  }
+  agent.identity = Identity{unum, t};
+  agent.announce = true;
+  world_.set_robot_identity(*agent.robot, t, unum);
+  return true;
+}
+
+void Server::on_agent_message(std::uint64_t id, std::string_view text) {
+  auto it = agents_.find(id);
+  if (it == agents_.end()) return;
+  Agent& agent = *it->second;
+  if (++agent.messages_this_cycle > options_.max_messages_per_cycle) {
+    drop_agent(id, "flooding: more than " + std::to_string(options_.max_messages_per_cycle) + " messages in one cycle");
+    return;
+  }
+  auto parsed = proto::parse_commands(text);
+  if (!parsed) {
+    ++stats_.bad_messages;
+    warn_agent(id, agent, fmt::format("skipped a message that does not parse: {}", parsed.error().message()));
+    return;
+  }
+
+  bool synced = false;
+  for (const auto& command : parsed.value()) {
+    if (const auto* scene = std::get_if<proto::SceneCommand>(&command)) {
+      if (agent.robot) {
+        warn_agent(id, agent, "a second scene is ignored");
+        continue;
+      }
+      const auto type = scene_type(*scene);
+      if (!type) {
+        drop_agent(id, "unknown scene '" + scene->rsg_path + "' (robot type " +
+                           std::to_string(scene->robot_type.value_or(0)) + ")");
+        return;
+      }
+      agent.type = *type;
+      agent.robot = world_.add_robot(*type, sim::Team::left, 0);
+      ++robots_version_;
+      log_->info("agent {}: robot of type {} created", id, *type);
+      send_perception(agent);  // the robot exists: the real server answers a scene at once
+      if (options_.sync) arm_sync_timer();  // its (syn) is now awaited too
+    } else if (const auto* init = std::get_if<proto::InitCommand>(&command)) {
+      if (!agent.robot || agent.identity) {
+        warn_agent(id, agent, agent.robot ? "init after init is ignored" : "init before scene is ignored");
+        continue;
+      }
+      if (!assign_identity(agent, init->unum, init->team_name)) {
+        drop_agent(id, "cannot join team '" + init->team_name + "' with unum " + std::to_string(init->unum) +
+                           " (two teams playing, or the number is taken)");
+        return;
+      }
+      log_->info("agent {}: plays {} number {} for {}", id, agent.identity->team == sim::Team::left ? "left" : "right",
+                 agent.identity->unum, init->team_name);
+    } else if (const auto* beam = std::get_if<proto::BeamCommand>(&command)) {
+      if (agent.robot && agent.identity) world_.beam(*agent.robot, beam->x, beam->y, beam->angle);
+    } else if (const auto* hinge = std::get_if<proto::HingeCommand>(&command)) {
+      if (!agent.robot || !world_.set_effector(*agent.robot, hinge->name, hinge->velocity)) {
+        ++stats_.bad_messages;
+        warn_agent(id, agent, agent.robot ? fmt::format("unknown effector '{}' skipped", hinge->name)
+                                          : fmt::format("effector '{}' before scene skipped", hinge->name));
+      }
+    } else if (std::holds_alternative<proto::SynCommand>(command)) {
+      synced = true;
+    } else if (const auto* say = std::get_if<proto::SayCommand>(&command)) {
+      if (agent.robot) said_.push_back({*agent.robot, say->message});
+    } else if (const auto* unknown = std::get_if<proto::UnknownCommand>(&command)) {
+      ++stats_.bad_messages;
+      warn_agent(id, agent, fmt::format("unknown command skipped: {}", gs::proto::print_sexp(unknown->tree)));
+    }
+  }
+  if (synced) {
+    agent.synced = true;
+    agent.missed = 0;
+    maybe_step();
+  }
+}
+
+// ---- the cycle --------------------------------------------------------------------------------
+
+void Server::maybe_step() {
+  if (!options_.sync || stopped_) return;
+  bool any = false;
+  for (const auto& [id, a] : agents_) {
+    if (!a->robot) continue;
+    if (!a->synced) return;
+    any = true;
+  }
+  if (any) run_cycle();
+}
+
+void Server::run_cycle() {
+  world_.step();
+  ++stats_.cycles;
+  send_hears(world_.time());
+  for (auto& [id, a] : agents_) {
+    a->messages_this_cycle = 0;
+    if (!a->robot) continue;
+    a->synced = false;
+    send_perception(*a);
+  }
+  for (auto& [id, m] : monitors_) m->messages_this_cycle = 0;
+  if (stats_.cycles % static_cast<std::uint64_t>(options_.monitor_interval) == 0) send_monitors();
+  if (options_.sync) arm_sync_timer();
+}
+
+void Server::arm_sync_timer() {
+  sync_timer_.expires_after(options_.sync_timeout);
+  const std::uint64_t cycle = stats_.cycles;
+  sync_timer_.async_wait([this, cycle](const boost::system::error_code& ec) {
+    if (ec || stopped_ || stats_.cycles != cycle) return;
+    on_sync_timeout();
+  });
+}
+
+void Server::on_sync_timeout() {
+  std::vector<std::uint64_t> drop;
+  bool waiting = false;
+  for (auto& [id, a] : agents_) {
+    if (!a->robot || a->synced) continue;
+    waiting = true;
+    if (++a->missed >= 2)
+      drop.push_back(id);
+    else
+      log_->warn("agent {} ({}) sent no (syn) for {} ms; the world steps without it", id, a->session->peer(),
+                 options_.sync_timeout.count());
+  }
+  for (auto id : drop)
+    drop_agent(id, "silent for " + std::to_string(2 * options_.sync_timeout.count()) + " ms in sync mode");
+  if (!waiting) return;
+  ++stats_.sync_timeouts;
+  run_cycle();
+}
+
+void Server::arm_realtime_timer() {
+  realtime_timer_.expires_at(realtime_timer_.expiry() + kCycle);
+  if (realtime_timer_.expiry() < std::chrono::steady_clock::now() - 10 * kCycle)
+    realtime_timer_.expires_after(kCycle);  // far behind (e.g. suspended): do not race to catch up
+  realtime_timer_.async_wait([this](const boost::system::error_code& ec) {
+    if (ec || stopped_) return;
+    run_cycle();
+    arm_realtime_timer();
+  });
+}
+
+void Server::send_perception(Agent& agent) {
+  const auto& type = world_.robot_model(*agent.robot);
+  std::optional<Identity> announce;
+  if (agent.announce && agent.identity) announce = agent.identity;
+  proto::Perception p = to_wire(world_.perception(*agent.robot), type, announce, team_names_);
+  agent.announce = agent.announce && !announce;
+  p.hears = std::move(agent.hears);
+  agent.hears.clear();
+  agent.out.clear();
+  proto::format_perception(p, agent.out);
+  agent.session->send(agent.out);
+}
+
+void Server::send_hears(double time) {
+  // what was said last cycle reaches every robot: the speaker hears "self", the others a direction
+  if (said_.empty()) return;
+  for (auto& [id, a] : agents_) {
+    if (!a->robot) continue;
+    const Eigen::Vector3d here = world_.camera_position(*a->robot);
+    const sim::BodyState torso = world_.body_state(*a->robot, 0);
+    const Eigen::Vector3d forward = torso.rot * Eigen::Vector3d::UnitY();  // model forward is +y
+    const double heading = std::atan2(forward.y(), forward.x());
+    for (const auto& s : said_) {
+      proto::Hear h;
+      h.time = time;
+      h.message = s.message;
+      if (s.speaker == *a->robot) {
+        h.self = true;
+      } else if (world_.has_robot(s.speaker)) {
+        h.direction = direction(here, world_.camera_position(s.speaker), heading);
+      } else {
+        continue;
+      }
+      a->hears.push_back(std::move(h));
+    }
+  }
+  said_.clear();
+}
+
+// ---- monitors ---------------------------------------------------------------------------------
+
+void Server::accept_monitor() {
+  monitor_acceptor_.async_accept([this](const boost::system::error_code& ec, tcp::socket socket) {
+    if (ec || stopped_) return;
+    const std::uint64_t id = next_id_++;
+    auto monitor = std::make_unique<Monitor>();
+    monitor->session = std::make_shared<net::FramedSession>(
+        std::move(socket), net::SessionLimits{options_.max_frame, 64u << 20, options_.stall_timeout});
+    monitor->session->on_frame([this, id](std::string_view text) { on_monitor_message(id, text); });
+    monitor->session->on_close([this, id](const std::string& reason) {
+      auto it = monitors_.find(id);
+      if (it == monitors_.end()) return;
+      log_->info("monitor {} ({}) left: {}", id, it->second->session->peer(), reason);
+      monitors_.erase(it);
+      stats_.monitors = monitors_.size();
+    });
+    log_->info("monitor {} connected from {}", id, monitor->session->peer());
+    auto session = monitor->session;
+    Monitor& m = *monitor;
+    monitors_.emplace(id, std::move(monitor));
+    stats_.monitors = monitors_.size();
+    session->start();
+    // a new monitor gets the whole state at once
+    session->send(proto::format_monitor_message(monitor_full_state(world_, model_, team_names_)));
+    m.robots_version = robots_version_;
+    m.full_next = false;
+    accept_monitor();
+  });
+}
+
+void Server::send_monitors() {
+  if (monitors_.empty()) return;
+  std::optional<std::string> full, update;
+  for (auto& [id, m] : monitors_) {
+    if (m->full_next || m->robots_version != robots_version_) {
+      if (!full) full = proto::format_monitor_message(monitor_full_state(world_, model_, team_names_));
+      m->session->send(*full);
+      m->robots_version = robots_version_;
+      m->full_next = false;
+    } else {
+      if (!update) update = proto::format_monitor_message(monitor_update(world_, model_, team_names_));
+      m->session->send(*update);
+    }
+  }
+}
+
+void Server::on_monitor_message(std::uint64_t id, std::string_view text) {
+  auto it = monitors_.find(id);
+  if (it == monitors_.end()) return;
+  Monitor& monitor = *it->second;
+  if (++monitor.messages_this_cycle > options_.max_messages_per_cycle) {
+    log_->warn("dropping monitor {} ({}): flooding", id, monitor.session->peer());
+    monitor.session->close("flooding");
+    return;
+  }
+  auto parsed = proto::parse_trainer_commands(text);
+  if (!parsed) {
+    ++stats_.bad_messages;
+    log_->warn("monitor {} ({}): skipped a command that does not parse: {}", id, monitor.session->peer(),
+               parsed.error().message());
+    return;
+  }
+
+  // a robot by team and number
+  auto find_robot = [&](proto::Side team, int unum) -> std::optional<sim::RobotId> {
+    const sim::Team t = team == proto::Side::left ? sim::Team::left : sim::Team::right;
+    for (const auto& [aid, a] : agents_)
+      if (a->robot && a->identity && a->identity->team == t && a->identity->unum == unum) return a->robot;
+    return std::nullopt;
+  };
+
+  for (const auto& command : parsed.value()) {
+    if (const auto* agent = std::get_if<proto::AgentCommand>(&command)) {
+      const auto robot = find_robot(agent->team, agent->unum);
+      if (!robot) {
+        log_->warn("monitor {}: no robot number {} on the {} team", id, agent->unum,
+                   agent->team == proto::Side::left ? "Left" : "Right");
+        continue;
+      }
+      if (agent->reset)
+        world_.reset_robot(*robot, agent->reset->x, agent->reset->y, agent->reset->yaw + std::numbers::pi / 2);
+      if (agent->move)
+        world_.move_robot(*robot, Eigen::Vector3d(agent->move->pos[0], agent->move->pos[1], agent->move->pos[2]),
+                          agent->move->yaw);
+      if (agent->pos)
+        world_.set_robot_position(*robot, Eigen::Vector3d((*agent->pos)[0], (*agent->pos)[1], (*agent->pos)[2]));
+    } else if (const auto* ball = std::get_if<proto::BallCommand>(&command)) {
+      if (ball->pos) world_.set_ball_position(Eigen::Vector3d((*ball->pos)[0], (*ball->pos)[1], (*ball->pos)[2]));
+      if (ball->vel) world_.set_ball_velocity(Eigen::Vector3d((*ball->vel)[0], (*ball->vel)[1], (*ball->vel)[2]));
+    } else if (const auto* mode = std::get_if<proto::PlayModeCommand>(&command)) {
+      if (const auto m = sim::play_mode_from_name(mode->mode))
+        world_.game_state().play_mode = *m;
+      else
+        log_->warn("monitor {}: unknown play mode '{}'", id, mode->mode);
+    } else if (const auto* kick = std::get_if<proto::KickOffCommand>(&command)) {
+      world_.game_state().play_mode =
+          kick->team == proto::Side::left ? sim::PlayMode::kick_off_left : sim::PlayMode::kick_off_right;
+    } else if (std::holds_alternative<proto::DropBallCommand>(command)) {
+      world_.set_ball_velocity(Eigen::Vector3d::Zero());
+      world_.game_state().play_mode = sim::PlayMode::play_on;
+    } else if (std::holds_alternative<proto::KillSimCommand>(command)) {
+      log_->info("monitor {} sent killsim", id);
+      if (on_killsim_) on_killsim_();
+      return;
+    } else if (std::holds_alternative<proto::ReqFullStateCommand>(command)) {
+      monitor.full_next = true;
+    } else if (const auto* time = std::get_if<proto::SetTimeCommand>(&command)) {
+      world_.game_state().game_time = time->time;
+    } else if (const auto* score = std::get_if<proto::ScoreCommand>(&command)) {
+      world_.game_state().score_left = score->left;
+      world_.game_state().score_right = score->right;
+    } else if (const auto* unknown = std::get_if<proto::UnknownTrainerCommand>(&command)) {
+      ++stats_.bad_messages;
+      log_->warn("monitor {}: unknown command skipped: {}", id, gs::proto::print_sexp(unknown->tree));
+    }
+  }
+}
+
+}  // namespace gs::simnet

@@ -1,0 +1,142 @@
+// Internal state of a World and the pipeline stages that act on it (one .cpp per stage:
+// robot_build, joints, contacts, perceptors, vision, step). Not part of the public API.
+#pragma once
+
+#include "sim_server/physics/world.hpp"
+
+#include <ode/ode.h>
+
+#include <Eigen/Geometry>
+
+#include <atomic>
+#include <deque>
+#include <stdexcept>
+#include <map>
+#include <optional>
+#include <random>
+
+namespace gs::sim::detail {
+
+/// Thrown by our ODE error and debug handlers (which must not return).
+struct OdeFault : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+/// ODE messages seen so far (all worlds; ODE's handlers are process-wide).
+inline std::atomic<std::uint64_t> ode_message_count{0};
+
+/// What collide stores in each geom's data pointer.
+struct GeomTag {
+  enum Kind { ground, obstacle, ball, robot_part } kind = ground;
+  RobotId robot = 0;
+  int body = -1;            ///< robot body index
+  const SurfaceSide* surface = nullptr;
+};
+
+/// A beam command waiting to be realized.
+struct BeamCommand {
+  double x = 0.0, y = 0.0, angle = 0.0;
+};
+
+/// One contact joint that touches a foot with an FRP perceptor.
+struct FootContact {
+  dJointFeedback* feedback = nullptr;
+  bool foot_is_body1 = true;
+  Eigen::Vector3d pos = Eigen::Vector3d::Zero();
+};
+
+/// FRP state of one foot.
+struct FootSensor {
+  std::string name;
+  int body = -1;
+  std::vector<FootContact> contacts;   ///< this cycle's
+  Eigen::Vector3d last_centre = Eigen::Vector3d::Zero();
+  Eigen::Vector3d last_force = Eigen::Vector3d::Zero();
+};
+
+/// One robot in the world.
+struct Robot {
+  RobotId id = 0;
+  int type = 0;
+  Team team = Team::left;
+  int unum = 0;
+  const model::RobotType* model = nullptr;
+  dSpaceID space = nullptr;
+  std::vector<dBodyID> bodies;
+  std::vector<dGeomID> geoms;          ///< per body, null when it has no collider
+  std::vector<dJointID> joints;        ///< per model joint
+  std::vector<GeomTag> tags;           ///< per body (stable addresses: never resized after build)
+  // commands: `incoming` since the last step, then `queued` for the delayed realization
+  std::vector<std::optional<double>> incoming;
+  std::vector<std::deque<std::optional<double>>> queued;
+  std::optional<BeamCommand> incoming_beam;
+  std::deque<std::optional<BeamCommand>> queued_beam;
+  // sensor state
+  Eigen::Vector3d acc_last_vel = Eigen::Vector3d::Zero();
+  Eigen::Vector3d acc = Eigen::Vector3d::Zero();
+  std::vector<FootSensor> feet;
+  Eigen::Vector3d calibration_error = Eigen::Vector3d::Zero();
+  Perception perception;
+  // where a fault reset puts the robot
+  double home_x = 0.0, home_y = 0.0, home_heading = 0.0;
+};
+
+/// Everything mutable of a World.
+struct WorldImpl {
+  const SimModel* model = nullptr;
+  WorldOptions options;
+  dWorldID world = nullptr;
+  dSpaceID space = nullptr;
+  dJointGroupID contact_group = nullptr;
+  dThreadingImplementationID threading = nullptr;
+  dThreadingThreadPoolID pool = nullptr;
+  dGeomID ground_geom = nullptr;
+  std::vector<dGeomID> obstacle_geoms;
+  dBodyID ball_body = nullptr;
+  dGeomID ball_geom = nullptr;
+  GeomTag ground_tag, obstacle_tag, ball_tag;
+  std::map<RobotId, Robot> robots;     ///< ordered: every stage visits robots in id order
+  RobotId next_id = 1;
+  std::deque<dJointFeedback> feedback; ///< this cycle's contact feedback (stable addresses)
+  GameState game;
+  WorldStats stats;
+  std::vector<RobotId> last_faults;    ///< robots reset in the current step
+  std::uint64_t cycle = 0;
+  std::mt19937_64 rng;
+
+  [[nodiscard]] Robot& robot(RobotId id);
+  [[nodiscard]] const Robot& robot(RobotId id) const;
+};
+
+// ---- robot_build.cpp: creating, placing and destroying robots ------------------------------
+void build_robot(WorldImpl& w, Robot& r);
+void destroy_robot(WorldImpl& w, Robot& r);
+/// Rotates and moves all bodies so that the torso has rotation `torso_rot` at `torso_pos`,
+/// keeping the joint configuration; zeroes all velocities and wakes the robot.
+void place_robot(Robot& r, const Eigen::Vector3d& torso_pos, const Eigen::Matrix3d& torso_rot);
+/// Puts every body back to the zero-angle pose around the torso pose, velocities zero.
+void reset_pose(Robot& r, const Eigen::Vector3d& torso_pos, const Eigen::Matrix3d& torso_rot);
+[[nodiscard]] Eigen::Matrix3d rot_of(dBodyID b);
+[[nodiscard]] Eigen::Vector3d vec_of(const dReal* v);
+
+// ---- joints.cpp: effectors, beams and drag ---------------------------------------------------
+void realize_commands(WorldImpl& w);
+void apply_drag(WorldImpl& w);
+
+// ---- contacts.cpp: collision detection and contact joints ----------------------------------
+void collide(WorldImpl& w);
+
+// ---- perceptors.cpp: HJ, GYR, ACC (pre- and post-physics parts), FRP, time, game state ----
+void sense_before_physics(WorldImpl& w);
+void sense_after_physics(WorldImpl& w);
+
+// ---- vision.cpp: the See perceptor ----------------------------------------------------------
+[[nodiscard]] VisionSense see(WorldImpl& w, Robot& r);
+
+// ---- step.cpp: fault check and the standing reset ---------------------------------------------
+/// Resets every robot with a non-finite or exploding body (and the ball); returns how many.
+int check_faults(WorldImpl& w);
+/// Standing pose at (x, y) facing `heading` (rad, 0 = +x), commands dropped.
+void stand_robot(Robot& r, double x, double y, double heading);
+
+}  // namespace gs::sim::detail

@@ -1,0 +1,79 @@
+// The proprioceptive perceptors as rcssserver3d computes them: HingePerceptor (HJ),
+// GyroRatePerceptor (GYR), Accelerometer (ACC, sampled before the physics step), the
+// ForceResistancePerceptor (FRP) of each foot, time and game state; vision every third cycle.
+#include "sim_server/physics/detail/world_impl.hpp"
+
+#include <cmath>
+
+namespace gs::sim::detail {
+namespace {
+
+// FRP: total force and its force-weighted centre, in the foot frame; when the feedback is all
+// zero (the foot's island asleep) the last values are reported again
+std::optional<ForceSense> read_foot(const Robot& r, FootSensor& f) {
+  if (f.contacts.empty()) {
+    f.last_centre.setZero();
+    f.last_force.setZero();
+    return std::nullopt;
+  }
+  Eigen::Vector3d force = Eigen::Vector3d::Zero();
+  Eigen::Vector3d centre = Eigen::Vector3d::Zero();
+  double weight = 0.0;
+  for (const FootContact& c : f.contacts) {
+    const dReal* fv = c.foot_is_body1 ? c.feedback->f1 : c.feedback->f2;
+    const Eigen::Vector3d fc = vec_of(fv);
+    force += fc;
+    centre += c.pos * fc.norm();
+    weight += fc.norm();
+  }
+  if (weight != 0.0) {
+    dBodyID b = r.bodies[static_cast<std::size_t>(f.body)];
+    const Eigen::Matrix3d rt = rot_of(b).transpose();
+    f.last_centre = rt * (centre / weight - vec_of(dBodyGetPosition(b)));
+    f.last_force = rt * force;
+  }
+  return ForceSense{f.name, f.last_centre, f.last_force};
+}
+
+}  // namespace
+
+void sense_before_physics(WorldImpl& w) {
+  const double dt = w.model->world.step;
+  const double k = w.model->world.acc_filter;
+  for (auto& [id, r] : w.robots) {
+    // Accelerometer: R^T((v - v_prev)/dt - g) from the velocities before this step
+    dBodyID torso = r.bodies[0];
+    const Eigen::Vector3d vel = vec_of(dBodyGetLinearVel(torso));
+    const Eigen::Vector3d raw = rot_of(torso).transpose() * ((vel - r.acc_last_vel) / dt - w.model->world.gravity);
+    r.acc = k * r.acc + (1.0 - k) * raw;
+    r.acc_last_vel = vel;
+    // FRP collects this step's contacts
+    for (FootSensor& f : r.feet) f.contacts.clear();
+  }
+  w.feedback.clear();
+}
+
+void sense_after_physics(WorldImpl& w) {
+  const VisionParams& vp = w.model->vision;
+  const bool vision_due = (static_cast<std::int64_t>(w.cycle) + w.options.vision_phase) % vp.interval_cycles == 0;
+  for (auto& [id, r] : w.robots) {
+    Perception& p = r.perception;
+    p.time = static_cast<double>(w.cycle) * w.model->world.step;
+    p.game = w.game;
+    // HJ
+    for (std::size_t j = 0; j < r.joints.size(); ++j) p.joint_angles[j] = dJointGetHingeAngle(r.joints[j]);
+    // GYR and ACC, torso frame
+    dBodyID torso = r.bodies[0];
+    p.gyro = rot_of(torso).transpose() * vec_of(dBodyGetAngularVel(torso));
+    p.acc = r.acc;
+    // FRP
+    p.frp.clear();
+    for (FootSensor& f : r.feet)
+      if (auto s = read_foot(r, f)) p.frp.push_back(*s);
+    // See
+    if (vision_due) p.vision = see(w, r);
+    else p.vision.reset();
+  }
+}
+
+}  // namespace gs::sim::detail

@@ -1,0 +1,164 @@
+// The mutable simulation: an ODE world with many robots, the ball and the field, stepped as
+// rcssserver3d steps it. The World reads an immutable SimModel and owns all mutable state.
+//
+// Cycle semantics (as the real server): effector and beam commands given between two calls of
+// step() are realized in the pre-physics phase of the step `WorldParams::action_delay_cycles`
+// calls later (default 1: a command sent in reply to perception k shows first in perception
+// k+2). Trainer-style placement (move, set position, reset, ball) takes effect immediately.
+#pragma once
+
+#include "sim_server/physics/sensors.hpp"
+#include "sim_server/physics/sim_model.hpp"
+
+#include <Eigen/Core>
+#include <cstdint>
+#include <memory>
+#include <string_view>
+#include <vector>
+
+namespace gs::sim {
+
+/// A handle to a robot of a World; stays valid until the robot is removed.
+using RobotId = std::uint32_t;
+
+/// Options of one World: what the trainer or the experiment chooses, not the physics itself.
+struct WorldOptions {
+  bool robot_collisions = true;   ///< false: each robot touches only the field and the ball
+  bool vision_noise = false;      ///< the seeded noise model of RestrictedVisionPerceptor
+  bool ground_truth = true;       ///< mypos / myorien / ballpos in every See
+  bool beam_noise = false;        ///< 0.05 m / 10 deg uniform noise on beams (real server default: on)
+  bool beam_anywhere = false;     ///< allow beams outside the own half
+  int vision_phase = 0;           ///< a See follows the steps with (cycle + phase) % interval == 0
+  /// ODE's own threaded island stepping with this many pool threads; 1 = single-threaded and
+  /// bit-reproducible. NOTE: for independent robots on several cores prefer a WorldSet (one
+  /// World per robot): it parallelizes collision and perception too.
+  int threads = 1;
+  std::uint64_t seed = 1;         ///< seeds vision and beam noise
+};
+
+/// Counters a caller may log: the library does not log itself.
+struct WorldStats {
+  std::uint64_t cycles = 0;          ///< steps taken
+  std::uint64_t fault_resets = 0;    ///< robots reset after a NaN or exploding state
+  std::uint64_t ode_errors = 0;      ///< ODE errors or failed internal checks caught in a step
+  std::uint64_t ode_messages = 0;    ///< ODE messages (e.g. LCP warnings), not printed
+  double ode_seconds = 0.0;          ///< wall time inside dSpaceCollide and dWorldStep
+  double cycle_seconds = 0.0;        ///< wall time inside step(), all stages
+};
+
+/// Pose and velocity of one rigid body, world frame (for tests, trainers and monitors).
+struct BodyState {
+  Eigen::Vector3d pos = Eigen::Vector3d::Zero();       ///< centre of mass, m
+  Eigen::Matrix3d rot = Eigen::Matrix3d::Identity();   ///< body to world
+  Eigen::Vector3d vel = Eigen::Vector3d::Zero();       ///< m/s
+  Eigen::Vector3d ang_vel = Eigen::Vector3d::Zero();   ///< rad/s
+};
+
+namespace detail {
+struct WorldImpl;
+}
+
+/// Many robots, a ball and the field in one ODE world. Not thread safe; the copy of ODE it uses
+/// is initialised on first construction. Construction throws std::invalid_argument for a bad
+/// option (naming it) and std::runtime_error when ODE cannot be set up.
+class World {
+ public:
+  /// Creates the field and the ball (at the centre spot) from `model`, which must outlive the
+  /// World. `options.threads` must be 1..16.
+  World(const SimModel& model, const WorldOptions& options = {});
+  ~World();
+  World(const World&) = delete;
+  World& operator=(const World&) = delete;
+
+  // ---- robots --------------------------------------------------------------------------------
+
+  /// Adds a robot of type `type` (0..4) as the real server creates one: torso at the model's
+  /// creation position (0, -1, 1.5) m, all joints at zero; it falls unless beamed. Throws
+  /// std::out_of_range for an unknown type.
+  RobotId add_robot(int type, Team team, int unum);
+  /// Sets team and uniform number (what the agent's init gives after the robot was created by
+  /// its scene message); throws std::out_of_range for an unknown id.
+  void set_robot_identity(RobotId id, Team team, int unum);
+  /// Removes a robot and all its bodies; throws std::out_of_range for an unknown id.
+  void remove_robot(RobotId id);
+  /// Whether `id` names a robot of this world.
+  [[nodiscard]] bool has_robot(RobotId id) const;
+  /// The ids of all robots, in the order they were added.
+  [[nodiscard]] std::vector<RobotId> robots() const;
+  /// Robot type id, team and uniform number of a robot (throws std::out_of_range).
+  [[nodiscard]] int robot_type(RobotId id) const;
+  [[nodiscard]] Team robot_team(RobotId id) const;
+  [[nodiscard]] int robot_unum(RobotId id) const;
+  /// The model of the robot's type.
+  [[nodiscard]] const model::RobotType& robot_model(RobotId id) const;
+
+  // ---- commands ------------------------------------------------------------------------------
+
+  /// Sets the target velocity (rad/s) of the hinge whose effector or perceptor is called `name`
+  /// ("lle3" or "llj3"); see the class comment for when it acts. It is clamped to the joint's
+  /// max speed and written to the motor only while the angle is strictly inside the limits;
+  /// it persists until changed. Returns false (and does nothing) for an unknown name.
+  bool set_effector(RobotId id, std::string_view name, double velocity);
+  /// The same by joint index (RobotType::joints order); throws std::out_of_range.
+  void set_effector(RobotId id, int joint, double velocity);
+  /// The agent's beam (x, y in m, angle in rad, 0 facing the opponent goal) in the team's own
+  /// coordinates. Realized like an effector; effective only before kick-off or after a goal;
+  /// puts the torso upright at the beam height with the joint angles kept, zero velocities.
+  void beam(RobotId id, double x, double y, double angle);
+
+  // ---- trainer placement (immediate) --------------------------------------------------------
+
+  /// Puts the robot back to standing: all joints at zero angle and velocity, motors at zero,
+  /// torso upright at (x, y) world with the soles on the ground, facing `heading` (rad, world,
+  /// 0 = +x), all body velocities zero, pending commands dropped.
+  void reset_robot(RobotId id, double x, double y, double heading);
+  /// Trainer `move`: torso to `pos` (world, m), turned to `rot` (rad; 0 faces +y, -pi/2 faces
+  /// +x, as the monitor protocol), joint angles kept, velocities zero.
+  void move_robot(RobotId id, const Eigen::Vector3d& pos, double rot);
+  /// Trainer `pos`: torso to `pos` (world, m), orientation and joint angles kept, velocities zero.
+  void set_robot_position(RobotId id, const Eigen::Vector3d& pos);
+  /// Ball position (world, m), its velocities set to zero.
+  void set_ball_position(const Eigen::Vector3d& pos);
+  /// Ball linear velocity (world, m/s).
+  void set_ball_velocity(const Eigen::Vector3d& vel);
+
+  // ---- stepping and reading -------------------------------------------------------------------
+
+  /// Advances one cycle (WorldParams::step seconds): realize commands, drag, collisions, one
+  /// dWorldStep, perceptors, fault check. Never throws for simulation faults.
+  void step();
+  /// The perception of robot `id` after the last step (before any step: after creation).
+  [[nodiscard]] const Perception& perception(RobotId id) const;
+  /// The game state; the game layer may change it at any time.
+  [[nodiscard]] GameState& game_state();
+  [[nodiscard]] const GameState& game_state() const;
+  /// Simulation time, s (cycles x step).
+  [[nodiscard]] double time() const;
+  /// Counters and timings.
+  [[nodiscard]] const WorldStats& stats() const;
+  /// The robots the last step reset after a NaN or exploding state (for the caller's warning).
+  [[nodiscard]] const std::vector<RobotId>& last_fault_resets() const;
+
+  /// State of body `body` (RobotType::bodies index) of a robot; throws std::out_of_range.
+  [[nodiscard]] BodyState body_state(RobotId id, int body) const;
+  /// Current angle (rad) and rate (rad/s) of a joint (RobotType::joints index).
+  [[nodiscard]] double joint_angle(RobotId id, int joint) const;
+  [[nodiscard]] double joint_rate(RobotId id, int joint) const;
+  /// The camera (head body) position, world frame, m.
+  [[nodiscard]] Eigen::Vector3d camera_position(RobotId id) const;
+  /// Ball state, world frame.
+  [[nodiscard]] BodyState ball_state() const;
+  /// Mass (kg) of the ODE bodies of a robot and their centre of mass (world frame, m).
+  [[nodiscard]] double robot_mass(RobotId id) const;
+  [[nodiscard]] Eigen::Vector3d robot_com(RobotId id) const;
+  /// Whether any body of the robot is awake (ODE auto-disable).
+  [[nodiscard]] bool robot_awake(RobotId id) const;
+
+  /// Test hook: overwrites the torso linear velocity (world, m/s) as a fault would.
+  void inject_torso_velocity(RobotId id, const Eigen::Vector3d& vel);
+
+ private:
+  std::unique_ptr<detail::WorldImpl> impl_;
+};
+
+}  // namespace gs::sim

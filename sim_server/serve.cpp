@@ -1,0 +1,34 @@
+#include "sim_server/serve.hpp"
+
+#include <csignal>
+
+#include "common/log.hpp"
+#include "common/net/asio.hpp"
+#include "sim_server/net/server.hpp"
+
+namespace gs::simnet {
+
+int serve(const sim::SimModel& model, const sim::WorldOptions& world, const ServerOptions& options) {
+  auto log = gs::log::get("net");
+  net::asio::io_context io;
+  Server server(io, model, world, options, log);
+  // SIGINT and SIGTERM stop the server through the event loop
+  net::asio::signal_set signals(io, SIGINT, SIGTERM);
+  signals.async_wait([&](const boost::system::error_code& ec, int sig) {
+    if (ec) return;
+    log->info("signal {}: stopping", sig);
+    server.stop();
+  });
+  server.on_killsim([&] {
+    server.stop();
+    signals.cancel();
+  });
+  server.start();
+  io.run();
+  const auto& st = server.stats();
+  log->info("{} cycles, {} agents served, {} dropped, {} bad messages, {} sync timeouts", st.cycles,
+            st.agents_connected, st.agents_dropped, st.bad_messages, st.sync_timeouts);
+  return 0;
+}
+
+}  // namespace gs::simnet

@@ -1,0 +1,282 @@
+#include "sim_server/net/server.hpp"
+
+#include <catch2/catch.hpp>
+#include <cmath>
+#include <future>
+#include <spdlog/sinks/ostream_sink.h>
+#include <sstream>
+#include <thread>
+
+#include "common/net/blocking_client.hpp"
+#include "proto/agent_messages.hpp"
+#include "proto/framing.hpp"
+#include "proto/monitor_messages.hpp"
+
+using namespace std::chrono_literals;
+using gs::net::BlockingClient;
+namespace proto = gs::proto;
+
+namespace {
+
+const gs::sim::SimModel& sim_model() {
+  static const gs::sim::SimModel model = gs::sim::make_sim_model();
+  return model;
+}
+
+// A gaitswarm-sim server on 127.0.0.1 with ports 0, on its own thread; its log goes to a string.
+struct TestServer {
+  gs::net::asio::io_context io;
+  std::ostringstream log_text;
+  std::shared_ptr<spdlog::logger> log;
+  std::unique_ptr<gs::simnet::Server> server;
+  std::thread thread;
+
+  explicit TestServer(gs::simnet::ServerOptions options, gs::sim::WorldOptions world = {}) {
+    auto sink = std::make_shared<spdlog::sinks::ostream_sink_mt>(log_text);
+    log = std::make_shared<spdlog::logger>("net-test", sink);
+    log->set_level(spdlog::level::info);
+    options.bind = "127.0.0.1";
+    options.agent_port = 0;
+    options.monitor_port = 0;
+    server = std::make_unique<gs::simnet::Server>(io, sim_model(), world, options, log);
+    server->start();
+    thread = std::thread([this] { io.run(); });
+  }
+  ~TestServer() {
+    gs::net::asio::post(io, [this] { server->stop(); });
+    thread.join();
+  }
+  // runs fn on the server's thread and returns its result
+  template <class F>
+  auto on_server(F fn) {
+    std::packaged_task<decltype(fn())()> task(fn);
+    auto result = task.get_future();
+    gs::net::asio::post(io, [&task] { task(); });
+    return result.get();
+  }
+  std::string logged() {
+    return on_server([this] { return log_text.str(); });
+  }
+};
+
+gs::simnet::ServerOptions sync_options(std::chrono::milliseconds timeout = 2000ms) {
+  gs::simnet::ServerOptions o;
+  o.sync = true;
+  o.sync_timeout = timeout;
+  return o;
+}
+
+// A well-behaved agent: scene (answered at once), then init with (syn), then one reply per
+// perception. Several agents join together (join_all) so that they step in lockstep.
+struct TestAgent {
+  BlockingClient client;
+  proto::Perception last;
+  std::string team;
+  int unum;
+
+  TestAgent(unsigned short port, std::string team_name, int number = 0, int type = 0)
+      : client("127.0.0.1", port, 2s), team(std::move(team_name)), unum(number) {
+    proto::SceneCommand scene{type == 0 ? "rsg/agent/nao/nao.rsg" : "rsg/agent/nao/nao_hetero.rsg",
+                              type == 0 ? std::nullopt : std::optional<int>(type)};
+    client.send(proto::format_commands({scene}), 1s);
+    read();
+  }
+  void join() { client.send(proto::format_commands({proto::InitCommand{unum, team}, proto::SynCommand{}}), 1s); }
+  const proto::Perception& read(std::chrono::milliseconds timeout = 3s) {
+    auto parsed = proto::parse_perception(client.receive(timeout));
+    REQUIRE(parsed);
+    last = std::move(parsed).value();
+    return last;
+  }
+  void reply(std::vector<proto::Command> commands = {}) {
+    commands.emplace_back(proto::SynCommand{});
+    client.send(proto::format_commands(commands), 1s);
+  }
+  double time() const { return last.time.value_or(-1.0); }
+};
+
+// every agent sends init + (syn), then reads the cycle that follows
+void join_all(std::initializer_list<TestAgent*> agents) {
+  for (auto* a : agents) a->join();
+  for (auto* a : agents) a->read();
+}
+
+}  // namespace
+
+TEST_CASE("an agent creates a robot and its hinge joints follow the effectors", "[e2e][net]") {
+  TestServer server(sync_options());
+  TestAgent agent(server.server->agent_port(), "Probe");
+  REQUIRE(agent.last.joints.size() == 22);
+  CHECK(agent.last.joints[0].name == "hj1");
+  CHECK(agent.last.joints[21].name == "llj6");
+  // the first GS after init carries the number and side, later ones do not
+  join_all({&agent});
+  REQUIRE(agent.last.game);
+  CHECK(agent.last.game->unum == 1);
+  CHECK(agent.last.game->team == proto::Side::left);
+  agent.reply({proto::BeamCommand{-5.0, 0.0, 0.0}});
+  agent.read();
+  CHECK_FALSE(agent.last.game->unum.has_value());
+
+  // drive the neck at 1 rad/s for 25 cycles: hj1 moves 1 rad/s * 0.02 s per cycle
+  const double before = agent.last.joint("hj1")->angle;
+  for (int c = 0; c < 25; ++c) {
+    agent.reply({proto::HingeCommand{"he1", 1.0}});
+    agent.read();
+  }
+  const double moved = agent.last.joint("hj1")->angle - before;
+  // the first command acts one cycle late (the real server's latency): 24 +- 1 cycles of motion
+  CHECK(moved == Approx(24 * 0.02).margin(0.03));
+
+  // time advances by one cycle per perception
+  const double t0 = agent.time();
+  agent.reply();
+  agent.read();
+  CHECK(agent.time() - t0 == Approx(0.02).margin(1e-6));
+}
+
+TEST_CASE("two agents step together; a silent one is stepped past, then dropped", "[e2e][net]") {
+  TestServer server(sync_options(300ms));
+  TestAgent a(server.server->agent_port(), "A");
+  TestAgent b(server.server->agent_port(), "A");
+  join_all({&a, &b});
+  CHECK(a.last.game->unum == 1);
+  CHECK(b.last.game->unum == 2);
+  // lockstep: both see the same times
+  for (int c = 0; c < 10; ++c) {
+    a.reply();
+    b.reply();
+    a.read();
+    b.read();
+    CHECK(a.time() == b.time());
+  }
+  // b goes silent: a's next perception comes only after the timeout
+  const auto t0 = std::chrono::steady_clock::now();
+  a.reply();
+  a.read(2s);
+  const auto waited = std::chrono::steady_clock::now() - t0;
+  CHECK(waited >= 280ms);
+  CHECK(waited < 1500ms);
+  // still silent for a second timeout: b is dropped and a runs freely
+  a.reply();
+  a.read(2s);
+  for (int c = 0; c < 20; ++c) {
+    a.reply();
+    a.read(200ms);
+  }
+  CHECK(server.on_server([&] { return server.server->world().robots().size(); }) == 1);
+  CHECK_THAT(server.logged(), Catch::Contains("silent for 600 ms"));
+}
+
+TEST_CASE("an agent that disconnects takes its robot out of the world", "[e2e][net]") {
+  TestServer server(sync_options());
+  TestAgent a(server.server->agent_port(), "A");
+  {
+    TestAgent b(server.server->agent_port(), "B");
+    join_all({&a, &b});
+    CHECK(b.last.game->team == proto::Side::right);  // the second team plays right
+    CHECK(server.on_server([&] { return server.server->world().robots().size(); }) == 2);
+    b.client.close();
+  }
+  // a keeps going
+  for (int c = 0; c < 10; ++c) {
+    a.reply();
+    a.read(1s);
+  }
+  CHECK(server.on_server([&] { return server.server->world().robots().size(); }) == 1);
+}
+
+TEST_CASE("trainer commands move a robot and the ball; the state stream shows it", "[e2e][net]") {
+  TestServer server(sync_options());
+  TestAgent agent(server.server->agent_port(), "T");
+  join_all({&agent});
+  BlockingClient monitor("127.0.0.1", server.server->monitor_port(), 2s);
+  auto first = proto::parse_monitor_message(monitor.receive(2s));
+  REQUIRE(first);
+  REQUIRE(first.value().scene);
+  CHECK(first.value().header.setting("FieldLength") == 30.0);
+
+  monitor.send(proto::format_trainer_commands(
+                   {proto::AgentCommand{1, proto::Side::left, proto::AgentMove{{-3.0, 2.0, 0.45}, 0.0}, std::nullopt, std::nullopt},
+                    proto::BallCommand{proto::Vec3{1.0, -1.0, 0.042}, std::nullopt}}),
+               1s);
+  // a few cycles; keep the latest full state and apply updates to it
+  proto::SceneGraph graph = *first.value().scene;
+  for (int c = 0; c < 5; ++c) {
+    agent.reply();
+    agent.read();
+    while (auto text = monitor.try_receive(50ms)) {
+      auto m = proto::parse_monitor_message(*text);
+      REQUIRE(m);
+      if (!m.value().scene) continue;
+      if (m.value().scene->full)
+        graph = *m.value().scene;
+      else
+        REQUIRE_FALSE(proto::apply_scene_update(graph, *m.value().scene));
+    }
+  }
+  bool saw_ball = false, saw_torso = false;
+  for (const auto& mp : proto::mesh_poses(graph)) {
+    if (mp.mesh == "models/soccerball.obj") {
+      saw_ball = true;
+      CHECK(mp.world[12] == Approx(1.0).margin(0.05));
+      CHECK(mp.world[13] == Approx(-1.0).margin(0.05));
+    }
+    if (mp.mesh == "models/naobody0.obj") {
+      saw_torso = true;
+      CHECK(mp.world[12] == Approx(-3.0).margin(0.05));
+      CHECK(mp.world[13] == Approx(2.0).margin(0.05));
+    }
+  }
+  CHECK(saw_ball);
+  CHECK(saw_torso);
+}
+
+TEST_CASE("bad input costs only its own session; a good agent misses no cycle", "[e2e][net]") {
+  gs::simnet::ServerOptions options = sync_options(500ms);
+  options.max_frame = 4096;
+  options.stall_timeout = 300ms;
+  TestServer server(options);
+  TestAgent good(server.server->agent_port(), "Good");
+  TestAgent sloppy(server.server->agent_port(), "Good");
+  join_all({&good, &sloppy});
+  std::vector<double> times{good.time()};
+  auto raw = [&](std::string_view bytes) {
+    auto s = std::make_unique<gs::net::asio::ip::tcp::socket>(server.io);
+    s->connect({gs::net::asio::ip::make_address("127.0.0.1"), server.server->agent_port()});
+    gs::net::asio::write(*s, gs::net::asio::buffer(bytes.data(), bytes.size()));
+    return s;
+  };
+
+  // a malformed message, then an unknown effector: skipped, the sender stays
+  sloppy.client.send("(he1 0.5", 1s);
+  sloppy.client.send("(lle9 1.0)", 1s);
+  // an oversized frame: that session closes
+  auto huge = raw(std::string("\x00\x10\x00\x00", 4));
+  // half a frame, then nothing: closed after the stall timeout
+  auto half = raw(std::string("\x00\x00\x00\x40(scene", 10));
+  // a flood of messages within one cycle: closed
+  BlockingClient flood("127.0.0.1", server.server->agent_port(), 1s);
+  for (int i = 0; i < 100; ++i) flood.send("(he1 0)", 1s);
+
+  // the sloppy agent keeps cycling too, so that the world does not wait for it; go on until the
+  // stalled peer's timeout has passed
+  const auto t0 = std::chrono::steady_clock::now();
+  while (std::chrono::steady_clock::now() - t0 < 800ms) {
+    sloppy.reply();
+    good.reply();
+    sloppy.read(3s);
+    good.read(3s);
+    times.push_back(good.time());
+  }
+  for (std::size_t i = 1; i < times.size(); ++i) CHECK(times[i] - times[i - 1] == Approx(0.02).margin(1e-6));
+
+  const std::string log = server.logged();
+  CHECK_THAT(log, Catch::Contains("does not parse"));
+  CHECK_THAT(log, Catch::Contains("unknown effector 'lle9'"));
+  CHECK_THAT(log, Catch::Contains("framing error"));
+  CHECK_THAT(log, Catch::Contains("stalled"));
+  CHECK_THAT(log, Catch::Contains("flooding"));
+  // only the two good agents keep robots (the flood agent never made one)
+  CHECK(server.on_server([&] { return server.server->world().robots().size(); }) == 2);
+}

@@ -1,0 +1,237 @@
+#include "sim_server/physics/world.hpp"
+
+#include <catch2/catch.hpp>
+#include <cmath>
+#include <cstring>
+#include <numbers>
+#include <random>
+
+using namespace gs::sim;
+
+TEST_CASE("a robot beamed standing stays standing for 10 s with the right sensor readings", "[unit][step]") {
+  const auto model = make_sim_model();
+  World w(model);
+  const RobotId id = w.add_robot(0, Team::left, 1);
+  w.beam(id, -5.0, 0.0, 0.0);
+  w.step();
+  w.step();
+  // the beam put the torso upright at the beam height, facing +x
+  CHECK(w.body_state(id, 0).pos.x() == Approx(-5.0).margin(1e-9));
+  const double weight = model.robots.type(0).total_mass * 9.81;
+  double z_min = 1.0, z_max = 0.0;
+  for (int i = 0; i < 500; ++i) {
+    w.step();
+    if (i < 50) continue;  // the 1.5 cm drop of the beam settles
+    const double z = w.body_state(id, 0).pos.z();
+    z_min = std::min(z_min, z);
+    z_max = std::max(z_max, z);
+    const Perception& p = w.perception(id);
+    REQUIRE(p.frp.size() == 2);
+    INFO("cycle " << i);
+    CHECK(p.frp[0].force.z() + p.frp[1].force.z() == Approx(weight).epsilon(0.02));
+    CHECK(p.acc.z() == Approx(9.81).margin(0.1));
+    CHECK(p.gyro.norm() < 0.01);
+  }
+  CHECK(z_max - z_min < 0.003);
+  // the feet's force-weighted centre is the CoM's ground projection: in the foot frame it sits
+  // (CoM - foot centre) along the model's forward axis, on the sole
+  const auto& t = model.robots.type(0);
+  const double foot_y = t.bodies[static_cast<std::size_t>(t.body_index("lfoot"))].pos.y();
+  const Perception& p = w.perception(id);
+  for (const auto& f : p.frp) {
+    INFO(f.name);
+    CHECK(f.centre.y() == Approx(t.com_zero_pose.y() - foot_y).margin(0.002));
+    CHECK(f.centre.z() == Approx(-0.01).margin(0.001));
+    CHECK(std::abs(f.centre.x()) < 0.002);
+  }
+  CHECK(z_min == Approx(0.385).margin(0.005));
+  const Eigen::Vector3d fwd = w.body_state(id, 0).rot * Eigen::Vector3d::UnitY();
+  CHECK(fwd.x() == Approx(1.0).margin(1e-3));
+}
+
+namespace {
+// all body states of all robots and the ball, as raw bytes
+std::vector<double> snapshot(const World& w) {
+  std::vector<double> s;
+  for (RobotId id : w.robots())
+    for (int b = 0; b < static_cast<int>(w.robot_model(id).bodies.size()); ++b) {
+      const BodyState st = w.body_state(id, b);
+      s.insert(s.end(), st.pos.data(), st.pos.data() + 3);
+      s.insert(s.end(), st.vel.data(), st.vel.data() + 3);
+      s.insert(s.end(), st.ang_vel.data(), st.ang_vel.data() + 3);
+      s.insert(s.end(), st.rot.data(), st.rot.data() + 9);
+    }
+  const BodyState b = w.ball_state();
+  s.insert(s.end(), b.pos.data(), b.pos.data() + 3);
+  return s;
+}
+
+std::vector<double> run(std::uint64_t seed, int cycles) {
+  const auto model = make_sim_model();
+  WorldOptions o;
+  o.seed = seed;
+  o.vision_noise = true;
+  World w(model, o);
+  std::mt19937_64 rng(42);  // the command sequence
+  std::uniform_real_distribution<double> u(-2.0, 2.0);
+  std::vector<RobotId> ids = {w.add_robot(0, Team::left, 1), w.add_robot(4, Team::left, 2), w.add_robot(1, Team::right, 1)};
+  // two robots close enough to meet, one apart, the ball dropped between the first two
+  w.reset_robot(ids[0], -1.0, 0.0, 0.0);
+  w.reset_robot(ids[1], -1.0, 0.35, 0.0);
+  w.reset_robot(ids[2], -3.0, 0.0, std::numbers::pi);
+  w.set_ball_position({-0.85, 0.17, 0.3});
+  double seen = 0.0;
+  for (int c = 0; c < cycles; ++c) {
+    for (RobotId id : ids)
+      for (int j = 0; j < static_cast<int>(w.robot_model(id).joints.size()); ++j) w.set_effector(id, j, u(rng));
+    w.step();
+    if (const auto& v = w.perception(ids[0]).vision)
+      for (const auto& o2 : v->objects) seen += o2.pos.dist;
+  }
+  std::vector<double> s = snapshot(w);
+  s.push_back(seen);
+  return s;
+}
+}  // namespace
+
+TEST_CASE("two runs with the same model, seed and commands are bit-identical", "[unit][step]") {
+  const std::vector<double> a = run(7, 1000);
+  const std::vector<double> b = run(7, 1000);
+  REQUIRE(a.size() == b.size());
+  CHECK(std::memcmp(a.data(), b.data(), a.size() * sizeof(double)) == 0);
+  // the vision noise depends on the seed
+  CHECK(run(7, 30).back() != run(8, 30).back());
+  CHECK(run(7, 30).back() == run(7, 30).back());
+}
+
+TEST_CASE("a NaN or exploding state resets that robot and is counted", "[unit][step]") {
+  const auto model = make_sim_model();
+  World w(model);
+  const RobotId a = w.add_robot(0, Team::left, 1);
+  const RobotId b = w.add_robot(0, Team::left, 2);
+  w.reset_robot(a, -4.0, 1.0, 0.0);
+  w.reset_robot(b, -4.0, -1.0, 0.0);
+  for (int i = 0; i < 10; ++i) w.step();
+  w.inject_torso_velocity(a, {std::nan(""), 0.0, 0.0});
+  w.step();
+  CHECK(w.stats().fault_resets == 1);
+  CHECK(w.last_fault_resets() == std::vector<RobotId>{a});
+  w.inject_torso_velocity(b, {0.0, 1e6, 0.0});
+  w.step();
+  CHECK(w.stats().fault_resets == 2);
+  CHECK(w.last_fault_resets() == std::vector<RobotId>{b});
+  w.step();
+  CHECK(w.last_fault_resets().empty());
+  for (int i = 0; i < 20; ++i) w.step();
+  for (RobotId id : {a, b}) {
+    const auto s = w.body_state(id, 0);
+    CHECK(std::isfinite(s.pos.x()));
+    CHECK(s.pos.x() == Approx(-4.0).margin(0.01));
+    CHECK(s.pos.z() == Approx(0.385).margin(0.01));
+  }
+  CHECK(w.body_state(a, 0).pos.y() == Approx(1.0).margin(0.01));
+}
+
+TEST_CASE("beam works before kick-off only, in the team's own coordinates", "[unit][step]") {
+  const auto model = make_sim_model();
+  WorldOptions o;
+  o.robot_collisions = false;  // both robots are created at the same point
+  World w(model, o);
+  const RobotId l = w.add_robot(0, Team::left, 1);
+  const RobotId r = w.add_robot(0, Team::right, 1);
+  w.beam(l, -3.0, 2.0, std::numbers::pi / 2.0);
+  w.beam(r, -3.0, 2.0, 0.0);
+  w.step();
+  CHECK(w.body_state(l, 0).pos.z() < 1.5);  // still falling from the creation point
+  CHECK(w.body_state(l, 0).pos.x() == Approx(0.0).margin(1e-9));
+  w.step();
+  const auto sl = w.body_state(l, 0);
+  const auto sr = w.body_state(r, 0);
+  CHECK(sl.pos.x() == Approx(-3.0).margin(1e-6));
+  CHECK(sl.pos.y() == Approx(2.0).margin(1e-6));
+  CHECK(sl.pos.z() == Approx(model.world.beam_height - 9.81 * 0.0004).margin(1e-4));  // one step of fall
+  CHECK((sl.rot * Eigen::Vector3d::UnitY()).y() == Approx(1.0).margin(1e-6));  // pi/2: faces +y
+  CHECK(sr.pos.x() == Approx(3.0).margin(1e-6));
+  CHECK(sr.pos.y() == Approx(-2.0).margin(1e-6));
+  CHECK((sr.rot * Eigen::Vector3d::UnitY()).x() == Approx(-1.0).margin(1e-6));  // faces the left goal
+  // beaming onto the other half is clamped to the own half; in PlayOn it is ignored
+  w.beam(l, 5.0, 0.0, 0.0);
+  w.step();
+  w.step();
+  CHECK(w.body_state(l, 0).pos.x() == Approx(0.0).margin(1e-4));
+  w.game_state().play_mode = PlayMode::play_on;
+  w.beam(l, -8.0, 0.0, 0.0);
+  w.step();
+  w.step();
+  CHECK(w.body_state(l, 0).pos.x() == Approx(0.0).margin(0.05));
+}
+
+TEST_CASE("trainer move, set position and reset place the robot at once", "[unit][step]") {
+  const auto model = make_sim_model();
+  World w(model);
+  const RobotId id = w.add_robot(0, Team::left, 1);
+  w.reset_robot(id, 0.0, 0.0, 0.0);
+  const int knee = w.robot_model(id).joint_index("llj4");
+  w.set_effector(id, knee, -2.0);
+  for (int i = 0; i < 20; ++i) w.step();
+  const double bent = w.joint_angle(id, knee);
+  REQUIRE(bent < -0.3);
+  // move: ROT 0 faces +y, -90 degrees faces +x; joints kept
+  w.move_robot(id, {2.0, 3.0, 0.6}, -std::numbers::pi / 2.0);
+  auto s = w.body_state(id, 0);
+  CHECK(s.pos.isApprox(Eigen::Vector3d(2.0, 3.0, 0.6)));
+  CHECK((s.rot * Eigen::Vector3d::UnitY()).x() == Approx(1.0).margin(1e-9));
+  CHECK(w.joint_angle(id, knee) == Approx(bent).margin(1e-9));
+  CHECK(s.vel.norm() == 0.0);
+  // set position: orientation kept
+  w.set_robot_position(id, {-1.0, -1.0, 0.7});
+  s = w.body_state(id, 0);
+  CHECK(s.pos.isApprox(Eigen::Vector3d(-1.0, -1.0, 0.7)));
+  CHECK((s.rot * Eigen::Vector3d::UnitY()).x() == Approx(1.0).margin(1e-9));
+  // reset: standing, all joints at zero angle and rate, bodies at rest
+  w.reset_robot(id, 1.0, 1.0, std::numbers::pi);
+  for (int j = 0; j < 22; ++j) {
+    CHECK(w.joint_angle(id, j) == Approx(0.0).margin(1e-9));
+    CHECK(w.joint_rate(id, j) == Approx(0.0).margin(1e-9));
+  }
+  for (int b = 0; b < 23; ++b) CHECK(w.body_state(id, b).vel.norm() == 0.0);
+  CHECK(w.body_state(id, 0).pos.z() == Approx(0.385).margin(1e-9));
+  for (int i = 0; i < 50; ++i) w.step();
+  CHECK(w.body_state(id, 0).pos.z() == Approx(0.385).margin(0.003));
+  CHECK(w.joint_angle(id, knee) == Approx(0.0).margin(0.001));  // the old command was dropped
+}
+
+TEST_CASE("the game clock runs outside BeforeKickOff and play modes have the server's names", "[unit][step]") {
+  const auto model = make_sim_model();
+  World w(model);
+  w.step();
+  CHECK(w.game_state().game_time == 0.0);
+  CHECK(w.time() == Approx(0.02));
+  w.game_state().play_mode = PlayMode::play_on;
+  for (int i = 0; i < 10; ++i) w.step();
+  CHECK(w.game_state().game_time == Approx(0.2));
+  CHECK(play_mode_name(PlayMode::before_kick_off) == "BeforeKickOff");
+  CHECK(play_mode_name(PlayMode::play_on) == "PlayOn");
+  for (int m = 0; m <= static_cast<int>(PlayMode::pass_right); ++m)
+    CHECK(play_mode_from_name(play_mode_name(static_cast<PlayMode>(m))) == static_cast<PlayMode>(m));
+  CHECK_FALSE(play_mode_from_name("Nope").has_value());
+}
+
+TEST_CASE("ODE's threaded island stepping runs the same scene", "[unit][step]") {
+  const auto model = make_sim_model();
+  WorldOptions o;
+  o.threads = 2;
+  o.robot_collisions = false;
+  World w(model, o);
+  std::vector<RobotId> ids;
+  for (int i = 0; i < 3; ++i) {
+    ids.push_back(w.add_robot(0, Team::left, i + 1));
+    w.reset_robot(ids.back(), -6.0, 2.0 * i, 0.0);
+  }
+  for (int c = 0; c < 100; ++c) {
+    for (RobotId id : ids) w.set_effector(id, "lae1", std::sin(0.1 * c));
+    w.step();
+  }
+  for (RobotId id : ids) CHECK(w.body_state(id, 0).pos.z() == Approx(0.385).margin(0.005));
+  CHECK(w.stats().fault_resets == 0);
+}
