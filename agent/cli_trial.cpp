@@ -75,39 +75,29 @@ int run_stand(const std::vector<std::string>& args) {
     std::optional<Trainer> trainer;
     if (monitor_port(vm)) trainer.emplace(vm["host"].as<std::string>(), monitor_port(vm), std::chrono::seconds(3));
 
-    // place the robot with a zero-length trial (prepare, place, settle), then hold the pose
+    // place the robot, then hold the standing pose with a status line each simulated second
     TrialOptions place;
-    place.duration = 0.02;
-    place.settle = 0.5;
     place.start_x = vm["x"].as<double>();
     place.start_y = vm["y"].as<double>();
-    place.request = walk::StepRequest{0.0, 0.0, 0.0};
-    (void)run_trial(session, trainer ? &*trainer : nullptr, gait, place);
-
-    const auto geometry = walk::LegGeometry::from_model(session.robot_type());
-    const auto stand = walk::standing_pose(gait, geometry);
-    JointController control(session.robot_type(), JointControlOptions{});
-    std::vector<double> targets(session.robot_type().joints.size(), 0.0);
-    for (std::size_t k = 0; k < 12; ++k)
-      targets[static_cast<std::size_t>(session.robot_type().joint_index(walk::leg_joint_names[k]))] = stand.joints[k];
-    const double t0 = session.state().time;
-    double next_status = t0;
-    while (!g_interrupted && (duration == 0.0 || session.state().time - t0 < duration - 1e-9)) {
-      const auto& s = session.state();
+    double t0 = -1.0, next_status = 0.0;
+    const bool standing = stand_still(session, trainer ? &*trainer : nullptr, gait, place, duration,
+                                      [&](const AgentSession& a) {
+      const auto& s = a.state();
+      if (t0 < 0.0) t0 = next_status = s.time;
       if (s.time >= next_status - 1e-9) {
         const double force = (s.left_foot ? s.left_foot->force.z() : 0.0) + (s.right_foot ? s.right_foot->force.z() : 0.0);
-        const auto h = session.estimator().torso_height();
-        std::cout << "t " << s.time - t0 << " s  torso " << (h ? std::to_string(*h) : std::string("?")) << " m  up_z "
-                  << s.up_z << "  feet " << force << " N  " << (session.estimator().fallen() ? "FALLEN" : "standing")
-                  << std::endl;
+        const auto h = a.estimator().torso_height();
+        std::printf("t %5.1f s  torso %s m  up_z %.3f  feet %.1f N  %s\n", s.time - t0,
+                    h ? std::to_string(*h).substr(0, 5).c_str() : "?", s.up_z, force,
+                    a.estimator().fallen() ? "FALLEN" : "standing");
+        std::fflush(stdout);
         next_status += 1.0;
       }
-      if (session.estimator().fallen()) {
-        log->error("the robot fell after {:.2f} s", s.time - t0);
-        return 3;
-      }
-      session.step(control.commands(targets, s.joint_angle));
-      if (trainer) trainer->drain();
+      return g_interrupted == 0;
+    });
+    if (!standing) {
+      log->error("the robot fell");
+      return 3;
     }
     return 0;
   } catch (const std::exception& e) {

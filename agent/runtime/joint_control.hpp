@@ -17,7 +17,7 @@ namespace gs::agent {
 
 /// Gains and margins of the joint controller.
 struct JointControlOptions {
-  double kp = 8.0;             ///< 1/s: velocity per rad of error
+  double kp = 20.0;            ///< 1/s: velocity per rad of error (20 walks the default gait steadily)
   double feed_forward = 1.0;   ///< weight of the target rate (0 off, 1 full)
   double limit_margin = 0.02;  ///< targets are kept this far inside the limits, rad
   double cycle = 0.02;         ///< the server cycle, s

@@ -14,8 +14,13 @@ namespace gs::agent {
 /// A connection to a server's monitor port.
 class Trainer {
  public:
-  /// Connects within `timeout`. Throws net::NetError naming the address.
+  /// Connects within `timeout` and reads the server's first monitor message (its environment
+  /// header says whether it offers the reset command). Throws net::NetError naming the address.
   Trainer(const std::string& host, unsigned short port, std::chrono::milliseconds timeout);
+
+  /// Whether the server takes gaitswarm-sim's `(agent ... (reset X Y ROT))`, which puts a robot
+  /// back standing with every joint at zero (its monitor header lists TrainerReset 1).
+  [[nodiscard]] bool supports_reset() const { return supports_reset_; }
 
   /// Sends trainer commands in one message. Throws net::NetError.
   void send(const std::vector<proto::TrainerCommand>& commands);
@@ -26,6 +31,7 @@ class Trainer {
 
  private:
   net::BlockingClient client_;
+  bool supports_reset_ = false;
 };
 
 }  // namespace gs::agent

@@ -139,21 +139,42 @@ TrialResult run_trial(AgentSession& session, Trainer* trainer, const walk::GaitP
     }
   };
 
-  // prepare: joints to the standing pose wherever the robot is
+  // place the robot at the start pose, upright: the trainer's reset where the server offers it
+  // (every joint at zero, as after creation), else joints to the standing pose first and then
+  // the trainer's move (any rcssserver3d) or the agent's own beam (before kick-off only)
+  const proto::Side side = session.state().side.value_or(proto::Side::left);
+  const int unum = session.state().unum.value_or(session.options().unum);
+  // the monitor's move and reset measure the yaw from +y; the walk's heading from +x
+  const double monitor_yaw = options.start_heading - std::numbers::pi / 2;
   std::fill(targets.begin(), targets.end(), 0.0);
-  hold_stand(options.prepare);
-
-  // place the robot at the start pose, upright
-  if (trainer) {
+  if (trainer && trainer->supports_reset()) {
+    proto::AgentCommand reset;
+    reset.unum = unum;
+    reset.team = side;
+    reset.reset = proto::AgentReset{options.start_x, options.start_y, monitor_yaw};
+    trainer->send({reset});
+    // the reset reaches the world on another connection: hold every motor still until the
+    // perception shows it (all joints at zero), so every trial starts from the same state
+    const std::vector<proto::HingeCommand> still = control.commands(targets, targets);
+    auto at_zero = [&] {
+      for (double q : session.state().joint_angle)
+        if (std::abs(q) > 1e-3) return false;
+      return true;
+    };
+    for (int c = 0; c < 50 && !at_zero(); ++c) session.step(still);
+    session.step(still);
+    control.reset();
+    hold_stand(options.prepare);
+  } else if (trainer) {
+    hold_stand(options.prepare);
     proto::AgentCommand move;
-    move.unum = session.state().unum.value_or(session.options().unum);
-    move.team = session.state().side.value_or(proto::Side::left);
-    // the monitor's move measures the yaw from +y; the walk's heading from +x
-    move.move = proto::AgentMove{{options.start_x, options.start_y, stand.torso.z() + 0.005},
-                                 options.start_heading - std::numbers::pi / 2};
+    move.unum = unum;
+    move.team = side;
+    move.move = proto::AgentMove{{options.start_x, options.start_y, stand.torso.z() + 0.005}, monitor_yaw};
     trainer->send({move});
     session.step(control.commands(targets, session.state().joint_angle));
   } else {
+    hold_stand(options.prepare);
     std::vector<proto::Command> beam{proto::BeamCommand{options.start_x, options.start_y, options.start_heading}};
     const auto hinges = control.commands(targets, session.state().joint_angle);
     beam.insert(beam.end(), hinges.begin(), hinges.end());
@@ -222,6 +243,32 @@ TrialResult run_trial(AgentSession& session, Trainer* trainer, const walk::GaitP
   result.terms = score(record, options.fitness);
   result.speed = result.walked > 0.0 ? result.terms.f_dis / result.walked : 0.0;
   return result;
+}
+
+bool stand_still(AgentSession& session, Trainer* trainer, const walk::GaitParams& gait, const TrialOptions& placement,
+                 double seconds, const std::function<bool(const AgentSession&)>& each_cycle) {
+  // place and settle: a trial that walks for one cycle on the spot
+  TrialOptions place = placement;
+  place.duration = kCycle;
+  place.request = walk::StepRequest{0.0, 0.0, 0.0};
+  const TrialResult placed = run_trial(session, trainer, gait, place);
+  if (!placed.error.empty()) throw std::runtime_error(placed.error);
+
+  // hold the standing pose
+  const model::RobotType& type = session.robot_type();
+  const auto stand = walk::standing_pose(gait, walk::LegGeometry::from_model(type), placement.walk);
+  const auto idx = leg_indices(type);
+  std::vector<double> targets(type.joints.size(), 0.0);
+  for (std::size_t k = 0; k < 12; ++k) targets[idx[k]] = stand.joints[k];
+  JointController control(type, placement.control);
+  const double t0 = session.state().time;
+  while (seconds <= 0.0 || session.state().time - t0 < seconds - 1e-9) {
+    if (each_cycle && !each_cycle(session)) break;
+    if (session.estimator().fallen()) return false;
+    session.step(control.commands(targets, session.state().joint_angle));
+    if (trainer) trainer->drain();
+  }
+  return !session.estimator().fallen();
 }
 
 }  // namespace gs::agent

@@ -16,6 +16,7 @@
 // (gaitswarm-sim --sense-mypos; rcssserver3d with its vision perceptor's SenseMyPos on).
 #pragma once
 
+#include <functional>
 #include <optional>
 #include <string>
 
@@ -60,6 +61,13 @@ struct TrialResult {
   Eigen::Vector2d end = Eigen::Vector2d::Zero();    ///< and at the end
   std::string error;      ///< non-empty when the trial could not run (bad gait, lost server)
 };
+
+/// Places the robot as a trial does (at `placement`'s start pose, settled), then holds the
+/// gait's standing pose for `seconds` of simulated time (0: until `each_cycle` returns false),
+/// calling `each_cycle` (when set) after every perception. Returns whether the robot is still
+/// standing at the end. Throws like run_trial.
+bool stand_still(AgentSession& session, Trainer* trainer, const walk::GaitParams& gait, const TrialOptions& placement,
+                 double seconds, const std::function<bool(const AgentSession&)>& each_cycle = {});
 
 /// Runs one trial on an open session. `trainer` may be null (then `beam` places the robot).
 /// A gait the walk engine rejects gives a result with `error` set and the fall penalty as F; a

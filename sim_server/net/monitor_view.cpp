@@ -23,7 +23,9 @@ std::vector<std::pair<std::string, double>> settings(const sim::SimModel& model)
           {"RuleKickInPauseTime", 1.0},
           {"RuleHalfTime", 300.0},
           {"PassModeMinOppBallDist", 1.0},
-          {"PassModeDuration", 4.0}};
+          {"PassModeDuration", 4.0},
+          // ours: this server takes the trainer's (agent (unum N) (team T) (reset X Y ROT))
+          {"TrainerReset", 1.0}};
 }
 
 std::vector<std::string> play_mode_names() {

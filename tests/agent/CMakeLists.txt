@@ -8,3 +8,12 @@ gs_add_test(swing_test SOURCES swing_test.cpp DEPS gs::walk LABELS unit)
 gs_add_test(leg_kinematics_test SOURCES leg_kinematics_test.cpp DEPS gs::walk LABELS unit)
 gs_add_test(walk_engine_test SOURCES walk_engine_test.cpp DEPS gs::walk LABELS unit)
 gs_add_test(fitness_test SOURCES fitness_test.cpp DEPS gs::agent_runtime LABELS unit)
+gs_add_test(trial_e2e_test SOURCES trial_e2e_test.cpp DEPS gs::agent_runtime gs::sim_net LABELS e2e)
+
+# the command line: no server gives a clear error and a non-zero exit at once
+add_test(NAME agent_trial_without_server COMMAND gaitswarm-agent trial --gait default --port 1 --timeout-ms 2000)
+set_tests_properties(agent_trial_without_server PROPERTIES LABELS e2e TIMEOUT 20
+  PASS_REGULAR_EXPRESSION "cannot connect to 127.0.0.1:1")
+add_test(NAME agent_trial_bad_flag COMMAND gaitswarm-agent trial --gait default --duration -1)
+set_tests_properties(agent_trial_bad_flag PROPERTIES LABELS e2e TIMEOUT 20
+  PASS_REGULAR_EXPRESSION "duration = -1.* must be in")

@@ -1,0 +1,156 @@
+#include "agent/runtime/trial.hpp"
+
+#include <catch2/catch.hpp>
+#include <algorithm>
+#include <thread>
+
+#include "../support/sim_fixture.hpp"
+#include "agent/runtime/walk_objective.hpp"
+
+using namespace std::chrono_literals;
+using gs::testing::SimFixture;
+
+namespace {
+
+gs::agent::SessionOptions session_to(const SimFixture& sim) {
+  gs::agent::SessionOptions o;
+  o.port = sim.agent_port();
+  o.team = "Test";
+  return o;
+}
+
+// the torso (x, y) of the only robot, as the server knows it
+Eigen::Vector2d server_torso(SimFixture& sim) {
+  return sim.on_world([](const gs::sim::World& w) {
+    const auto id = w.robots().at(0);
+    return Eigen::Vector2d(w.body_state(id, 0).pos.head<2>());
+  });
+}
+
+}  // namespace
+
+TEST_CASE("a robot holding the standing pose stands for 10 simulated seconds", "[e2e][trial]") {
+  SimFixture sim(gs::testing::training_server(), gs::testing::training_world());
+  gs::agent::AgentSession session(session_to(sim));
+  gs::agent::Trainer trainer("127.0.0.1", sim.monitor_port(), 2s);
+  CHECK(trainer.supports_reset());
+
+  // placed and settled, then the standing pose held for 10 s: the torso stays put, the feet
+  // carry the weight (4.607 kg * 9.81)
+  std::vector<double> heights, forces;
+  const bool standing = gs::agent::stand_still(session, &trainer, gs::walk::gait_preset("default"),
+                                               gs::agent::TrialOptions{}, 10.0, [&](const gs::agent::AgentSession& a) {
+    const auto& s = a.state();
+    if (a.estimator().torso_height()) heights.push_back(*a.estimator().torso_height());
+    if (s.left_foot && s.right_foot) forces.push_back(s.left_foot->force.z() + s.right_foot->force.z());
+    return true;
+  });
+  CHECK(standing);
+  REQUIRE(heights.size() > 400);
+  const auto [lo, hi] = std::minmax_element(heights.begin(), heights.end());
+  CHECK(*hi - *lo < 0.005);
+  CHECK(*lo > 0.30);
+  REQUIRE(forces.size() > 400);
+  for (double f : forces) CHECK(f == Approx(4.607 * 9.81).epsilon(0.02));
+}
+
+TEST_CASE("the default gait walks forward without falling; f_dis agrees with ground truth", "[e2e][trial]") {
+  SimFixture sim(gs::testing::training_server(), gs::testing::training_world());
+  gs::agent::AgentSession session(session_to(sim));
+  gs::agent::Trainer trainer("127.0.0.1", sim.monitor_port(), 2s);
+  const auto gait = gs::walk::gait_preset("default");
+
+  // where a trial starts: place and settle (a trial that walks no time); the world waits for our
+  // (syn), so the server's torso now is where the trial measured its start and end
+  gs::agent::TrialOptions still;
+  still.duration = 0.02;
+  still.request = gs::walk::StepRequest{0.0, 0.0, 0.0};
+  const auto s = gs::agent::run_trial(session, &trainer, gait, still);
+  const Eigen::Vector2d truth_start = server_torso(sim);
+  CHECK((s.start - truth_start).norm() < 0.01);
+  CHECK((s.end - truth_start).norm() < 0.01);
+
+  // the walk: 10 s, as the paper; the trainer's reset puts the robot back to the same start
+  gs::agent::TrialOptions options;
+  const auto r = gs::agent::run_trial(session, &trainer, gait, options);
+  REQUIRE(r.error.empty());
+  CHECK_FALSE(r.fell);
+  CHECK(r.walked == Approx(10.0).margin(0.05));
+  CHECK(r.steps >= 30);
+  const Eigen::Vector2d truth_end = server_torso(sim);
+  CHECK((r.start - truth_start).norm() < 0.02);
+  CHECK((r.end - truth_end).norm() < 0.02);
+  CHECK(r.terms.f_dis == Approx((truth_end - truth_start).norm()).margin(0.02));
+  // forward: along +x from the start pose
+  CHECK(truth_end.x() - truth_start.x() > 1.5);
+  CHECK(std::abs(truth_end.y() - truth_start.y()) < 0.5 * (truth_end.x() - truth_start.x()));
+  CHECK(r.speed == Approx(r.terms.f_dis / r.walked));
+}
+
+TEST_CASE("trials in a row start from the same reset state", "[e2e][trial]") {
+  SimFixture sim(gs::testing::training_server(), gs::testing::training_world());
+  gs::agent::AgentSession session(session_to(sim));
+  gs::agent::Trainer trainer("127.0.0.1", sim.monitor_port(), 2s);
+  gs::agent::TrialOptions options;
+  options.duration = 3.0;
+  const auto gait = gs::walk::gait_preset("default");
+  const auto a = gs::agent::run_trial(session, &trainer, gait, options);
+  // a fall in between must not change the next trial
+  const auto fall = gs::agent::run_trial(session, &trainer, gs::walk::gait_preset("table2"), options);
+  const auto b = gs::agent::run_trial(session, &trainer, gait, options);
+  CHECK(fall.fell);
+  CHECK(a.terms.f_dis == Approx(b.terms.f_dis).margin(0.03));
+  CHECK(a.fell == b.fell);
+}
+
+TEST_CASE("a fall is detected and penalised", "[e2e][trial]") {
+  SimFixture sim(gs::testing::training_server(), gs::testing::training_world());
+  gs::agent::AgentSession session(session_to(sim));
+  gs::agent::Trainer trainer("127.0.0.1", sim.monitor_port(), 2s);
+  gs::agent::TrialOptions options;
+  // Table 2's gait is beyond the simulated NAO's joint range at our height convention: it falls
+  const auto r = gs::agent::run_trial(session, &trainer, gs::walk::gait_preset("table2"), options);
+  CHECK(r.fell);
+  CHECK(r.walked < options.duration);
+  CHECK(r.terms.f_falling == options.fitness.fall_penalty);
+  CHECK(r.terms.F == Approx(options.fitness.gamma1 * r.terms.f_dis - options.fitness.gamma2 * r.terms.f_zmp -
+                            options.fitness.gamma3 * r.terms.f_shake - options.fitness.fall_penalty));
+  // the robot really is down, by the server's account, once it has finished falling
+  for (int c = 0; c < 50; ++c) session.step(std::vector<gs::proto::HingeCommand>{});
+  const double torso_z = sim.on_world([](const gs::sim::World& w) { return w.body_state(w.robots().at(0), 0).pos.z(); });
+  const double up_z = sim.on_world([](const gs::sim::World& w) { return w.body_state(w.robots().at(0), 0).rot(2, 2); });
+  CHECK((torso_z < 0.25 || up_z < 0.6));
+}
+
+TEST_CASE("a server that disappears mid-trial ends the trial with an error, not a hang", "[e2e][trial]") {
+  auto sim = std::make_unique<SimFixture>(gs::testing::training_server(), gs::testing::training_world());
+  auto opts = session_to(*sim);
+  opts.cycle_timeout = 1000ms;
+  gs::agent::AgentSession session(opts);
+  std::thread killer([&] {
+    std::this_thread::sleep_for(150ms);
+    sim->stop();
+  });
+  const auto t0 = std::chrono::steady_clock::now();
+  gs::agent::TrialOptions options;
+  options.duration = 60.0;
+  CHECK_THROWS_AS(gs::agent::run_trial(session, nullptr, gs::walk::gait_preset("default"), options), gs::net::NetError);
+  CHECK(std::chrono::steady_clock::now() - t0 < 5s);
+  killer.join();
+}
+
+TEST_CASE("the walk objective scores a position as -F of its gait", "[e2e][trial]") {
+  SimFixture sim(gs::testing::training_server(), gs::testing::training_world());
+  nlohmann::json oc = {{"gait", "default"}, {"trial", {{"duration", 2.0}, {"settle", 0.5}}}};
+  auto config = gs::agent::walk_objective_config({"Ds", "Ts"}, oc);
+  gs::agent::WalkObjective objective(session_to(sim), sim.monitor_port(), config);
+  const std::vector<double> position{0.06, 0.22};
+  const auto gait = objective.gait_at(position);
+  CHECK(gait.step_length == 0.06);
+  CHECK(gait.step_period == 0.22);
+  CHECK(gait.swing_height == gs::walk::gait_preset("default").swing_height);
+  const double value = objective(position);
+  CHECK(value == -objective.last().terms.F);
+  CHECK(objective.last().walked == Approx(2.0).margin(0.05));
+  CHECK_THROWS_WITH(gs::agent::walk_objective_config({"nope"}, oc), Catch::Contains("nope"));
+}
