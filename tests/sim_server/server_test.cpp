@@ -140,8 +140,9 @@ TEST_CASE("two agents step together; a silent one is stepped past, then dropped"
   TestAgent a(server.server->agent_port(), "A");
   TestAgent b(server.server->agent_port(), "A");
   join_all({&a, &b});
-  CHECK(a.last.game->unum == 1);
-  CHECK(b.last.game->unum == 2);
+  // unum 0 takes the next free number: 1 and 2, in the order the inits arrived
+  CHECK(a.last.game->unum.value_or(0) + b.last.game->unum.value_or(0) == 3);
+  CHECK(a.last.game->unum != b.last.game->unum);
   // lockstep: both see the same times
   for (int c = 0; c < 10; ++c) {
     a.reply();
@@ -174,7 +175,10 @@ TEST_CASE("an agent that disconnects takes its robot out of the world", "[e2e][n
   {
     TestAgent b(server.server->agent_port(), "B");
     join_all({&a, &b});
-    CHECK(b.last.game->team == proto::Side::right);  // the second team plays right
+    // two team names: one plays left, the other right (whichever init arrived first is left)
+    REQUIRE(a.last.game->team);
+    REQUIRE(b.last.game->team);
+    CHECK(*a.last.game->team != *b.last.game->team);
     CHECK(server.on_server([&] { return server.server->world().robots().size(); }) == 2);
     b.client.close();
   }
