@@ -28,6 +28,9 @@ int serve(const sim::SimModel& model, const sim::WorldOptions& world, const Serv
   const auto& st = server.stats();
   log->info("{} cycles, {} agents served, {} dropped, {} bad messages, {} sync timeouts", st.cycles,
             st.agents_connected, st.agents_dropped, st.bad_messages, st.sync_timeouts);
+  if (st.cycles > 0)
+    log->info("per cycle: {:.3f} ms in the physics step, {:.3f} ms for perceptions and monitors", 1e3 * st.step_seconds / st.cycles,
+              1e3 * (st.cycle_seconds - st.step_seconds) / st.cycles);
   return 0;
 }
 

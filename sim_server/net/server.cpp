@@ -299,7 +299,9 @@ void Server::maybe_step() {
 }
 
 void Server::run_cycle() {
+  const auto t0 = std::chrono::steady_clock::now();
   world_.step();
+  const auto t1 = std::chrono::steady_clock::now();
   ++stats_.cycles;
   send_hears(world_.time());
   for (auto& [id, a] : agents_) {
@@ -311,6 +313,8 @@ void Server::run_cycle() {
   for (auto& [id, m] : monitors_) m->messages_this_cycle = 0;
   if (stats_.cycles % static_cast<std::uint64_t>(options_.monitor_interval) == 0) send_monitors();
   if (options_.sync) arm_sync_timer();
+  stats_.step_seconds += std::chrono::duration<double>(t1 - t0).count();
+  stats_.cycle_seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
 void Server::arm_sync_timer() {

@@ -62,6 +62,8 @@ struct ServerStats {
   std::uint64_t agents_dropped = 0;     ///< closed by us (timeout, bad input, flood)
   std::uint64_t bad_messages = 0;       ///< skipped messages and commands
   std::uint64_t sync_timeouts = 0;      ///< cycles stepped without some agent's syn
+  double step_seconds = 0.0;            ///< wall time inside the physics step
+  double cycle_seconds = 0.0;           ///< wall time of whole cycles (step, perceptions, monitors)
   std::size_t agents = 0;               ///< now
   std::size_t monitors = 0;             ///< now
 };
