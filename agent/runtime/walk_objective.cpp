@@ -4,6 +4,7 @@
 #include <fstream>
 #include <numbers>
 #include <stdexcept>
+#include <utility>
 
 namespace gs::agent {
 namespace {
@@ -77,9 +78,39 @@ WalkObjectiveConfig walk_objective_config(const std::vector<std::string>& names,
 WalkObjective::WalkObjective(const SessionOptions& session, unsigned short monitor_port, WalkObjectiveConfig config)
     : config_(std::move(config)), session_(std::make_unique<AgentSession>(session)) {
   if (monitor_port != 0) trainer_ = std::make_unique<Trainer>(session.host, monitor_port, session.connect_timeout);
+  start_idling();
 }
 
-WalkObjective::~WalkObjective() = default;
+WalkObjective::~WalkObjective() {
+  try {
+    stop_idling();
+  } catch (...) {
+    // the server is gone: nothing to tell it
+  }
+}
+
+void WalkObjective::start_idling() {
+  idle_ = true;
+  idler_ = std::thread([this] {
+    // every motor still, one reply per perception, until the next evaluation
+    std::vector<proto::HingeCommand> still;
+    for (const auto& j : session_->robot_type().joints) still.push_back({j.effector, 0.0});
+    try {
+      while (idle_) {
+        session_->step(still);
+        if (trainer_) trainer_->drain();
+      }
+    } catch (...) {
+      idle_error_ = std::current_exception();
+    }
+  });
+}
+
+void WalkObjective::stop_idling() {
+  idle_ = false;
+  if (idler_.joinable()) idler_.join();
+  if (idle_error_) std::rethrow_exception(std::exchange(idle_error_, nullptr));
+}
 
 walk::GaitParams WalkObjective::gait_at(std::span<const double> position) const {
   if (position.size() != config_.names.size())
@@ -91,7 +122,9 @@ walk::GaitParams WalkObjective::gait_at(std::span<const double> position) const 
 }
 
 double WalkObjective::operator()(std::span<const double> position) {
+  stop_idling();
   last_ = run_trial(*session_, trainer_.get(), gait_at(position), config_.trial);
+  start_idling();
   return -last_.terms.F;
 }
 

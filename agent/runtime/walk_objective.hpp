@@ -2,9 +2,16 @@
 // gait parameters) becomes a gait, a walk trial runs on the simulator, and the minimised fitness
 // is -F (Eq. 23; the swarm core minimises). One objective holds one session with the server for
 // all its evaluations, so hundreds of trials run on one connection.
+//
+// NOTE: between two evaluations the particle waits for its swarm (the LocalPool); meanwhile a
+// background thread keeps answering the server each cycle (every motor still, then (syn)), so
+// that a server in sync mode neither waits for this robot nor drops it as silent.
 #pragma once
 
+#include <atomic>
+#include <exception>
 #include <memory>
+#include <thread>
 #include <nlohmann/json.hpp>
 #include <span>
 #include <string>
@@ -50,10 +57,16 @@ class WalkObjective {
   [[nodiscard]] walk::GaitParams gait_at(std::span<const double> position) const;
 
  private:
+  void start_idling();
+  void stop_idling();
+
   WalkObjectiveConfig config_;
   std::unique_ptr<AgentSession> session_;
   std::unique_ptr<Trainer> trainer_;
   TrialResult last_;
+  std::thread idler_;
+  std::atomic<bool> idle_{false};
+  std::exception_ptr idle_error_;
 };
 
 }  // namespace gs::agent

@@ -154,3 +154,23 @@ TEST_CASE("the walk objective scores a position as -F of its gait", "[e2e][trial
   CHECK(objective.last().walked == Approx(2.0).margin(0.05));
   CHECK_THROWS_WITH(gs::agent::walk_objective_config({"nope"}, oc), Catch::Contains("nope"));
 }
+
+TEST_CASE("a particle waiting for its swarm keeps the sync-mode world going", "[e2e][trial]") {
+  gs::simnet::ServerOptions server = gs::testing::training_server();
+  server.sync_timeout = 500ms;
+  SimFixture sim(server, gs::testing::training_world());
+  nlohmann::json oc = {{"gait", "default"}, {"trial", {{"duration", 2.0}, {"settle", 0.5}}}};
+  auto config = gs::agent::walk_objective_config({"Ds"}, oc);
+  gs::agent::WalkObjective a(session_to(sim), sim.monitor_port(), config);
+  gs::agent::WalkObjective b(session_to(sim), sim.monitor_port(), config);
+  // one evaluates while the other waits; neither is silent long enough to be dropped
+  const auto t0 = std::chrono::steady_clock::now();
+  (void)a(std::vector<double>{0.06});
+  (void)b(std::vector<double>{0.06});
+  (void)a(std::vector<double>{0.07});
+  CHECK(std::chrono::steady_clock::now() - t0 < 5s);
+  CHECK(a.last().error.empty());
+  CHECK(b.last().walked == Approx(2.0).margin(0.05));
+  CHECK(sim.on_world([](const gs::sim::World& w) { return w.robots().size(); }) == 2);
+  CHECK_THAT(sim.logged(), !Catch::Contains("dropping"));
+}
