@@ -25,6 +25,7 @@ int main(int argc, char** argv) {
         ("sync", "sync mode: a cycle runs once every agent has sent (syn)")
         ("real-time", "real-time mode: 50 cycles per wall second (the default)")
         ("sync-timeout-ms", po::value<int>()->default_value(2000), "sync mode: how long to wait for an agent's (syn)")
+        ("port-file", po::value<std::string>()->default_value(""), "write the bound ports (\"AGENT MONITOR\") to this file")
         ("monitor-interval", po::value<int>()->default_value(1), "a monitor update every this many cycles")
         ("no-robot-collisions", "robots touch only the field and the ball (swarm training side by side)")
         ("sense-mypos", "send ground truth in See: mypos, myorien, ballpos")
@@ -78,7 +79,7 @@ int main(int argc, char** argv) {
     server.sync = vm.count("sync") > 0;
     server.sync_timeout = std::chrono::milliseconds(vm["sync-timeout-ms"].as<int>());
     server.monitor_interval = vm["monitor-interval"].as<int>();
-    return gs::simnet::serve(model, world, server);
+    return gs::simnet::serve(model, world, server, vm["port-file"].as<std::string>());
   } catch (const std::exception& e) {
     std::cerr << "gaitswarm-sim: " << e.what() << "\n";
     return 1;

@@ -1,6 +1,9 @@
 #include "sim_server/serve.hpp"
 
 #include <csignal>
+#include <cstdio>
+#include <fstream>
+#include <stdexcept>
 
 #include "common/log.hpp"
 #include "common/net/asio.hpp"
@@ -8,10 +11,18 @@
 
 namespace gs::simnet {
 
-int serve(const sim::SimModel& model, const sim::WorldOptions& world, const ServerOptions& options) {
+int serve(const sim::SimModel& model, const sim::WorldOptions& world, const ServerOptions& options,
+          const std::string& port_file) {
   auto log = gs::log::get("net");
   net::asio::io_context io;
   Server server(io, model, world, options, log);
+  if (!port_file.empty()) {
+    // written whole, then renamed, so a reader never sees half a line
+    const std::string tmp = port_file + ".tmp";
+    std::ofstream(tmp) << server.agent_port() << ' ' << server.monitor_port() << '\n';
+    if (std::rename(tmp.c_str(), port_file.c_str()) != 0)
+      throw std::runtime_error("cannot write the port file '" + port_file + "'");
+  }
   // SIGINT and SIGTERM stop the server through the event loop
   net::asio::signal_set signals(io, SIGINT, SIGTERM);
   signals.async_wait([&](const boost::system::error_code& ec, int sig) {
