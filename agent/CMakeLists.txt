@@ -21,5 +21,5 @@ gs_library(agent_runtime
   DEPS gs::walk gs::proto gs::net gs::robot_model Eigen3::Eigen nlohmann_json::nlohmann_json)
 
 gs_executable(gaitswarm-agent
-  SOURCES main.cpp cli_common.cpp cli_plan.cpp cli_trial.cpp
-  DEPS gs::agent_runtime gs::walk gs::log Boost::program_options)
+  SOURCES main.cpp cli_common.cpp cli_plan.cpp cli_trial.cpp cli_client.cpp
+  DEPS gs::agent_runtime gs::walk gs::log gs::cluster_client Boost::program_options)

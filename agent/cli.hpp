@@ -16,5 +16,7 @@ int run_stand(const std::vector<std::string>& args);
 /// `gaitswarm-agent trial ...`: runs walk trials and prints their fitness (agent/cli_trial.cpp).
 int run_trial_command(const std::vector<std::string>& args);
 
+/// `gaitswarm-agent client ...`: one particle of the distributed run (agent/cli_client.cpp).
+int run_client(const std::vector<std::string>& args);
 
 }  // namespace gs::agent

@@ -21,6 +21,7 @@ constexpr Subcommand subcommands[] = {
     {"plan", "plan a walk and write its trajectories as CSV (no server needed)", gs::agent::run_plan},
     {"stand", "connect one NAO to a server and hold the standing pose", gs::agent::run_stand},
     {"trial", "run walk trials on a server and print their fitness (Eq. 19-23)", gs::agent::run_trial_command},
+    {"client", "one particle of the distributed optimisation (Algorithm 3)", gs::agent::run_client},
 };
 
 void usage(std::ostream& out) {

@@ -9,4 +9,5 @@ gs_library(robot_model
 add_subdirectory(swarm)
 if(proto IN_LIST GS_FOLDERS)
   add_subdirectory(net)
+  add_subdirectory(cluster)
 endif()

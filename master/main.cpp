@@ -1,13 +1,60 @@
-// gaitswarm-master: the master of PCLPSO (Algorithm 1 of the gait paper). Today it runs the
-// whole optimisation in one process (--in-process); the distributed mode (--listen) comes later.
+// gaitswarm-master: the master of PCLPSO (Algorithm 1 of the gait paper). Two modes:
+//   --in-process                 the whole optimisation in this process on a benchmark function;
+//   --listen HOST:PORT --out DIR the distributed master of n swap programs (master/master.hpp),
+//                                with --config run.json and flags that override it, or
+//                                --resume DIR to continue a run from its checkpoint.
+#include "common/cluster/wire.hpp"
 #include "common/log.hpp"
+#include "common/net/framed_session.hpp"
 #include "master/cli_in_process.hpp"
+#include "master/master.hpp"
+#include "master/run_config.hpp"
 
 #include <boost/program_options.hpp>
 #include <exception>
+#include <filesystem>
 #include <iostream>
 
 namespace po = boost::program_options;
+
+namespace {
+
+// the distributed mode: the run config (file, then flags) or the checkpoint, then the master
+int run_distributed(const po::variables_map& vm) {
+  gs::master::MasterOptions o;
+  std::tie(o.listen_host, o.listen_port) = gs::net::split_host_port(vm["listen"].as<std::string>(), "--listen");
+  o.token = gs::cluster::resolve_token(vm["token"].as<std::string>());
+  o.port_file = vm["port-file"].as<std::string>();
+  if (vm.count("resume")) {
+    o.resume = true;
+    o.out_dir = vm["resume"].as<std::string>();
+  } else {
+    if (!vm.count("out")) throw std::invalid_argument("--listen needs --out DIR (or --resume DIR)");
+    o.out_dir = vm["out"].as<std::string>();
+    nlohmann::json file;
+    std::string dir = ".";
+    if (vm.count("config")) {
+      file = gs::master::read_config_file(vm["config"].as<std::string>());
+      dir = std::filesystem::path(vm["config"].as<std::string>()).parent_path().string();
+      if (dir.empty()) dir = ".";
+    }
+    // a flag overrides the file only when it was given
+    auto given = [&](const char* name) { return vm.count(name) && !vm[name].defaulted(); };
+    gs::master::ConfigOverrides ov;
+    if (given("swarms")) ov.swarms = vm["swarms"].as<int>();
+    if (given("particles")) ov.particles = vm["particles"].as<int>();
+    if (given("migration-period")) ov.migration_period = vm["migration-period"].as<int>();
+    if (given("iterations")) ov.iterations = vm["iterations"].as<std::int64_t>();
+    if (given("objective")) ov.objective = vm["objective"].as<std::string>();
+    if (given("dim")) ov.dim = vm["dim"].as<int>();
+    if (given("seed")) ov.seed = vm["seed"].as<std::uint64_t>();
+    o.config = gs::master::make_run_config(file, ov, dir);
+  }
+  gs::master::Master master(std::move(o));
+  return master.run();
+}
+
+}  // namespace
 
 int main(int argc, char** argv) {
   try {
@@ -16,8 +63,12 @@ int main(int argc, char** argv) {
     general.add_options()
       ("help,h", "print this help")
       ("in-process", "run every swarm and particle in this process on a benchmark function")
-      ("listen", po::value<std::string>(),
-       "distributed master on HOST:PORT (Algorithm 1 over the network): not in yet")
+      ("listen", po::value<std::string>(), "distributed master on HOST:PORT (Algorithm 1 over the network)")
+      ("config", po::value<std::string>(), "the run config (run.json) of the distributed mode")
+      ("out", po::value<std::string>(), "output folder: history.jsonl, best.json, checkpoint.json")
+      ("resume", po::value<std::string>(), "continue the run whose output folder is DIR from its checkpoint")
+      ("token", po::value<std::string>()->default_value(""), "the run token (else $GAITSWARM_TOKEN)")
+      ("port-file", po::value<std::string>()->default_value(""), "write the bound port to this file")
       ("log-level", po::value<std::string>()->default_value("info"),
        "trace, debug, info, warn, error, critical, off");
     po::options_description all;
@@ -28,22 +79,21 @@ int main(int argc, char** argv) {
 
     // dispatch on the mode
     if (vm.count("help") || argc == 1) {
-      std::cout << "usage: gaitswarm-master --in-process [options]\n" << all << '\n';
+      std::cout << "usage: gaitswarm-master --in-process [options]\n"
+                   "       gaitswarm-master --listen HOST:PORT --out DIR [--config run.json] [flags]\n"
+                   "       gaitswarm-master --listen HOST:PORT --resume DIR\n"
+                << all << '\n';
       return 0;
     }
     gs::log::set_level(vm["log-level"].as<std::string>());
-    if (vm.count("listen")) {
-      std::cerr << "gaitswarm-master: the distributed mode (--listen) is not in yet; "
-                   "use --in-process\n";
-      return 2;
-    }
+    if (vm.count("listen")) return run_distributed(vm);
     if (!vm.count("in-process")) {
-      std::cerr << "gaitswarm-master: choose a mode: --in-process (see --help)\n";
+      std::cerr << "gaitswarm-master: choose a mode: --in-process or --listen (see --help)\n";
       return 2;
     }
     return gs::master::run_in_process(gs::master::read_in_process(vm), std::cout);
   } catch (const std::exception& e) {
-    std::cerr << "gaitswarm-master: " << e.what() << '\n';
+    gs::log::get("master")->error("{}", e.what());
     return 1;
   }
 }

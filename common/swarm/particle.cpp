@@ -57,6 +57,16 @@ Particle::Particle(const Params& params, ParticleId id)
   pbest_.position = position_;
 }
 
+void Particle::rejoin(const PoolEntry& pbest) {
+  if (pbest.position.size() != position_.size())
+    throw std::invalid_argument("Particle::rejoin: pbest has " + std::to_string(pbest.position.size()) +
+                                " coordinates, expected " + std::to_string(position_.size()));
+  // restart from the held pbest, at rest
+  pbest_ = pbest;
+  position_ = pbest.position;
+  std::fill(velocity_.begin(), velocity_.end(), 0.0);
+}
+
 bool Particle::in_range(const Params& params) const {
   for (std::size_t d = 0; d < position_.size(); ++d)
     if (!(position_[d] >= params.lower[d] && position_[d] <= params.upper[d])) return false;

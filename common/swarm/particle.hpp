@@ -98,6 +98,14 @@ class Particle {
   /// iteration). Throws std::invalid_argument when the pool has the wrong shape.
   void step(const Params& params, const LocalPool& pool, std::int64_t iteration);
 
+  /// Continues a particle whose process was restarted in the middle of a run (the client of
+  /// Algorithm 3 rejoining its swap): pbest becomes `pbest` (the pbest the swap holds for it),
+  /// the position becomes pbest's position and the velocity zero; the random stream, the
+  /// exemplars (none drawn: the next step draws them) and the refresh counter are left as they
+  /// are. The run goes on from there but is no longer bit identical to an uninterrupted one.
+  /// Throws std::invalid_argument when `pbest` has the wrong number of coordinates.
+  void rejoin(const PoolEntry& pbest);
+
  private:
   void draw_exemplars(const Params& params, const LocalPool& pool);
 

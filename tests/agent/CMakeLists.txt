@@ -8,7 +8,9 @@ gs_add_test(swing_test SOURCES swing_test.cpp DEPS gs::walk LABELS unit)
 gs_add_test(leg_kinematics_test SOURCES leg_kinematics_test.cpp DEPS gs::walk LABELS unit)
 gs_add_test(walk_engine_test SOURCES walk_engine_test.cpp DEPS gs::walk LABELS unit)
 gs_add_test(fitness_test SOURCES fitness_test.cpp DEPS gs::agent_runtime LABELS unit)
-gs_add_test(trial_e2e_test SOURCES trial_e2e_test.cpp DEPS gs::agent_runtime gs::sim_net LABELS e2e)
+if(TARGET gs::sim_net)
+  gs_add_test(trial_e2e_test SOURCES trial_e2e_test.cpp DEPS gs::agent_runtime gs::sim_net LABELS e2e)
+endif()
 
 # the command line: no server gives a clear error and a non-zero exit at once
 add_test(NAME agent_trial_without_server COMMAND gaitswarm-agent trial --gait default --port 1 --timeout-ms 2000)

@@ -7,3 +7,6 @@ gs_add_test(clpso_tables_test SOURCES clpso_tables_test.cpp DEPS gs::swarm LABEL
 if(TARGET gs::net)
   gs_add_test(net_test SOURCES net_test.cpp DEPS gs::net LABELS e2e)
 endif()
+if(TARGET gs::cluster)
+  gs_add_test(cluster_wire_test SOURCES cluster_wire_test.cpp DEPS gs::cluster gs::swarm LABELS unit)
+endif()

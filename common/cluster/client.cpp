@@ -1,0 +1,148 @@
+#include "common/cluster/client.hpp"
+
+#include "common/cluster/wire.hpp"
+#include "common/log.hpp"
+#include "common/swarm/benchmarks.hpp"
+#include "common/swarm/particle.hpp"
+
+#include <chrono>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <stdexcept>
+#include <thread>
+
+namespace gs::cluster {
+
+namespace {
+
+using clock = std::chrono::steady_clock;
+
+// what one connection ended with
+enum class LinkEnd { stopped, lost };
+
+struct ClientState {
+  std::optional<proto::Params> wire;
+  swarm::Params params;
+  Objective objective;
+  ClientResult result;
+  bool connected = false;  // the last link got as far as a welcome
+};
+
+// one connection: hello, welcome, then rounds until stop or a network failure
+LinkEnd serve(const ClientOptions& o, const ObjectiveFactory& make_objective, ClientState& st, bool rejoining) {
+  auto log = gs::log::get("client");
+  net::BlockingClient link(o.host, o.port, seconds(o.connect_seconds));
+  const auto io_timeout = seconds(o.connect_seconds);
+  const auto wait = seconds(o.wait_seconds);
+  send(link, o.token, proto::Hello{proto::Role::client, 0, o.client_id >= 0 ? o.client_id : st.result.client_id}, io_timeout);
+
+  // the welcome: parameters and where to start
+  proto::ClusterMessage first = receive(link, o.token, wait);
+  if (auto* e = std::get_if<proto::ErrorMessage>(&first.body)) throw std::runtime_error("the swap refused us: " + e->reason);
+  if (auto* s = std::get_if<proto::Stop>(&first.body)) {
+    st.result.stop_reason = s->reason;
+    return LinkEnd::stopped;
+  }
+  auto* w = std::get_if<proto::Welcome>(&first.body);
+  if (w == nullptr) throw std::runtime_error("expected a welcome from the swap, got " + std::string(proto::cluster_type(first.body)));
+  if (!st.wire) {
+    st.wire = w->params;
+    st.params = to_swarm(w->params);
+    st.objective = make_objective(w->params);
+  }
+  st.connected = true;
+  st.result.swarm_id = w->swarm_id;
+  st.result.client_id = w->client_id;
+  const std::size_t dim = st.wire->lower.size();
+  swarm::Particle particle(st.params, swarm::ParticleId{w->swarm_id, w->client_id});
+  std::int64_t t = w->iteration;
+  if (t > 0) {
+    // rejoin: continue from the held pbest with the current LocalPool
+    particle.rejoin(to_swarm(*w->pbest));
+    particle.step(st.params, to_swarm(w->pool), t);
+    ++st.result.rejoins;
+    log->info("client {}/{} rejoined at round {} from pbest {:.6g}", w->swarm_id, w->client_id, t, w->pbest->fitness);
+  } else {
+    log->info("client {}/{} joined{}", w->swarm_id, w->client_id, rejoining ? " again at round 0" : "");
+  }
+
+  for (;;) {
+    // evaluate (inside the search range only) and record
+    std::optional<double> value;
+    double spent = 0.0;
+    if (particle.in_range(st.params)) {
+      const auto start = clock::now();
+      value = st.objective(particle.position());
+      spent = std::chrono::duration<double>(clock::now() - start).count();
+      ++st.result.evaluations;
+    }
+    particle.record(st.params, value);
+    const auto& pb = particle.pbest();
+    send(link, o.token,
+         proto::PBest{w->client_id, static_cast<int>(t), pb.position, pb.fitness, value.has_value(), spent}, io_timeout);
+    ++st.result.rounds;
+    st.result.best_fitness = pb.fitness;
+
+    // the next LocalPool (the newest, when several wait) or stop
+    proto::ClusterMessage next = receive(link, o.token, wait, dim);
+    for (;;) {
+      auto more = link.try_receive(std::chrono::milliseconds(0));
+      if (!more) break;
+      auto m = proto::parse_cluster_message(*more, dim);
+      if (!m || m.value().token != o.token) throw std::runtime_error("bad message from the swap");
+      next = std::move(m).value();
+      if (std::holds_alternative<proto::Stop>(next.body)) break;
+    }
+    if (auto* s = std::get_if<proto::Stop>(&next.body)) {
+      st.result.stop_reason = s->reason;
+      return LinkEnd::stopped;
+    }
+    auto* pool = std::get_if<proto::LocalPool>(&next.body);
+    if (pool == nullptr) throw std::runtime_error("expected a local_pool from the swap, got " + std::string(proto::cluster_type(next.body)));
+    t = pool->iteration;
+    particle.step(st.params, to_swarm(pool->entries), t);
+  }
+}
+
+}  // namespace
+
+ClientResult run_client(const ClientOptions& options, const ObjectiveFactory& make_objective) {
+  auto log = gs::log::get("client");
+  ClientState st;
+  st.result.client_id = options.client_id;
+  bool rejoining = false;
+  auto lost_since = clock::now();
+  auto backoff = std::chrono::milliseconds(100);
+  for (;;) {
+    st.connected = false;
+    try {
+      if (serve(options, make_objective, st, rejoining) == LinkEnd::stopped) return st.result;
+    } catch (const net::NetError& e) {
+      // a lost swap: try again until reconnect_seconds have passed without a link
+      if (st.connected) {
+        lost_since = clock::now();
+        backoff = std::chrono::milliseconds(100);
+      }
+      if (std::chrono::duration<double>(clock::now() - lost_since).count() > options.reconnect_seconds)
+        throw std::runtime_error(std::string("lost the swap: ") + e.what());
+      log->warn("client {}: {}; trying again", st.result.client_id, e.what());
+      rejoining = true;
+      std::this_thread::sleep_for(backoff);
+      backoff = std::min(backoff * 2, std::chrono::milliseconds(2000));
+      continue;
+    }
+  }
+}
+
+ObjectiveFactory benchmark_objective_factory() {
+  return [](const proto::Params& p) -> Objective {
+    const auto config = nlohmann::json::parse(p.objective_config, nullptr, false);
+    std::uint64_t rotation = 2006;
+    if (config.is_object() && config.contains("rotation_seed") && config["rotation_seed"].is_number_unsigned())
+      rotation = config["rotation_seed"].get<std::uint64_t>();
+    auto bench = swarm::make_benchmark(p.objective, static_cast<int>(p.lower.size()), rotation);
+    return [f = bench.function](std::span<const double> x) { return f(x); };
+  };
+}
+
+}  // namespace gs::cluster

@@ -1,0 +1,57 @@
+// What the three cluster processes share: the wire form of the swarm parameters
+// (gs::swarm::Params <-> gs::proto::Params, exactly, so that the clients run the same particles
+// as the in-process runner), the run token, and sending and receiving one message on a
+// blocking link.
+#pragma once
+
+#include "common/net/blocking_client.hpp"
+#include "common/swarm/params.hpp"
+#include "common/swarm/particle.hpp"
+#include "proto/cluster_messages.hpp"
+
+#include <chrono>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace gs::cluster {
+
+/// The environment variable a process reads the token from when --token is not given.
+inline constexpr const char* kTokenVariable = "GAITSWARM_TOKEN";
+
+/// The run token: `flag` when non-empty, else $GAITSWARM_TOKEN. Throws std::invalid_argument
+/// when both are empty (every message must carry a token).
+[[nodiscard]] std::string resolve_token(const std::string& flag);
+
+/// The swarm core's parameters a wire Params stands for (seed, bounds, every setting), validated.
+/// Throws std::invalid_argument naming the field when they do not form valid swarm parameters.
+[[nodiscard]] swarm::Params to_swarm(const proto::Params& wire);
+
+/// The wire form of `params` plus what the core does not know: the objective's name and its
+/// config (the text of a JSON object), the wall-clock budget and the timeouts. to_swarm of the
+/// result gives `params` back.
+[[nodiscard]] proto::Params to_wire(const swarm::Params& params, const std::string& objective,
+                                    const std::string& objective_config = "{}",
+                                    std::optional<double> wall_seconds = std::nullopt);
+
+/// One pool entry on the wire and back.
+[[nodiscard]] proto::PoolEntry to_wire(const swarm::PoolEntry& entry);
+[[nodiscard]] swarm::PoolEntry to_swarm(const proto::PoolEntry& entry);
+[[nodiscard]] std::vector<proto::PoolEntry> to_wire(const swarm::LocalPool& pool);
+[[nodiscard]] swarm::LocalPool to_swarm(const std::vector<proto::PoolEntry>& pool);
+
+/// Seconds as a steady_clock duration.
+[[nodiscard]] std::chrono::steady_clock::duration seconds(double s);
+
+/// Sends `body` with `token` on `link` within `timeout`. Throws net::NetError.
+void send(net::BlockingClient& link, const std::string& token, proto::ClusterBody body,
+          std::chrono::steady_clock::duration timeout);
+
+/// Waits up to `timeout` for the next message on `link` and checks it: it must parse (with
+/// `dimension` coordinates when non-zero) and carry `token`. Throws net::NetError on a network
+/// failure and std::runtime_error naming the reason for a bad message (a peer we refuse).
+[[nodiscard]] proto::ClusterMessage receive(net::BlockingClient& link, const std::string& token,
+                                            std::chrono::steady_clock::duration timeout,
+                                            std::size_t dimension = 0);
+
+}  // namespace gs::cluster

@@ -1,0 +1,456 @@
+#include "master/master.hpp"
+
+#include "common/cluster/wire.hpp"
+#include "common/log.hpp"
+#include "common/swarm/runner.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <csignal>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <set>
+#include <sstream>
+#include <stdexcept>
+
+namespace gs::master {
+
+using nlohmann::json;
+
+namespace {
+
+using clock = std::chrono::steady_clock;
+
+double since(clock::time_point start) { return std::chrono::duration<double>(clock::now() - start).count(); }
+
+void write_atomically(const std::filesystem::path& path, const std::string& text) {
+  const std::filesystem::path tmp = path.string() + ".tmp";
+  {
+    std::ofstream out(tmp, std::ios::trunc);
+    out << text;
+    out.flush();
+    if (!out) throw std::runtime_error("cannot write " + tmp.string());
+  }
+  std::filesystem::rename(tmp, path);
+}
+
+json fitness_json(double f) { return std::isfinite(f) ? json(f) : json(nullptr); }
+double fitness_of(const json& j) { return j.is_number() ? j.get<double>() : std::numeric_limits<double>::infinity(); }
+
+}  // namespace
+
+Master::Master(MasterOptions options)
+    : options_(std::move(options)),
+      log_(gs::log::get("master")),
+      acceptor_(io_),
+      signals_(io_, SIGINT, SIGTERM) {
+  if (options_.out_dir.empty()) throw std::invalid_argument("master: --out DIR is required");
+  std::filesystem::create_directories(options_.out_dir);
+  if (options_.resume) {
+    load_checkpoint();
+  } else {
+    if (!options_.config) throw std::invalid_argument("master: no run config");
+    wire_ = options_.config->wire;
+    params_ = options_.config->params;
+    walk_ = options_.config->walk;
+    // a new run starts a new history
+    std::ofstream(std::filesystem::path(options_.out_dir) / "history.jsonl", std::ios::trunc);
+  }
+  swaps_.resize(static_cast<std::size_t>(params_.swarms));
+  acceptor_ = net::listen_on(io_, options_.listen_host, options_.listen_port);
+  port_ = acceptor_.local_endpoint().port();
+  if (!options_.port_file.empty()) write_atomically(options_.port_file, std::to_string(port_) + "\n");
+  signals_.async_wait([this](const boost::system::error_code& ec, int sig) {
+    if (ec) return;
+    log_->warn("signal {}: stopping the run", sig);
+    interrupted_ = true;
+  });
+}
+
+Master::~Master() = default;
+
+// ---- sessions ----------------------------------------------------------------------------------------
+
+void Master::accept_next() {
+  acceptor_.async_accept([this](const boost::system::error_code& ec, net::tcp::socket socket) {
+    if (ec) {
+      if (ec != net::asio::error::operation_aborted) log_->warn("accept: {}", ec.message());
+      return;
+    }
+    auto s = std::make_shared<net::FramedSession>(std::move(socket), net::SessionLimits{});
+    sessions_[s.get()] = -1;
+    owners_[s.get()] = s;
+    std::weak_ptr<net::FramedSession> weak = s;
+    s->on_frame([this, weak](std::string_view payload) {
+      if (auto locked = weak.lock()) on_frame(locked, payload);
+    });
+    net::FramedSession* raw = s.get();
+    s->on_close([this, raw](const std::string& reason) { on_close(raw, reason); });
+    s->start();
+    accept_next();
+  });
+}
+
+void Master::send_to(net::FramedSession& s, proto::ClusterBody body) {
+  s.send(proto::to_json(proto::ClusterMessage{proto::kClusterProtocolVersion, options_.token, std::move(body)}));
+}
+
+void Master::refuse(const std::shared_ptr<net::FramedSession>& s, const std::string& reason) {
+  log_->warn("refused {}: {}", s->peer(), reason);
+  s->close("refused: " + reason);
+}
+
+void Master::on_close(net::FramedSession* s, const std::string& reason) {
+  const auto it = sessions_.find(s);
+  if (it == sessions_.end()) return;
+  const int id = it->second;
+  if (id >= 0 && swaps_[static_cast<std::size_t>(id)].session.get() == s) {
+    swaps_[static_cast<std::size_t>(id)].session.reset();
+    if (!stopped_) log_->warn("swarm {} disconnected ({})", id, reason);
+  }
+  sessions_.erase(it);
+  auto owner = owners_.extract(s);
+  if (!owner.empty()) net::asio::post(io_, [keep = std::move(owner.mapped())] {});
+}
+
+void Master::on_frame(const std::shared_ptr<net::FramedSession>& s, std::string_view payload) {
+  const auto it = sessions_.find(s.get());
+  if (it == sessions_.end()) return;
+  auto parsed = proto::parse_cluster_message(payload, static_cast<std::size_t>(params_.dimension()));
+  if (!parsed) return refuse(s, "malformed message: " + parsed.error().message());
+  const proto::ClusterMessage& m = parsed.value();
+  if (m.token != options_.token) return refuse(s, "wrong token");
+
+  // first message: a swap's hello
+  if (it->second < 0) {
+    const auto* hello = std::get_if<proto::Hello>(&m.body);
+    if (hello == nullptr) return refuse(s, "expected hello, got " + std::string(proto::cluster_type(m.body)));
+    if (hello->role != proto::Role::swap) return refuse(s, "only swaps connect to the master");
+    if (hello->swarm_id < 0 || hello->swarm_id >= params_.swarms)
+      return refuse(s, "swarm " + std::to_string(hello->swarm_id) + " is not below n = " + std::to_string(params_.swarms));
+    auto& link = swaps_[static_cast<std::size_t>(hello->swarm_id)];
+    if (link.session) return refuse(s, "swarm " + std::to_string(hello->swarm_id) + " is already connected");
+    link.session = s;
+    it->second = hello->swarm_id;
+    log_->info("swarm {} connected from {}", hello->swarm_id, s->peer());
+    if (stopped_) {
+      send_to(*s, proto::Stop{stop_reason_});
+      s->close("stopped", true);
+    } else if (params_out_) {
+      send_to(*s, wire_);
+    }
+    return;
+  }
+
+  // then only its own lBests
+  const int id = it->second;
+  const auto* lb = std::get_if<proto::LBest>(&m.body);
+  if (lb == nullptr) return refuse(s, "expected lbest, got " + std::string(proto::cluster_type(m.body)));
+  if (lb->swarm_id != id)
+    return refuse(s, "lbest of swarm " + std::to_string(lb->swarm_id) + " on the link of swarm " + std::to_string(id));
+  auto& link = swaps_[static_cast<std::size_t>(id)];
+  if (stopped_) {
+    send_to(*s, proto::Stop{stop_reason_});
+    return;
+  }
+  if (lb->round == collecting_) {
+    link.pending = *lb;
+    link.lost = false;
+    return;
+  }
+  if (lb->round == last_iteration_ && last_gbest_) {
+    // it missed the answer (we were down): the same gBest again
+    log_->info("swarm {}: lbest of closed round {} answered again", id, lb->round);
+    send_to(*s, *last_gbest_);
+    return;
+  }
+  refuse(s, "lbest of round " + std::to_string(lb->round) + ", expected round " + std::to_string(collecting_));
+}
+
+// ---- rounds -----------------------------------------------------------------------------------------
+
+void Master::run_for(double seconds) {
+  if (seconds <= 0.0) return;
+  if (io_.stopped()) io_.restart();
+  io_.run_one_for(std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::duration<double>(seconds)));
+}
+
+std::int64_t Master::next_report(std::int64_t after) const {
+  for (std::int64_t t = after + 1;; ++t)
+    if ((t + 1) % params_.migration_period == 0 || (params_.max_iterations > 0 && t >= params_.max_iterations)) return t;
+}
+
+double Master::elapsed() const { return seconds_before_ + since(start_); }
+
+int Master::run() {
+  start_ = clock::now();
+  accept_next();
+  log_->info("listening on {}:{} for {} swarms (objective {}, {} dimensions, {} particles each)", options_.listen_host,
+             port_, params_.swarms, wire_.objective, params_.dimension(), params_.particles);
+
+  // the n swaps, then the parameters
+  const auto wait_start = clock::now();
+  for (;;) {
+    int connected = 0;
+    for (const auto& l : swaps_) connected += l.session ? 1 : 0;
+    if (connected == params_.swarms || interrupted_) break;
+    const double left = wire_.swap_timeout_s - since(wait_start);
+    if (left <= 0.0) {
+      if (connected == 0) {
+        log_->error("no swap connected within {} s", wire_.swap_timeout_s);
+        return 2;
+      }
+      log_->warn("{} of {} swaps connected within {} s; going on with them", connected, params_.swarms, wire_.swap_timeout_s);
+      break;
+    }
+    run_for(left);
+  }
+  params_out_ = true;
+  for (auto& l : swaps_)
+    if (l.session) send_to(*l.session, wire_);
+
+  while (!stopped_) {
+    // collect every lBest of the next report round
+    collecting_ = next_report(last_iteration_);
+    const auto round_start = clock::now();
+    for (;;) {
+      bool all = true;
+      int got = 0;
+      for (const auto& l : swaps_) {
+        if (l.pending) ++got;
+        else if (!l.lost) all = false;
+      }
+      if ((all && got > 0) || interrupted_) break;
+      const double left = wire_.swap_timeout_s - since(round_start);
+      if (left <= 0.0) {
+        for (std::size_t s = 0; s < swaps_.size(); ++s)
+          if (!swaps_[s].pending && !swaps_[s].lost) {
+            swaps_[s].lost = true;
+            log_->warn("swarm {} sent no lbest of round {} within {} s; going on without it", s, collecting_,
+                       wire_.swap_timeout_s);
+          }
+        break;
+      }
+      run_for(left);
+    }
+    const double wait_s = since(round_start);
+    if (interrupted_) {
+      stopped_ = true;
+      stop_reason_ = "master interrupted";
+      for (auto& l : swaps_)
+        if (l.session) send_to(*l.session, proto::Stop{stop_reason_});
+      run_for(0.2);
+      return 1;
+    }
+    const auto work_start = clock::now();
+
+    // the ElitePool, gBest, and the stop criterion
+    std::vector<swarm::PoolEntry> elite;
+    std::vector<int> reporting;
+    json lbest_fitness = json::array(), lbest_position = json::array(), swap_wait = json::array(), swap_fit = json::array();
+    for (std::size_t s = 0; s < swaps_.size(); ++s) {
+      auto& l = swaps_[s];
+      if (l.pending) {
+        elite.push_back(swarm::PoolEntry{l.pending->position, l.pending->fitness});
+        reporting.push_back(static_cast<int>(s));
+        l.evaluations = l.pending->evaluations;
+        lbest_fitness.push_back(fitness_json(l.pending->fitness));
+        lbest_position.push_back(l.pending->position);
+        swap_wait.push_back(l.pending->wait_seconds);
+        swap_fit.push_back(l.pending->fitness_seconds);
+      } else {
+        lbest_fitness.push_back(nullptr);
+        lbest_position.push_back(nullptr);
+        swap_wait.push_back(nullptr);
+        swap_fit.push_back(nullptr);
+      }
+    }
+    if (elite.empty()) {
+      log_->error("every swap is lost at round {}; the best so far is in {}", collecting_, options_.out_dir);
+      return 2;
+    }
+    swarm::PoolEntry gbest = elite[swarm::best_index(elite)];
+    if (!best_.position.empty() && best_.fitness < gbest.fitness) gbest = best_;
+    const double previous = best_.fitness;
+    ++round_;
+    if (best_.position.empty() || gbest.fitness < best_.fitness) {
+      best_ = gbest;
+      best_round_ = round_;
+      best_iteration_ = collecting_;
+    }
+    const std::int64_t evaluations_before = evaluations_;
+    evaluations_ = 0;
+    for (const auto& l : swaps_) evaluations_ += l.evaluations;
+    const swarm::StopReason reason = swarm::stop_reason(params_, collecting_, evaluations_, best_.fitness);
+    if (reason != swarm::StopReason::none) {
+      stopped_ = true;
+      stop_reason_ = std::string(swarm::to_string(reason));
+    } else if (wire_.stop.wall_seconds && elapsed() >= *wire_.stop.wall_seconds) {
+      stopped_ = true;
+      stop_reason_ = "wall_seconds";
+    }
+    last_iteration_ = collecting_;
+    last_gbest_ = proto::GBest{static_cast<int>(collecting_), gbest.position, gbest.fitness};
+
+    // the history line, best.json and the checkpoint, before anyone hears of the round
+    const double round_s = wait_s + since(work_start);
+    json h;
+    h["round"] = round_;
+    h["iteration"] = collecting_;
+    h["evaluations"] = evaluations_;
+    h["gbest_fitness"] = fitness_json(best_.fitness);
+    if (walk_) h["gbest_F"] = fitness_json(-best_.fitness);
+    h["gbest_position"] = best_.position;
+    h["gbest_change"] = std::isfinite(previous) ? json(previous - best_.fitness) : json(nullptr);
+    h["lbest_fitness"] = lbest_fitness;
+    h["lbest_position"] = lbest_position;
+    h["swarms_reporting"] = reporting;
+    h["seconds"] = elapsed();
+    h["round_seconds"] = round_s;
+    h["master_wait_seconds"] = wait_s;
+    h["swap_wait_seconds"] = swap_wait;
+    h["swap_fitness_seconds"] = swap_fit;
+    h["stop"] = stopped_ ? json(stop_reason_) : json(nullptr);
+    const std::int64_t delta = evaluations_ - evaluations_before;
+    h["rate_per_minute"] = round_s > 0.0 ? 60.0 * static_cast<double>(delta) / round_s : 0.0;
+    write_best();
+    h["master_work_seconds"] = since(work_start);
+    {
+      std::ofstream out(std::filesystem::path(options_.out_dir) / "history.jsonl", std::ios::app);
+      out << h.dump() << '\n';
+    }
+    write_checkpoint(h);
+
+    // answers: gBest, or stop
+    for (auto& l : swaps_) {
+      if (!l.pending) continue;
+      if (l.session) {
+        if (stopped_) send_to(*l.session, proto::Stop{stop_reason_});
+        else send_to(*l.session, *last_gbest_);
+      }
+      l.last = l.pending;
+      l.pending.reset();
+    }
+    std::string lbests;
+    for (const auto& f : lbest_fitness) lbests += (lbests.empty() ? "" : " ") + (f.is_number() ? fmt::format("{:.6e}", f.get<double>()) : std::string("-"));
+    log_->info("round {} (iteration {}): {} evaluations, lbest [{}], gbest {:.6e} (change {:.3e}), {:.0f} evaluations/min",
+               round_, collecting_, evaluations_, lbests, best_.fitness,
+               std::isfinite(previous) ? previous - best_.fitness : 0.0, h["rate_per_minute"].get<double>());
+  }
+
+  // let the stop messages go out
+  log_->info("run stopped ({}) after round {} (iteration {}): best {:.9e}, {} evaluations, {:.1f} s", stop_reason_,
+             round_, last_iteration_, best_.fitness, evaluations_, elapsed());
+  for (auto& l : swaps_)
+    if (l.session) l.session->close("stopped", true);
+  const auto flush_start = clock::now();
+  while (since(flush_start) < 2.0) {
+    bool open = false;
+    for (const auto& l : swaps_) open = open || (l.session && l.session->is_open());
+    if (!open) break;
+    run_for(0.05);
+  }
+  return 0;
+}
+
+// ---- files -----------------------------------------------------------------------------------------
+
+void Master::write_best() const {
+  json b;
+  b["objective"] = wire_.objective;
+  b["names"] = wire_.dimension_names;
+  b["position"] = best_.position;
+  b["round"] = best_round_;
+  b["iteration"] = best_iteration_;
+  b["evaluations"] = evaluations_;
+  b["seed"] = wire_.seed;
+  if (walk_) {
+    b["fitness"] = fitness_json(-best_.fitness);
+    b["minimised"] = fitness_json(best_.fitness);
+    try {
+      b["gait"] = gait_json_at(wire_, best_.position);
+    } catch (const std::exception& e) {
+      log_->warn("best.json: the best position is not a valid gait: {}", e.what());
+    }
+  } else {
+    b["fitness"] = fitness_json(best_.fitness);
+  }
+  write_atomically(std::filesystem::path(options_.out_dir) / "best.json", b.dump(2) + "\n");
+}
+
+void Master::write_checkpoint(const json& history_line) const {
+  json c;
+  c["version"] = 1;
+  c["params"] = json::parse(proto::to_json(proto::ClusterMessage{proto::kClusterProtocolVersion, "checkpoint", wire_}));
+  c["walk"] = walk_;
+  c["round"] = round_;
+  c["iteration"] = last_iteration_;
+  c["gbest"] = {{"round", last_gbest_->round}, {"position", last_gbest_->position}, {"fitness", fitness_json(last_gbest_->fitness)}};
+  c["best"] = {{"position", best_.position}, {"fitness", fitness_json(best_.fitness)}, {"round", best_round_},
+               {"iteration", best_iteration_}};
+  json evals = json::array();
+  for (const auto& l : swaps_) evals.push_back(l.evaluations);
+  c["evaluations"] = evals;
+  c["seconds"] = elapsed();
+  c["stopped"] = stopped_;
+  c["stop_reason"] = stop_reason_;
+  c["history_line"] = history_line;
+  write_atomically(std::filesystem::path(options_.out_dir) / "checkpoint.json", c.dump() + "\n");
+}
+
+void Master::load_checkpoint() {
+  const auto dir = std::filesystem::path(options_.out_dir);
+  std::ifstream in(dir / "checkpoint.json");
+  if (!in) throw std::runtime_error("--resume: no checkpoint.json in " + options_.out_dir);
+  const json c = json::parse(in, nullptr, false);
+  if (c.is_discarded() || !c.is_object() || c.value("version", 0) != 1)
+    throw std::runtime_error("--resume: " + (dir / "checkpoint.json").string() + " is not a checkpoint");
+  auto params = proto::parse_cluster_message(c["params"].dump());
+  if (!params || !std::holds_alternative<proto::Params>(params.value().body))
+    throw std::runtime_error("--resume: the checkpoint's params do not parse");
+  wire_ = std::get<proto::Params>(params.value().body);
+  params_ = cluster::to_swarm(wire_);
+  walk_ = c.value("walk", false);
+  round_ = c["round"].get<std::int64_t>();
+  last_iteration_ = c["iteration"].get<std::int64_t>();
+  last_gbest_ = proto::GBest{c["gbest"]["round"].get<int>(), c["gbest"]["position"].get<std::vector<double>>(),
+                             fitness_of(c["gbest"]["fitness"])};
+  best_ = swarm::PoolEntry{c["best"]["position"].get<std::vector<double>>(), fitness_of(c["best"]["fitness"])};
+  best_round_ = c["best"]["round"].get<std::int64_t>();
+  best_iteration_ = c["best"]["iteration"].get<std::int64_t>();
+  seconds_before_ = c["seconds"].get<double>();
+  stopped_ = c.value("stopped", false);
+  stop_reason_ = c.value("stop_reason", std::string());
+  const auto evals = c["evaluations"].get<std::vector<std::int64_t>>();
+  swaps_.resize(static_cast<std::size_t>(params_.swarms));
+  for (std::size_t s = 0; s < swaps_.size() && s < evals.size(); ++s) {
+    swaps_[s].evaluations = evals[s];
+    evaluations_ += evals[s];
+  }
+
+  // the history ends exactly at the checkpoint's round: later or repeated lines go, a missing last one comes back
+  std::vector<std::string> kept;
+  std::set<std::int64_t> seen;
+  {
+    std::ifstream h(dir / "history.jsonl");
+    std::string line;
+    while (std::getline(h, line)) {
+      const json j = json::parse(line, nullptr, false);
+      if (j.is_discarded() || !j.is_object() || !j.contains("round")) continue;
+      const auto r = j["round"].get<std::int64_t>();
+      if (r > round_ || seen.count(r)) continue;
+      seen.insert(r);
+      kept.push_back(line);
+    }
+  }
+  if (!seen.count(round_)) kept.push_back(c["history_line"].dump());
+  std::string text;
+  for (const auto& l : kept) text += l + "\n";
+  write_atomically(dir / "history.jsonl", text);
+  log_->info("resuming {} at round {} (after iteration {}), best {:.9e}", options_.out_dir, round_ + 1, last_iteration_,
+             best_.fitness);
+}
+
+}  // namespace gs::master

@@ -1,0 +1,123 @@
+// The distributed master of PCLPSO (gait paper §3.3, Algorithm 1). It waits for the n swap
+// programs, sends them the run's parameters, and then every report round (every P rounds of the
+// swaps, and their last) collects each swarm's lBest into the ElitePool, picks gBest, empties the
+// pool and sends gBest back, or tells everyone to stop when the criterion holds (iterations,
+// evaluations, target fitness, wall time; see run_config.hpp for when they are checked).
+//
+// Files in the output folder (written after every report round, each atomically by a temporary
+// file and a rename, except the history which is appended):
+//   history.jsonl   one JSON line per report round: round (1, 2, ...), iteration (the swaps'
+//                   round t), evaluations, gbest_fitness, gbest_position, gbest_change,
+//                   lbest_fitness and lbest_position per swarm (null for a swarm that did not
+//                   report), swarms_reporting, seconds (since the start of the run, over
+//                   resumes), round_seconds, rate_per_minute, master_wait_seconds (waiting for
+//                   lBests), master_work_seconds (the exchange and the files), swap_wait_seconds
+//                   and swap_fitness_seconds per swarm (time the swap waited for pbests, and the
+//                   slowest client's objective time summed over the rounds), stop (the reason
+//                   or null); for a walk run also gbest_F = -gbest_fitness.
+//   best.json       the best found so far: objective, names, position, fitness (for a walk the
+//                   walk fitness F = -minimised value, with "minimised" and the full "gait"),
+//                   round, iteration, evaluations.
+//   checkpoint.json everything a resumed master needs (--resume DIR).
+//
+// NOTE (decisions): gBest is the best of the ElitePool, or the best ever found when that is
+// better (a swarm lost with the best takes nothing with it; in a run without failures the two
+// are the same, so the run stays bit identical to the in-process runner). A swap that has not
+// reported within swap_s is logged as lost and not waited for again until it reports; the
+// master goes on with the others. An lBest of the round the master already closed (a swap that
+// missed the answer because the master died) is answered with that round's gBest again. On
+// --resume the master reads checkpoint.json, repairs history.jsonl to end exactly at the
+// checkpoint's round (no round lost, none twice) and continues with the next one.
+#pragma once
+
+#include "common/net/framed_session.hpp"
+#include "common/swarm/params.hpp"
+#include "common/swarm/particle.hpp"
+#include "master/run_config.hpp"
+#include "proto/cluster_messages.hpp"
+
+#include <map>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <spdlog/logger.h>
+#include <string>
+#include <vector>
+
+namespace gs::master {
+
+/// What the distributed master is told on its command line.
+struct MasterOptions {
+  std::string listen_host = "127.0.0.1";  ///< loopback by default
+  unsigned short listen_port = 0;         ///< 0: any free port (see port())
+  std::string out_dir;                    ///< where history.jsonl, best.json, checkpoint.json go
+  std::string token;                      ///< the run token, non-empty
+  std::optional<RunConfig> config;        ///< the run (unset with resume: from the checkpoint)
+  bool resume = false;                    ///< continue the run of out_dir/checkpoint.json
+  std::string port_file;                  ///< when set, the bound port is written there
+};
+
+/// The distributed master. Construct, then run().
+class Master {
+ public:
+  /// Reads the checkpoint when resuming, creates the output folder, binds the listener and
+  /// writes the port file. Throws std::runtime_error or std::invalid_argument naming what failed.
+  explicit Master(MasterOptions options);
+  ~Master();
+
+  /// Runs the run to its end and returns 0 (2 when every swap was lost).
+  int run();
+
+  /// The port the listener is bound to.
+  [[nodiscard]] unsigned short port() const { return port_; }
+
+ private:
+  struct SwapLink {
+    std::shared_ptr<net::FramedSession> session;
+    std::optional<proto::LBest> pending;
+    std::optional<proto::LBest> last;  // the last lBest it reported
+    std::int64_t evaluations = 0;
+    bool lost = false;
+  };
+
+  void accept_next();
+  void on_frame(const std::shared_ptr<net::FramedSession>& s, std::string_view payload);
+  void on_close(net::FramedSession* s, const std::string& reason);
+  void refuse(const std::shared_ptr<net::FramedSession>& s, const std::string& reason);
+  void send_to(net::FramedSession& s, proto::ClusterBody body);
+  void run_for(double seconds);
+  [[nodiscard]] std::int64_t next_report(std::int64_t after) const;
+  [[nodiscard]] double elapsed() const;
+  void load_checkpoint();
+  void write_checkpoint(const nlohmann::json& history_line) const;
+  void write_best() const;
+
+  MasterOptions options_;
+  std::shared_ptr<spdlog::logger> log_;
+  net::asio::io_context io_;
+  net::tcp::acceptor acceptor_;
+  net::asio::signal_set signals_;
+  unsigned short port_ = 0;
+  bool interrupted_ = false;
+  proto::Params wire_;
+  swarm::Params params_;
+  bool walk_ = false;
+  std::vector<SwapLink> swaps_;
+  std::map<net::FramedSession*, int> sessions_;  // -1 until the peer said hello
+  std::map<net::FramedSession*, std::shared_ptr<net::FramedSession>> owners_;
+  bool params_out_ = false;  // whether params go out at once on a hello
+  std::int64_t collecting_ = -1;      // the swaps' round being collected
+  std::int64_t last_iteration_ = -1;  // the last closed report round's iteration
+  std::int64_t round_ = 0;            // report rounds closed
+  std::optional<proto::GBest> last_gbest_;
+  swarm::PoolEntry best_;
+  std::int64_t best_round_ = 0;
+  std::int64_t best_iteration_ = 0;
+  std::int64_t evaluations_ = 0;
+  double seconds_before_ = 0.0;  // run time before a resume
+  std::chrono::steady_clock::time_point start_;
+  bool stopped_ = false;
+  std::string stop_reason_;
+};
+
+}  // namespace gs::master

@@ -1,0 +1,166 @@
+#include "master/run_config.hpp"
+
+#include "agent/walk/gait_params.hpp"
+#include "common/cluster/wire.hpp"
+#include "common/swarm/benchmarks.hpp"
+
+#include <algorithm>
+#include <filesystem>
+#include <fstream>
+#include <set>
+#include <stdexcept>
+
+namespace gs::master {
+
+using nlohmann::json;
+
+namespace {
+
+[[noreturn]] void bad(const std::string& key, const std::string& what) {
+  throw std::invalid_argument("run config: " + key + ": " + what);
+}
+
+template <class T>
+std::optional<T> get(const json& j, const std::string& key) {
+  if (!j.is_object() || !j.contains(key) || j[key].is_null()) return std::nullopt;
+  try {
+    return j[key].get<T>();
+  } catch (const json::exception&) {
+    bad(key, "wrong type (" + j[key].dump() + ")");
+  }
+}
+
+json read_json_file(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw std::invalid_argument("cannot read " + path);
+  json j = json::parse(in, nullptr, false);
+  if (j.is_discarded()) throw std::invalid_argument(path + " is not valid JSON");
+  return j;
+}
+
+// a gait given as a path becomes the gait object it holds (or its "gait" object)
+json resolve_gait(const json& gait, const std::string& config_dir) {
+  if (!gait.is_string()) return gait;
+  const std::string name = gait.get<std::string>();
+  const auto presets = walk::gait_preset_names();
+  if (std::find(presets.begin(), presets.end(), name) != presets.end()) return gait;
+  std::string path = name;
+  if (!std::filesystem::exists(path) && std::filesystem::exists(std::filesystem::path(config_dir) / name))
+    path = (std::filesystem::path(config_dir) / name).string();
+  json j = read_json_file(path);
+  if (j.is_object() && j.contains("gait") && j["gait"].is_object()) j = j["gait"];
+  try {
+    return walk::to_json(walk::gait_from_json(j));
+  } catch (const std::exception& e) {
+    bad("objective_config.gait", path + ": " + e.what());
+  }
+}
+
+walk::GaitParams base_gait(const json& gait) {
+  if (gait.is_string()) return walk::gait_preset(gait.get<std::string>());
+  if (gait.is_object()) return walk::gait_from_json(gait);
+  return walk::GaitParams{};
+}
+
+}  // namespace
+
+bool is_walk_objective(const std::string& objective) { return objective.rfind("walk", 0) == 0; }
+
+json read_config_file(const std::string& path) { return read_json_file(path); }
+
+RunConfig make_run_config(const json& file, const ConfigOverrides& o, const std::string& config_dir) {
+  const json f = file.is_null() ? json::object() : file;
+  if (!f.is_object()) bad("(top)", "expected a JSON object");
+  static const std::set<std::string> known = {
+      "swarms", "particles", "migration_period", "iterations", "seed", "algorithm", "variant", "c1", "c2", "w0", "w1",
+      "refresh_gap", "vmax_fraction", "adopt_migrant", "objective", "dim", "rotation_seed", "parameters",
+      "objective_config", "stop", "timeouts", "comment"};
+  for (const auto& [key, value] : f.items())
+    if (!known.count(key)) bad(key, "unknown key");
+
+  // the algorithm's defaults, the variant, then every key, then the flags
+  const auto algorithm = swarm::parse_algorithm(get<std::string>(f, "algorithm").value_or("clpso"));
+  swarm::Params p = swarm::with_variant(swarm::default_params(algorithm),
+                                        swarm::parse_variant(get<std::string>(f, "variant").value_or("paper")));
+  p.swarms = o.swarms.value_or(get<int>(f, "swarms").value_or(p.swarms));
+  p.particles = o.particles.value_or(get<int>(f, "particles").value_or(p.particles));
+  p.migration_period = o.migration_period.value_or(get<int>(f, "migration_period").value_or(p.migration_period));
+  p.max_iterations = o.iterations.value_or(get<std::int64_t>(f, "iterations").value_or(30));
+  p.seed = o.seed.value_or(get<std::uint64_t>(f, "seed").value_or(p.seed));
+  p.c1 = get<double>(f, "c1").value_or(p.c1);
+  p.c2 = get<double>(f, "c2").value_or(p.c2);
+  p.w0 = get<double>(f, "w0").value_or(p.w0);
+  p.w1 = get<double>(f, "w1").value_or(p.w1);
+  p.refresh_gap = get<int>(f, "refresh_gap").value_or(p.refresh_gap);
+  p.vmax_fraction = get<double>(f, "vmax_fraction").value_or(p.vmax_fraction);
+  p.adopt_migrant = get<bool>(f, "adopt_migrant").value_or(p.adopt_migrant);
+  const json stop = f.value("stop", json::object());
+  const json timeouts = f.value("timeouts", json::object());
+  if (!stop.is_object()) bad("stop", "expected an object");
+  if (!timeouts.is_object()) bad("timeouts", "expected an object");
+  p.max_evaluations = get<std::int64_t>(stop, "max_evaluations").value_or(0);
+  if (auto t = get<double>(stop, "target_fitness")) p.target_fitness = *t;
+
+  // the objective: a benchmark's ranges, or the walk's chosen gait parameters
+  RunConfig rc;
+  const std::string objective = o.objective.value_or(get<std::string>(f, "objective").value_or("rastrigin"));
+  json objective_config = f.value("objective_config", json::object());
+  if (!objective_config.is_object()) bad("objective_config", "expected an object");
+  rc.walk = is_walk_objective(objective);
+  if (rc.walk) {
+    const json params = f.value("parameters", json::array());
+    if (!params.is_array() || params.empty()) bad("parameters", "a walk objective needs a non-empty list of gait parameters");
+    p.lower.clear();
+    p.upper.clear();
+    p.names.clear();
+    for (std::size_t i = 0; i < params.size(); ++i) {
+      const std::string key = "parameters[" + std::to_string(i) + "]";
+      const json& e = params[i];
+      const auto name = get<std::string>(e, "name");
+      if (!name) bad(key + ".name", "missing");
+      walk::Bounds b;
+      try {
+        b = walk::GaitParams::bounds(*name);
+      } catch (const std::exception& ex) {
+        bad(key + ".name", ex.what());
+      }
+      p.names.push_back(*name);
+      p.lower.push_back(get<double>(e, "lower").value_or(b.min));
+      p.upper.push_back(get<double>(e, "upper").value_or(b.max));
+    }
+    if (objective_config.contains("gait"))
+      objective_config["gait"] = resolve_gait(objective_config["gait"], config_dir);
+    try {
+      (void)base_gait(objective_config.value("gait", json("default")));
+    } catch (const std::exception& e) {
+      bad("objective_config.gait", e.what());
+    }
+  } else {
+    const int dim = o.dim.value_or(get<int>(f, "dim").value_or(30));
+    const auto rotation = get<std::uint64_t>(f, "rotation_seed").value_or(2006);
+    swarm::apply_ranges(p, swarm::make_benchmark(objective, dim, rotation));
+    objective_config["rotation_seed"] = rotation;
+  }
+  swarm::validate(p);
+
+  // the wire form, with the stop's wall budget and the timeouts
+  rc.wire = cluster::to_wire(p, objective, objective_config.dump(), get<double>(stop, "wall_seconds"));
+  rc.wire.client_timeout_s = get<double>(timeouts, "client_s").value_or(120.0);
+  rc.wire.swap_timeout_s = get<double>(timeouts, "swap_s").value_or(300.0);
+  rc.wire.master_timeout_s = get<double>(timeouts, "master_s").value_or(600.0);
+  if (auto e = proto::validate(proto::ClusterMessage{proto::kClusterProtocolVersion, "x", rc.wire}))
+    bad(e->field, e->reason);
+  rc.params = cluster::to_swarm(rc.wire);
+  return rc;
+}
+
+json gait_json_at(const proto::Params& wire, const std::vector<double>& position) {
+  const json config = json::parse(wire.objective_config);
+  const walk::GaitParams base = base_gait(config.value("gait", json("default")));
+  json values = json::object();
+  for (std::size_t d = 0; d < position.size() && d < wire.dimension_names.size(); ++d)
+    values[wire.dimension_names[d]] = position[d];
+  return walk::to_json(walk::gait_from_json(values, base));
+}
+
+}  // namespace gs::master

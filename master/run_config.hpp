@@ -1,0 +1,75 @@
+// The run config of a distributed PCLPSO run (run.json), read once by the master and turned into
+// the parameters every swap and client gets. Example files: configs/rastrigin.json and
+// configs/walk_forward.json. Every key is optional (flags of gaitswarm-master override the file):
+//
+//   {"swarms": 2, "particles": 4, "migration_period": 5, "iterations": 30, "seed": 1,
+//    "algorithm": "clpso" | "pso", "variant": "paper" | "code",
+//    "c1": 1.49445, "c2": 0.0, "w0": 0.9, "w1": 0.4, "refresh_gap": 7, "vmax_fraction": 0.2,
+//    "adopt_migrant": true,
+//    "objective": "walk_forward" | "rastrigin" | any name of gs::swarm::benchmark_names(),
+//    "dim": 30, "rotation_seed": 2006                        (benchmarks only),
+//    "parameters": [{"name": "Ds", "lower": 0.04, "upper": 0.12}, ...]
+//                  (walk objectives only: names of gs::walk::GaitParams; lower and upper default
+//                   to GaitParams::bounds(name)),
+//    "objective_config": {"gait": "default" | "runs/prev/best.json" | {gait json}, "trial": {...}},
+//    "stop": {"target_fitness": null, "wall_seconds": null, "max_evaluations": 0},
+//    "timeouts": {"client_s": 120, "swap_s": 300, "master_s": 600}}
+//
+// Defaults: the algorithm's (default_params), then the variant's settings (with_variant, default
+// "paper"), then each key. A walk objective is any name starting with "walk".
+// NOTE: "gait" given as a path that is not a preset name (a previous run's best.json, whose
+// "gait" object is taken, or a plain gait file) is read by the master and sent inline, so the
+// clients need no files; that is how the layered learning of §4.3 chains runs. A relative path
+// is tried as given, then relative to the config file's folder.
+// NOTE: the stop criterion is checked by the master at report rounds (every P rounds and the
+// last one): max_iterations stops at exactly the runner's last round; a target or an evaluation
+// budget may stop up to P - 1 rounds later than the in-process runner would.
+#pragma once
+
+#include "common/swarm/params.hpp"
+#include "proto/cluster_messages.hpp"
+
+#include <cstdint>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <string>
+
+namespace gs::master {
+
+/// The command-line values that override the file (unset: keep the file's or the default).
+struct ConfigOverrides {
+  std::optional<int> swarms;
+  std::optional<int> particles;
+  std::optional<int> migration_period;
+  std::optional<std::int64_t> iterations;
+  std::optional<std::string> objective;
+  std::optional<int> dim;
+  std::optional<std::uint64_t> seed;
+};
+
+/// A validated run.
+struct RunConfig {
+  proto::Params wire;     ///< what the swaps and clients get (the resolved objective_config included)
+  swarm::Params params;   ///< the swarm core's view of the same (cluster::to_swarm(wire))
+  bool walk = false;      ///< whether the objective is a walk (fitness reported as F = -value)
+};
+
+/// Whether `objective` names a walk objective (starts with "walk").
+[[nodiscard]] bool is_walk_objective(const std::string& objective);
+
+/// Builds the run from the parsed file (null: no file), the overrides and the folder of the
+/// file (to resolve a relative gait path). Throws std::invalid_argument naming the key and the
+/// value for an unknown key, a value of the wrong type or out of range, or a gait file that
+/// cannot be read.
+[[nodiscard]] RunConfig make_run_config(const nlohmann::json& file, const ConfigOverrides& overrides,
+                                        const std::string& config_dir = ".");
+
+/// Reads and parses a run.json. Throws std::invalid_argument naming the file.
+[[nodiscard]] nlohmann::json read_config_file(const std::string& path);
+
+/// The gait JSON (gs::walk::to_json) of a walk run's position: the run's base gait
+/// (objective_config "gait") with the optimized values set. Throws std::invalid_argument when
+/// the values do not form a valid gait.
+[[nodiscard]] nlohmann::json gait_json_at(const proto::Params& wire, const std::vector<double>& position);
+
+}  // namespace gs::master

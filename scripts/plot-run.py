@@ -1,0 +1,67 @@
+#!/usr/bin/python3
+"""Draws the convergence plot of a gaitswarm run (the gait paper's Fig. 4) from DIR/history.jsonl.
+
+usage: scripts/plot-run.py DIR [--out FILE.png] [--log]
+
+One line per swarm (its lBest at each report round) and the gBest, against the number of
+evaluations. For a walk run (history lines with gbest_F) the walk fitness F = -minimised value
+is drawn (higher is better); for a benchmark the minimised value (with --log on a log scale).
+Writes DIR/convergence.png unless --out says otherwise. Uses Debian's matplotlib (/usr/bin/python3).
+"""
+import argparse
+import json
+import os
+import sys
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("dir", help="the run's output folder (with history.jsonl)")
+    ap.add_argument("--out", help="the PNG to write (default DIR/convergence.png)")
+    ap.add_argument("--log", action="store_true", help="log scale for the fitness (benchmarks)")
+    args = ap.parse_args()
+
+    path = os.path.join(args.dir, "history.jsonl")
+    try:
+        with open(path) as f:
+            rows = [json.loads(line) for line in f if line.strip()]
+    except OSError as e:
+        sys.exit(f"plot-run: cannot read {path}: {e}")
+    if not rows:
+        sys.exit(f"plot-run: {path} has no rounds")
+
+    walk = "gbest_F" in rows[0]
+    sign = -1.0 if walk else 1.0
+    evals = [r["evaluations"] for r in rows]
+    n = len(rows[0]["lbest_fitness"])
+    fig, ax = plt.subplots(figsize=(7, 4.5))
+    for s in range(n):
+        xs, ys = [], []
+        for r in rows:
+            v = r["lbest_fitness"][s]
+            if v is not None:
+                xs.append(r["evaluations"])
+                ys.append(sign * v)
+        ax.plot(xs, ys, lw=1, alpha=0.7, label=f"swarm {s} lBest")
+    ax.plot(evals, [sign * r["gbest_fitness"] for r in rows], "k-", lw=2, label="gBest")
+    ax.set_xlabel("evaluations")
+    ax.set_ylabel("walk fitness F" if walk else "fitness (minimised)")
+    if args.log and not walk:
+        ax.set_yscale("log")
+    ax.set_title(f"{os.path.basename(os.path.normpath(args.dir))}: {rows[-1]['round']} rounds, "
+                 f"{rows[-1]['evaluations']} evaluations, {rows[-1]['seconds']:.0f} s")
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=8)
+    fig.tight_layout()
+    out = args.out or os.path.join(args.dir, "convergence.png")
+    fig.savefig(out, dpi=120)
+    print(out)
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,116 @@
+#!/usr/bin/env bash
+# The main job: a small local PCLPSO optimisation of the forward walk. Installs what is missing,
+# builds, starts one gaitswarm-sim (sync mode, robot collisions off, ground truth on), one master,
+# 2 swaps and 2 x 4 particle clients on loopback, shows the master's progress, and ends by saying
+# where the logs, the best gait and the convergence plot are.
+#
+#   scripts/run.sh [--config FILE] [--iterations N] [--out DIR] [--swarms N --particles K]
+#
+#   --config FILE     run config (default configs/walk_forward.json)
+#   --iterations N    override the config's iterations
+#   --swarms N        number of swarms (one swap each; default from the config)
+#   --particles K     particles (clients) per swarm (default from the config)
+#   --out DIR         output folder (default runs/walk-YYYYmmdd-HHMMSS)
+#   BUILD_DIR=...     where to build (default build/)
+# Ctrl-C stops every process it started; the run can be continued with
+#   gaitswarm-master --resume DIR ... (see README.md).
+set -euo pipefail
+cd "$(dirname "$0")/.."
+
+config=configs/walk_forward.json
+out=""
+overrides=()
+swarms="" particles=""
+while [[ $# -gt 0 ]]; do
+  case "$1" in
+    --config) config=$2; shift 2 ;;
+    --iterations) overrides+=(--iterations "$2"); shift 2 ;;
+    --swarms) swarms=$2; overrides+=(--swarms "$2"); shift 2 ;;
+    --particles) particles=$2; overrides+=(--particles "$2"); shift 2 ;;
+    --out) out=$2; shift 2 ;;
+    -h|--help) sed -n '2,17p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
+    *) echo "run.sh: unknown option '$1' (see --help)" >&2; exit 2 ;;
+  esac
+done
+[[ -f $config ]] || { echo "run.sh: no config file '$config'" >&2; exit 2; }
+read_key() { /usr/bin/python3 -c "import json,sys; print(json.load(open(sys.argv[1]))[sys.argv[2]])" "$config" "$1"; }
+
+# ---- build ---------------------------------------------------------------------------------
+scripts/setup-deps.sh
+build=${BUILD_DIR:-build}
+echo "run.sh: building in $build/ (first time: a few minutes)"
+cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=Release >/dev/null
+cmake --build "$build" -j "$(nproc)" --target gaitswarm-sim gaitswarm-master gaitswarm-swap gaitswarm-agent >/dev/null
+bin=$build
+
+swarms=${swarms:-$(read_key swarms)}
+particles=${particles:-$(read_key particles)}
+out=${out:-runs/walk-$(date +%Y%m%d-%H%M%S)}
+mkdir -p "$out/logs"
+export GAITSWARM_TOKEN=${GAITSWARM_TOKEN:-$(head -c 16 /dev/urandom | od -An -tx1 | tr -d ' \n')}
+
+# ---- processes -----------------------------------------------------------------------------
+pids=()
+cleanup() {
+  trap - INT TERM EXIT
+  for p in "${pids[@]}"; do kill "$p" 2>/dev/null || true; done
+  wait 2>/dev/null || true
+}
+trap 'echo; echo "run.sh: stopping"; cleanup; exit 130' INT TERM
+trap cleanup EXIT
+
+# waits for a port file and prints its first number
+port_of() {
+  for _ in $(seq 100); do
+    [[ -s $1 ]] && { cut -d' ' -f1 "$1"; return; }
+    sleep 0.1
+  done
+  echo "run.sh: $2 did not start (see $out/logs)" >&2
+  exit 1
+}
+
+"$bin/sim_server/gaitswarm-sim" --sync --no-robot-collisions --sense-mypos --agent-port 0 --monitor-port 0 \
+  --sync-timeout-ms 10000 --port-file "$out/logs/sim.port" --log-level warn >"$out/logs/sim.log" 2>&1 &
+pids+=($!)
+sim_port=$(port_of "$out/logs/sim.port" gaitswarm-sim)
+monitor_port=$(cut -d' ' -f2 "$out/logs/sim.port")
+
+"$bin/master/gaitswarm-master" --listen 127.0.0.1:0 --config "$config" "${overrides[@]}" --out "$out" \
+  --port-file "$out/logs/master.port" >"$out/logs/master.log" 2>&1 &
+master_pid=$!
+pids+=($master_pid)
+master_port=$(port_of "$out/logs/master.port" gaitswarm-master)
+
+for ((s = 0; s < swarms; ++s)); do
+  "$bin/swap/gaitswarm-swap" --master 127.0.0.1:"$master_port" --listen 127.0.0.1:0 --swarm "$s" \
+    --port-file "$out/logs/swap$s.port" >"$out/logs/swap$s.log" 2>&1 &
+  pids+=($!)
+done
+for ((s = 0; s < swarms; ++s)); do
+  swap_port=$(port_of "$out/logs/swap$s.port" "gaitswarm-swap $s")
+  for ((c = 0; c < particles; ++c)); do
+    "$bin/agent/gaitswarm-agent" client --swap 127.0.0.1:"$swap_port" --client "$c" \
+      --sim 127.0.0.1:"$sim_port" --monitor-port "$monitor_port" >"$out/logs/client-$s-$c.log" 2>&1 &
+    pids+=($!)
+  done
+done
+echo "run.sh: $swarms swarms x $particles particles on one gaitswarm-sim (127.0.0.1:$sim_port); output in $out"
+
+# ---- progress: the master's round lines, until it stops ----------------------------------
+tail -n +1 -f "$out/logs/master.log" --pid "$master_pid" | grep --line-buffered -E "round|stop|error|warn" || true
+wait "$master_pid" && status=0 || status=$?
+cleanup
+
+# ---- what came out --------------------------------------------------------------------------
+echo
+if [[ $status -ne 0 || ! -f $out/best.json ]]; then
+  echo "run.sh: the master ended with status $status; see $out/logs/master.log" >&2
+  exit 1
+fi
+/usr/bin/python3 scripts/plot-run.py "$out" >/dev/null 2>&1 || echo "run.sh: the plot failed (python3-matplotlib?)"
+echo "run.sh: done."
+echo "  logs:        $out/logs/ (master.log, swap*.log, client-*.log, sim.log)"
+echo "  history:     $out/history.jsonl"
+echo "  best gait:   $out/best.json"
+ls "$out"/*.png >/dev/null 2>&1 && echo "  plot:        $(ls "$out"/*.png | head -n1)"
+echo "  replay it:   $bin/agent/gaitswarm-agent trial --gait $out/best.json   (against a running gaitswarm-sim --sync --sense-mypos)"

@@ -1,0 +1,375 @@
+#include "swap/swap.hpp"
+
+#include "common/cluster/wire.hpp"
+#include "common/log.hpp"
+#include "common/net/blocking_client.hpp"
+#include "common/swarm/exchange.hpp"
+
+#include <chrono>
+#include <csignal>
+#include <cstdio>
+#include <fstream>
+#include <stdexcept>
+#include <thread>
+
+namespace gs::swap {
+
+namespace {
+
+using clock = std::chrono::steady_clock;
+
+double since(clock::time_point start) { return std::chrono::duration<double>(clock::now() - start).count(); }
+
+// writes `text` to `path` through a temporary file and a rename
+void write_atomically(const std::string& path, const std::string& text) {
+  const std::string tmp = path + ".tmp";
+  {
+    std::ofstream out(tmp, std::ios::trunc);
+    out << text;
+    if (!out) throw std::runtime_error("cannot write " + tmp);
+  }
+  if (std::rename(tmp.c_str(), path.c_str()) != 0) throw std::runtime_error("cannot rename " + tmp + " to " + path);
+}
+
+}  // namespace
+
+Swap::Swap(SwapOptions options)
+    : options_(std::move(options)),
+      log_(gs::log::get("swap")),
+      acceptor_(net::listen_on(io_, options_.listen_host, options_.listen_port)),
+      signals_(io_, SIGINT, SIGTERM) {
+  port_ = acceptor_.local_endpoint().port();
+  if (!options_.port_file.empty()) write_atomically(options_.port_file, std::to_string(port_) + "\n");
+  signals_.async_wait([this](const boost::system::error_code& ec, int sig) {
+    if (ec) return;
+    log_->warn("swarm {}: signal {}, stopping", options_.swarm_id, sig);
+    interrupted_ = true;
+  });
+}
+
+Swap::~Swap() = default;
+
+// ---- sessions -----------------------------------------------------------------------------------
+
+void Swap::accept_next() {
+  acceptor_.async_accept([this](const boost::system::error_code& ec, net::tcp::socket socket) {
+    if (ec) {
+      if (ec != net::asio::error::operation_aborted) log_->warn("swarm {}: accept: {}", options_.swarm_id, ec.message());
+      return;
+    }
+    auto s = std::make_shared<net::FramedSession>(std::move(socket), net::SessionLimits{});
+    sessions_[s.get()] = -1;
+    owners_[s.get()] = s;
+    std::weak_ptr<net::FramedSession> weak = s;
+    s->on_frame([this, weak](std::string_view payload) {
+      if (auto locked = weak.lock()) on_frame(locked, payload);
+    });
+    net::FramedSession* raw = s.get();
+    s->on_close([this, raw](const std::string& reason) { on_close(raw, reason); });
+    s->start();
+    accept_next();
+  });
+}
+
+void Swap::send_to(net::FramedSession& s, proto::ClusterBody body) {
+  s.send(proto::to_json(proto::ClusterMessage{proto::kClusterProtocolVersion, options_.token, std::move(body)}));
+}
+
+void Swap::refuse(const std::shared_ptr<net::FramedSession>& s, const std::string& reason) {
+  log_->warn("swarm {}: refused {}: {}", options_.swarm_id, s->peer(), reason);
+  s->close("refused: " + reason);
+}
+
+void Swap::on_close(net::FramedSession* s, const std::string& reason) {
+  const auto it = sessions_.find(s);
+  if (it == sessions_.end()) return;
+  const int index = it->second;
+  if (index >= 0 && slots_[static_cast<std::size_t>(index)].session.get() == s) {
+    slots_[static_cast<std::size_t>(index)].session.reset();
+    if (!stopped_)
+      log_->warn("swarm {}: client {} left at round {} ({}); its pbest {:.6g} stays in the pool", options_.swarm_id,
+                 index, round_, reason, pool_[static_cast<std::size_t>(index)].fitness);
+  }
+  sessions_.erase(it);
+  // the session object may still be running this handler: release it later
+  auto owner = owners_.extract(s);
+  if (!owner.empty()) net::asio::post(io_, [keep = std::move(owner.mapped())] {});
+}
+
+void Swap::welcome(const std::shared_ptr<net::FramedSession>& s, int index) {
+  proto::Welcome w;
+  w.swarm_id = options_.swarm_id;
+  w.client_id = index;
+  w.params = *wire_;
+  w.iteration = static_cast<int>(round_);
+  if (round_ > 0) {
+    w.pbest = cluster::to_wire(pool_[static_cast<std::size_t>(index)]);
+    w.pool = cluster::to_wire(sent_pool_);
+  }
+  send_to(*s, std::move(w));
+}
+
+void Swap::on_frame(const std::shared_ptr<net::FramedSession>& s, std::string_view payload) {
+  const auto it = sessions_.find(s.get());
+  if (it == sessions_.end()) return;
+  // the message, its token
+  auto parsed = proto::parse_cluster_message(payload, static_cast<std::size_t>(params_.dimension()));
+  if (!parsed) return refuse(s, "malformed message: " + parsed.error().message());
+  const proto::ClusterMessage& m = parsed.value();
+  if (m.token != options_.token) return refuse(s, "wrong token");
+
+  // first message: a client's hello
+  if (it->second < 0) {
+    const auto* hello = std::get_if<proto::Hello>(&m.body);
+    if (hello == nullptr) return refuse(s, "expected hello, got " + std::string(proto::cluster_type(m.body)));
+    if (hello->role != proto::Role::client) return refuse(s, "only clients connect to a swap");
+    if (stopped_) {
+      send_to(*s, proto::Stop{stop_reason_});
+      s->close("stopped", true);
+      return;
+    }
+    int index = hello->client_id;
+    if (index < 0) {
+      for (std::size_t j = 0; j < slots_.size() && index < 0; ++j)
+        if (!slots_[j].session) index = static_cast<int>(j);
+      if (index < 0) return refuse(s, "no free client index (all " + std::to_string(slots_.size()) + " connected)");
+    }
+    if (index >= static_cast<int>(slots_.size()))
+      return refuse(s, "client index " + std::to_string(index) + " is not below k = " + std::to_string(slots_.size()));
+    auto& slot = slots_[static_cast<std::size_t>(index)];
+    if (slot.session) return refuse(s, "client index " + std::to_string(index) + " is already connected");
+    slot.session = s;
+    slot.lagging = false;
+    it->second = index;
+    welcome(s, index);
+    log_->info("swarm {}: client {} joined from {} at round {}", options_.swarm_id, index, s->peer(), round_);
+    return;
+  }
+
+  // then only its own pbests
+  const int index = it->second;
+  const auto* pb = std::get_if<proto::PBest>(&m.body);
+  if (pb == nullptr) return refuse(s, "expected pbest, got " + std::string(proto::cluster_type(m.body)));
+  if (pb->client_id != index)
+    return refuse(s, "pbest of client " + std::to_string(pb->client_id) + " on the link of client " + std::to_string(index));
+  if (pb->iteration > round_)
+    return refuse(s, "pbest of round " + std::to_string(pb->iteration) + " while gathering round " + std::to_string(round_));
+  auto& slot = slots_[static_cast<std::size_t>(index)];
+  auto& held = pool_[static_cast<std::size_t>(index)];
+  if (pb->evaluated) ++evaluations_;
+  if (pb->iteration == round_) {
+    held = swarm::PoolEntry{pb->position, pb->fitness};
+    slot.delivered = round_;
+    slot.lagging = false;
+    round_fitness_s_ = std::max(round_fitness_s_, pb->seconds);
+  } else if (pb->fitness < held.fitness) {
+    // a late pbest: kept when it is better, so nothing found is lost
+    held = swarm::PoolEntry{pb->position, pb->fitness};
+  }
+}
+
+// ---- the event loop in steps ---------------------------------------------------------------------
+
+void Swap::run_for(double seconds) {
+  if (seconds <= 0.0) return;
+  if (io_.stopped()) io_.restart();
+  io_.run_one_for(std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::duration<double>(seconds)));
+}
+
+void Swap::wait_for_joins() {
+  // round 0 starts when all k clients are there, or after client_s with those that are
+  const auto start = clock::now();
+  for (;;) {
+    int joined = 0;
+    for (const auto& slot : slots_) joined += slot.session ? 1 : 0;
+    if (joined == static_cast<int>(slots_.size()) || interrupted_) return;
+    const double left = wire_->client_timeout_s - since(start);
+    if (left <= 0.0) {
+      log_->warn("swarm {}: {} of {} clients joined within {} s; starting with them", options_.swarm_id, joined,
+                 slots_.size(), wire_->client_timeout_s);
+      return;
+    }
+    run_for(left);
+  }
+}
+
+void Swap::gather() {
+  // until every connected, non-lagging client delivered round t (and at least one did), or client_s
+  const auto start = clock::now();
+  for (;;) {
+    bool all = true;
+    int got = 0;
+    for (const auto& slot : slots_) {
+      if (slot.delivered == round_) ++got;
+      else if (slot.session && !slot.lagging) all = false;
+    }
+    if ((all && got > 0) || interrupted_) break;
+    const double left = wire_->client_timeout_s - since(start);
+    if (left <= 0.0) {
+      for (std::size_t j = 0; j < slots_.size(); ++j) {
+        auto& slot = slots_[j];
+        if (slot.delivered == round_ || slot.lagging) continue;
+        slot.lagging = slot.session != nullptr;
+        log_->warn("swarm {}: client {} {} its pbest of round {} within {} s; going on with the held one {:.6g}",
+                   options_.swarm_id, j, slot.session ? "did not send" : "is gone and did not send", round_,
+                   wire_->client_timeout_s, pool_[j].fitness);
+      }
+      break;
+    }
+    run_for(left);
+  }
+  period_wait_s_ += since(start);
+  period_fitness_s_ += round_fitness_s_;
+  round_fitness_s_ = 0.0;
+}
+
+// ---- the master link --------------------------------------------------------------------------------
+
+void Swap::connect_master(double deadline_s) {
+  const auto start = clock::now();
+  auto backoff = std::chrono::milliseconds(100);
+  for (;;) {
+    try {
+      master_ = std::make_unique<net::BlockingClient>(options_.master_host, options_.master_port, std::chrono::seconds(3));
+      cluster::send(*master_, options_.token, proto::Hello{proto::Role::swap, options_.swarm_id, 0}, std::chrono::seconds(5));
+      const double left = std::max(1.0, deadline_s - since(start));
+      proto::ClusterMessage m = cluster::receive(*master_, options_.token, cluster::seconds(left));
+      if (auto* e = std::get_if<proto::ErrorMessage>(&m.body)) throw std::runtime_error("the master refused swarm " + std::to_string(options_.swarm_id) + ": " + e->reason);
+      if (auto* s = std::get_if<proto::Stop>(&m.body)) {
+        stopped_ = true;
+        stop_reason_ = s->reason;
+        return;
+      }
+      auto* p = std::get_if<proto::Params>(&m.body);
+      if (p == nullptr) throw std::runtime_error("expected params from the master, got " + std::string(proto::cluster_type(m.body)));
+      if (wire_ && !(*p == *wire_)) throw std::runtime_error("the master sent other params than at the start");
+      if (!wire_) wire_ = *p;
+      return;
+    } catch (const net::NetError& e) {
+      master_.reset();
+      if (since(start) > deadline_s)
+        throw std::runtime_error("no master at " + options_.master_host + ":" + std::to_string(options_.master_port) +
+                                 " within " + std::to_string(deadline_s) + " s: " + e.what());
+      log_->debug("swarm {}: master: {}; trying again", options_.swarm_id, e.what());
+      std::this_thread::sleep_for(backoff);
+      backoff = std::min(backoff * 2, std::chrono::milliseconds(2000));
+    }
+  }
+}
+
+proto::ClusterBody Swap::exchange(const proto::LBest& lbest) {
+  // send lBest, wait for gBest or stop; on a lost master reconnect and send it again
+  const auto start = clock::now();
+  for (;;) {
+    try {
+      if (!master_) {
+        connect_master(std::max(1.0, wire_->master_timeout_s - since(start)));
+        if (stopped_) return proto::Stop{stop_reason_};
+      }
+      cluster::send(*master_, options_.token, lbest, std::chrono::seconds(5));
+      for (;;) {
+        const double left = std::max(1.0, wire_->master_timeout_s - since(start));
+        proto::ClusterMessage m = cluster::receive(*master_, options_.token, cluster::seconds(left),
+                                                   static_cast<std::size_t>(params_.dimension()));
+        if (std::holds_alternative<proto::GBest>(m.body) || std::holds_alternative<proto::Stop>(m.body)) return m.body;
+        if (std::holds_alternative<proto::Heartbeat>(m.body)) continue;
+        throw std::runtime_error("expected gbest or stop from the master, got " + std::string(proto::cluster_type(m.body)));
+      }
+    } catch (const net::NetError& e) {
+      master_.reset();
+      if (since(start) > wire_->master_timeout_s)
+        throw std::runtime_error("lost the master for " + std::to_string(wire_->master_timeout_s) + " s: " + e.what());
+      log_->warn("swarm {}: master link lost at round {} ({}); reconnecting", options_.swarm_id, round_, e.what());
+    }
+  }
+}
+
+// ---- the run ---------------------------------------------------------------------------------------
+
+void Swap::finish(const std::string& reason) {
+  stopped_ = true;
+  stop_reason_ = reason;
+  for (auto& slot : slots_)
+    if (slot.session) {
+      send_to(*slot.session, proto::Stop{reason});
+      slot.session->close("stopped", true);
+    }
+  // let the stop messages go out
+  const auto start = clock::now();
+  while (since(start) < 2.0) {
+    bool open = false;
+    for (const auto& slot : slots_) open = open || (slot.session && slot.session->is_open());
+    if (!open) break;
+    run_for(0.05);
+  }
+}
+
+int Swap::run() {
+  accept_next();
+  log_->info("swarm {}: listening on {}:{}", options_.swarm_id, options_.listen_host, port_);
+
+  // the parameters from the master
+  connect_master(options_.master_timeout_s);
+  if (stopped_) {
+    log_->info("swarm {}: the master says the run is over ({})", options_.swarm_id, stop_reason_);
+    return 0;
+  }
+  params_ = cluster::to_swarm(*wire_);
+  if (options_.swarm_id >= params_.swarms)
+    throw std::runtime_error("swarm " + std::to_string(options_.swarm_id) + " is not below n = " + std::to_string(params_.swarms));
+
+  // every slot holds its particle's initial position until a pbest comes
+  slots_.assign(static_cast<std::size_t>(params_.particles), Slot{});
+  pool_.clear();
+  for (int j = 0; j < params_.particles; ++j) {
+    const swarm::Particle p(params_, swarm::ParticleId{options_.swarm_id, j});
+    pool_.push_back(p.pbest());
+  }
+  sent_pool_ = pool_;
+  swarm::Rng swap_stream = swarm::swap_rng(params_.seed, options_.swarm_id);
+  log_->info("swarm {}: params received ({} swarms of {} particles, {} dimensions, objective {}); waiting for clients",
+             options_.swarm_id, params_.swarms, params_.particles, params_.dimension(), wire_->objective);
+  wait_for_joins();
+
+  // rounds
+  for (round_ = 0;; ++round_) {
+    gather();
+    if (interrupted_) {
+      finish("swap interrupted");
+      return 1;
+    }
+    swarm::LocalPool pool = pool_;
+    const std::size_t best = swarm::best_index(pool);
+    int connected = 0;
+    for (const auto& slot : slots_) connected += slot.session ? 1 : 0;
+    const bool report = (round_ + 1) % params_.migration_period == 0 ||
+                        (params_.max_iterations > 0 && round_ >= params_.max_iterations);
+    log_->info("swarm {} round {}: {} evaluations, lbest {:.6e}, {}/{} clients connected", options_.swarm_id, round_,
+               evaluations_, pool[best].fitness, connected, slots_.size());
+    if (report) {
+      // lBest to the master, gBest (or stop) back; inject it on migration rounds
+      proto::LBest lb{options_.swarm_id, static_cast<int>(round_), pool[best].position, pool[best].fitness,
+                      evaluations_,      period_wait_s_,           period_fitness_s_};
+      period_wait_s_ = period_fitness_s_ = 0.0;
+      proto::ClusterBody reply = exchange(lb);
+      if (auto* s = std::get_if<proto::Stop>(&reply)) {
+        log_->info("swarm {}: stop after round {} ({})", options_.swarm_id, round_, s->reason);
+        finish(s->reason);
+        return 0;
+      }
+      const auto& g = std::get<proto::GBest>(reply);
+      if (swarm::is_migration_round(params_, round_ + 1)) {
+        const std::size_t at = swarm::inject_migrant(pool, swarm::PoolEntry{g.position, g.fitness}, swap_stream);
+        log_->debug("swarm {}: gbest {:.6e} replaces entry {}", options_.swarm_id, g.fitness, at);
+      }
+    }
+    // the LocalPool to every client
+    pool_ = pool;
+    sent_pool_ = pool;
+    const proto::LocalPool msg{static_cast<int>(round_ + 1), cluster::to_wire(pool)};
+    for (auto& slot : slots_)
+      if (slot.session) send_to(*slot.session, msg);
+  }
+}
+
+}  // namespace gs::swap

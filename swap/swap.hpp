@@ -1,0 +1,119 @@
+// The swap program of PCLPSO (gait paper §3.3, Algorithm 2): one per swarm. It gets the run's
+// parameters from the master and relays them to its k clients (in their welcome); every round
+// it gathers the k pbests into the LocalPool; every P rounds (and at the last one) it sends
+// lBest to the master and waits for gBest (or stop), and when is_migration_round says so it
+// replaces a LocalPool entry drawn from its swap stream (one swap_rng(seed, swarm) for the whole
+// run) with gBest; then it sends the LocalPool to every client. Rounds follow
+// common/swarm/runner.hpp exactly: round t = 0 is the initial evaluation, d = t + 1.
+//
+// Robustness (NOTE: decisions of this program):
+// - Every wait has a deadline (the run's timeouts). A client that has not delivered its pbest
+//   of round t within client_s is logged and marked lagging: the round goes on with the pbest
+//   held for it, and later rounds do not wait for it until it delivers again. A late pbest (of
+//   an earlier round) is kept when it is better than the held one; its evaluation counts.
+// - A client that disconnects keeps its held pbest in the pool. A client that connects with the
+//   same index (or asks for -1 and gets the lowest free one) is welcomed with the current round,
+//   the pbest held for it and the last LocalPool sent, and rejoins (Particle::rejoin).
+// - A client slot nobody ever filled holds the particle's initial position with fitness +inf,
+//   the same as an unevaluated particle of the in-process runner.
+// - The master link is used only at report rounds. When it fails, the swap reconnects with
+//   backoff for up to master_s, says hello again, takes the params (checked against its own) and
+//   sends its pending lBest again; a resumed master answers it.
+// - A peer with a wrong token, a message that does not parse, or a message of the wrong type for
+//   its state (anything but hello first, anything but its own pbest after) is logged with the
+//   peer and the reason and closed; nothing of the swarm's state changes.
+#pragma once
+
+#include "common/net/framed_session.hpp"
+#include "common/swarm/params.hpp"
+#include "common/swarm/particle.hpp"
+#include "common/swarm/rng.hpp"
+#include "proto/cluster_messages.hpp"
+
+#include <cstdint>
+#include <map>
+#include <memory>
+#include <optional>
+#include <spdlog/logger.h>
+#include <string>
+#include <vector>
+
+namespace gs::net {
+class BlockingClient;
+}
+
+namespace gs::swap {
+
+/// What the swap program is told on its command line.
+struct SwapOptions {
+  std::string master_host = "127.0.0.1";
+  unsigned short master_port = 0;
+  std::string listen_host = "127.0.0.1";  ///< loopback by default
+  unsigned short listen_port = 0;         ///< 0: any free port (see port())
+  int swarm_id = 0;
+  std::string token;                      ///< the run token, non-empty
+  double master_timeout_s = 600.0;        ///< deadline for the first params from the master, s
+  std::string port_file;                  ///< when set, the bound port is written there
+};
+
+/// One swap program. Construct, then run().
+class Swap {
+ public:
+  /// Binds the listening socket (throws std::runtime_error naming the address when it cannot)
+  /// and writes the port file.
+  explicit Swap(SwapOptions options);
+  ~Swap();
+
+  /// Runs the whole swarm: connects to the master, serves the clients round by round, and
+  /// returns 0 when the master says stop. Throws std::runtime_error when the master refuses the
+  /// swap or cannot be reached within its deadline.
+  int run();
+
+  /// The port the listener is bound to.
+  [[nodiscard]] unsigned short port() const { return port_; }
+
+ private:
+  struct Slot {
+    std::shared_ptr<net::FramedSession> session;
+    std::int64_t delivered = -1;  // the last round whose pbest came in
+    bool lagging = false;
+  };
+
+  void accept_next();
+  void on_frame(const std::shared_ptr<net::FramedSession>& s, std::string_view payload);
+  void on_close(net::FramedSession* s, const std::string& reason);
+  void refuse(const std::shared_ptr<net::FramedSession>& s, const std::string& reason);
+  void welcome(const std::shared_ptr<net::FramedSession>& s, int index);
+  void send_to(net::FramedSession& s, proto::ClusterBody body);
+  void wait_for_joins();
+  void gather();
+  proto::ClusterBody exchange(const proto::LBest& lbest);
+  void connect_master(double deadline_s);
+  void finish(const std::string& reason);
+  void run_for(double seconds);
+
+  SwapOptions options_;
+  std::shared_ptr<spdlog::logger> log_;
+  net::asio::io_context io_;
+  net::tcp::acceptor acceptor_;
+  net::asio::signal_set signals_;
+  unsigned short port_ = 0;
+  bool interrupted_ = false;
+  std::unique_ptr<net::BlockingClient> master_;
+  std::optional<proto::Params> wire_;
+  swarm::Params params_;
+  std::vector<Slot> slots_;
+  std::map<net::FramedSession*, int> sessions_;  // -1 until the peer said hello
+  std::map<net::FramedSession*, std::shared_ptr<net::FramedSession>> owners_;
+  swarm::LocalPool pool_;       // the pbests held, being updated in the current round
+  swarm::LocalPool sent_pool_;  // the LocalPool last sent to the clients
+  std::int64_t round_ = 0;
+  std::int64_t evaluations_ = 0;
+  double round_fitness_s_ = 0.0;  // the slowest client's objective time this round
+  double period_wait_s_ = 0.0;
+  double period_fitness_s_ = 0.0;
+  bool stopped_ = false;
+  std::string stop_reason_;
+};
+
+}  // namespace gs::swap

@@ -1,0 +1,253 @@
+// Helpers of the cluster's process tests: spawn the real executables with their output in a
+// log file, read the port a process bound, wait for or kill a process, read files.
+#pragma once
+
+#include <chrono>
+#include <csignal>
+#include <cstdlib>
+#include <fcntl.h>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+#include <sys/types.h>
+#include <sys/wait.h>
+#include <thread>
+#include <unistd.h>
+#include <vector>
+
+namespace gs::test {
+
+/// One child process whose stdout and stderr go to `log`.
+struct Process {
+  pid_t pid = -1;
+  std::string log;
+};
+
+/// Starts `args[0]` with `args` (stdout and stderr appended to `log`). Throws on failure.
+inline Process spawn(const std::vector<std::string>& args, const std::string& log) {
+  const pid_t pid = ::fork();
+  if (pid < 0) throw std::runtime_error("fork failed");
+  if (pid == 0) {
+    const int fd = ::open(log.c_str(), O_WRONLY | O_CREAT | O_APPEND, 0644);
+    if (fd >= 0) {
+      ::dup2(fd, 1);
+      ::dup2(fd, 2);
+    }
+    std::vector<char*> argv;
+    for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+    argv.push_back(nullptr);
+    ::execv(argv[0], argv.data());
+    ::_exit(127);
+  }
+  return Process{pid, log};
+}
+
+/// Waits up to `seconds` for `p` to exit and returns its exit code; kills it and returns -1 on
+/// timeout (-2 when it died of a signal, -3 when it was not running).
+inline int wait_exit(Process& p, double seconds) {
+  if (p.pid <= 0) return -3;
+  const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(seconds);
+  for (;;) {
+    int status = 0;
+    const pid_t r = ::waitpid(p.pid, &status, WNOHANG);
+    if (r == p.pid) {
+      p.pid = -1;
+      if (WIFEXITED(status)) return WEXITSTATUS(status);
+      return -2;
+    }
+    if (std::chrono::steady_clock::now() > end) {
+      ::kill(p.pid, SIGKILL);
+      ::waitpid(p.pid, &status, 0);
+      p.pid = -1;
+      return -1;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+}
+
+/// Kills `p` with `sig` and reaps it.
+inline void kill_process(Process& p, int sig = SIGKILL) {
+  if (p.pid <= 0) return;
+  ::kill(p.pid, sig);
+  int status = 0;
+  ::waitpid(p.pid, &status, 0);
+  p.pid = -1;
+}
+
+/// The whole text of a file ("" when it does not exist).
+inline std::string read_text(const std::string& path) {
+  std::ifstream in(path);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+/// Waits up to `seconds` for `path` to hold a port number and returns it. Throws on timeout.
+inline std::string wait_port(const std::string& path, double seconds = 10.0) {
+  const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(seconds);
+  while (std::chrono::steady_clock::now() < end) {
+    std::string t = read_text(path);
+    while (!t.empty() && (t.back() == '\n' || t.back() == ' ')) t.pop_back();
+    if (!t.empty()) return t;
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  throw std::runtime_error("no port in " + path);
+}
+
+/// Waits up to `seconds` until `path` has at least `n` lines.
+inline bool wait_lines(const std::string& path, std::size_t n, double seconds) {
+  const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(seconds);
+  while (std::chrono::steady_clock::now() < end) {
+    const std::string t = read_text(path);
+    std::size_t lines = 0;
+    for (char c : t) lines += c == '\n' ? 1 : 0;
+    if (lines >= n) return true;
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  return false;
+}
+
+/// A fresh, empty folder under the temporary directory.
+inline std::string fresh_dir(const std::string& name) {
+  const auto dir = std::filesystem::temp_directory_path() / ("gs-" + name + "-" + std::to_string(::getpid()));
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  return dir.string();
+}
+
+}  // namespace gs::test
+
+// ---- a whole cluster on loopback -------------------------------------------------------------------
+
+#include <nlohmann/json.hpp>
+#include <regex>
+
+namespace gs::test {
+
+/// Master, swaps and benchmark clients of one run, as real processes (paths from the build).
+struct ClusterRun {
+  std::string dir;
+  int swarms = 2;
+  int particles = 4;
+  int period = 5;
+  int iterations = 20;
+  int dim = 5;
+  int seed = 7;
+  int delay_ms = 0;
+  std::string objective = "rastrigin";
+  std::string token = "test-token";
+  std::vector<std::string> extra_master;  // more master flags
+  Process master;
+  std::string master_port;
+  std::vector<Process> swaps;
+  std::vector<std::string> swap_ports;
+  std::vector<std::vector<Process>> clients;
+  int master_starts = 0;
+
+  std::string out() const { return dir + "/out"; }
+
+  void start_master(bool resume = false) {
+    std::filesystem::remove(dir + "/master.port");
+    std::vector<std::string> a = {GS_MASTER_EXE, "--listen", "127.0.0.1:" + (master_port.empty() ? std::string("0") : master_port),
+                                  "--token", token, "--port-file", dir + "/master.port"};
+    if (resume) {
+      a.insert(a.end(), {"--resume", out()});
+    } else {
+      a.insert(a.end(), {"--out", out(), "--swarms", std::to_string(swarms), "--particles", std::to_string(particles),
+                         "--migration-period", std::to_string(period), "--iterations", std::to_string(iterations),
+                         "--objective", objective, "--dim", std::to_string(dim), "--seed", std::to_string(seed)});
+      a.insert(a.end(), extra_master.begin(), extra_master.end());
+    }
+    master = spawn(a, dir + "/master" + std::to_string(master_starts++) + ".log");
+    master_port = wait_port(dir + "/master.port");
+  }
+
+  void start_swaps() {
+    swaps.resize(static_cast<std::size_t>(swarms));
+    swap_ports.resize(static_cast<std::size_t>(swarms));
+    for (int s = 0; s < swarms; ++s) {
+      const std::string pf = dir + "/swap" + std::to_string(s) + ".port";
+      swaps[static_cast<std::size_t>(s)] =
+          spawn({GS_SWAP_EXE, "--master", "127.0.0.1:" + master_port, "--swarm", std::to_string(s), "--token", token,
+                 "--port-file", pf},
+                dir + "/swap" + std::to_string(s) + ".log");
+      swap_ports[static_cast<std::size_t>(s)] = wait_port(pf);
+    }
+  }
+
+  Process start_client(int s, int j, const std::string& log_suffix = "") {
+    return spawn({GS_AGENT_EXE, "client", "--swap", "127.0.0.1:" + swap_ports[static_cast<std::size_t>(s)], "--client",
+                  std::to_string(j), "--objective", objective, "--token", token, "--eval-delay-ms", std::to_string(delay_ms)},
+                 dir + "/client" + std::to_string(s) + "-" + std::to_string(j) + log_suffix + ".log");
+  }
+
+  void start_clients() {
+    clients.assign(static_cast<std::size_t>(swarms), {});
+    for (int s = 0; s < swarms; ++s)
+      for (int j = 0; j < particles; ++j) clients[static_cast<std::size_t>(s)].push_back(start_client(s, j));
+  }
+
+  void start_all() {
+    start_master();
+    start_swaps();
+    start_clients();
+  }
+
+  /// Waits for every process to end; returns the master's exit code (the others must exit 0).
+  int wait_all(double seconds, std::vector<int>* others = nullptr) {
+    const int rc = wait_exit(master, seconds);
+    for (auto& p : swaps) {
+      const int r = p.pid > 0 ? wait_exit(p, 10.0) : 0;
+      if (others) others->push_back(r);
+    }
+    for (auto& cs : clients)
+      for (auto& p : cs) {
+        const int r = p.pid > 0 ? wait_exit(p, 10.0) : 0;  // a killed one is not waited for
+        if (others) others->push_back(r);
+      }
+    return rc;
+  }
+
+  /// Kills whatever still runs (a failed test).
+  ~ClusterRun() {
+    kill_process(master);
+    for (auto& p : swaps) kill_process(p);
+    for (auto& cs : clients)
+      for (auto& p : cs) kill_process(p);
+  }
+
+  /// The lines of history.jsonl.
+  std::vector<nlohmann::json> history() const {
+    std::vector<nlohmann::json> out_lines;
+    std::istringstream in(read_text(out() + "/history.jsonl"));
+    std::string line;
+    while (std::getline(in, line)) out_lines.push_back(nlohmann::json::parse(line));
+    return out_lines;
+  }
+
+  /// Every log line at level error or critical, from every process.
+  std::vector<std::string> logged_errors() const {
+    std::vector<std::string> found;
+    const std::regex level(R"(\b(error|critical)\s+\[)");
+    for (const auto& e : std::filesystem::directory_iterator(dir)) {
+      if (e.path().extension() != ".log") continue;
+      std::istringstream in(read_text(e.path().string()));
+      std::string line;
+      while (std::getline(in, line))
+        if (std::regex_search(line, level)) found.push_back(e.path().filename().string() + ": " + line);
+    }
+    return found;
+  }
+
+  /// All the logs' text.
+  std::string all_logs() const {
+    std::string t;
+    for (const auto& e : std::filesystem::directory_iterator(dir))
+      if (e.path().extension() == ".log") t += read_text(e.path().string());
+    return t;
+  }
+};
+
+}  // namespace gs::test

@@ -1,0 +1,22 @@
+# the distributed master, swaps and clients as processes on loopback; the master's command line
+gs_add_test(cluster_e2e_test SOURCES cluster_e2e_test.cpp
+  DEPS gs::master gs::swarm nlohmann_json::nlohmann_json LABELS e2e)
+target_compile_definitions(cluster_e2e_test PRIVATE
+  GS_MASTER_EXE="$<TARGET_FILE:gaitswarm-master>" GS_SWAP_EXE="$<TARGET_FILE:gaitswarm-swap>"
+  GS_AGENT_EXE="$<TARGET_FILE:gaitswarm-agent>")
+add_dependencies(cluster_e2e_test gaitswarm-master gaitswarm-swap gaitswarm-agent)
+gs_add_test(run_config_test SOURCES run_config_test.cpp DEPS gs::master gs::swarm LABELS unit)
+target_compile_definitions(run_config_test PRIVATE GS_CONFIGS_DIR="${PROJECT_SOURCE_DIR}/configs")
+
+# the in-process mode end to end: a short run prints one JSON object with the required keys
+add_test(NAME master_in_process_json
+  COMMAND gaitswarm-master --in-process --objective sphere --dim 5 --particles 10
+          --evaluations 2000 --seed 3 --json)
+set_tests_properties(master_in_process_json PROPERTIES LABELS e2e
+  PASS_REGULAR_EXPRESSION "^\\{.*\"best_fitness\":[0-9.e+-]+.*\"best_position\":\\[[^]]+\\].*\"evaluations\":20[0-9][0-9][,}]")
+add_test(NAME master_rejects_bad_params
+  COMMAND gaitswarm-master --in-process --particles 1 --evaluations 100)
+set_tests_properties(master_rejects_bad_params PROPERTIES LABELS e2e
+  PASS_REGULAR_EXPRESSION "particles = 1 is out of range \\(allowed: 2 to")
+add_test(NAME master_listen_needs_out COMMAND gaitswarm-master --listen 127.0.0.1:0 --token t)
+set_tests_properties(master_listen_needs_out PROPERTIES LABELS e2e PASS_REGULAR_EXPRESSION "needs --out DIR")

@@ -1,0 +1,77 @@
+#include "master/run_config.hpp"
+
+#include <catch2/catch.hpp>
+#include <filesystem>
+#include <fstream>
+
+#include "agent/walk/gait_params.hpp"
+#include "common/swarm/benchmarks.hpp"
+
+using gs::master::ConfigOverrides;
+using gs::master::make_run_config;
+using nlohmann::json;
+
+TEST_CASE("the example configs read, and flags override the file", "[unit][cluster]") {
+  const json file = gs::master::read_config_file(GS_CONFIGS_DIR "/rastrigin.json");
+  auto rc = make_run_config(file, {});
+  CHECK(rc.params.swarms == 2);
+  CHECK(rc.params.particles == 4);
+  CHECK(rc.params.max_iterations == 30);
+  CHECK(rc.params.dimension() == 30);
+  CHECK(rc.params.pc_formula == gs::swarm::PcFormula::code);
+  CHECK(rc.params.refresh_gap == 5);
+  CHECK_FALSE(rc.walk);
+  CHECK(rc.wire.client_timeout_s == 30.0);
+  ConfigOverrides o;
+  o.swarms = 3;
+  o.dim = 5;
+  o.seed = 9;
+  o.iterations = 7;
+  rc = make_run_config(file, o);
+  CHECK(rc.params.swarms == 3);
+  CHECK(rc.params.dimension() == 5);
+  CHECK(rc.params.seed == 9);
+  CHECK(rc.params.max_iterations == 7);
+  CHECK(rc.params.upper[0] == 5.12);
+}
+
+TEST_CASE("a walk config takes gait names with default bounds and resolves a gait file", "[unit][cluster]") {
+  const auto dir = std::filesystem::temp_directory_path() / "gs-run-config-test";
+  std::filesystem::create_directories(dir);
+  // a previous run's best.json: the gait under "gait"
+  json prev_gait = gs::walk::to_json(gs::walk::gait_preset("table2"));
+  prev_gait["Ds"] = 0.0911;
+  std::ofstream(dir / "best.json") << json{{"gait", prev_gait}, {"fitness", 3.0}}.dump();
+  json file = gs::master::read_config_file(GS_CONFIGS_DIR "/walk_forward.json");
+  file["objective_config"]["gait"] = "best.json";
+  // the parameters of this test, whatever the shipped config optimizes: a0 takes the gait's bounds
+  file["parameters"] = json::array({json{{"name", "Ds"}, {"lower", 0.04}, {"upper", 0.12}},
+                                    json{{"name", "Hsw"}, {"lower", 0.01}, {"upper", 0.05}},
+                                    json{{"name", "Ts"}, {"lower", 0.15}, {"upper", 0.35}},
+                                    json{{"name", "Td"}, {"lower", 0.02}, {"upper", 0.1}}, json{{"name", "a0"}},
+                                    json{{"name", "a1"}, {"lower", -0.2}, {"upper", 0.2}}});
+  const auto rc = make_run_config(file, {}, dir.string());
+  CHECK(rc.walk);
+  REQUIRE(rc.params.names.size() == 6);
+  CHECK(rc.params.names[4] == "a0");
+  CHECK(rc.params.lower[4] == gs::walk::GaitParams::bounds("a0").min);
+  CHECK(rc.params.upper[4] == gs::walk::GaitParams::bounds("a0").max);
+  const json oc = json::parse(rc.wire.objective_config);
+  REQUIRE(oc["gait"].is_object());
+  CHECK(oc["gait"]["Ds"].get<double>() == 0.0911);
+  CHECK(oc["trial"]["duration"] == 10);
+  // the gait of a position: the base with the optimized values set
+  const json g = gs::master::gait_json_at(rc.wire, {0.1, 0.02, 0.2, 0.05, 0.19, 0.0});
+  CHECK(g["Ds"].get<double>() == 0.1);
+  CHECK(g["Dw"] == prev_gait["Dw"]);
+}
+
+TEST_CASE("bad run configs name the key", "[unit][cluster]") {
+  CHECK_THROWS_WITH(make_run_config(json{{"swarmz", 2}}, {}), Catch::Contains("swarmz: unknown key"));
+  CHECK_THROWS_WITH(make_run_config(json{{"swarms", "two"}}, {}), Catch::Contains("swarms: wrong type"));
+  CHECK_THROWS_WITH(make_run_config(json{{"objective", "walk_forward"}}, {}), Catch::Contains("parameters"));
+  CHECK_THROWS_WITH(make_run_config(json{{"objective", "walk_forward"}, {"parameters", {{{"name", "Zz"}}}}}, {}),
+                    Catch::Contains("parameters[0].name"));
+  CHECK_THROWS_WITH(make_run_config(json{{"particles", 1}}, {}), Catch::Contains("particles = 1"));
+  CHECK_THROWS_WITH(make_run_config(json{{"timeouts", {{"client_s", -1}}}}, {}), Catch::Contains("timeouts.client_s"));
+}
