@@ -20,9 +20,14 @@ services:
 
   master:
     <<: *common
-    command: >-
-      gaitswarm-master --listen 0.0.0.0:5400 --config /gaitswarm/configs/walk_forward.json
-      --out /runs/walk_forward --resume-if-exists
+    # a restarted master continues from its checkpoint (the swaps reconnect to the same address)
+    entrypoint: ["/bin/sh", "-c"]
+    command:
+      - >-
+        if [ -f /runs/walk_forward/checkpoint.json ];
+        then exec gaitswarm-master --listen 0.0.0.0:5400 --resume /runs/walk_forward;
+        else exec gaitswarm-master --listen 0.0.0.0:5400 --config /gaitswarm/configs/walk_forward.json --out /runs/walk_forward;
+        fi
     volumes: [runs:/runs]
 
   swap0:
