@@ -52,27 +52,24 @@ Swap::~Swap() = default;
 // ---- sessions -----------------------------------------------------------------------------------
 
 void Swap::accept_next() {
-  acceptor_.async_accept([this](const boost::system::error_code& ec, net::tcp::socket socket) {
-    if (ec) {
-      if (ec != net::asio::error::operation_aborted) log_->warn("swarm {}: accept: {}", options_.swarm_id, ec.message());
-      return;
-    }
-    auto s = std::make_shared<net::FramedSession>(std::move(socket), net::SessionLimits{});
-    sessions_[s.get()] = -1;
-    owners_[s.get()] = s;
-    std::weak_ptr<net::FramedSession> weak = s;
-    s->on_frame([this, weak](std::string_view payload) {
-      if (auto locked = weak.lock()) on_frame(locked, payload);
-    });
-    net::FramedSession* raw = s.get();
-    s->on_close([this, raw](const std::string& reason) { on_close(raw, reason); });
-    s->start();
-    accept_next();
-  });
+  net::accept_sessions(
+      acceptor_, net::SessionLimits{},
+      [this](std::shared_ptr<net::FramedSession> s) {
+        sessions_[s.get()] = -1;
+        owners_[s.get()] = s;
+        std::weak_ptr<net::FramedSession> weak = s;
+        s->on_frame([this, weak](std::string_view payload) {
+          if (auto locked = weak.lock()) on_frame(locked, payload);
+        });
+        net::FramedSession* raw = s.get();
+        s->on_close([this, raw](const std::string& reason) { on_close(raw, reason); });
+        s->start();
+      },
+      [this](const boost::system::error_code& ec) { log_->warn("swarm {}: accept: {}", options_.swarm_id, ec.message()); });
 }
 
 void Swap::send_to(net::FramedSession& s, proto::ClusterBody body) {
-  s.send(proto::to_json(proto::ClusterMessage{proto::kClusterProtocolVersion, options_.token, std::move(body)}));
+  s.send(cluster::envelope(options_.token, std::move(body)));
 }
 
 void Swap::refuse(const std::shared_ptr<net::FramedSession>& s, const std::string& reason) {

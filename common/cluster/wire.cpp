@@ -102,9 +102,13 @@ std::chrono::steady_clock::duration seconds(double s) {
   return std::chrono::duration_cast<std::chrono::steady_clock::duration>(std::chrono::duration<double>(s));
 }
 
+std::string envelope(const std::string& token, proto::ClusterBody body) {
+  return proto::to_json(proto::ClusterMessage{proto::kClusterProtocolVersion, token, std::move(body)});
+}
+
 void send(net::BlockingClient& link, const std::string& token, proto::ClusterBody body,
           std::chrono::steady_clock::duration timeout) {
-  link.send(proto::to_json(proto::ClusterMessage{proto::kClusterProtocolVersion, token, std::move(body)}), timeout);
+  link.send(envelope(token, std::move(body)), timeout);
 }
 
 proto::ClusterMessage receive(net::BlockingClient& link, const std::string& token,

@@ -43,6 +43,10 @@ inline constexpr const char* kTokenVariable = "GAITSWARM_TOKEN";
 /// Seconds as a steady_clock duration.
 [[nodiscard]] std::chrono::steady_clock::duration seconds(double s);
 
+/// `body` in the envelope every cluster message carries (protocol version and `token`), as JSON
+/// text. Throws std::invalid_argument when the message is not valid (see proto::to_json).
+[[nodiscard]] std::string envelope(const std::string& token, proto::ClusterBody body);
+
 /// Sends `body` with `token` on `link` within `timeout`. Throws net::NetError.
 void send(net::BlockingClient& link, const std::string& token, proto::ClusterBody body,
           std::chrono::steady_clock::duration timeout);

@@ -132,6 +132,20 @@ void FramedSession::finish(const std::string& reason) {
   }
 }
 
+void accept_sessions(tcp::acceptor& acceptor, SessionLimits limits,
+                     std::function<void(std::shared_ptr<FramedSession>)> on_session,
+                     std::function<void(const boost::system::error_code&)> on_error) {
+  acceptor.async_accept([&acceptor, limits, on_session = std::move(on_session), on_error = std::move(on_error)](
+                            const boost::system::error_code& ec, tcp::socket socket) mutable {
+    if (ec) {
+      if (ec != asio::error::operation_aborted && on_error) on_error(ec);
+      return;
+    }
+    on_session(std::make_shared<FramedSession>(std::move(socket), limits));
+    accept_sessions(acceptor, limits, std::move(on_session), std::move(on_error));
+  });
+}
+
 std::pair<std::string, unsigned short> split_host_port(std::string_view text, std::string_view what) {
   const auto colon = text.rfind(':');
   if (colon == std::string_view::npos || colon == 0 || colon + 1 == text.size())

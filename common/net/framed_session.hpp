@@ -85,6 +85,13 @@ class FramedSession : public std::enable_shared_from_this<FramedSession> {
   CloseHandler on_close_;
 };
 
+/// Accepts connections on `acceptor` until it is closed: each becomes a FramedSession with
+/// `limits`, handed to `on_session` (which sets its callbacks and calls start()). Other accept
+/// errors go to `on_error` and end the loop; operation_aborted (the acceptor closed) ends it quietly.
+void accept_sessions(tcp::acceptor& acceptor, SessionLimits limits,
+                     std::function<void(std::shared_ptr<FramedSession>)> on_session,
+                     std::function<void(const boost::system::error_code&)> on_error);
+
 /// Parses "host:port" (port required) into its parts. Throws std::invalid_argument naming `what`.
 std::pair<std::string, unsigned short> split_host_port(std::string_view text, std::string_view what);
 
