@@ -284,3 +284,21 @@ TEST_CASE("bad input costs only its own session; a good agent misses no cycle", 
   // only the two good agents keep robots (the flood agent never made one)
   CHECK(server.on_server([&] { return server.server->world().robots().size(); }) == 2);
 }
+
+TEST_CASE("real-time mode paces cycles by the wall clock without waiting for syn", "[e2e][net]") {
+  gs::simnet::ServerOptions options;  // the default: real-time
+  TestServer server(options);
+  TestAgent agent(server.server->agent_port(), "RT");
+  agent.join();
+  agent.read();
+  // an agent that never sends (syn) still gets one perception per 20 ms cycle
+  const auto t0 = std::chrono::steady_clock::now();
+  const double sim0 = agent.time();
+  for (int c = 0; c < 25; ++c) agent.read(1s);
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const double simulated = agent.time() - sim0;
+  CHECK(simulated == Approx(0.5).margin(1e-6));
+  // 25 cycles of 20 ms; loose bounds: the machine may be busy
+  CHECK(wall > 0.35);
+  CHECK(wall < 1.5);
+}
