@@ -1,6 +1,7 @@
 // gaitswarm-agent: one NAO client of the gait optimisation. A thin dispatcher: the first
 // argument names a subcommand, which gets the remaining arguments.
 #include <exception>
+#include <iomanip>
 #include <iostream>
 #include <string>
 #include <string_view>
@@ -28,7 +29,7 @@ void usage(std::ostream& out) {
   out << "usage: gaitswarm-agent <subcommand> [options]\n"
          "       gaitswarm-agent <subcommand> --help\n\n"
          "A simulated NAO client of the gaitswarm gait optimisation.\n\nsubcommands:\n";
-  for (const auto& s : subcommands) out << "  " << s.name << "    " << s.summary << "\n";
+  for (const auto& s : subcommands) out << "  " << std::left << std::setw(8) << s.name << s.summary << "\n";
 }
 
 }  // namespace
