@@ -330,16 +330,22 @@ int Master::run() {
       l.last = l.pending;
       l.pending.reset();
     }
+    // a walk run speaks of the walk fitness F (maximised); the core minimises -F
+    const double sign = walk_ ? -1.0 : 1.0;
+    const char* what = walk_ ? "F" : "fitness";
     std::string lbests;
-    for (const auto& f : lbest_fitness) lbests += (lbests.empty() ? "" : " ") + (f.is_number() ? fmt::format("{:.6e}", f.get<double>()) : std::string("-"));
-    log_->info("round {} (iteration {}): {} evaluations, lbest [{}], gbest {:.6e} (change {:.3e}), {:.0f} evaluations/min",
-               round_, collecting_, evaluations_, lbests, best_.fitness,
+    for (const auto& f : lbest_fitness)
+      lbests += (lbests.empty() ? "" : " ") +
+                (f.is_number() ? fmt::format("{:.6g}", sign * f.get<double>()) : std::string("-"));
+    log_->info("round {} (iteration {}): {} evaluations, lbest {} [{}], gbest {} {:.6g} (improved by {:.3g}), {:.0f} evaluations/min",
+               round_, collecting_, evaluations_, what, lbests, what, sign * best_.fitness,
                std::isfinite(previous) ? previous - best_.fitness : 0.0, h["rate_per_minute"].get<double>());
   }
 
   // let the stop messages go out
-  log_->info("run stopped ({}) after round {} (iteration {}): best {:.9e}, {} evaluations, {:.1f} s", stop_reason_,
-             round_, last_iteration_, best_.fitness, evaluations_, elapsed());
+  log_->info("run stopped ({}) after round {} (iteration {}): best {} {:.9g}, {} evaluations, {:.1f} s", stop_reason_,
+             round_, last_iteration_, walk_ ? "F" : "fitness", walk_ ? -best_.fitness : best_.fitness, evaluations_,
+             elapsed());
   for (auto& l : swaps_)
     if (l.session) l.session->close("stopped", true);
   const auto flush_start = clock::now();
