@@ -45,7 +45,8 @@ Master::Master(MasterOptions options)
     : options_(std::move(options)),
       log_(gs::log::get("master")),
       acceptor_(io_),
-      signals_(io_, SIGINT, SIGTERM) {
+      signals_(io_, SIGINT, SIGTERM),
+      peers_(io_, options_.token, log_) {
   if (options_.out_dir.empty()) throw std::invalid_argument("master: --out DIR is required");
   std::filesystem::create_directories(options_.out_dir);
   if (options_.resume) {
@@ -74,82 +75,53 @@ Master::~Master() = default;
 // ---- sessions ----------------------------------------------------------------------------------------
 
 void Master::accept_next() {
-  net::accept_sessions(
-      acceptor_, net::SessionLimits{},
-      [this](std::shared_ptr<net::FramedSession> s) {
-        sessions_[s.get()] = -1;
-        owners_[s.get()] = s;
-        std::weak_ptr<net::FramedSession> weak = s;
-        s->on_frame([this, weak](std::string_view payload) {
-          if (auto locked = weak.lock()) on_frame(locked, payload);
-        });
-        net::FramedSession* raw = s.get();
-        s->on_close([this, raw](const std::string& reason) { on_close(raw, reason); });
-        s->start();
+  peers_.accept(
+      acceptor_, static_cast<std::size_t>(params_.dimension()),
+      [this](const std::shared_ptr<net::FramedSession>& s, int& index, const proto::ClusterMessage& m) {
+        on_message(s, index, m);
       },
-      [this](const boost::system::error_code& ec) { log_->warn("accept: {}", ec.message()); });
+      [this](net::FramedSession* s, int index, const std::string& reason) { on_close(s, index, reason); });
 }
 
-void Master::send_to(net::FramedSession& s, proto::ClusterBody body) {
-  s.send(cluster::envelope(options_.token, std::move(body)));
-}
-
-void Master::refuse(const std::shared_ptr<net::FramedSession>& s, const std::string& reason) {
-  log_->warn("refused {}: {}", s->peer(), reason);
-  s->close("refused: " + reason);
-}
-
-void Master::on_close(net::FramedSession* s, const std::string& reason) {
-  const auto it = sessions_.find(s);
-  if (it == sessions_.end()) return;
-  const int id = it->second;
+void Master::on_close(net::FramedSession* s, int id, const std::string& reason) {
   if (id >= 0 && swaps_[static_cast<std::size_t>(id)].session.get() == s) {
     swaps_[static_cast<std::size_t>(id)].session.reset();
     if (!stopped_) log_->warn("swarm {} disconnected ({})", id, reason);
   }
-  sessions_.erase(it);
-  auto owner = owners_.extract(s);
-  if (!owner.empty()) net::asio::post(io_, [keep = std::move(owner.mapped())] {});
 }
 
-void Master::on_frame(const std::shared_ptr<net::FramedSession>& s, std::string_view payload) {
-  const auto it = sessions_.find(s.get());
-  if (it == sessions_.end()) return;
-  auto parsed = proto::parse_cluster_message(payload, static_cast<std::size_t>(params_.dimension()));
-  if (!parsed) return refuse(s, "malformed message: " + parsed.error().message());
-  const proto::ClusterMessage& m = parsed.value();
-  if (m.token != options_.token) return refuse(s, "wrong token");
+void Master::on_message(const std::shared_ptr<net::FramedSession>& s, int& peer_index, const proto::ClusterMessage& m) {
 
   // first message: a swap's hello
-  if (it->second < 0) {
+  if (peer_index < 0) {
     const auto* hello = std::get_if<proto::Hello>(&m.body);
-    if (hello == nullptr) return refuse(s, "expected hello, got " + std::string(proto::cluster_type(m.body)));
-    if (hello->role != proto::Role::swap) return refuse(s, "only swaps connect to the master");
+    if (hello == nullptr) return peers_.refuse(s, "expected hello, got " + std::string(proto::cluster_type(m.body)));
+    if (hello->role != proto::Role::swap) return peers_.refuse(s, "only swaps connect to the master");
     if (hello->swarm_id < 0 || hello->swarm_id >= params_.swarms)
-      return refuse(s, "swarm " + std::to_string(hello->swarm_id) + " is not below n = " + std::to_string(params_.swarms));
+      return peers_.refuse(s, "swarm " + std::to_string(hello->swarm_id) + " is not below n = " + std::to_string(params_.swarms));
     auto& link = swaps_[static_cast<std::size_t>(hello->swarm_id)];
-    if (link.session) return refuse(s, "swarm " + std::to_string(hello->swarm_id) + " is already connected");
+    if (link.session) return peers_.refuse(s, "swarm " + std::to_string(hello->swarm_id) + " is already connected");
     link.session = s;
-    it->second = hello->swarm_id;
+    peer_index = hello->swarm_id;
     log_->info("swarm {} connected from {}", hello->swarm_id, s->peer());
     if (stopped_) {
-      send_to(*s, proto::Stop{stop_reason_});
+      peers_.send(*s, proto::Stop{stop_reason_});
       s->close("stopped", true);
     } else if (params_out_) {
-      send_to(*s, wire_);
+      peers_.send(*s, wire_);
     }
     return;
   }
 
   // then only its own lBests
-  const int id = it->second;
+  const int id = peer_index;
   const auto* lb = std::get_if<proto::LBest>(&m.body);
-  if (lb == nullptr) return refuse(s, "expected lbest, got " + std::string(proto::cluster_type(m.body)));
+  if (lb == nullptr) return peers_.refuse(s, "expected lbest, got " + std::string(proto::cluster_type(m.body)));
   if (lb->swarm_id != id)
-    return refuse(s, "lbest of swarm " + std::to_string(lb->swarm_id) + " on the link of swarm " + std::to_string(id));
+    return peers_.refuse(s, "lbest of swarm " + std::to_string(lb->swarm_id) + " on the link of swarm " + std::to_string(id));
   auto& link = swaps_[static_cast<std::size_t>(id)];
   if (stopped_) {
-    send_to(*s, proto::Stop{stop_reason_});
+    peers_.send(*s, proto::Stop{stop_reason_});
     return;
   }
   if (lb->round == collecting_) {
@@ -160,10 +132,10 @@ void Master::on_frame(const std::shared_ptr<net::FramedSession>& s, std::string_
   if (lb->round == last_iteration_ && last_gbest_) {
     // it missed the answer (we were down): the same gBest again
     log_->info("swarm {}: lbest of closed round {} answered again", id, lb->round);
-    send_to(*s, *last_gbest_);
+    peers_.send(*s, *last_gbest_);
     return;
   }
-  refuse(s, "lbest of round " + std::to_string(lb->round) + ", expected round " + std::to_string(collecting_));
+  peers_.refuse(s, "lbest of round " + std::to_string(lb->round) + ", expected round " + std::to_string(collecting_));
 }
 
 // ---- rounds -----------------------------------------------------------------------------------------
@@ -206,7 +178,7 @@ int Master::run() {
   }
   params_out_ = true;
   for (auto& l : swaps_)
-    if (l.session) send_to(*l.session, wire_);
+    if (l.session) peers_.send(*l.session, wire_);
 
   while (!stopped_) {
     // collect every lBest of the next report round
@@ -237,7 +209,7 @@ int Master::run() {
       stopped_ = true;
       stop_reason_ = "master interrupted";
       for (auto& l : swaps_)
-        if (l.session) send_to(*l.session, proto::Stop{stop_reason_});
+        if (l.session) peers_.send(*l.session, proto::Stop{stop_reason_});
       run_for(0.2);
       return 1;
     }
@@ -324,8 +296,8 @@ int Master::run() {
     for (auto& l : swaps_) {
       if (!l.pending) continue;
       if (l.session) {
-        if (stopped_) send_to(*l.session, proto::Stop{stop_reason_});
-        else send_to(*l.session, *last_gbest_);
+        if (stopped_) peers_.send(*l.session, proto::Stop{stop_reason_});
+        else peers_.send(*l.session, *last_gbest_);
       }
       l.last = l.pending;
       l.pending.reset();

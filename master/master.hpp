@@ -30,6 +30,7 @@
 // checkpoint's round (no round lost, none twice) and continues with the next one.
 #pragma once
 
+#include "common/cluster/peers.hpp"
 #include "common/net/framed_session.hpp"
 #include "common/swarm/params.hpp"
 #include "common/swarm/particle.hpp"
@@ -81,10 +82,8 @@ class Master {
   };
 
   void accept_next();
-  void on_frame(const std::shared_ptr<net::FramedSession>& s, std::string_view payload);
-  void on_close(net::FramedSession* s, const std::string& reason);
-  void refuse(const std::shared_ptr<net::FramedSession>& s, const std::string& reason);
-  void send_to(net::FramedSession& s, proto::ClusterBody body);
+  void on_message(const std::shared_ptr<net::FramedSession>& s, int& peer_index, const proto::ClusterMessage& m);
+  void on_close(net::FramedSession* s, int id, const std::string& reason);
   void run_for(double seconds);
   [[nodiscard]] std::int64_t next_report(std::int64_t after) const;
   [[nodiscard]] double elapsed() const;
@@ -97,14 +96,13 @@ class Master {
   net::asio::io_context io_;
   net::tcp::acceptor acceptor_;
   net::asio::signal_set signals_;
+  cluster::PeerTable peers_;  // the accepted peers (swaps or clients)
   unsigned short port_ = 0;
   bool interrupted_ = false;
   proto::Params wire_;
   swarm::Params params_;
   bool walk_ = false;
   std::vector<SwapLink> swaps_;
-  std::map<net::FramedSession*, int> sessions_;  // -1 until the peer said hello
-  std::map<net::FramedSession*, std::shared_ptr<net::FramedSession>> owners_;
   bool params_out_ = false;  // whether params go out at once on a hello
   std::int64_t collecting_ = -1;      // the swaps' round being collected
   std::int64_t last_iteration_ = -1;  // the last closed report round's iteration

@@ -37,7 +37,8 @@ Swap::Swap(SwapOptions options)
     : options_(std::move(options)),
       log_(gs::log::get("swap")),
       acceptor_(net::listen_on(io_, options_.listen_host, options_.listen_port)),
-      signals_(io_, SIGINT, SIGTERM) {
+      signals_(io_, SIGINT, SIGTERM),
+      peers_(io_, options_.token, log_, "swarm " + std::to_string(options_.swarm_id) + ": ") {
   port_ = acceptor_.local_endpoint().port();
   if (!options_.port_file.empty()) write_atomically(options_.port_file, std::to_string(port_) + "\n");
   signals_.async_wait([this](const boost::system::error_code& ec, int sig) {
@@ -52,45 +53,21 @@ Swap::~Swap() = default;
 // ---- sessions -----------------------------------------------------------------------------------
 
 void Swap::accept_next() {
-  net::accept_sessions(
-      acceptor_, net::SessionLimits{},
-      [this](std::shared_ptr<net::FramedSession> s) {
-        sessions_[s.get()] = -1;
-        owners_[s.get()] = s;
-        std::weak_ptr<net::FramedSession> weak = s;
-        s->on_frame([this, weak](std::string_view payload) {
-          if (auto locked = weak.lock()) on_frame(locked, payload);
-        });
-        net::FramedSession* raw = s.get();
-        s->on_close([this, raw](const std::string& reason) { on_close(raw, reason); });
-        s->start();
+  peers_.accept(
+      acceptor_, static_cast<std::size_t>(params_.dimension()),
+      [this](const std::shared_ptr<net::FramedSession>& s, int& index, const proto::ClusterMessage& m) {
+        on_message(s, index, m);
       },
-      [this](const boost::system::error_code& ec) { log_->warn("swarm {}: accept: {}", options_.swarm_id, ec.message()); });
+      [this](net::FramedSession* s, int index, const std::string& reason) { on_close(s, index, reason); });
 }
 
-void Swap::send_to(net::FramedSession& s, proto::ClusterBody body) {
-  s.send(cluster::envelope(options_.token, std::move(body)));
-}
-
-void Swap::refuse(const std::shared_ptr<net::FramedSession>& s, const std::string& reason) {
-  log_->warn("swarm {}: refused {}: {}", options_.swarm_id, s->peer(), reason);
-  s->close("refused: " + reason);
-}
-
-void Swap::on_close(net::FramedSession* s, const std::string& reason) {
-  const auto it = sessions_.find(s);
-  if (it == sessions_.end()) return;
-  const int index = it->second;
+void Swap::on_close(net::FramedSession* s, int index, const std::string& reason) {
   if (index >= 0 && slots_[static_cast<std::size_t>(index)].session.get() == s) {
     slots_[static_cast<std::size_t>(index)].session.reset();
     if (!stopped_)
       log_->warn("swarm {}: client {} left at round {} ({}); its pbest {:.6g} stays in the pool", options_.swarm_id,
                  index, round_, reason, pool_[static_cast<std::size_t>(index)].fitness);
   }
-  sessions_.erase(it);
-  // the session object may still be running this handler: release it later
-  auto owner = owners_.extract(s);
-  if (!owner.empty()) net::asio::post(io_, [keep = std::move(owner.mapped())] {});
 }
 
 void Swap::welcome(const std::shared_ptr<net::FramedSession>& s, int index) {
@@ -103,25 +80,18 @@ void Swap::welcome(const std::shared_ptr<net::FramedSession>& s, int index) {
     w.pbest = cluster::to_wire(pool_[static_cast<std::size_t>(index)]);
     w.pool = cluster::to_wire(sent_pool_);
   }
-  send_to(*s, std::move(w));
+  peers_.send(*s, std::move(w));
 }
 
-void Swap::on_frame(const std::shared_ptr<net::FramedSession>& s, std::string_view payload) {
-  const auto it = sessions_.find(s.get());
-  if (it == sessions_.end()) return;
-  // the message, its token
-  auto parsed = proto::parse_cluster_message(payload, static_cast<std::size_t>(params_.dimension()));
-  if (!parsed) return refuse(s, "malformed message: " + parsed.error().message());
-  const proto::ClusterMessage& m = parsed.value();
-  if (m.token != options_.token) return refuse(s, "wrong token");
+void Swap::on_message(const std::shared_ptr<net::FramedSession>& s, int& peer_index, const proto::ClusterMessage& m) {
 
   // first message: a client's hello
-  if (it->second < 0) {
+  if (peer_index < 0) {
     const auto* hello = std::get_if<proto::Hello>(&m.body);
-    if (hello == nullptr) return refuse(s, "expected hello, got " + std::string(proto::cluster_type(m.body)));
-    if (hello->role != proto::Role::client) return refuse(s, "only clients connect to a swap");
+    if (hello == nullptr) return peers_.refuse(s, "expected hello, got " + std::string(proto::cluster_type(m.body)));
+    if (hello->role != proto::Role::client) return peers_.refuse(s, "only clients connect to a swap");
     if (stopped_) {
-      send_to(*s, proto::Stop{stop_reason_});
+      peers_.send(*s, proto::Stop{stop_reason_});
       s->close("stopped", true);
       return;
     }
@@ -129,28 +99,28 @@ void Swap::on_frame(const std::shared_ptr<net::FramedSession>& s, std::string_vi
     if (index < 0) {
       for (std::size_t j = 0; j < slots_.size() && index < 0; ++j)
         if (!slots_[j].session) index = static_cast<int>(j);
-      if (index < 0) return refuse(s, "no free client index (all " + std::to_string(slots_.size()) + " connected)");
+      if (index < 0) return peers_.refuse(s, "no free client index (all " + std::to_string(slots_.size()) + " connected)");
     }
     if (index >= static_cast<int>(slots_.size()))
-      return refuse(s, "client index " + std::to_string(index) + " is not below k = " + std::to_string(slots_.size()));
+      return peers_.refuse(s, "client index " + std::to_string(index) + " is not below k = " + std::to_string(slots_.size()));
     auto& slot = slots_[static_cast<std::size_t>(index)];
-    if (slot.session) return refuse(s, "client index " + std::to_string(index) + " is already connected");
+    if (slot.session) return peers_.refuse(s, "client index " + std::to_string(index) + " is already connected");
     slot.session = s;
     slot.lagging = false;
-    it->second = index;
+    peer_index = index;
     welcome(s, index);
     log_->info("swarm {}: client {} joined from {} at round {}", options_.swarm_id, index, s->peer(), round_);
     return;
   }
 
   // then only its own pbests
-  const int index = it->second;
+  const int index = peer_index;
   const auto* pb = std::get_if<proto::PBest>(&m.body);
-  if (pb == nullptr) return refuse(s, "expected pbest, got " + std::string(proto::cluster_type(m.body)));
+  if (pb == nullptr) return peers_.refuse(s, "expected pbest, got " + std::string(proto::cluster_type(m.body)));
   if (pb->client_id != index)
-    return refuse(s, "pbest of client " + std::to_string(pb->client_id) + " on the link of client " + std::to_string(index));
+    return peers_.refuse(s, "pbest of client " + std::to_string(pb->client_id) + " on the link of client " + std::to_string(index));
   if (pb->iteration > round_)
-    return refuse(s, "pbest of round " + std::to_string(pb->iteration) + " while gathering round " + std::to_string(round_));
+    return peers_.refuse(s, "pbest of round " + std::to_string(pb->iteration) + " while gathering round " + std::to_string(round_));
   auto& slot = slots_[static_cast<std::size_t>(index)];
   auto& held = pool_[static_cast<std::size_t>(index)];
   if (pb->evaluated) ++evaluations_;
@@ -288,7 +258,7 @@ void Swap::finish(const std::string& reason) {
   stop_reason_ = reason;
   for (auto& slot : slots_)
     if (slot.session) {
-      send_to(*slot.session, proto::Stop{reason});
+      peers_.send(*slot.session, proto::Stop{reason});
       slot.session->close("stopped", true);
     }
   // let the stop messages go out
@@ -365,7 +335,7 @@ int Swap::run() {
     sent_pool_ = pool;
     const proto::LocalPool msg{static_cast<int>(round_ + 1), cluster::to_wire(pool)};
     for (auto& slot : slots_)
-      if (slot.session) send_to(*slot.session, msg);
+      if (slot.session) peers_.send(*slot.session, msg);
   }
 }
 

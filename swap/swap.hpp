@@ -24,6 +24,7 @@
 //   peer and the reason and closed; nothing of the swarm's state changes.
 #pragma once
 
+#include "common/cluster/peers.hpp"
 #include "common/net/framed_session.hpp"
 #include "common/swarm/params.hpp"
 #include "common/swarm/particle.hpp"
@@ -80,11 +81,9 @@ class Swap {
   };
 
   void accept_next();
-  void on_frame(const std::shared_ptr<net::FramedSession>& s, std::string_view payload);
-  void on_close(net::FramedSession* s, const std::string& reason);
-  void refuse(const std::shared_ptr<net::FramedSession>& s, const std::string& reason);
+  void on_message(const std::shared_ptr<net::FramedSession>& s, int& peer_index, const proto::ClusterMessage& m);
+  void on_close(net::FramedSession* s, int index, const std::string& reason);
   void welcome(const std::shared_ptr<net::FramedSession>& s, int index);
-  void send_to(net::FramedSession& s, proto::ClusterBody body);
   void wait_for_joins();
   void gather();
   proto::ClusterBody exchange(const proto::LBest& lbest);
@@ -97,14 +96,13 @@ class Swap {
   net::asio::io_context io_;
   net::tcp::acceptor acceptor_;
   net::asio::signal_set signals_;
+  cluster::PeerTable peers_;  // the accepted peers (swaps or clients)
   unsigned short port_ = 0;
   bool interrupted_ = false;
   std::unique_ptr<net::BlockingClient> master_;
   std::optional<proto::Params> wire_;
   swarm::Params params_;
   std::vector<Slot> slots_;
-  std::map<net::FramedSession*, int> sessions_;  // -1 until the peer said hello
-  std::map<net::FramedSession*, std::shared_ptr<net::FramedSession>> owners_;
   swarm::LocalPool pool_;       // the pbests held, being updated in the current round
   swarm::LocalPool sent_pool_;  // the LocalPool last sent to the clients
   std::int64_t round_ = 0;
