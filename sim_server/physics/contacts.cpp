@@ -25,7 +25,13 @@ FootSensor* foot_of(WorldImpl& w, const GeomTag* t) {
   return nullptr;
 }
 
-void collide_geoms(WorldImpl& w, dGeomID g1, dGeomID g2) {
+struct Pass {
+  WorldImpl& w;
+  Partition& p;
+};
+
+void collide_geoms(Pass& pass, dGeomID g1, dGeomID g2) {
+  WorldImpl& w = pass.w;
   const GeomTag* t1 = tag_of(g1);
   const GeomTag* t2 = tag_of(g2);
   if (t1 == nullptr || t2 == nullptr) return;
@@ -60,10 +66,10 @@ void collide_geoms(WorldImpl& w, dGeomID g1, dGeomID g2) {
   FootSensor* foot2 = foot_of(w, t2);
   for (int i = 0; i < n; ++i) {
     contacts[static_cast<std::size_t>(i)].surface = sp;
-    dJointID c = dJointCreateContact(w.world, w.contact_group, &contacts[static_cast<std::size_t>(i)]);
+    dJointID c = dJointCreateContact(pass.p.world, pass.p.contact_group, &contacts[static_cast<std::size_t>(i)]);
     dJointAttach(c, b1, b2);
     if (foot1 == nullptr && foot2 == nullptr) continue;
-    dJointFeedback& fb = w.feedback.emplace_back();
+    dJointFeedback& fb = pass.p.feedback.emplace_back();
     dJointSetFeedback(c, &fb);
     const Eigen::Vector3d pos = vec_of(contacts[static_cast<std::size_t>(i)].geom.pos);
     if (foot1 != nullptr) foot1->contacts.push_back({&fb, true, pos});
@@ -72,18 +78,21 @@ void collide_geoms(WorldImpl& w, dGeomID g1, dGeomID g2) {
 }
 
 void near_callback(void* data, dGeomID o1, dGeomID o2) {
-  auto& w = *static_cast<WorldImpl*>(data);
+  auto& pass = *static_cast<Pass*>(data);
   if (dGeomIsSpace(o1) != 0 || dGeomIsSpace(o2) != 0) {
     // two robots meet only when robot collisions are on
-    if (is_robot_space(o1) && is_robot_space(o2) && !w.options.robot_collisions) return;
+    if (is_robot_space(o1) && is_robot_space(o2) && !pass.w.options.robot_collisions) return;
     dSpaceCollide2(o1, o2, data, &near_callback);
     return;
   }
-  collide_geoms(w, o1, o2);
+  collide_geoms(pass, o1, o2);
 }
 
 }  // namespace
 
-void collide(WorldImpl& w) { dSpaceCollide(w.space, &w, &near_callback); }
+void collide(WorldImpl& w, Partition& p) {
+  Pass pass{w, p};
+  dSpaceCollide(p.space, &pass, &near_callback);
+}
 
 }  // namespace gs::sim::detail

@@ -77,7 +77,7 @@ void realize_commands(WorldImpl& w) {
   }
 }
 
-void apply_drag(WorldImpl& w) {
+void apply_drag(WorldImpl& w, Partition& p) {
   // DragController: F = -c v and T = -c w on every awake body, not scaled by mass
   auto drag = [](dBodyID b, double lin, double ang) {
     if (!dBodyIsEnabled(b)) return;
@@ -87,9 +87,9 @@ void apply_drag(WorldImpl& w) {
     dBodyAddTorque(b, -ang * a[0], -ang * a[1], -ang * a[2]);
   };
   const model::Drag& d = w.model->robots.drag;
-  for (auto& [id, r] : w.robots)
-    for (dBodyID b : r.bodies) drag(b, d.linear, d.angular);
-  drag(w.ball_body, w.model->ball.linear_drag, w.model->ball.angular_drag);
+  for (RobotId id : p.robots)
+    for (dBodyID b : w.robot(id).bodies) drag(b, d.linear, d.angular);
+  if (p.has_ball) drag(w.ball_body, w.model->ball.linear_drag, w.model->ball.angular_drag);
 }
 
 }  // namespace gs::sim::detail

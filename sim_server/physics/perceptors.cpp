@@ -37,10 +37,11 @@ std::optional<ForceSense> read_foot(const Robot& r, FootSensor& f) {
 
 }  // namespace
 
-void sense_before_physics(WorldImpl& w) {
+void sense_before_physics(WorldImpl& w, Partition& part) {
   const double dt = w.model->world.step;
   const double k = w.model->world.acc_filter;
-  for (auto& [id, r] : w.robots) {
+  for (RobotId id : part.robots) {
+    Robot& r = w.robot(id);
     // Accelerometer: R^T((v - v_prev)/dt - g) from the velocities before this step
     dBodyID torso = r.bodies[0];
     const Eigen::Vector3d vel = vec_of(dBodyGetLinearVel(torso));
@@ -50,13 +51,12 @@ void sense_before_physics(WorldImpl& w) {
     // FRP collects this step's contacts
     for (FootSensor& f : r.feet) f.contacts.clear();
   }
-  w.feedback.clear();
+  part.feedback.clear();
 }
 
-void sense_after_physics(WorldImpl& w) {
-  const VisionParams& vp = w.model->vision;
-  const bool vision_due = (static_cast<std::int64_t>(w.cycle) + w.options.vision_phase) % vp.interval_cycles == 0;
-  for (auto& [id, r] : w.robots) {
+void sense_after_physics(WorldImpl& w, Partition& part) {
+  for (RobotId id : part.robots) {
+    Robot& r = w.robot(id);
     Perception& p = r.perception;
     p.time = static_cast<double>(w.cycle) * w.model->world.step;
     p.game = w.game;
@@ -70,9 +70,15 @@ void sense_after_physics(WorldImpl& w) {
     p.frp.clear();
     for (FootSensor& f : r.feet)
       if (auto s = read_foot(r, f)) p.frp.push_back(*s);
-    // See
-    if (vision_due) p.vision = see(w, r);
-    else p.vision.reset();
+  }
+}
+
+void sense_vision(WorldImpl& w) {
+  const VisionParams& vp = w.model->vision;
+  const bool due = (static_cast<std::int64_t>(w.cycle) + w.options.vision_phase) % vp.interval_cycles == 0;
+  for (auto& [id, r] : w.robots) {
+    if (due) r.perception.vision = see(w, r);
+    else r.perception.vision.reset();
   }
 }
 

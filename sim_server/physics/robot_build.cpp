@@ -58,7 +58,7 @@ void build_robot(WorldImpl& w, Robot& r) {
   const model::RobotType& t = *r.model;
   const model::JointDefaults& jd = w.model->robots.joint;
   const Eigen::Vector3d origin = w.model->robots.creation_pos;
-  r.space = dSimpleSpaceCreate(w.space);
+  r.space = dSimpleSpaceCreate(r.part->space);
   dSpaceSetCleanup(r.space, 0);
   r.tags.resize(t.bodies.size());
   dGeomSetData(reinterpret_cast<dGeomID>(r.space), r.tags.data());  // marks a robot's space
@@ -66,7 +66,7 @@ void build_robot(WorldImpl& w, Robot& r) {
   // bodies: mass distribution of the shape, centre at the model position, no rotation
   for (std::size_t i = 0; i < t.bodies.size(); ++i) {
     const model::Body& b = t.bodies[i];
-    dBodyID body = dBodyCreate(w.world);
+    dBodyID body = dBodyCreate(r.part->world);
     const dMass m = mass_of(b);
     dBodySetMass(body, &m);
     const Eigen::Vector3d p = origin + b.pos;
@@ -90,7 +90,7 @@ void build_robot(WorldImpl& w, Robot& r) {
 
   // hinges: body 1 is the child so that the ODE angle is the child's rotation about the axis
   for (const model::Joint& j : t.joints) {
-    dJointID h = dJointCreateHinge(w.world, nullptr);
+    dJointID h = dJointCreateHinge(r.part->world, nullptr);
     dJointAttach(h, r.bodies[static_cast<std::size_t>(j.child_body)], r.bodies[static_cast<std::size_t>(j.parent_body)]);
     const Eigen::Vector3d a = origin + j.anchor;
     dJointSetHingeAnchor(h, a.x(), a.y(), a.z());

@@ -2,10 +2,13 @@
 // state went NaN or exploded.
 #include "sim_server/physics/detail/world_impl.hpp"
 
+#include <algorithm>
 #include <array>
 #include <chrono>
 #include <cmath>
 #include <numbers>
+#include <utility>
+#include <vector>
 
 namespace gs::sim {
 namespace detail {
@@ -44,17 +47,18 @@ void stand(Robot& r, double x, double y, double heading) {
 
 void stand_robot(Robot& r, double x, double y, double heading) { stand(r, x, y, heading); }
 
-int check_faults(WorldImpl& w) {
+int check_faults(WorldImpl& w, Partition& p) {
   int resets = 0;
-  for (auto& [id, r] : w.robots) {
+  for (RobotId id : p.robots) {
+    Robot& r = w.robot(id);
     bool ok = true;
     for (dBodyID b : r.bodies) ok = ok && sane(b);
     if (ok) continue;
     stand(r, r.home_x, r.home_y, r.home_heading);
-    w.last_faults.push_back(id);
+    p.faults.push_back(id);
     ++resets;
   }
-  if (!sane(w.ball_body)) {
+  if (p.has_ball && !sane(w.ball_body)) {
     const dReal* q = dBodyGetQuaternion(w.ball_body);
     if (!finite(q, 4)) dBodySetRotation(w.ball_body, std::array<dReal, 12>{1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0}.data());
     dBodySetPosition(w.ball_body, 0.0, 0.0, w.model->ball.radius);
@@ -62,50 +66,96 @@ int check_faults(WorldImpl& w) {
     dBodySetAngularVel(w.ball_body, 0.0, 0.0, 0.0);
     ++resets;
   }
-  w.stats.fault_resets += static_cast<std::uint64_t>(resets);
+  p.resets += static_cast<std::uint64_t>(resets);
   return resets;
 }
+
+namespace {
+
+using clock = std::chrono::steady_clock;
+
+double seconds(clock::time_point a, clock::time_point b) { return std::chrono::duration<double>(b - a).count(); }
+
+// one partition's share of a cycle: sensors before, drag, contacts, one exact (big-matrix) step,
+// sensors after; a state that is already bad never reaches ODE, and a failed ODE check inside
+// the step resets the robots it broke
+void step_partition(WorldImpl& w, Partition& p) {
+  const auto t0 = clock::now();
+  p.faults.clear();
+  sense_before_physics(w, p);
+  apply_drag(w, p);
+  check_faults(w, p);
+  const auto t1 = clock::now();
+  try {
+    collide(w, p);
+    dWorldStep(p.world, w.model->world.step);
+  } catch (const OdeFault&) {
+    ++p.ode_errors;
+    dJointGroupEmpty(p.contact_group);
+    if (check_faults(w, p) == 0)
+      for (RobotId id : p.robots) {
+        Robot& r = w.robot(id);
+        stand_robot(r, r.home_x, r.home_y, r.home_heading);
+      }
+  }
+  const auto t2 = clock::now();
+  sense_after_physics(w, p);
+  dJointGroupEmpty(p.contact_group);
+  check_faults(w, p);
+  p.ode_seconds += seconds(t1, t2);
+  p.work_seconds += seconds(t0, clock::now());
+}
+
+// partitions worth a thread of their own: something in them is awake
+bool awake(const WorldImpl& w, const Partition& p) {
+  if (p.has_ball && dBodyIsEnabled(w.ball_body) != 0) return true;
+  for (RobotId id : p.robots)
+    for (dBodyID b : w.robot(id).bodies)
+      if (dBodyIsEnabled(b) != 0) return true;
+  return false;
+}
+
+}  // namespace
 
 }  // namespace detail
 
 void World::step() {
-  using clock = std::chrono::steady_clock;
   detail::WorldImpl& w = *impl_;
-  const auto t0 = clock::now();
+  const auto t0 = detail::clock::now();
   w.last_faults.clear();
 
-  // pre-physics: effectors and beams due now, accelerometer sample, drag
+  // on this thread: the ball to the robot it is about to touch, effectors and beams due now
+  // (beam noise draws in robot order), the clock
+  detail::place_ball(w);
   detail::realize_commands(w);
-  detail::sense_before_physics(w);
-  detail::apply_drag(w);
-
-  // physics: contacts and one exact (big-matrix) step; a state that is already bad never
-  // reaches ODE, and a failed ODE check inside the step resets the robots it broke
-  detail::check_faults(w);
-  const auto t1 = clock::now();
-  try {
-    detail::collide(w);
-    dWorldStep(w.world, w.model->world.step);
-  } catch (const detail::OdeFault&) {
-    ++w.stats.ode_errors;
-    dJointGroupEmpty(w.contact_group);
-    if (detail::check_faults(w) == 0)
-      for (auto& [id, r] : w.robots) detail::stand_robot(r, r.home_x, r.home_y, r.home_heading);
-  }
-  const auto t2 = clock::now();
-
-  // post-physics: clock, perceptors, contact joints gone, fault check
   ++w.cycle;
   if (w.game.play_mode != PlayMode::before_kick_off && w.game.play_mode != PlayMode::game_over)
     w.game.game_time += w.model->world.step;
-  detail::sense_after_physics(w);
-  dJointGroupEmpty(w.contact_group);
-  detail::check_faults(w);
 
+  // the partitions, side by side when more than one has work; asleep ones cost little and run
+  // on this thread
+  const auto tp = detail::clock::now();
+  std::vector<detail::Partition*> busy, idle;
+  for (auto& p : w.partitions) (detail::awake(w, *p) ? busy : idle).push_back(p.get());
+  for (detail::Partition* p : idle) detail::step_partition(w, *p);
+  detail::run_parallel(w, busy.size(), [&](std::size_t i) { detail::step_partition(w, *busy[i]); });
+  const auto t1 = detail::clock::now();
+
+  // on this thread: vision (noise draws in robot order), faults in robot order, counters
+  detail::sense_vision(w);
+  for (auto& p : w.partitions) {
+    w.last_faults.insert(w.last_faults.end(), p->faults.begin(), p->faults.end());
+    w.stats.fault_resets += std::exchange(p->resets, 0);
+    w.stats.ode_errors += std::exchange(p->ode_errors, 0);
+    w.stats.ode_seconds += std::exchange(p->ode_seconds, 0.0);
+    w.stats.work_seconds += std::exchange(p->work_seconds, 0.0);
+  }
+  std::sort(w.last_faults.begin(), w.last_faults.end());
   ++w.stats.cycles;
   w.stats.ode_messages = detail::ode_message_count.load();
-  w.stats.ode_seconds += std::chrono::duration<double>(t2 - t1).count();
-  w.stats.cycle_seconds += std::chrono::duration<double>(clock::now() - t0).count();
+  const auto t2 = detail::clock::now();
+  w.stats.work_seconds += detail::seconds(t0, tp) + detail::seconds(t1, t2);  // the serial parts
+  w.stats.cycle_seconds += detail::seconds(t0, t2);
 }
 
 }  // namespace gs::sim

@@ -73,6 +73,11 @@ const Robot& WorldImpl::robot(RobotId id) const {
 World::World(const SimModel& model, const WorldOptions& options) : impl_(std::make_unique<detail::WorldImpl>()) {
   if (options.threads < 1 || options.threads > 16)
     throw std::invalid_argument("sim world: threads = " + std::to_string(options.threads) + ", allowed 1..16");
+  if (options.ode_threads < 1 || options.ode_threads > 16)
+    throw std::invalid_argument("sim world: ode_threads = " + std::to_string(options.ode_threads) + ", allowed 1..16");
+  if (options.ode_threads > 1 && !options.robot_collisions)
+    throw std::invalid_argument("sim world: ode_threads > 1 needs robot collisions (one shared ODE world); "
+                                "without them, threads steps the robots side by side");
   if (model.vision.interval_cycles < 1)
     throw std::invalid_argument("sim world: vision interval " + std::to_string(model.vision.interval_cycles) + " must be >= 1");
   if (model.world.action_delay_cycles < 0 || model.world.action_delay_cycles > 10)
@@ -81,75 +86,34 @@ World::World(const SimModel& model, const WorldOptions& options) : impl_(std::ma
   detail::WorldImpl& w = *impl_;
   w.model = &model;
   w.options = options;
+  w.separate = !options.robot_collisions;
   w.rng.seed(options.seed);
-
-  // the ODE world with the real server's settings
-  const WorldParams& wp = model.world;
-  w.world = dWorldCreate();
-  dWorldSetGravity(w.world, wp.gravity.x(), wp.gravity.y(), wp.gravity.z());
-  dWorldSetERP(w.world, wp.erp);
-  dWorldSetCFM(w.world, wp.cfm);
-  dWorldSetContactSurfaceLayer(w.world, wp.contact_surface_layer);
-  dWorldSetAutoDisableFlag(w.world, wp.auto_disable ? 1 : 0);
-  w.space = dSimpleSpaceCreate(nullptr);
-  dSpaceSetCleanup(w.space, 0);
-  w.contact_group = dJointGroupCreate(0);
-
-  // island stepping: a private self-threaded implementation (ODE's default one is shared by
-  // all worlds, which forbids stepping two worlds on two threads), or a pool of threads
-  if (options.threads == 1) {
-    w.threading = dThreadingAllocateSelfThreadedImplementation();
-    if (w.threading == nullptr) throw std::runtime_error("sim world: ODE threading is not available");
-    dWorldSetStepThreadingImplementation(w.world, dThreadingImplementationGetFunctions(w.threading), w.threading);
-  } else {
-    w.threading = dThreadingAllocateMultiThreadedImplementation();
-    w.pool = dThreadingAllocateThreadPool(static_cast<unsigned>(options.threads), 0, dAllocateFlagBasicData, nullptr);
-    if (w.threading == nullptr || w.pool == nullptr) throw std::runtime_error("sim world: ODE threading is not available");
-    dThreadingThreadPoolServeMultiThreadedImplementation(w.pool, w.threading);
-    dWorldSetStepThreadingImplementation(w.world, dThreadingImplementationGetFunctions(w.threading), w.threading);
-    dWorldSetStepIslandsProcessingMaxThreadCount(w.world, static_cast<unsigned>(options.threads));
-  }
-
-  // field: ground plane and goal obstacles
   w.ground_tag = {detail::GeomTag::ground, 0, -1, &model.field.ground};
   w.obstacle_tag = {detail::GeomTag::obstacle, 0, -1, &model.field.obstacle};
   w.ball_tag = {detail::GeomTag::ball, 0, -1, &model.ball.surface};
-  w.ground_geom = dCreatePlane(w.space, 0.0, 0.0, 1.0, 0.0);
-  dGeomSetData(w.ground_geom, &w.ground_tag);
-  for (const StaticBox& b : model.field.goal_boxes) {
-    dGeomID g = dCreateBox(w.space, b.size.x(), b.size.y(), b.size.z());
-    dGeomSetPosition(g, b.centre.x(), b.centre.y(), b.centre.z());
-    dGeomSetData(g, &w.obstacle_tag);
-    w.obstacle_geoms.push_back(g);
-  }
 
-  // ball at the centre spot
-  w.ball_body = dBodyCreate(w.world);
+  // partition 0: the field, and the ball at the centre spot
+  detail::Partition& home = detail::add_partition(w);
+  w.ball_body = dBodyCreate(home.world);
   dMass m;
   dMassSetSphereTotal(&m, model.ball.mass, model.ball.radius);
   dBodySetMass(w.ball_body, &m);
   dBodySetPosition(w.ball_body, 0.0, 0.0, model.ball.radius);
-  w.ball_geom = dCreateSphere(w.space, model.ball.radius);
+  w.ball_geom = dCreateSphere(home.space, model.ball.radius);
   dGeomSetBody(w.ball_geom, w.ball_body);
   dGeomSetData(w.ball_geom, &w.ball_tag);
+  home.has_ball = true;
+  w.ball_part = &home;
+  detail::start_pool(w, options.threads);
 }
 
 World::~World() {
   detail::WorldImpl& w = *impl_;
   for (auto& [id, r] : w.robots) detail::destroy_robot(w, r);
   w.robots.clear();
-  dWorldSetStepThreadingImplementation(w.world, nullptr, nullptr);
-  if (w.pool != nullptr) {
-    dThreadingImplementationShutdownProcessing(w.threading);
-    dThreadingFreeThreadPool(w.pool);
-  }
-  dThreadingFreeImplementation(w.threading);
-  dJointGroupDestroy(w.contact_group);
   dGeomDestroy(w.ball_geom);
-  for (dGeomID g : w.obstacle_geoms) dGeomDestroy(g);
-  dGeomDestroy(w.ground_geom);
-  dSpaceDestroy(w.space);
-  dWorldDestroy(w.world);
+  dBodyDestroy(w.ball_body);
+  for (auto& p : w.partitions) detail::destroy_partition(*p);
 }
 
 // ---- robots ----------------------------------------------------------------------------------
@@ -164,6 +128,8 @@ RobotId World::add_robot(int type, Team team, int unum) {
   r.team = team;
   r.unum = unum;
   r.model = &t;
+  r.part = w.separate ? &detail::add_partition(w) : w.partitions.front().get();
+  r.part->robots.push_back(id);
   detail::build_robot(w, r);
   r.home_x = w.model->robots.creation_pos.x();
   r.home_y = w.model->robots.creation_pos.y();
@@ -185,8 +151,15 @@ void World::set_robot_identity(RobotId id, Team team, int unum) {
 
 void World::remove_robot(RobotId id) {
   detail::WorldImpl& w = *impl_;
-  detail::destroy_robot(w, w.robot(id));
+  detail::Robot& r = w.robot(id);
+  detail::Partition& p = *r.part;
+  detail::destroy_robot(w, r);
+  std::erase(p.robots, id);
   w.robots.erase(id);
+  if (w.separate) {
+    if (p.has_ball) detail::move_ball(w, *w.partitions.front());
+    detail::remove_partition(w, p);
+  }
 }
 
 bool World::has_robot(RobotId id) const { return impl_->robots.contains(id); }

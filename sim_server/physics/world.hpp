@@ -29,10 +29,14 @@ struct WorldOptions {
   bool beam_noise = false;        ///< 0.05 m / 10 deg uniform noise on beams (real server default: on)
   bool beam_anywhere = false;     ///< allow beams outside the own half
   int vision_phase = 0;           ///< a See follows the steps with (cycle + phase) % interval == 0
-  /// ODE's own threaded island stepping with this many pool threads; 1 = single-threaded and
-  /// bit-reproducible. NOTE: for independent robots on several cores prefer a WorldSet (one
-  /// World per robot): it parallelizes collision and perception too.
+  /// Threads that step the World's partitions (the calling thread is one of them), 1..16. With
+  /// robot collisions off every robot is a partition of its own, so robots are stepped side by
+  /// side; the states are bit for bit the same for every thread count.
   int threads = 1;
+  /// ODE's own threaded island stepping inside the one shared world (robot collisions on only),
+  /// 1..16. Faster with many robots, but NOT bit-reproducible: ODE splits the work of an island
+  /// over its threads, and the rounding then depends on the scheduling.
+  int ode_threads = 1;
   std::uint64_t seed = 1;         ///< seeds vision and beam noise
 };
 
@@ -42,8 +46,12 @@ struct WorldStats {
   std::uint64_t fault_resets = 0;    ///< robots reset after a NaN or exploding state
   std::uint64_t ode_errors = 0;      ///< ODE errors or failed internal checks caught in a step
   std::uint64_t ode_messages = 0;    ///< ODE messages (e.g. LCP warnings), not printed
-  double ode_seconds = 0.0;          ///< wall time inside dSpaceCollide and dWorldStep
+  double ode_seconds = 0.0;          ///< time inside dSpaceCollide and dWorldStep, summed over threads
+  double work_seconds = 0.0;         ///< time inside step(), summed over threads
   double cycle_seconds = 0.0;        ///< wall time inside step(), all stages
+  std::uint64_t ball_moves = 0;      ///< the ball changed partitions (robot collisions off)
+  std::uint64_t ball_conflicts = 0;  ///< steps with robots of two partitions near the ball: it
+                                     ///< touched only the one whose partition it was in
 };
 
 /// Pose and velocity of one rigid body, world frame (for tests, trainers and monitors).
@@ -58,13 +66,15 @@ namespace detail {
 struct WorldImpl;
 }
 
-/// Many robots, a ball and the field in one ODE world. Not thread safe; the copy of ODE it uses
-/// is initialised on first construction. Construction throws std::invalid_argument for a bad
+/// Many robots, a ball and the field: one ODE world when robots collide, one per robot when they
+/// do not (see WorldOptions::threads). Not thread safe (step() uses its own helper threads); the
+/// copy of ODE it uses is initialised on first construction. Construction throws std::invalid_argument for a bad
 /// option (naming it) and std::runtime_error when ODE cannot be set up.
 class World {
  public:
   /// Creates the field and the ball (at the centre spot) from `model`, which must outlive the
-  /// World. `options.threads` must be 1..16.
+  /// World. `options.threads` and `options.ode_threads` must be 1..16, and ode_threads > 1
+  /// needs robot collisions.
   World(const SimModel& model, const WorldOptions& options = {});
   ~World();
   World(const World&) = delete;

@@ -217,11 +217,109 @@ TEST_CASE("the game clock runs outside BeforeKickOff and play modes have the ser
   CHECK_FALSE(play_mode_from_name("Nope").has_value());
 }
 
-TEST_CASE("ODE's threaded island stepping runs the same scene", "[unit][step]") {
+namespace {
+// every body's state of every robot and the ball, and the perceptions, as raw doubles, after
+// `cycles` cycles of a different joint drive per robot
+struct Scene {
+  int threads = 1;
+  int ode_threads = 1;
+  bool collisions = false;
+  double spacing = 1.5;     ///< m between robots (0.25: they fall onto each other)
+  bool ball_among = false;  ///< the ball lies at the first robot's feet
+  int cycles = 300;
+};
+
+std::vector<double> run_scene(const Scene& sc, WorldStats* stats = nullptr) {
   const auto model = make_sim_model();
   WorldOptions o;
-  o.threads = 2;
-  o.robot_collisions = false;
+  o.threads = sc.threads;
+  o.ode_threads = sc.ode_threads;
+  o.robot_collisions = sc.collisions;
+  World w(model, o);
+  std::vector<RobotId> ids;
+  for (int i = 0; i < 6; ++i) {
+    ids.push_back(w.add_robot(i % 5, Team::left, i + 1));
+    w.reset_robot(ids.back(), -6.0, sc.spacing * i, 0.3 * i);
+  }
+  if (sc.ball_among) w.set_ball_position(Eigen::Vector3d(-5.85, 0.0, model.ball.radius));
+  const auto& t = model.robots.type(0);
+  for (int c = 0; c < sc.cycles; ++c) {
+    for (std::size_t i = 0; i < ids.size(); ++i)
+      for (int j = 0; j < static_cast<int>(t.joints.size()); ++j)
+        w.set_effector(ids[i], j, 2.0 * std::sin(0.05 * c * static_cast<double>(i + 1) + 0.3 * j));
+    w.step();
+  }
+  std::vector<double> s;
+  auto put = [&](const BodyState& st) {
+    s.insert(s.end(), st.pos.data(), st.pos.data() + 3);
+    s.insert(s.end(), st.rot.data(), st.rot.data() + 9);
+    s.insert(s.end(), st.vel.data(), st.vel.data() + 3);
+    s.insert(s.end(), st.ang_vel.data(), st.ang_vel.data() + 3);
+  };
+  for (RobotId id : ids)
+    for (int b = 0; b < static_cast<int>(w.robot_model(id).bodies.size()); ++b) put(w.body_state(id, b));
+  put(w.ball_state());
+  for (RobotId id : ids) {
+    const Perception& p = w.perception(id);
+    s.insert(s.end(), p.joint_angles.begin(), p.joint_angles.end());
+    s.insert(s.end(), p.acc.data(), p.acc.data() + 3);
+    for (const auto& f : p.frp) s.insert(s.end(), f.force.data(), f.force.data() + 3);
+  }
+  if (stats != nullptr) *stats = w.stats();
+  return s;
+}
+
+bool same_bits(const std::vector<double>& a, const std::vector<double>& b) {
+  return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(double)) == 0;
+}
+}  // namespace
+
+TEST_CASE("robots stepped side by side on several threads give the states of one thread, bit for bit", "[unit][step]") {
+  // robot collisions off: every robot is a partition of its own; with the ball at a robot's feet
+  // it moves into that robot's partition
+  for (const bool ball_among : {false, true}) {
+    INFO((ball_among ? "ball among the robots" : "ball at the centre spot"));
+    Scene sc;
+    sc.ball_among = ball_among;
+    WorldStats stats;
+    const std::vector<double> one = run_scene(sc, &stats);
+    REQUIRE(one.size() > 6 * 13 * 18);
+    for (double v : one) REQUIRE(std::isfinite(v));
+    if (ball_among) {
+      CHECK(stats.ball_moves >= 1);
+    } else {
+      CHECK(stats.ball_moves == 0);
+      CHECK(stats.fault_resets == 0);
+    }
+    for (const int threads : {2, 3}) {
+      sc.threads = threads;
+      INFO(threads << " threads");
+      CHECK(same_bits(one, run_scene(sc)));
+    }
+  }
+  // the scene is not trivial: one cycle less gives other states
+  Scene shorter;
+  shorter.cycles = 299;
+  CHECK_FALSE(same_bits(run_scene(Scene{}), run_scene(shorter)));
+}
+
+TEST_CASE("with robot collisions the robots share one world, whatever the thread count", "[unit][step]") {
+  Scene sc;
+  sc.collisions = true;
+  sc.spacing = 0.25;  // they fall onto each other
+  const std::vector<double> one = run_scene(sc);
+  sc.threads = 2;
+  CHECK(same_bits(one, run_scene(sc)));
+  // and they do touch: apart, the same drive ends elsewhere
+  Scene apart = sc;
+  apart.collisions = false;
+  CHECK_FALSE(same_bits(one, run_scene(apart)));
+}
+
+TEST_CASE("ODE's threaded island stepping runs the shared world (not bit-reproducible)", "[unit][step]") {
+  const auto model = make_sim_model();
+  WorldOptions o;
+  o.ode_threads = 2;
   World w(model, o);
   std::vector<RobotId> ids;
   for (int i = 0; i < 3; ++i) {
@@ -234,4 +332,7 @@ TEST_CASE("ODE's threaded island stepping runs the same scene", "[unit][step]") 
   }
   for (RobotId id : ids) CHECK(w.body_state(id, 0).pos.z() == Approx(0.385).margin(0.005));
   CHECK(w.stats().fault_resets == 0);
+  // it needs the one shared world
+  o.robot_collisions = false;
+  CHECK_THROWS_WITH(World(model, o), Catch::Contains("ode_threads"));
 }

@@ -1,5 +1,13 @@
 // Internal state of a World and the pipeline stages that act on it (one .cpp per stage:
-// robot_build, joints, contacts, perceptors, vision, step). Not part of the public API.
+// robot_build, joints, contacts, perceptors, vision, step, partitions). Not part of the public
+// API.
+//
+// A World is one or more partitions, each an ODE world with its own collision space and copies
+// of the static field. With robot collisions on, partition 0 holds every robot and the ball (the
+// real server's single world). With them off, every robot gets a partition of its own (robots
+// can touch nothing of each other) and partition 0 keeps the ball; the ball moves into the
+// partition of a robot it is about to touch. Partitions are stepped independently, on as many
+// threads as WorldOptions::threads, and the results do not depend on that number.
 #pragma once
 
 #include "sim_server/physics/world.hpp"
@@ -10,6 +18,8 @@
 
 #include <atomic>
 #include <deque>
+#include <functional>
+#include <memory>
 #include <stdexcept>
 #include <map>
 #include <optional>
@@ -54,6 +64,8 @@ struct FootSensor {
   Eigen::Vector3d last_force = Eigen::Vector3d::Zero();
 };
 
+struct Partition;
+
 /// One robot in the world.
 struct Robot {
   RobotId id = 0;
@@ -61,6 +73,7 @@ struct Robot {
   Team team = Team::left;
   int unum = 0;
   const model::RobotType* model = nullptr;
+  Partition* part = nullptr;           ///< the partition its bodies live in
   dSpaceID space = nullptr;
   std::vector<dBodyID> bodies;
   std::vector<dGeomID> geoms;          ///< per body, null when it has no collider
@@ -81,32 +94,70 @@ struct Robot {
   double home_x = 0.0, home_y = 0.0, home_heading = 0.0;
 };
 
-/// Everything mutable of a World.
-struct WorldImpl {
-  const SimModel* model = nullptr;
-  WorldOptions options;
+/// One ODE world with its collision space, the static field and the robots in it.
+struct Partition {
   dWorldID world = nullptr;
   dSpaceID space = nullptr;
   dJointGroupID contact_group = nullptr;
   dThreadingImplementationID threading = nullptr;
-  dThreadingThreadPoolID pool = nullptr;
+  dThreadingThreadPoolID pool = nullptr;    ///< ODE's island threads (WorldOptions::ode_threads)
   dGeomID ground_geom = nullptr;
   std::vector<dGeomID> obstacle_geoms;
-  dBodyID ball_body = nullptr;
+  std::vector<RobotId> robots;              ///< in id order
+  bool has_ball = false;
+  std::deque<dJointFeedback> feedback;      ///< this cycle's contact feedback (stable addresses)
+  // results of the current step, merged by World::step on the calling thread
+  std::vector<RobotId> faults;
+  std::uint64_t resets = 0;
+  std::uint64_t ode_errors = 0;
+  double ode_seconds = 0.0;
+  double work_seconds = 0.0;
+};
+
+/// Helper threads that step partitions (partitions.cpp).
+struct StepPool;
+
+/// Everything mutable of a World.
+struct WorldImpl {
+  const SimModel* model = nullptr;
+  WorldOptions options;
+  bool separate = false;               ///< one partition per robot (robot collisions off)
+  std::vector<std::unique_ptr<Partition>> partitions;  ///< [0]: the ball's home
+  Partition* ball_part = nullptr;      ///< where the ball is now
+  dBodyID ball_body = nullptr;         ///< changes when the ball moves to another partition
   dGeomID ball_geom = nullptr;
   GeomTag ground_tag, obstacle_tag, ball_tag;
   std::map<RobotId, Robot> robots;     ///< ordered: every stage visits robots in id order
   RobotId next_id = 1;
-  std::deque<dJointFeedback> feedback; ///< this cycle's contact feedback (stable addresses)
   GameState game;
   WorldStats stats;
   std::vector<RobotId> last_faults;    ///< robots reset in the current step
   std::uint64_t cycle = 0;
   std::mt19937_64 rng;
+  std::unique_ptr<StepPool> pool;        ///< helper threads (threads - 1 of them)
 
   [[nodiscard]] Robot& robot(RobotId id);
   [[nodiscard]] const Robot& robot(RobotId id) const;
+  WorldImpl();
+  ~WorldImpl();
 };
+
+// ---- partitions.cpp: ODE worlds, the ball's moves, the helper threads ---------------------
+/// A new partition with the world settings of `w` and a copy of the static field.
+Partition& add_partition(WorldImpl& w);
+/// Destroys partition `p` (which must hold no robot and not the ball).
+void remove_partition(WorldImpl& w, Partition& p);
+void destroy_partition(Partition& p);
+/// Separate partitions: moves the ball into the partition of the robot it is about to touch,
+/// or back home when it is clear of every robot.
+void place_ball(WorldImpl& w);
+/// Moves the ball (body state, forces, sleep state) into partition `to`.
+void move_ball(WorldImpl& w, Partition& to);
+/// Starts `threads - 1` helper threads for run_parallel (none for 1).
+void start_pool(WorldImpl& w, int threads);
+/// Runs fn(i) for i in [0, count) on the calling thread and the helpers; returns when all are
+/// done and rethrows the first exception one of them threw.
+void run_parallel(WorldImpl& w, std::size_t count, const std::function<void(std::size_t)>& fn);
 
 // ---- robot_build.cpp: creating, placing and destroying robots ------------------------------
 void build_robot(WorldImpl& w, Robot& r);
@@ -121,21 +172,27 @@ void reset_pose(Robot& r, const Eigen::Vector3d& torso_pos, const Eigen::Matrix3
 
 // ---- joints.cpp: effectors, beams and drag ---------------------------------------------------
 void realize_commands(WorldImpl& w);
-void apply_drag(WorldImpl& w);
+/// Drag on the robots (and the ball, when there) of one partition.
+void apply_drag(WorldImpl& w, Partition& p);
 
 // ---- contacts.cpp: collision detection and contact joints ----------------------------------
-void collide(WorldImpl& w);
+/// Contacts of one partition: its space against itself.
+void collide(WorldImpl& w, Partition& p);
 
 // ---- perceptors.cpp: HJ, GYR, ACC (pre- and post-physics parts), FRP, time, game state ----
-void sense_before_physics(WorldImpl& w);
-void sense_after_physics(WorldImpl& w);
+void sense_before_physics(WorldImpl& w, Partition& p);
+/// Everything but vision, for the robots of one partition.
+void sense_after_physics(WorldImpl& w, Partition& p);
+/// See for every robot when due this cycle (on one thread: the noise draws are in robot order).
+void sense_vision(WorldImpl& w);
 
 // ---- vision.cpp: the See perceptor ----------------------------------------------------------
 [[nodiscard]] VisionSense see(WorldImpl& w, Robot& r);
 
 // ---- step.cpp: fault check and the standing reset ---------------------------------------------
-/// Resets every robot with a non-finite or exploding body (and the ball); returns how many.
-int check_faults(WorldImpl& w);
+/// Resets every robot of `p` with a non-finite or exploding body (and the ball, when there);
+/// returns how many.
+int check_faults(WorldImpl& w, Partition& p);
 /// Standing pose at (x, y) facing `heading` (rad, 0 = +x), commands dropped.
 void stand_robot(Robot& r, double x, double y, double heading);
 

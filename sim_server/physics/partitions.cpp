@@ -1,0 +1,261 @@
+// Partitions of a World: creating the ODE worlds with the real server's settings and a copy of
+// the static field, moving the ball between them, and the helper threads that step them.
+#include "sim_server/physics/detail/world_impl.hpp"
+
+#include <algorithm>
+#include <atomic>
+#include <condition_variable>
+#include <exception>
+#include <limits>
+#include <mutex>
+#include <thread>
+#include <utility>
+
+namespace gs::sim::detail {
+
+/// Helper threads that run their part of a parallel stage once per generation; the work items
+/// are handed out through an atomic counter, so any thread may take any item (the items never
+/// share state, which is what keeps the results independent of the scheduling).
+struct StepPool {
+  std::mutex mutex;
+  std::condition_variable start;
+  std::condition_variable done;
+  std::uint64_t generation = 0;
+  int busy = 0;
+  bool stop = false;
+  const std::function<void(std::size_t)>* fn = nullptr;
+  std::size_t count = 0;
+  std::atomic<std::size_t> next{0};
+  std::exception_ptr error;
+  std::vector<std::thread> threads;
+
+  void work() {
+    for (;;) {
+      const std::size_t i = next.fetch_add(1);
+      if (i >= count) return;
+      try {
+        (*fn)(i);
+      } catch (...) {
+        std::lock_guard lock(mutex);
+        if (!error) error = std::current_exception();
+      }
+    }
+  }
+};
+
+WorldImpl::WorldImpl() = default;
+
+WorldImpl::~WorldImpl() {
+  if (pool) {
+    {
+      std::lock_guard lock(pool->mutex);
+      pool->stop = true;
+    }
+    pool->start.notify_all();
+    for (auto& t : pool->threads) t.join();
+  }
+}
+
+void start_pool(WorldImpl& w, int threads) {
+  if (threads <= 1) return;
+  w.pool = std::make_unique<StepPool>();
+  StepPool& p = *w.pool;
+  for (int t = 1; t < threads; ++t)
+    p.threads.emplace_back([&p] {
+      dAllocateODEDataForThread(dAllocateMaskAll);
+      std::uint64_t seen = 0;
+      for (;;) {
+        {
+          std::unique_lock lock(p.mutex);
+          p.start.wait(lock, [&] { return p.stop || p.generation != seen; });
+          if (p.stop) break;
+          seen = p.generation;
+        }
+        p.work();
+        std::lock_guard lock(p.mutex);
+        if (--p.busy == 0) p.done.notify_one();
+      }
+      dCleanupODEAllDataForThread();
+    });
+}
+
+void run_parallel(WorldImpl& w, std::size_t count, const std::function<void(std::size_t)>& fn) {
+  if (!w.pool || count < 2) {
+    for (std::size_t i = 0; i < count; ++i) fn(i);
+    return;
+  }
+  StepPool& p = *w.pool;
+  {
+    std::lock_guard lock(p.mutex);
+    p.fn = &fn;
+    p.count = count;
+    p.next = 0;
+    p.error = nullptr;
+    p.busy = static_cast<int>(p.threads.size());
+    ++p.generation;
+  }
+  p.start.notify_all();
+  p.work();
+  std::unique_lock lock(p.mutex);
+  p.done.wait(lock, [&] { return p.busy == 0; });
+  p.fn = nullptr;
+  if (p.error) std::rethrow_exception(std::exchange(p.error, nullptr));
+}
+
+// ---- partitions --------------------------------------------------------------------------------
+
+Partition& add_partition(WorldImpl& w) {
+  auto part = std::make_unique<Partition>();
+  Partition& p = *part;
+  const WorldParams& wp = w.model->world;
+  p.world = dWorldCreate();
+  dWorldSetGravity(p.world, wp.gravity.x(), wp.gravity.y(), wp.gravity.z());
+  dWorldSetERP(p.world, wp.erp);
+  dWorldSetCFM(p.world, wp.cfm);
+  dWorldSetContactSurfaceLayer(p.world, wp.contact_surface_layer);
+  dWorldSetAutoDisableFlag(p.world, wp.auto_disable ? 1 : 0);
+  p.space = dSimpleSpaceCreate(nullptr);
+  dSpaceSetCleanup(p.space, 0);
+  p.contact_group = dJointGroupCreate(0);
+
+  // island stepping: a private self-threaded implementation (ODE's default one is shared by
+  // all worlds, which forbids stepping two worlds on two threads), or ODE's pool of threads
+  auto fail = [&](const char* what) {
+    destroy_partition(p);
+    throw std::runtime_error(std::string("sim world: ") + what);
+  };
+  if (w.options.ode_threads == 1) {
+    p.threading = dThreadingAllocateSelfThreadedImplementation();
+    if (p.threading == nullptr) fail("ODE threading is not available");
+  } else {
+    p.threading = dThreadingAllocateMultiThreadedImplementation();
+    if (p.threading == nullptr) fail("ODE threading is not available");
+    p.pool = dThreadingAllocateThreadPool(static_cast<unsigned>(w.options.ode_threads), 0, dAllocateFlagBasicData, nullptr);
+    if (p.pool == nullptr) fail("ODE's thread pool could not be created");
+    dThreadingThreadPoolServeMultiThreadedImplementation(p.pool, p.threading);
+    dWorldSetStepIslandsProcessingMaxThreadCount(p.world, static_cast<unsigned>(w.options.ode_threads));
+  }
+  dWorldSetStepThreadingImplementation(p.world, dThreadingImplementationGetFunctions(p.threading), p.threading);
+
+  // the static field: ground plane and goal obstacles
+  p.ground_geom = dCreatePlane(p.space, 0.0, 0.0, 1.0, 0.0);
+  dGeomSetData(p.ground_geom, &w.ground_tag);
+  for (const StaticBox& b : w.model->field.goal_boxes) {
+    dGeomID g = dCreateBox(p.space, b.size.x(), b.size.y(), b.size.z());
+    dGeomSetPosition(g, b.centre.x(), b.centre.y(), b.centre.z());
+    dGeomSetData(g, &w.obstacle_tag);
+    p.obstacle_geoms.push_back(g);
+  }
+  w.partitions.push_back(std::move(part));
+  return p;
+}
+
+void destroy_partition(Partition& p) {
+  if (p.world != nullptr) dWorldSetStepThreadingImplementation(p.world, nullptr, nullptr);
+  if (p.pool != nullptr) {
+    dThreadingImplementationShutdownProcessing(p.threading);
+    dThreadingFreeThreadPool(p.pool);
+    p.pool = nullptr;
+  }
+  if (p.threading != nullptr) dThreadingFreeImplementation(p.threading);
+  p.threading = nullptr;
+  if (p.contact_group != nullptr) dJointGroupDestroy(p.contact_group);
+  p.contact_group = nullptr;
+  for (dGeomID g : p.obstacle_geoms) dGeomDestroy(g);
+  p.obstacle_geoms.clear();
+  if (p.ground_geom != nullptr) dGeomDestroy(p.ground_geom);
+  p.ground_geom = nullptr;
+  if (p.space != nullptr) dSpaceDestroy(p.space);
+  p.space = nullptr;
+  if (p.world != nullptr) dWorldDestroy(p.world);
+  p.world = nullptr;
+}
+
+void remove_partition(WorldImpl& w, Partition& p) {
+  destroy_partition(p);
+  std::erase_if(w.partitions, [&](const std::unique_ptr<Partition>& q) { return q.get() == &p; });
+}
+
+// ---- the ball ----------------------------------------------------------------------------------
+
+void move_ball(WorldImpl& w, Partition& to) {
+  if (w.ball_part == &to) return;
+  dBodyID from = w.ball_body;
+  dBodyID b = dBodyCreate(to.world);
+  dMass m;
+  dBodyGetMass(from, &m);
+  dBodySetMass(b, &m);
+  const dReal* pos = dBodyGetPosition(from);
+  dBodySetPosition(b, pos[0], pos[1], pos[2]);
+  dBodySetQuaternion(b, dBodyGetQuaternion(from));
+  const dReal* v = dBodyGetLinearVel(from);
+  dBodySetLinearVel(b, v[0], v[1], v[2]);
+  const dReal* a = dBodyGetAngularVel(from);
+  dBodySetAngularVel(b, a[0], a[1], a[2]);
+  const dReal* f = dBodyGetForce(from);
+  dBodySetForce(b, f[0], f[1], f[2]);
+  const dReal* t = dBodyGetTorque(from);
+  dBodySetTorque(b, t[0], t[1], t[2]);
+  // asleep stays asleep; ODE's sleep countdown itself cannot be copied and starts again
+  if (dBodyIsEnabled(from) == 0) dBodyDisable(b);
+
+  dSpaceRemove(w.ball_part->space, w.ball_geom);
+  dSpaceAdd(to.space, w.ball_geom);
+  dGeomSetBody(w.ball_geom, b);
+  dBodyDestroy(from);
+  w.ball_body = b;
+  w.ball_part->has_ball = false;
+  to.has_ball = true;
+  w.ball_part = &to;
+  ++w.stats.ball_moves;
+}
+
+namespace {
+
+// distance from a point to the union of a robot's collider boxes (0 inside)
+double distance_to(const Robot& r, const Eigen::Vector3d& q) {
+  double best = std::numeric_limits<double>::infinity();
+  for (dGeomID g : r.geoms) {
+    if (g == nullptr) continue;
+    dReal box[6];
+    dGeomGetAABB(g, box);
+    Eigen::Vector3d d;
+    for (int k = 0; k < 3; ++k) d[k] = std::max({box[2 * k] - q[k], 0.0, q[k] - box[2 * k + 1]});
+    best = std::min(best, d.norm());
+  }
+  return best;
+}
+
+}  // namespace
+
+void place_ball(WorldImpl& w) {
+  if (!w.separate) return;
+  // near: within reach of this step's motion (ball speed, and a fast limb's few m/s)
+  const Eigen::Vector3d ball = vec_of(dBodyGetPosition(w.ball_body));
+  const double speed = vec_of(dBodyGetLinearVel(w.ball_body)).norm();
+  const double reach = w.model->ball.radius + 0.05 + (speed + 5.0) * w.model->world.step;
+  Partition* nearest = nullptr;
+  double nearest_d = std::numeric_limits<double>::infinity();
+  int near = 0;
+  double here_d = std::numeric_limits<double>::infinity();  // to the robot the ball is with
+  for (const auto& [id, r] : w.robots) {
+    const double d = distance_to(r, ball);
+    if (r.part == w.ball_part) here_d = d;
+    if (d < reach) {
+      ++near;
+      if (d < nearest_d) {
+        nearest_d = d;
+        nearest = r.part;
+      }
+    }
+  }
+  if (near > 1) ++w.stats.ball_conflicts;
+  if (here_d < reach) return;                                 // stays with its robot
+  if (nearest != nullptr) {
+    move_ball(w, *nearest);
+  } else if (w.ball_part != w.partitions.front().get() && here_d > 2.0 * reach) {
+    move_ball(w, *w.partitions.front());                      // clear of every robot: home
+  }
+}
+
+}  // namespace gs::sim::detail
