@@ -37,8 +37,9 @@ double cpu_now() {
 }
 
 BenchResult finish(const SimModel& model, int robots, int threads, int cycles, double wall, double cpu,
-                   const std::vector<const World*>& worlds) {
+                   const std::vector<const World*>& worlds, bool world_set) {
   BenchResult r;
+  r.world_set = world_set;
   r.cpu_seconds = cpu;
   r.robots = robots;
   r.threads = threads;
@@ -46,19 +47,19 @@ BenchResult finish(const SimModel& model, int robots, int threads, int cycles, d
   r.wall_seconds = wall;
   r.cycles_per_second = cycles / wall;
   r.real_time_factor = cycles * model.world.step / wall;
-  double ode = 0.0, cycle = 0.0;
+  double ode = 0.0, work = 0.0;
   for (const World* w : worlds) {
     ode += w->stats().ode_seconds;
-    cycle += w->stats().cycle_seconds;
+    work += w->stats().work_seconds;
     r.fault_resets += w->stats().fault_resets;
   }
-  r.ode_share = cycle > 0.0 ? ode / cycle : 0.0;
+  r.ode_share = work > 0.0 ? ode / work : 0.0;
   return r;
 }
 
 }  // namespace
 
-BenchResult run_bench(const SimModel& model, int robots, int cycles, int threads) {
+BenchResult run_bench(const SimModel& model, int robots, int cycles, int threads, bool world_set) {
   if (robots < 1 || cycles < 1 || threads < 1)
     throw std::invalid_argument("bench: robots, cycles and threads must be positive (got " + std::to_string(robots) + ", " +
                                 std::to_string(cycles) + ", " + std::to_string(threads) + ")");
@@ -67,8 +68,9 @@ BenchResult run_bench(const SimModel& model, int robots, int cycles, int threads
   const Drive drive(model.robots.type(0));
   using clock = std::chrono::steady_clock;
 
-  if (threads == 1) {
+  if (!world_set) {
     // all robots in one world, standing side by side 0.9 m apart
+    opt.threads = threads;
     World world(model, opt);
     std::vector<RobotId> ids;
     for (int i = 0; i < robots; ++i) {
@@ -82,7 +84,7 @@ BenchResult run_bench(const SimModel& model, int robots, int cycles, int threads
       world.step();
     }
     const double wall = std::chrono::duration<double>(clock::now() - t0).count();
-    return finish(model, robots, 1, cycles, wall, cpu_now() - c0, {&world});
+    return finish(model, robots, threads, cycles, wall, cpu_now() - c0, {&world}, false);
   }
 
   // one robot per world, the worlds spread over the threads
@@ -102,15 +104,15 @@ BenchResult run_bench(const SimModel& model, int robots, int cycles, int threads
   const double cpu = cpu_now() - c0;
   std::vector<const World*> worlds;
   for (int i = 0; i < robots; ++i) worlds.push_back(&set.world(i));
-  return finish(model, robots, threads, cycles, wall, cpu, worlds);
+  return finish(model, robots, threads, cycles, wall, cpu, worlds, true);
 }
 
 std::string format_bench(const BenchResult& r) {
   char buf[256];
   std::snprintf(buf, sizeof buf,
-                "robots %2d  threads %d  cycles %6llu  %9.1f cycles/s  RTF %8.2f  in ODE step+collide %5.1f %%  "
+                "robots %2d  threads %d  %-9s  cycles %6llu  %9.1f cycles/s  RTF %8.2f  in ODE step+collide %5.1f %%  "
                 "CPU %.2f s (%.2f cores busy)  resets %llu",
-                r.robots, r.threads, static_cast<unsigned long long>(r.cycles), r.cycles_per_second, r.real_time_factor,
+                r.robots, r.threads, r.world_set ? "world set" : "one world", static_cast<unsigned long long>(r.cycles), r.cycles_per_second, r.real_time_factor,
                 100.0 * r.ode_share, r.cpu_seconds, r.cpu_seconds / r.wall_seconds, static_cast<unsigned long long>(r.fault_resets));
   return buf;
 }

@@ -3,7 +3,9 @@
 // prints its speed (sim_server/bench.hpp).
 #include <boost/program_options.hpp>
 #include <exception>
+#include <algorithm>
 #include <iostream>
+#include <thread>
 #include <vector>
 
 #include "common/log.hpp"
@@ -11,6 +13,14 @@
 #include "sim_server/serve.hpp"
 
 namespace po = boost::program_options;
+
+namespace {
+// the cores this process may use, at most 16 (the World's limit)
+int cores() {
+  const unsigned n = std::thread::hardware_concurrency();
+  return n == 0 ? 1 : static_cast<int>(std::min(n, 16u));
+}
+}  // namespace
 
 int main(int argc, char** argv) {
   try {
@@ -25,13 +35,20 @@ int main(int argc, char** argv) {
         ("sync", "sync mode: a cycle runs once every agent has sent (syn)")
         ("real-time", "real-time mode: 50 cycles per wall second (the default)")
         ("sync-timeout-ms", po::value<int>()->default_value(2000), "sync mode: how long to wait for an agent's (syn)")
+        ("spin-us", po::value<int>()->default_value(0),
+         "poll for this many microseconds before sleeping when waiting for agents (lower latency per cycle, more CPU)")
         ("port-file", po::value<std::string>()->default_value(""), "write the bound ports (\"AGENT MONITOR\") to this file")
         ("monitor-interval", po::value<int>()->default_value(1), "a monitor update every this many cycles")
         ("no-robot-collisions", "robots touch only the field and the ball (swarm training side by side)")
         ("sense-mypos", "send ground truth in See: mypos, myorien, ballpos")
         ("vision-noise", "add the real server's noise to See")
         ("beam-noise", "add the real server's noise to beams")
-        ("threads", po::value<int>()->default_value(1), "physics threads (1 is deterministic)")
+        ("threads", po::value<int>()->default_value(0),
+         "threads stepping the robots side by side with --no-robot-collisions (0: one per core, at most 16); "
+         "the results are the same for every count")
+        ("ode-threads", po::value<int>()->default_value(1),
+         "ODE's own threaded island stepping of the one shared world (robot collisions on); faster with many "
+         "robots, but not bit-reproducible")
         ("seed", po::value<std::uint64_t>()->default_value(1), "seed of the noise models")
         ("bench", "step the world headless and print cycles/s, real-time factor and ODE share")
         ("robots", po::value<std::vector<int>>()->multitoken(), "--bench: robot counts (default: 1 11 22)")
@@ -48,18 +65,23 @@ int main(int argc, char** argv) {
     if (vm.count("sync") && vm.count("real-time")) throw std::invalid_argument("--sync and --real-time exclude each other");
     const gs::sim::SimModel model = gs::sim::make_sim_model();
 
-    // the headless benchmark: each robot count on one thread and on --threads (at least 2)
+    const int threads = vm["threads"].as<int>() == 0 ? cores() : vm["threads"].as<int>();
+
+    // the headless benchmark: each robot count in one World on one thread and on --threads (at
+    // least 2), and as a WorldSet of one-robot Worlds on as many threads
     if (vm.count("bench")) {
       const std::vector<int> counts = vm.count("robots") ? vm["robots"].as<std::vector<int>>() : std::vector<int>{1, 11, 22};
       const int cycles = vm["cycles"].as<int>();
-      const int threads = std::max(2, vm["threads"].as<int>());
+      const int many = std::max(2, threads);
       for (int n : counts) {
         const auto one = gs::sim::run_bench(model, n, cycles, 1);
         std::cout << gs::sim::format_bench(one) << "\n";
-        const auto many = gs::sim::run_bench(model, n, cycles, threads);
-        std::cout << gs::sim::format_bench(many) << "\n";
-        std::cout << "robots " << n << ": speed-up " << threads << " threads / 1 thread = "
-                  << many.cycles_per_second / one.cycles_per_second << "\n";
+        const auto world = gs::sim::run_bench(model, n, cycles, many);
+        std::cout << gs::sim::format_bench(world) << "\n";
+        const auto set = gs::sim::run_bench(model, n, cycles, many, true);
+        std::cout << gs::sim::format_bench(set) << "\n";
+        std::cout << "robots " << n << ": speed-up on " << many << " threads / 1 thread = " << world.cycles_per_second / one.cycles_per_second
+                  << " (one world, as the server steps), " << set.cycles_per_second / one.cycles_per_second << " (world set)\n";
       }
       return 0;
     }
@@ -70,7 +92,8 @@ int main(int argc, char** argv) {
     world.ground_truth = vm.count("sense-mypos") > 0;
     world.vision_noise = vm.count("vision-noise") > 0;
     world.beam_noise = vm.count("beam-noise") > 0;
-    world.threads = vm["threads"].as<int>();
+    world.threads = threads;
+    world.ode_threads = vm["ode-threads"].as<int>();
     world.seed = vm["seed"].as<std::uint64_t>();
     gs::simnet::ServerOptions server;
     server.bind = vm["bind"].as<std::string>();
@@ -79,6 +102,7 @@ int main(int argc, char** argv) {
     server.sync = vm.count("sync") > 0;
     server.sync_timeout = std::chrono::milliseconds(vm["sync-timeout-ms"].as<int>());
     server.monitor_interval = vm["monitor-interval"].as<int>();
+    server.poll_spin = std::chrono::microseconds(vm["spin-us"].as<int>());
     return gs::simnet::serve(model, world, server, vm["port-file"].as<std::string>());
   } catch (const std::exception& e) {
     std::cerr << "gaitswarm-sim: " << e.what() << "\n";

@@ -51,6 +51,7 @@ void ServerOptions::validate() const {
   if (max_messages_per_cycle < 2) bad("max messages per cycle must be at least 2");
   if (max_frame < 1024) bad("max frame must be at least 1024 bytes");
   if (max_agents < 1 || max_agents > 1000) bad("max agents " + std::to_string(max_agents) + " must be in 1..1000");
+  if (poll_spin.count() < 0 || poll_spin.count() > 100000) bad("--spin-us " + std::to_string(poll_spin.count()) + " must be in 0..100000");
   if (agent_port != 0 && agent_port == monitor_port)
     bad("agent port and monitor port are both " + std::to_string(agent_port));
 }
@@ -318,11 +319,24 @@ void Server::run_cycle() {
 }
 
 void Server::arm_sync_timer() {
-  sync_timer_.expires_after(options_.sync_timeout);
-  const std::uint64_t cycle = stats_.cycles;
-  sync_timer_.async_wait([this, cycle](const boost::system::error_code& ec) {
-    if (ec || stopped_ || stats_.cycles != cycle) return;
-    on_sync_timeout();
+  // a wait for (syn)s begins. One timer serves many cycles (re-arming it every cycle would cost
+  // a system call per cycle): when it fires before the current wait's deadline, it sleeps again
+  wait_started_ = std::chrono::steady_clock::now();
+  if (!sync_timer_armed_) schedule_sync_check(wait_started_ + options_.sync_timeout);
+}
+
+void Server::schedule_sync_check(std::chrono::steady_clock::time_point at) {
+  sync_timer_armed_ = true;
+  sync_timer_.expires_at(at);
+  sync_timer_.async_wait([this](const boost::system::error_code& ec) {
+    sync_timer_armed_ = false;
+    if (ec || stopped_) return;
+    const auto deadline = wait_started_ + options_.sync_timeout;
+    if (std::chrono::steady_clock::now() < deadline) {
+      schedule_sync_check(deadline);  // cycles went on meanwhile
+      return;
+    }
+    on_sync_timeout();  // a cycle it runs arms the timer again
   });
 }
 

@@ -50,6 +50,9 @@ struct ServerOptions {
   std::size_t max_frame = 256 * 1024;     ///< largest message accepted, bytes
   std::chrono::milliseconds stall_timeout{3000};  ///< a frame begun must complete within this
   int max_agents = 44;
+  /// How long the event loop keeps polling before it sleeps (0: it sleeps at once). Polling
+  /// spares the wake-up of a sleeping thread when an agent answers quickly, at the price of CPU.
+  std::chrono::microseconds poll_spin{0};
 
   /// Throws std::invalid_argument naming the option when a value is out of range.
   void validate() const;
@@ -105,6 +108,7 @@ class Server {
   void maybe_step();
   void run_cycle();
   void arm_sync_timer();
+  void schedule_sync_check(std::chrono::steady_clock::time_point at);
   void on_sync_timeout();
   void arm_realtime_timer();
   void send_perception(Agent& agent);
@@ -133,6 +137,8 @@ class Server {
   std::uint64_t robots_version_ = 0;  // bumped when robots join or leave (monitors need a full state)
   ServerStats stats_;
   bool stopped_ = false;
+  bool sync_timer_armed_ = false;
+  std::chrono::steady_clock::time_point wait_started_{};  // of the current wait for (syn)s
   std::function<void()> on_killsim_;
 };
 
