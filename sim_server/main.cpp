@@ -35,8 +35,6 @@ int main(int argc, char** argv) {
         ("sync", "sync mode: a cycle runs once every agent has sent (syn)")
         ("real-time", "real-time mode: 50 cycles per wall second (the default)")
         ("sync-timeout-ms", po::value<int>()->default_value(2000), "sync mode: how long to wait for an agent's (syn)")
-        ("spin-us", po::value<int>()->default_value(0),
-         "poll for this many microseconds before sleeping when waiting for agents (lower latency per cycle, more CPU)")
         ("port-file", po::value<std::string>()->default_value(""), "write the bound ports (\"AGENT MONITOR\") to this file")
         ("monitor-interval", po::value<int>()->default_value(1), "a monitor update every this many cycles")
         ("no-robot-collisions", "robots touch only the field and the ball (swarm training side by side)")
@@ -102,7 +100,6 @@ int main(int argc, char** argv) {
     server.sync = vm.count("sync") > 0;
     server.sync_timeout = std::chrono::milliseconds(vm["sync-timeout-ms"].as<int>());
     server.monitor_interval = vm["monitor-interval"].as<int>();
-    server.poll_spin = std::chrono::microseconds(vm["spin-us"].as<int>());
     return gs::simnet::serve(model, world, server, vm["port-file"].as<std::string>());
   } catch (const std::exception& e) {
     std::cerr << "gaitswarm-sim: " << e.what() << "\n";

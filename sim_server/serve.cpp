@@ -1,6 +1,5 @@
 #include "sim_server/serve.hpp"
 
-#include <chrono>
 #include <csignal>
 #include <cstdio>
 #include <fstream>
@@ -36,18 +35,7 @@ int serve(const sim::SimModel& model, const sim::WorldOptions& world, const Serv
     signals.cancel();
   });
   server.start();
-  if (options.poll_spin.count() == 0) {
-    io.run();
-  } else {
-    // poll while work keeps coming within poll_spin; sleep in the kernel only after a quiet spell
-    using clock = std::chrono::steady_clock;
-    while (!io.stopped()) {
-      const auto until = clock::now() + options.poll_spin;
-      bool ran = false;
-      while (!ran && !io.stopped() && clock::now() < until) ran = io.poll() > 0;
-      if (!ran && !io.stopped()) io.run_one();
-    }
-  }
+  io.run();
   const auto& st = server.stats();
   log->info("{} cycles, {} agents served, {} dropped, {} bad messages, {} sync timeouts", st.cycles,
             st.agents_connected, st.agents_dropped, st.bad_messages, st.sync_timeouts);

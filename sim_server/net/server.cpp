@@ -51,7 +51,6 @@ void ServerOptions::validate() const {
   if (max_messages_per_cycle < 2) bad("max messages per cycle must be at least 2");
   if (max_frame < 1024) bad("max frame must be at least 1024 bytes");
   if (max_agents < 1 || max_agents > 1000) bad("max agents " + std::to_string(max_agents) + " must be in 1..1000");
-  if (poll_spin.count() < 0 || poll_spin.count() > 100000) bad("--spin-us " + std::to_string(poll_spin.count()) + " must be in 0..100000");
   if (agent_port != 0 && agent_port == monitor_port)
     bad("agent port and monitor port are both " + std::to_string(agent_port));
 }

@@ -50,9 +50,6 @@ struct ServerOptions {
   std::size_t max_frame = 256 * 1024;     ///< largest message accepted, bytes
   std::chrono::milliseconds stall_timeout{3000};  ///< a frame begun must complete within this
   int max_agents = 44;
-  /// How long the event loop keeps polling before it sleeps (0: it sleeps at once). Polling
-  /// spares the wake-up of a sleeping thread when an agent answers quickly, at the price of CPU.
-  std::chrono::microseconds poll_spin{0};
 
   /// Throws std::invalid_argument naming the option when a value is out of range.
   void validate() const;
