@@ -212,8 +212,11 @@ void move_ball(WorldImpl& w, Partition& to) {
 
 namespace {
 
-// distance from a point to the union of a robot's collider boxes (0 inside)
-double distance_to(const Robot& r, const Eigen::Vector3d& q) {
+// distance from a point to the union of a robot's collider boxes (0 inside); robots whose torso
+// is over a metre away (no NAO part is that far from its torso) are not looked at closer
+double distance_to(const Robot& r, const Eigen::Vector3d& q, double reach) {
+  const double torso = (vec_of(dBodyGetPosition(r.bodies[0])) - q).norm();
+  if (torso > 1.0 + reach) return torso;
   double best = std::numeric_limits<double>::infinity();
   for (dGeomID g : r.geoms) {
     if (g == nullptr) continue;
@@ -239,7 +242,7 @@ void place_ball(WorldImpl& w) {
   int near = 0;
   double here_d = std::numeric_limits<double>::infinity();  // to the robot the ball is with
   for (const auto& [id, r] : w.robots) {
-    const double d = distance_to(r, ball);
+    const double d = distance_to(r, ball, 2.0 * reach);
     if (r.part == w.ball_part) here_d = d;
     if (d < reach) {
       ++near;

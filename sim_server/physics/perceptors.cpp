@@ -37,7 +37,7 @@ std::optional<ForceSense> read_foot(const Robot& r, FootSensor& f) {
 
 }  // namespace
 
-void sense_before_physics(WorldImpl& w, Partition& part) {
+void sense_before_physics(WorldImpl& w, Partition& part, bool awake) {
   const double dt = w.model->world.step;
   const double k = w.model->world.acc_filter;
   for (RobotId id : part.robots) {
@@ -48,10 +48,11 @@ void sense_before_physics(WorldImpl& w, Partition& part) {
     const Eigen::Vector3d raw = rot_of(torso).transpose() * ((vel - r.acc_last_vel) / dt - w.model->world.gravity);
     r.acc = k * r.acc + (1.0 - k) * raw;
     r.acc_last_vel = vel;
-    // FRP collects this step's contacts
-    for (FootSensor& f : r.feet) f.contacts.clear();
+    // FRP collects this step's contacts (asleep, the feet keep the last ones)
+    if (awake)
+      for (FootSensor& f : r.feet) f.contacts.clear();
   }
-  part.feedback.clear();
+  if (awake) part.feedback.clear();
 }
 
 void sense_after_physics(WorldImpl& w, Partition& part) {

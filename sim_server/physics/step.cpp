@@ -76,36 +76,6 @@ using clock = std::chrono::steady_clock;
 
 double seconds(clock::time_point a, clock::time_point b) { return std::chrono::duration<double>(b - a).count(); }
 
-// one partition's share of a cycle: sensors before, drag, contacts, one exact (big-matrix) step,
-// sensors after; a state that is already bad never reaches ODE, and a failed ODE check inside
-// the step resets the robots it broke
-void step_partition(WorldImpl& w, Partition& p) {
-  const auto t0 = clock::now();
-  p.faults.clear();
-  sense_before_physics(w, p);
-  apply_drag(w, p);
-  check_faults(w, p);
-  const auto t1 = clock::now();
-  try {
-    collide(w, p);
-    dWorldStep(p.world, w.model->world.step);
-  } catch (const OdeFault&) {
-    ++p.ode_errors;
-    dJointGroupEmpty(p.contact_group);
-    if (check_faults(w, p) == 0)
-      for (RobotId id : p.robots) {
-        Robot& r = w.robot(id);
-        stand_robot(r, r.home_x, r.home_y, r.home_heading);
-      }
-  }
-  const auto t2 = clock::now();
-  sense_after_physics(w, p);
-  dJointGroupEmpty(p.contact_group);
-  check_faults(w, p);
-  p.ode_seconds += seconds(t1, t2);
-  p.work_seconds += seconds(t0, clock::now());
-}
-
 // partitions worth a thread of their own: something in them is awake
 bool awake(const WorldImpl& w, const Partition& p) {
   if (p.has_ball && dBodyIsEnabled(w.ball_body) != 0) return true;
@@ -113,6 +83,42 @@ bool awake(const WorldImpl& w, const Partition& p) {
     for (dBodyID b : w.robot(id).bodies)
       if (dBodyIsEnabled(b) != 0) return true;
   return false;
+}
+
+// one partition's share of a cycle: sensors before, drag, contacts, one exact (big-matrix) step,
+// sensors after; a state that is already bad never reaches ODE, and a failed ODE check inside
+// the step resets the robots it broke. When everything in the partition is asleep, contacts and
+// the step change nothing (ODE steps no disabled body, and only a command, a placement or the
+// ball arriving wakes one, all before this): they are skipped, and the feet keep the contacts
+// of the step in which they fell asleep, so that FRP reports the same as it would have
+void step_partition(WorldImpl& w, Partition& p, bool is_awake) {
+  const auto t0 = clock::now();
+  p.faults.clear();
+  sense_before_physics(w, p, is_awake);
+  if (is_awake) {
+    apply_drag(w, p);
+    check_faults(w, p);
+    const auto t1 = clock::now();
+    try {
+      collide(w, p);
+      dWorldStep(p.world, w.model->world.step);
+    } catch (const OdeFault&) {
+      ++p.ode_errors;
+      dJointGroupEmpty(p.contact_group);
+      if (check_faults(w, p) == 0)
+        for (RobotId id : p.robots) {
+          Robot& r = w.robot(id);
+          stand_robot(r, r.home_x, r.home_y, r.home_heading);
+        }
+    }
+    p.ode_seconds += seconds(t1, clock::now());
+  }
+  sense_after_physics(w, p);
+  if (is_awake) {
+    dJointGroupEmpty(p.contact_group);
+    check_faults(w, p);
+  }
+  p.work_seconds += seconds(t0, clock::now());
 }
 
 }  // namespace
@@ -137,8 +143,8 @@ void World::step() {
   const auto tp = detail::clock::now();
   std::vector<detail::Partition*> busy, idle;
   for (auto& p : w.partitions) (detail::awake(w, *p) ? busy : idle).push_back(p.get());
-  for (detail::Partition* p : idle) detail::step_partition(w, *p);
-  detail::run_parallel(w, busy.size(), [&](std::size_t i) { detail::step_partition(w, *busy[i]); });
+  for (detail::Partition* p : idle) detail::step_partition(w, *p, false);
+  detail::run_parallel(w, busy.size(), [&](std::size_t i) { detail::step_partition(w, *busy[i], true); });
   const auto t1 = detail::clock::now();
 
   // on this thread: vision (noise draws in robot order), faults in robot order, counters

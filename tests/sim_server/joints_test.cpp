@@ -82,3 +82,46 @@ TEST_CASE("a robot at rest falls asleep and a non-zero effector wakes it", "[uni
   for (const auto& f : s.world.perception(s.id).frp) fz += f.force.z();
   CHECK(fz == Approx(weight).epsilon(0.02));
 }
+
+TEST_CASE("an asleep robot keeps reporting the same perception, and a ball falling on it wakes it", "[unit][joints]") {
+  // robot collisions off: the robot has an ODE world of its own, the ball comes to it
+  SimModel model = make_sim_model();
+  WorldOptions o;
+  o.robot_collisions = false;
+  World w(model, o);
+  const RobotId id = w.add_robot(0, Team::left, 1);
+  w.reset_robot(id, -5.0, 0.0, 0.0);
+  for (int i = 0; i < 100; ++i) w.step();
+  REQUIRE_FALSE(w.robot_awake(id));
+  const Perception first = w.perception(id);
+  const double weight = model.robots.type(0).total_mass * 9.81;
+  REQUIRE(first.frp.size() == 2);
+  CHECK(first.frp[0].force.z() + first.frp[1].force.z() == Approx(weight).epsilon(0.02));
+  for (int i = 0; i < 20; ++i) {
+    w.step();
+    const Perception& p = w.perception(id);
+    REQUIRE(p.frp.size() == 2);
+    for (std::size_t f = 0; f < 2; ++f) {
+      CHECK(p.frp[f].force == first.frp[f].force);
+      CHECK(p.frp[f].centre == first.frp[f].centre);
+    }
+    CHECK(p.joint_angles == first.joint_angles);
+    CHECK(p.gyro == first.gyro);
+  }
+  CHECK_FALSE(w.robot_awake(id));
+
+  // a ball dropped 0.2 m above the head hits it and bounces up
+  const Eigen::Vector3d head = w.camera_position(id);
+  w.set_ball_position(head + Eigen::Vector3d(0.0, 0.0, 0.2));
+  double up = 0.0;
+  bool woke = false;
+  for (int i = 0; i < 25; ++i) {
+    w.step();
+    woke = woke || w.robot_awake(id);
+    const BodyState b = w.ball_state();
+    if (b.pos.z() > head.z()) up = std::max(up, b.vel.z());
+  }
+  CHECK(woke);
+  CHECK(w.stats().ball_moves >= 1);
+  CHECK(up > 0.3);  // it bounced off the head instead of falling through
+}

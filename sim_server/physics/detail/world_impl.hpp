@@ -180,7 +180,8 @@ void apply_drag(WorldImpl& w, Partition& p);
 void collide(WorldImpl& w, Partition& p);
 
 // ---- perceptors.cpp: HJ, GYR, ACC (pre- and post-physics parts), FRP, time, game state ----
-void sense_before_physics(WorldImpl& w, Partition& p);
+/// `awake` false: nothing in the partition moves this step, and the feet keep their contacts.
+void sense_before_physics(WorldImpl& w, Partition& p, bool awake);
 /// Everything but vision, for the robots of one partition.
 void sense_after_physics(WorldImpl& w, Partition& p);
 /// See for every robot when due this cycle (on one thread: the noise draws are in robot order).
