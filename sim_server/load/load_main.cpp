@@ -3,6 +3,13 @@
 // with zero effectors (or, with --active, head and arm joints oscillating so the bodies stay
 // awake) and (syn). Prints one JSON line: cycles_per_s and real_time_factor (simulated seconds,
 // from the server's (time (now T)), per wall second), over the measured cycles.
+//
+// With --loopback-floor it measures the floor under any of that instead: a child process
+// answers every 300-byte frame with a 1500-byte frame over loopback TCP, doing nothing else;
+// round_trips_per_s is the most cycles per second that one sync-mode agent (another process than
+// the server) could see on this machine.
+#include <algorithm>
+#include <array>
 #include <boost/program_options.hpp>
 #include <chrono>
 #include <cmath>
@@ -10,8 +17,11 @@
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <numbers>
+#include <sys/wait.h>
+#include <unistd.h>
 #include <vector>
 
+#include "common/net/asio.hpp"
 #include "common/net/blocking_client.hpp"
 #include "proto/agent_messages.hpp"
 
@@ -19,6 +29,67 @@ namespace po = boost::program_options;
 using namespace std::chrono_literals;
 
 namespace {
+
+namespace asio = boost::asio;
+using tcp = asio::ip::tcp;
+
+// one length-prefixed frame of `size` bytes, written and read whole
+void write_frame(tcp::socket& s, const std::string& body) {
+  const auto n = static_cast<std::uint32_t>(body.size());
+  const unsigned char head[4] = {static_cast<unsigned char>(n >> 24), static_cast<unsigned char>(n >> 16),
+                                 static_cast<unsigned char>(n >> 8), static_cast<unsigned char>(n)};
+  const std::array<asio::const_buffer, 2> bufs{asio::buffer(head, 4), asio::buffer(body)};
+  asio::write(s, bufs);
+}
+
+bool read_frame(tcp::socket& s, std::string& body) {
+  unsigned char head[4];
+  boost::system::error_code ec;
+  asio::read(s, asio::buffer(head, 4), ec);
+  if (ec) return false;
+  body.resize((std::size_t{head[0]} << 24) | (std::size_t{head[1]} << 16) | (std::size_t{head[2]} << 8) | head[3]);
+  asio::read(s, asio::buffer(body), ec);
+  return !ec;
+}
+
+nlohmann::json loopback_floor(int rounds) {
+  asio::io_context io;
+  tcp::acceptor acceptor(io, tcp::endpoint(asio::ip::address_v4::loopback(), 0));
+  const pid_t peer = fork();
+  if (peer < 0) throw std::runtime_error("loopback floor: fork failed");
+  if (peer == 0) {
+    try {
+      tcp::socket s = acceptor.accept();
+      s.set_option(tcp::no_delay(true));
+      const std::string answer(1500, 'p');
+      std::string in;
+      while (read_frame(s, in)) write_frame(s, answer);
+    } catch (...) {
+    }
+    _exit(0);
+  }
+  const tcp::endpoint where = acceptor.local_endpoint();
+  acceptor.close();
+  tcp::socket c(io);
+  c.connect(where);
+  c.set_option(tcp::no_delay(true));
+  const std::string ask(300, 'a');
+  std::string in;
+  for (int i = 0; i < 200; ++i) {  // warm-up
+    write_frame(c, ask);
+    read_frame(c, in);
+  }
+  const auto t0 = std::chrono::steady_clock::now();
+  for (int i = 0; i < rounds; ++i) {
+    write_frame(c, ask);
+    if (!read_frame(c, in)) throw std::runtime_error("loopback floor: the peer closed");
+  }
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  c.close();
+  waitpid(peer, nullptr, 0);
+  return {{"loopback_floor", true}, {"rounds", rounds}, {"wall_s", wall}, {"round_trips_per_s", rounds / wall},
+          {"round_trip_us", 1e6 * wall / rounds}};
+}
 
 struct LoadAgent {
   std::unique_ptr<gs::net::BlockingClient> client;
@@ -49,7 +120,8 @@ int main(int argc, char** argv) {
         ("type", po::value<int>()->default_value(0), "robot type 0..4")
         ("active", "keep the head and arm joints oscillating (bodies stay awake)")
         ("no-sync", "do not send (syn) (a server in real-time mode)")
-        ("timeout-ms", po::value<int>()->default_value(10000), "longest wait for any message");
+        ("timeout-ms", po::value<int>()->default_value(10000), "longest wait for any message")
+        ("loopback-floor", "no server: time --cycles bare loopback round trips of perception-sized frames");
     po::variables_map vm;
     po::store(po::parse_command_line(argc, argv, desc), vm);
     if (vm.count("help")) {
@@ -57,6 +129,10 @@ int main(int argc, char** argv) {
       return 0;
     }
     po::notify(vm);
+    if (vm.count("loopback-floor")) {
+      std::cout << loopback_floor(std::max(1, vm["cycles"].as<int>())).dump() << std::endl;
+      return 0;
+    }
     const int n = vm["agents"].as<int>();
     const int cycles = vm["cycles"].as<int>();
     const int warmup = vm["warmup"].as<int>();
