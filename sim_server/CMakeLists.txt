@@ -17,3 +17,6 @@ target_link_libraries(gaitswarm-sim PRIVATE gs::sim_net)
 # a load client for any rcssserver3d-compatible server (scripts/bench-sim.sh)
 gs_executable(gaitswarm-sim-load SOURCES load/load_main.cpp
   DEPS gs::net gs::proto Boost::program_options nlohmann_json::nlohmann_json)
+
+# to_wire + format_perception per agent and cycle, before and after the reuse path
+gs_executable(gs-bench-perception SOURCES bench_perception.cpp DEPS gs::sim_net)

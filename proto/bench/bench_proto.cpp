@@ -1,6 +1,8 @@
 // gs-bench-proto: throughput of the proto library on one core. Prints messages/s and MB/s for
 // (a) a real perceptor message with See into a typed Perception, (b) the same message into a
-// raw SexpTree, (c) formatting an effector message of 22 hinge effectors and (syn).
+// raw SexpTree, (c) formatting an effector message of 22 hinge effectors and (syn), (d) formatting
+// the typed perception of (a) back into its text (gs-bench-perception measures the server's
+// whole path).
 //   gs-bench-proto [CPU_SECONDS_PER_CASE]   (default 1)
 #include <cstdio>
 #include <cstdlib>
@@ -81,6 +83,19 @@ int main(int argc, char** argv) {
     out.clear();
     for (const auto& c : commands) gs::proto::format_command(c, out);
     sink += out.size();
+  });
+
+  // (d) the typed perception back to text, into a reused string as the server does
+  std::string text;
+  gs::proto::format_perception(p, text);
+  if (text != perception) {
+    std::fprintf(stderr, "the benchmark message does not format back to its bytes\n");
+    return 1;
+  }
+  run("(d) Perception with See -> text", seconds, perception.size(), [&] {
+    text.clear();
+    gs::proto::format_perception(p, text);
+    sink += text.size();
   });
 
   std::printf("(checksum %zu)\n", sink);

@@ -1,8 +1,8 @@
 #include "proto/detail/wire.hpp"
 
 #include <charconv>
-#include <system_error>
 #include <stdexcept>
+#include <system_error>
 
 namespace gs::proto::detail {
 
@@ -24,7 +24,14 @@ void append_chars(std::string& out, Args... args) {
 
 }  // namespace
 
-void append_fixed2(std::string& out, double v) { append_chars(out, v, std::chars_format::fixed, 2); }
+void append_fixed2(std::string& out, double v) {
+  char buf[kFixed2FastMax];
+  if (char* end = write_fixed2(buf, v)) {
+    out.append(buf, end);
+  } else {
+    append_chars(out, v, std::chars_format::fixed, 2);
+  }
+}
 
 void append_g(std::string& out, double v) { append_chars(out, v, std::chars_format::general, 6); }
 

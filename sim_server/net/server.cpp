@@ -31,6 +31,8 @@ struct Server::Agent {
   int warnings = 0;                  // logged about this agent (capped, see warn_agent)
   std::vector<proto::Hear> hears;    // to deliver with the next perception
   std::string out;                   // reused buffer
+  proto::Perception wire;            // reused by send_perception: no allocation once sizes settle
+  PerceptionSpare wire_spare;        // a See's memory between two Sees
 };
 
 struct Server::Monitor {
@@ -373,12 +375,12 @@ void Server::send_perception(Agent& agent) {
   const auto& type = world_.robot_model(*agent.robot);
   std::optional<Identity> announce;
   if (agent.announce && agent.identity) announce = agent.identity;
-  proto::Perception p = to_wire(world_.perception(*agent.robot), type, announce, team_names_);
+  to_wire(world_.perception(*agent.robot), type, announce, team_names_, agent.wire, &agent.wire_spare);
   agent.announce = agent.announce && !announce;
-  p.hears = std::move(agent.hears);
+  agent.wire.hears.swap(agent.hears);  // to_wire left wire.hears empty; both keep their memory
   agent.hears.clear();
   agent.out.clear();
-  proto::format_perception(p, agent.out);
+  proto::format_perception(agent.wire, agent.out);
   agent.session->send(agent.out);
 }
 

@@ -1,9 +1,15 @@
 #include "proto/agent_messages.hpp"
 
+#include <bit>
 #include <catch2/catch.hpp>
+#include <charconv>
 #include <cmath>
+#include <limits>
 #include <numbers>
 #include <random>
+#include <string>
+#include <utility>
+#include <vector>
 
 #include "proto/units.hpp"
 #include "transcript.hpp"
@@ -186,6 +192,108 @@ TEST_CASE("a huge wire value formats in full and reads back", "[unit][agent]") {
   REQUIRE(back.ok());
   CHECK(back.value().joints.at(0).angle == Approx(p.value().joints.at(0).angle).epsilon(1e-14));
   CHECK(format_commands({BeamCommand{1e300, -1e300, 0.0}}).size() > 600);
+}
+
+TEST_CASE("numbers are written exactly as %.2f writes them (std::to_chars as the reference)", "[property][agent]") {
+  // NOTE: format_perception has its own exact writer for %.2f; (time (now T)) writes T unchanged
+  auto expect = [](double v) {
+    char buf[512];
+    const auto r = std::to_chars(buf, buf + sizeof buf, v, std::chars_format::fixed, 2);
+    return "(time (now " + std::string(buf, r.ptr) + "))";
+  };
+  Perception p;
+  std::string out;
+  std::size_t n = 0, bad = 0;
+  auto check = [&](double v) {
+    p.time = v;
+    out.clear();
+    format_perception(p, out);
+    ++n;
+    if (out != expect(v) && ++bad <= 10) FAIL_CHECK(std::to_string(v) << " (" << std::hexfloat << v << ") gives " << out);
+  };
+  // exact ties k/200 (x.xx5 written in binary is never exact, but 0.125 etc. are) and the
+  // doubles next to them, where rounding the exact binary value matters
+  for (long k = -300000; k <= 300000; ++k) {
+    const double v = static_cast<double>(k) / 200.0;
+    check(v);
+    check(std::nextafter(v, 1e300));
+    check(std::nextafter(v, -1e300));
+    check(static_cast<double>(k) * 0.005);
+  }
+  for (double v : {0.125, 0.375, 0.625, 0.875, 2.5, 1.005, 1.015, 1.025, 1.035, 1.045, 2.675, 1e-300, 4.9e-324, 0.0049999,
+                   0.005, 0.0050000001, 0.00999, 0.0, 1e15, 1e16, 1e22, 1e300, 1.7976931348623157e308})
+    for (double s : {1.0, -1.0}) check(s * v);
+  for (double v : {std::numeric_limits<double>::infinity(), -std::numeric_limits<double>::infinity(),
+                   std::numeric_limits<double>::quiet_NaN(), -std::numeric_limits<double>::quiet_NaN()})
+    check(v);
+  // every power of two and its neighbours (the writer switches paths at 2^-10 and 2^50)
+  for (int e = -1074; e <= 1023; ++e) {
+    const double v = std::ldexp(1.0, e);
+    for (double w : {v, std::nextafter(v, 0.0), std::nextafter(v, 1e308 * 10), 1.5 * v, 0.75 * v}) {
+      check(w);
+      check(-w);
+    }
+  }
+  // random values: sensor-like ranges, every magnitude, random bit patterns
+  std::mt19937_64 rng(20261213);
+  std::uniform_real_distribution<double> sensor(-400.0, 400.0);
+  std::uniform_int_distribution<int> exponent(-40, 60);
+  for (int i = 0; i < 300000; ++i) {
+    check(sensor(rng));
+    check(std::ldexp(sensor(rng), exponent(rng)));
+  }
+  for (int i = 0; i < 3000; ++i) check(std::bit_cast<double>(rng()));
+  CHECK(bad == 0);
+  CHECK(n > 3000000);
+}
+
+TEST_CASE("formatting into one reused string reproduces every recording, and appends to what it holds", "[unit][agent]") {
+  std::vector<std::pair<Perception, std::string>> all;
+  for (const char* file : kAgentFiles) {
+    for (const auto& r : read_transcript(file, "S2A")) all.emplace_back(parse_perception(r.message).value(), r.message);
+  }
+  REQUIRE(all.size() == 600);
+  std::string out;
+  for (int pass = 0; pass < 2; ++pass) {  // forward, then backward: the string grows and shrinks
+    for (std::size_t k = 0; k < all.size(); ++k) {
+      const auto& [p, text] = all[pass == 0 ? k : all.size() - 1 - k];
+      out.clear();
+      format_perception(p, out);
+      REQUIRE(out == text);
+    }
+  }
+  out = "(prefix)";
+  format_perception(all[3].first, out);
+  CHECK(out == "(prefix)" + all[3].second);
+  format_perception(all[4].first, out);
+  CHECK(out == "(prefix)" + all[3].second + all[4].second);
+}
+
+TEST_CASE("a huge, infinite or nan value in mid-message leaves the rest of the message intact", "[unit][agent]") {
+  auto fixed2 = [](double v) {
+    char buf[512];
+    return std::string(buf, std::to_chars(buf, buf + sizeof buf, v, std::chars_format::fixed, 2).ptr);
+  };
+  Perception p = parse_perception("(AgentState (temp 48))").value();
+  p.time = 1e20;
+  p.gyros.push_back({"torso", {std::numeric_limits<double>::quiet_NaN(), 1.0e300, -std::numeric_limits<double>::infinity()}});
+  p.joints.push_back({"hj1", -1e300});
+  p.joints.push_back({"hj2", deg_to_rad(12.5)});
+  p.vision = Vision{};
+  p.vision->objects.push_back({"B", {2e100, 0.0, deg_to_rad(-1.0)}});
+  p.vision->unknown.push_back(parse_sexp("(X weird)").value());
+  p.joints.push_back({"llj6", 0.0});
+  p.frps.push_back({"lf", {0.0, 0.0, 0.0}, {1.0, -2.0, 1e60}});
+  const std::string expected = "(time (now " + fixed2(1e20) + "))(GYR (n torso) (rt " +
+                               fixed2(rad_to_deg(std::numeric_limits<double>::quiet_NaN())) + " " + fixed2(rad_to_deg(1.0e300)) +
+                               " " + fixed2(-std::numeric_limits<double>::infinity()) + "))(HJ (n hj1) (ax " +
+                               fixed2(rad_to_deg(-1e300)) + "))(HJ (n hj2) (ax 12.50))(See (B (pol " + fixed2(2e100) +
+                               " 0.00 -1.00)) (X weird))(FRP (n lf) (c 0.00 0.00 0.00) (f 1.00 -2.00 " + fixed2(1e60) +
+                               "))(HJ (n llj6) (ax 0.00))(AgentState (temp 48))";
+  CHECK(format_perception(p) == expected);
+  std::string out(5000, 'x');  // a long string is appended to, not overwritten
+  format_perception(p, out);
+  CHECK(out == std::string(5000, 'x') + expected);
 }
 
 TEST_CASE("hear, self or from a direction, with or without a team", "[unit][agent]") {
