@@ -1,5 +1,6 @@
 // Partitions of a World: creating the ODE worlds with the real server's settings and a copy of
 // the static field, moving the ball between them, and the helper threads that step them.
+#include "sim_server/physics/detail/step_pool.hpp"
 #include "sim_server/physics/detail/world_impl.hpp"
 
 #include <algorithm>
@@ -13,10 +14,7 @@
 
 namespace gs::sim::detail {
 
-/// Helper threads that run their part of a parallel stage once per generation; the work items
-/// are handed out through an atomic counter, so any thread may take any item (the items never
-/// share state, which is what keeps the results independent of the scheduling).
-struct StepPool {
+struct StepPool::State {
   std::mutex mutex;
   std::condition_variable start;
   std::condition_variable done;
@@ -43,23 +41,8 @@ struct StepPool {
   }
 };
 
-WorldImpl::WorldImpl() = default;
-
-WorldImpl::~WorldImpl() {
-  if (pool) {
-    {
-      std::lock_guard lock(pool->mutex);
-      pool->stop = true;
-    }
-    pool->start.notify_all();
-    for (auto& t : pool->threads) t.join();
-  }
-}
-
-void start_pool(WorldImpl& w, int threads) {
-  if (threads <= 1) return;
-  w.pool = std::make_unique<StepPool>();
-  StepPool& p = *w.pool;
+StepPool::StepPool(int threads) : state_(std::make_unique<State>()) {
+  State& p = *state_;
   for (int t = 1; t < threads; ++t)
     p.threads.emplace_back([&p] {
       dAllocateODEDataForThread(dAllocateMaskAll);
@@ -79,12 +62,21 @@ void start_pool(WorldImpl& w, int threads) {
     });
 }
 
-void run_parallel(WorldImpl& w, std::size_t count, const std::function<void(std::size_t)>& fn) {
-  if (!w.pool || count < 2) {
+StepPool::~StepPool() {
+  {
+    std::lock_guard lock(state_->mutex);
+    state_->stop = true;
+  }
+  state_->start.notify_all();
+  for (auto& t : state_->threads) t.join();
+}
+
+void StepPool::run(std::size_t count, const std::function<void(std::size_t)>& fn) {
+  State& p = *state_;
+  if (p.threads.empty() || count < 2) {
     for (std::size_t i = 0; i < count; ++i) fn(i);
     return;
   }
-  StepPool& p = *w.pool;
   {
     std::lock_guard lock(p.mutex);
     p.fn = &fn;
@@ -100,6 +92,21 @@ void run_parallel(WorldImpl& w, std::size_t count, const std::function<void(std:
   p.done.wait(lock, [&] { return p.busy == 0; });
   p.fn = nullptr;
   if (p.error) std::rethrow_exception(std::exchange(p.error, nullptr));
+}
+
+WorldImpl::WorldImpl() = default;
+WorldImpl::~WorldImpl() = default;
+
+void start_pool(WorldImpl& w, int threads) {
+  if (threads > 1) w.pool = std::make_unique<StepPool>(threads);
+}
+
+void run_parallel(WorldImpl& w, std::size_t count, const std::function<void(std::size_t)>& fn) {
+  if (w.pool) {
+    w.pool->run(count, fn);
+  } else {
+    for (std::size_t i = 0; i < count; ++i) fn(i);
+  }
 }
 
 // ---- partitions --------------------------------------------------------------------------------

@@ -1,6 +1,6 @@
 // Independent worlds stepped on several threads: the way to run the particles of a swarm side
-// by side on all cores when they never meet (each world has its own field and ball). Worlds are
-// spread over the threads by index, so results do not depend on the scheduling.
+// by side on all cores when they never meet (each world has its own field and ball). Worlds
+// never share state, so results do not depend on which thread steps which.
 #pragma once
 
 #include "sim_server/physics/world.hpp"
@@ -11,7 +11,7 @@
 namespace gs::sim {
 
 namespace detail {
-struct WorldSetPool;
+class StepPool;
 }
 
 /// A fixed number of Worlds sharing one model, stepped together on `threads` threads (the
@@ -30,12 +30,12 @@ class WorldSet {
   [[nodiscard]] World& world(int i);
   /// The number of worlds.
   [[nodiscard]] int size() const;
-  /// Steps every world once; world i runs on thread i % threads. Returns when all are done.
+  /// Steps every world once, on all threads. Returns when all are done.
   void step_all();
 
  private:
   std::vector<std::unique_ptr<World>> worlds_;
-  std::unique_ptr<detail::WorldSetPool> pool_;
+  std::unique_ptr<detail::StepPool> pool_;
 };
 
 }  // namespace gs::sim

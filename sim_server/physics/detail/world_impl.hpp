@@ -114,8 +114,7 @@ struct Partition {
   double work_seconds = 0.0;
 };
 
-/// Helper threads that step partitions (partitions.cpp).
-struct StepPool;
+class StepPool;  // detail/step_pool.hpp
 
 /// Everything mutable of a World.
 struct WorldImpl {
