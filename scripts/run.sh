@@ -12,6 +12,7 @@
 #   --particles K     particles (clients) per swarm (default from the config)
 #   --out DIR         output folder (default runs/walk-YYYYmmdd-HHMMSS)
 #   BUILD_DIR=...     where to build (default build/)
+#   SIM_ARGS=...      extra gaitswarm-sim flags (e.g. "--threads 1")
 # Ctrl-C stops every process it started; the run can be continued with
 #   gaitswarm-master --resume DIR ... (see README.md).
 set -euo pipefail
@@ -28,7 +29,7 @@ while [[ $# -gt 0 ]]; do
     --swarms) swarms=$2; overrides+=(--swarms "$2"); shift 2 ;;
     --particles) particles=$2; overrides+=(--particles "$2"); shift 2 ;;
     --out) out=$2; shift 2 ;;
-    -h|--help) sed -n '2,16p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
+    -h|--help) sed -n '2,17p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
     *) echo "run.sh: unknown option '$1' (see --help)" >&2; exit 2 ;;
   esac
 done
@@ -70,7 +71,7 @@ port_of() {
 }
 
 "$bin/sim_server/gaitswarm-sim" --sync --no-robot-collisions --sense-mypos --agent-port 0 --monitor-port 0 \
-  --sync-timeout-ms 10000 --port-file "$out/logs/sim.port" --log-level warn >"$out/logs/sim.log" 2>&1 &
+  --sync-timeout-ms 10000 --port-file "$out/logs/sim.port" --log-level warn ${SIM_ARGS:-} >"$out/logs/sim.log" 2>&1 &
 pids+=($!)
 sim_port=$(port_of "$out/logs/sim.port" gaitswarm-sim)
 monitor_port=$(cut -d' ' -f2 "$out/logs/sim.port")
