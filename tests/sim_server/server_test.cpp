@@ -302,3 +302,57 @@ TEST_CASE("real-time mode paces cycles by the wall clock without waiting for syn
   CHECK(wall > 0.35);
   CHECK(wall < 1.5);
 }
+
+namespace {
+// three agents in sync mode drive their joints for 150 cycles; every byte they were sent
+std::vector<std::string> scripted_session(int threads) {
+  gs::sim::WorldOptions world;
+  world.robot_collisions = false;
+  world.ground_truth = true;
+  world.vision_noise = true;  // noise draws in robot order
+  world.threads = threads;
+  TestServer server(sync_options(), world);
+  std::vector<std::unique_ptr<BlockingClient>> agents;
+  std::vector<std::string> seen(3);
+  for (int i = 0; i < 3; ++i) {  // one after the other, so that robot ids follow the agents
+    agents.push_back(std::make_unique<BlockingClient>("127.0.0.1", server.server->agent_port(), 2s));
+    agents.back()->send(proto::format_commands({proto::SceneCommand{"rsg/agent/nao/nao.rsg", std::nullopt}}), 1s);
+    seen[static_cast<std::size_t>(i)] += agents.back()->receive(3s);
+  }
+  for (int i = 0; i < 3; ++i)
+    agents[static_cast<std::size_t>(i)]->send(
+        proto::format_commands({proto::InitCommand{i + 1, "Same"}, proto::BeamCommand{-3.0, -4.0 + 3.0 * i, 0.0},
+                                proto::SynCommand{}}),
+        1s);
+  for (int c = 0; c < 150; ++c) {
+    for (std::size_t i = 0; i < 3; ++i) seen[i] += agents[i]->receive(3s);
+    for (std::size_t i = 0; i < 3; ++i) {
+      const double s = std::sin(0.1 * c * static_cast<double>(i + 1));
+      agents[i]->send(proto::format_commands({proto::HingeCommand{"he1", 2.0 * s}, proto::HingeCommand{"lae1", -3.0 * s},
+                                              proto::HingeCommand{"rle3", 1.5 * s}, proto::HingeCommand{"lle4", -s},
+                                              proto::SynCommand{}}),
+                      1s);
+    }
+  }
+  return seen;
+}
+}  // namespace
+
+TEST_CASE("agents are sent the same bytes whether the server steps on one thread or two", "[e2e][net]") {
+  const auto one = scripted_session(1);
+  const auto two = scripted_session(2);
+  REQUIRE(one.size() == two.size());
+  for (std::size_t i = 0; i < one.size(); ++i) {
+    INFO("agent " << i + 1);
+    CHECK(one[i].size() > 150 * 500);
+    CHECK(one[i] == two[i]);
+  }
+  // and the heads did turn: hj1 reads (-)0.00 in only a few of the 151 perceptions
+  auto at_zero = [](const std::string& text) {
+    std::size_t n = 0;
+    for (const std::string zero : {"(HJ (n hj1) (ax 0.00))", "(HJ (n hj1) (ax -0.00))"})
+      for (auto at = text.find(zero); at != std::string::npos; at = text.find(zero, at + 1)) ++n;
+    return n;
+  };
+  CHECK(at_zero(one[0]) < 20);
+}
