@@ -2,7 +2,7 @@
 gs_library(sim_physics
   SOURCES physics/sim_model.cpp physics/world.cpp physics/robot_build.cpp physics/joints.cpp
           physics/contacts.cpp physics/perceptors.cpp physics/vision.cpp physics/step.cpp
-          physics/partitions.cpp physics/world_set.cpp
+          physics/partitions.cpp physics/step_pool.cpp physics/world_set.cpp
   DEPS gs::robot_model Eigen3::Eigen PkgConfig::ODE Threads::Threads)
 
 gs_library(sim_bench SOURCES bench.cpp DEPS gs::sim_physics)

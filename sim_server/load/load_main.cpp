@@ -24,6 +24,7 @@
 #include "common/net/asio.hpp"
 #include "common/net/blocking_client.hpp"
 #include "proto/agent_messages.hpp"
+#include "proto/framing.hpp"
 
 namespace po = boost::program_options;
 using namespace std::chrono_literals;
@@ -33,23 +34,21 @@ namespace {
 namespace asio = boost::asio;
 using tcp = asio::ip::tcp;
 
-// one length-prefixed frame of `size` bytes, written and read whole
-void write_frame(tcp::socket& s, const std::string& body) {
-  const auto n = static_cast<std::uint32_t>(body.size());
-  const unsigned char head[4] = {static_cast<unsigned char>(n >> 24), static_cast<unsigned char>(n >> 16),
-                                 static_cast<unsigned char>(n >> 8), static_cast<unsigned char>(n)};
-  const std::array<asio::const_buffer, 2> bufs{asio::buffer(head, 4), asio::buffer(body)};
-  asio::write(s, bufs);
-}
-
-bool read_frame(tcp::socket& s, std::string& body) {
-  unsigned char head[4];
-  boost::system::error_code ec;
-  asio::read(s, asio::buffer(head, 4), ec);
-  if (ec) return false;
-  body.resize((std::size_t{head[0]} << 24) | (std::size_t{head[1]} << 16) | (std::size_t{head[2]} << 8) | head[3]);
-  asio::read(s, asio::buffer(body), ec);
-  return !ec;
+// reads until `decoder` has one whole frame (the peers take turns, so nothing follows it);
+// false when the peer closed or sent a bad frame
+bool read_frame(tcp::socket& s, gs::proto::FrameDecoder& decoder, std::array<char, 4096>& buf) {
+  for (;;) {
+    boost::system::error_code ec;
+    const std::size_t n = s.read_some(asio::buffer(buf), ec);
+    if (ec) return false;
+    std::string_view chunk(buf.data(), n);
+    while (!chunk.empty()) {
+      const auto r = decoder.feed(chunk);
+      chunk.remove_prefix(r.consumed);
+      if (r.status == gs::proto::FrameStatus::bad) return false;
+      if (r.status == gs::proto::FrameStatus::complete) return true;
+    }
+  }
 }
 
 nlohmann::json loopback_floor(int rounds) {
@@ -61,9 +60,10 @@ nlohmann::json loopback_floor(int rounds) {
     try {
       tcp::socket s = acceptor.accept();
       s.set_option(tcp::no_delay(true));
-      const std::string answer(1500, 'p');
-      std::string in;
-      while (read_frame(s, in)) write_frame(s, answer);
+      const std::string answer = gs::proto::encode_frame(std::string(1500, 'p'));
+      gs::proto::FrameDecoder decoder;
+      std::array<char, 4096> buf;
+      while (read_frame(s, decoder, buf)) asio::write(s, asio::buffer(answer));
     } catch (...) {
     }
     _exit(0);
@@ -73,17 +73,16 @@ nlohmann::json loopback_floor(int rounds) {
   tcp::socket c(io);
   c.connect(where);
   c.set_option(tcp::no_delay(true));
-  const std::string ask(300, 'a');
-  std::string in;
-  for (int i = 0; i < 200; ++i) {  // warm-up
-    write_frame(c, ask);
-    read_frame(c, in);
-  }
+  const std::string ask = gs::proto::encode_frame(std::string(300, 'a'));
+  gs::proto::FrameDecoder decoder;
+  std::array<char, 4096> buf;
+  auto round_trip = [&] {
+    asio::write(c, asio::buffer(ask));
+    if (!read_frame(c, decoder, buf)) throw std::runtime_error("loopback floor: the peer closed");
+  };
+  for (int i = 0; i < 200; ++i) round_trip();  // warm-up
   const auto t0 = std::chrono::steady_clock::now();
-  for (int i = 0; i < rounds; ++i) {
-    write_frame(c, ask);
-    if (!read_frame(c, in)) throw std::runtime_error("loopback floor: the peer closed");
-  }
+  for (int i = 0; i < rounds; ++i) round_trip();
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   c.close();
   waitpid(peer, nullptr, 0);

@@ -1,5 +1,6 @@
 // One server cycle as a short list of stages, and the fault check that resets a robot whose
 // state went NaN or exploded.
+#include "sim_server/physics/detail/step_pool.hpp"
 #include "sim_server/physics/detail/world_impl.hpp"
 
 #include <algorithm>
@@ -141,10 +142,12 @@ void World::step() {
   // the partitions, side by side when more than one has work; asleep ones cost little and run
   // on this thread
   const auto tp = detail::clock::now();
-  std::vector<detail::Partition*> busy, idle;
-  for (auto& p : w.partitions) (detail::awake(w, *p) ? busy : idle).push_back(p.get());
-  for (detail::Partition* p : idle) detail::step_partition(w, *p, false);
-  detail::run_parallel(w, busy.size(), [&](std::size_t i) { detail::step_partition(w, *busy[i], true); });
+  w.busy.clear();
+  for (auto& p : w.partitions) {
+    if (detail::awake(w, *p)) w.busy.push_back(p.get());
+    else detail::step_partition(w, *p, false);
+  }
+  w.pool->run(w.busy.size(), [&w](std::size_t i) { detail::step_partition(w, *w.busy[i], true); });
   const auto t1 = detail::clock::now();
 
   // on this thread: vision (noise draws in robot order), faults in robot order, counters

@@ -1,4 +1,5 @@
 // World setup and teardown, robot bookkeeping, commands, trainer placement and read access.
+#include "sim_server/physics/detail/step_pool.hpp"
 #include "sim_server/physics/detail/world_impl.hpp"
 
 #include <array>
@@ -104,7 +105,7 @@ World::World(const SimModel& model, const WorldOptions& options) : impl_(std::ma
   dGeomSetData(w.ball_geom, &w.ball_tag);
   home.has_ball = true;
   w.ball_part = &home;
-  detail::start_pool(w, options.threads);
+  w.pool = std::make_unique<detail::StepPool>(options.threads);
 }
 
 World::~World() {

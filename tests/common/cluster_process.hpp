@@ -124,6 +124,9 @@ inline std::string fresh_dir(const std::string& name) {
 #include <nlohmann/json.hpp>
 #include <regex>
 
+#include "common/swarm/benchmarks.hpp"
+#include "common/swarm/runner.hpp"
+
 namespace gs::test {
 
 /// Master, swaps and benchmark clients of one run, as real processes (paths from the build).
@@ -147,6 +150,19 @@ struct ClusterRun {
   int master_starts = 0;
 
   std::string out() const { return dir + "/out"; }
+
+  /// The in-process runner on the same run: the reference the transport must not change.
+  [[nodiscard]] swarm::RunResult reference() const {
+    auto p = swarm::with_variant(swarm::default_params(swarm::Algorithm::clpso), swarm::Variant::paper);
+    p.swarms = swarms;
+    p.particles = particles;
+    p.migration_period = period;
+    p.max_iterations = iterations;
+    p.seed = static_cast<std::uint64_t>(seed);
+    const auto bench = swarm::make_benchmark(objective, dim);
+    swarm::apply_ranges(p, bench);
+    return swarm::Runner(p, swarm::serial_evaluator(bench.function)).run();
+  }
 
   void start_master(bool resume = false) {
     std::filesystem::remove(dir + "/master.port");

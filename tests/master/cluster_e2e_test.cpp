@@ -6,28 +6,12 @@
 #include <csignal>
 #include <fstream>
 
-#include "common/swarm/benchmarks.hpp"
-#include "common/swarm/runner.hpp"
 #include "tests/common/cluster_process.hpp"
 
 using gs::test::ClusterRun;
 using nlohmann::json;
 
 namespace {
-
-// the in-process runner on the same run (the reference the transport must not change)
-gs::swarm::RunResult reference(const ClusterRun& c) {
-  auto p = gs::swarm::with_variant(gs::swarm::default_params(gs::swarm::Algorithm::clpso), gs::swarm::Variant::paper);
-  p.swarms = c.swarms;
-  p.particles = c.particles;
-  p.migration_period = c.period;
-  p.max_iterations = c.iterations;
-  p.seed = static_cast<std::uint64_t>(c.seed);
-  const auto bench = gs::swarm::make_benchmark(c.objective, c.dim);
-  gs::swarm::apply_ranges(p, bench);
-  gs::swarm::Runner runner(p, gs::swarm::serial_evaluator(bench.function));
-  return runner.run();
-}
 
 // no round lost or repeated, the last one is the runner's, gBest never worse
 void check_history(const ClusterRun& c, const std::vector<json>& h) {
@@ -61,7 +45,7 @@ TEST_CASE("the distributed run gives the in-process runner's result bit for bit"
   CHECK(c.logged_errors().empty());
   CHECK_THAT(c.all_logs(), !Catch::Contains("warn  ["));  // a clean run warns of nothing
 
-  const auto ref = reference(c);
+  const auto ref = c.reference();
   const json best = json::parse(gs::test::read_text(c.out() + "/best.json"));
   CHECK(best["fitness"].get<double>() == ref.best.fitness);
   CHECK(best["position"].get<std::vector<double>>() == ref.best.position);
@@ -86,7 +70,7 @@ TEST_CASE("one swarm: the swap still reports every P rounds and the run matches 
   c.start_all();
   REQUIRE(c.wait_all(60.0) == 0);
   CHECK(c.logged_errors().empty());
-  const auto ref = reference(c);
+  const auto ref = c.reference();
   const json best = json::parse(gs::test::read_text(c.out() + "/best.json"));
   CHECK(best["fitness"].get<double>() == ref.best.fitness);
   const auto h = c.history();
@@ -114,7 +98,7 @@ TEST_CASE("a client killed mid-run: the swap goes on and the restarted client re
   CHECK_THAT(swap_log, Catch::Contains("client 2 left"));
   CHECK_THAT(gs::test::read_text(c.dir + "/client1-2-again.log"), Catch::Contains("rejoined at round"));
   // the evaluations of swarm 1 fall short of a full run by the rounds client 2 missed
-  const auto ref = reference(c);
+  const auto ref = c.reference();
   CHECK(h.back()["evaluations"].get<std::int64_t>() < ref.evaluations);
 }
 
@@ -135,7 +119,7 @@ TEST_CASE("the master killed and resumed: no round lost or repeated, the same re
   CHECK(h.size() == 9);
   CHECK_THAT(gs::test::read_text(c.dir + "/master1.log"), Catch::Contains("resuming"));
   // the swaps waited and sent their lBest again: the run is the uninterrupted one
-  const auto ref = reference(c);
+  const auto ref = c.reference();
   const json best = json::parse(gs::test::read_text(c.out() + "/best.json"));
   CHECK(best["fitness"].get<double>() == ref.best.fitness);
   CHECK(best["position"].get<std::vector<double>>() == ref.best.position);
@@ -197,7 +181,7 @@ TEST_CASE("30-D Rastrigin, 2 swarms x 10 clients, 200 rounds: still the runner's
   c.start_all();
   REQUIRE(c.wait_all(300.0) == 0);
   CHECK(c.logged_errors().empty());
-  const auto ref = reference(c);
+  const auto ref = c.reference();
   const json best = json::parse(gs::test::read_text(c.out() + "/best.json"));
   CHECK(best["fitness"].get<double>() == ref.best.fitness);
   CHECK(best["position"].get<std::vector<double>>() == ref.best.position);

@@ -6,8 +6,6 @@
 #include <catch2/catch.hpp>
 
 #include "common/net/blocking_client.hpp"
-#include "common/swarm/benchmarks.hpp"
-#include "common/swarm/runner.hpp"
 #include "proto/cluster_messages.hpp"
 #include "tests/common/cluster_process.hpp"
 
@@ -67,15 +65,7 @@ TEST_CASE("bad peers are refused with a logged reason and change nothing", "[e2e
   CHECK_THAT(master_log, Catch::Contains("expected hello, got lbest"));
   CHECK_THAT(master_log, Catch::Contains("wrong token"));
 
-  auto p = gs::swarm::with_variant(gs::swarm::default_params(gs::swarm::Algorithm::clpso), gs::swarm::Variant::paper);
-  p.swarms = c.swarms;
-  p.particles = c.particles;
-  p.migration_period = c.period;
-  p.max_iterations = c.iterations;
-  p.seed = static_cast<std::uint64_t>(c.seed);
-  const auto bench = gs::swarm::make_benchmark(c.objective, c.dim);
-  gs::swarm::apply_ranges(p, bench);
-  const auto ref = gs::swarm::Runner(p, gs::swarm::serial_evaluator(bench.function)).run();
+  const auto ref = c.reference();
   const json best = json::parse(gs::test::read_text(c.out() + "/best.json"));
   CHECK(best["fitness"].get<double>() == ref.best.fitness);
   CHECK(best["position"].get<std::vector<double>>() == ref.best.position);

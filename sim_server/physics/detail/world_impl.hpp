@@ -18,7 +18,6 @@
 
 #include <atomic>
 #include <deque>
-#include <functional>
 #include <memory>
 #include <stdexcept>
 #include <map>
@@ -100,7 +99,7 @@ struct Partition {
   dSpaceID space = nullptr;
   dJointGroupID contact_group = nullptr;
   dThreadingImplementationID threading = nullptr;
-  dThreadingThreadPoolID pool = nullptr;    ///< ODE's island threads (WorldOptions::ode_threads)
+  dThreadingThreadPoolID ode_pool = nullptr;  ///< ODE's island threads (WorldOptions::ode_threads)
   dGeomID ground_geom = nullptr;
   std::vector<dGeomID> obstacle_geoms;
   std::vector<RobotId> robots;              ///< in id order
@@ -133,7 +132,8 @@ struct WorldImpl {
   std::vector<RobotId> last_faults;    ///< robots reset in the current step
   std::uint64_t cycle = 0;
   std::mt19937_64 rng;
-  std::unique_ptr<StepPool> pool;        ///< helper threads (threads - 1 of them)
+  std::unique_ptr<StepPool> pool;        ///< steps the partitions (threads - 1 helpers)
+  std::vector<Partition*> busy;          ///< this step's partitions with something awake
 
   [[nodiscard]] Robot& robot(RobotId id);
   [[nodiscard]] const Robot& robot(RobotId id) const;
@@ -152,11 +152,6 @@ void destroy_partition(Partition& p);
 void place_ball(WorldImpl& w);
 /// Moves the ball (body state, forces, sleep state) into partition `to`.
 void move_ball(WorldImpl& w, Partition& to);
-/// Starts `threads - 1` helper threads for run_parallel (none for 1).
-void start_pool(WorldImpl& w, int threads);
-/// Runs fn(i) for i in [0, count) on the calling thread and the helpers; returns when all are
-/// done and rethrows the first exception one of them threw.
-void run_parallel(WorldImpl& w, std::size_t count, const std::function<void(std::size_t)>& fn);
 
 // ---- robot_build.cpp: creating, placing and destroying robots ------------------------------
 void build_robot(WorldImpl& w, Robot& r);
