@@ -97,10 +97,13 @@ std::optional<std::string> BlockingClient::try_receive(Duration timeout) {
       got = n;
       done = true;
     });
-    if (!run_until(done, deadline - now)) return std::nullopt;
+    const bool in_time = run_until(done, deadline - now);
+    // NOTE: a read cancelled at the deadline may still have completed with bytes: keep them
+    if (!in_time && (result == asio::error::operation_aborted || got == 0)) return take_buffered();
     if (result == asio::error::eof) throw NetError(NetError::Kind::closed, address_ + " closed the connection");
-    if (result) throw NetError(NetError::Kind::io, "reading from " + address_ + " failed: " + result.message());
+    if (result && got == 0) throw NetError(NetError::Kind::io, "reading from " + address_ + " failed: " + result.message());
     pending_.append(buf.data(), got);
+    if (!in_time) return take_buffered();
   }
 }
 

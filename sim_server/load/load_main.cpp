@@ -4,6 +4,12 @@
 // awake) and (syn). Prints one JSON line: cycles_per_s and real_time_factor (simulated seconds,
 // from the server's (time (now T)), per wall second), over the measured cycles.
 //
+// Joining works with the real server's sync mode, where the world advances only once every
+// connected agent has sent (syn) and a new robot's first perception comes only when the world
+// has advanced: the agents join one at a time, and while the next one waits for its first
+// perception every agent already in answers each of its perceptions at once (init, then beam,
+// then (syn)), so that the world keeps going.
+//
 // With --loopback-floor it measures the floor under any of that instead: a child process
 // answers every 300-byte frame with a 1500-byte frame over loopback TCP, doing nothing else;
 // round_trips_per_s is the most cycles per second that one sync-mode agent (another process than
@@ -18,6 +24,7 @@
 #include <nlohmann/json.hpp>
 #include <numbers>
 #include <sys/wait.h>
+#include <thread>
 #include <unistd.h>
 #include <vector>
 
@@ -94,13 +101,26 @@ struct LoadAgent {
   std::unique_ptr<gs::net::BlockingClient> client;
   gs::proto::Perception perception;
   gs::proto::SexpTree scratch;
+  int received = 0;  // perceptions so far
 };
 
-double receive(LoadAgent& a, std::chrono::milliseconds timeout) {
-  const std::string text = a.client->receive(timeout);
+double parse(LoadAgent& a, const std::string& text) {
   if (auto err = gs::proto::parse_perception_into(text, a.perception, a.scratch))
     throw std::runtime_error("a perception does not parse: " + err->message());
+  ++a.received;
   return a.perception.time.value_or(0.0);
+}
+
+double receive(LoadAgent& a, std::chrono::milliseconds timeout) { return parse(a, a.client->receive(timeout)); }
+
+// what agent `i` answers to its perception number a.received while it joins: init to the
+// first, a beam to the second (side by side on the own half, 11 per team), nothing after
+std::string joining_reply(const LoadAgent& a, int i, bool sync) {
+  std::vector<gs::proto::Command> c;
+  if (a.received == 1) c.emplace_back(gs::proto::InitCommand{0, i < 11 ? "Load" : "Load2"});
+  if (a.received == 2) c.emplace_back(gs::proto::BeamCommand{-2.0 - (i % 11), -8.0 + 1.5 * (i % 11), 0.0});
+  if (sync) c.emplace_back(gs::proto::SynCommand{});
+  return gs::proto::format_commands(c);
 }
 
 }  // namespace
@@ -144,29 +164,63 @@ int main(int argc, char** argv) {
     if (warmup < 0) throw std::invalid_argument("--warmup must be at least 0");
     if (type < 0 || type > 4) throw std::invalid_argument("--type " + std::to_string(type) + " must be in 0..4");
 
-    // connect every agent and create its robot
+    // join one at a time: while agent i waits for its first perception, the agents already in
+    // answer every perception at once, so that a server that waits for all of them goes on
     std::vector<LoadAgent> agents(static_cast<std::size_t>(n));
     gs::proto::SceneCommand scene{type == 0 ? "rsg/agent/nao/nao.rsg" : "rsg/agent/nao/nao_hetero.rsg",
                                   type == 0 ? std::nullopt : std::optional<int>(type)};
-    for (auto& a : agents) {
+    auto answer_pending = [&](int upto) {
+      bool any = false;
+      for (int k = 0; k < upto; ++k) {
+        auto& a = agents[static_cast<std::size_t>(k)];
+        while (auto text = a.client->try_receive(std::chrono::milliseconds(0))) {
+          parse(a, *text);
+          a.client->send(joining_reply(a, k, sync), timeout);
+          any = true;
+        }
+      }
+      return any;
+    };
+    for (int i = 0; i < n; ++i) {
+      auto& a = agents[static_cast<std::size_t>(i)];
       a.client = std::make_unique<gs::net::BlockingClient>(vm["host"].as<std::string>(), vm["port"].as<unsigned short>(),
                                                            timeout);
       a.client->send(gs::proto::format_commands({scene}), timeout);
-      receive(a, timeout);
+      const auto deadline = std::chrono::steady_clock::now() + timeout;
+      for (;;) {
+        if (auto text = a.client->try_receive(std::chrono::milliseconds(1))) {
+          parse(a, *text);
+          a.client->send(joining_reply(a, i, sync), timeout);
+          break;
+        }
+        answer_pending(i);
+        if (std::chrono::steady_clock::now() > deadline)
+          throw std::runtime_error("agent " + std::to_string(i + 1) + " got no first perception within " +
+                                   std::to_string(timeout.count()) + " ms");
+      }
     }
-    // join (11 per team) and beam side by side on the own half
-    for (int i = 0; i < n; ++i) {
-      auto& a = agents[static_cast<std::size_t>(i)];
-      std::vector<gs::proto::Command> join{gs::proto::InitCommand{0, i < 11 ? "Load" : "Load2"}};
-      if (sync) join.emplace_back(gs::proto::SynCommand{});
-      a.client->send(gs::proto::format_commands(join), timeout);
+    // every agent past its beam: then each has answered all it got, and the cycles go in lockstep
+    for (auto deadline = std::chrono::steady_clock::now() + timeout;;) {
+      bool behind = false;
+      for (const auto& a : agents) behind = behind || a.received < 3;
+      if (!behind) break;
+      if (!answer_pending(n)) std::this_thread::sleep_for(std::chrono::microseconds(200));
+      if (std::chrono::steady_clock::now() > deadline) {
+        std::string counts;
+        for (const auto& a : agents) counts += " " + std::to_string(a.received);
+        throw std::runtime_error("the agents did not all join within " + std::to_string(timeout.count()) +
+                                 " ms (perceptions per agent:" + counts + ")");
+      }
     }
-    for (int i = 0; i < n; ++i) {
-      auto& a = agents[static_cast<std::size_t>(i)];
-      receive(a, timeout);
-      std::vector<gs::proto::Command> beam{gs::proto::BeamCommand{-2.0 - (i % 11), -8.0 + 1.5 * (i % 11), 0.0}};
-      if (sync) beam.emplace_back(gs::proto::SynCommand{});
-      a.client->send(gs::proto::format_commands(beam), timeout);
+    // and at the same cycle: the newest perception any agent has answered is on its way to the others
+    double newest = 0.0;
+    for (const auto& a : agents) newest = std::max(newest, a.perception.time.value_or(0.0));
+    for (int k = 0; k < n; ++k) {
+      auto& a = agents[static_cast<std::size_t>(k)];
+      while (a.perception.time.value_or(0.0) < newest - 1e-6) {
+        receive(a, timeout);
+        a.client->send(joining_reply(a, k, sync), timeout);
+      }
     }
 
     // cycle: every agent reads its perception and answers

@@ -77,11 +77,23 @@ void collide_geoms(Pass& pass, dGeomID g1, dGeomID g2) {
   }
 }
 
+// a robot that was never placed (by its init, a beam or the trainer) is still at the creation
+// point, where every new robot appears
+bool unplaced(const WorldImpl& w, dGeomID space) {
+  const auto* tags = static_cast<const GeomTag*>(dGeomGetData(space));
+  return !w.robot(tags[0].robot).placed;
+}
+
 void near_callback(void* data, dGeomID o1, dGeomID o2) {
   auto& pass = *static_cast<Pass*>(data);
   if (dGeomIsSpace(o1) != 0 || dGeomIsSpace(o2) != 0) {
-    // two robots meet only when robot collisions are on
-    if (is_robot_space(o1) && is_robot_space(o2) && !pass.w.options.robot_collisions) return;
+    // two robots meet only when robot collisions are on, and only once both were placed.
+    // NOTE: robots that join together all appear at the creation point; overlapping there,
+    // every pair of their parts would touch and the exact solver's cost (cubic in the contacts)
+    // would stall the world. No client relies on robots meeting before they are placed.
+    if (is_robot_space(o1) && is_robot_space(o2) &&
+        (!pass.w.options.robot_collisions || unplaced(pass.w, o1) || unplaced(pass.w, o2)))
+      return;
     dSpaceCollide2(o1, o2, data, &near_callback);
     return;
   }

@@ -131,6 +131,7 @@ void destroy_robot(WorldImpl& /*w*/, Robot& r) {
 void place_robot(Robot& r, const Eigen::Vector3d& torso_pos, const Eigen::Matrix3d& torso_rot) {
   // SoccerBase::MoveAndRotateAgent: the rotation that takes the torso to `torso_rot`,
   // applied to every body about the torso centre
+  r.placed = true;
   const Eigen::Vector3d p0 = vec_of(dBodyGetPosition(r.bodies[0]));
   const Eigen::Matrix3d turn = torso_rot * rot_of(r.bodies[0]).transpose();
   for (dBodyID b : r.bodies) {
@@ -144,6 +145,7 @@ void place_robot(Robot& r, const Eigen::Vector3d& torso_pos, const Eigen::Matrix
 
 void reset_pose(Robot& r, const Eigen::Vector3d& torso_pos, const Eigen::Matrix3d& torso_rot) {
   // the creation configuration (all joints at zero) around the given torso pose
+  r.placed = true;
   for (std::size_t i = 0; i < r.bodies.size(); ++i) {
     const Eigen::Vector3d p = torso_pos + torso_rot * r.model->bodies[i].pos;
     dBodySetPosition(r.bodies[i], p.x(), p.y(), p.z());

@@ -4,6 +4,7 @@
 #include <thread>
 
 #include "common/net/blocking_client.hpp"
+#include "proto/framing.hpp"
 
 using namespace std::chrono_literals;
 using gs::net::BlockingClient;
@@ -113,6 +114,32 @@ TEST_CASE("a receive with nothing sent times out within its deadline", "[e2e][ne
   CHECK(client.try_receive(0ms) == std::optional<std::string>("echo:y"));
   CHECK(client.try_receive(0ms) == std::optional<std::string>("echo:z"));
   CHECK_FALSE(client.try_receive(0ms).has_value());
+}
+
+TEST_CASE("polling with short deadlines loses no frame that arrives at a deadline", "[e2e][net]") {
+  // a read cancelled at its deadline can complete with bytes at the same moment: they must be
+  // kept (gaitswarm-sim-load polls its agents so, and a lost perception stalls a sync-mode world)
+  asio::io_context io;
+  tcp::acceptor acceptor = gs::net::listen_on(io, "127.0.0.1", 0);
+  constexpr int n = 4000;
+  std::thread pusher([&] {
+    tcp::socket s = acceptor.accept();
+    for (int i = 0; i < n; ++i) {
+      send_raw(s, gs::proto::encode_frame(std::to_string(i)));
+      if (i % 3 == 0) std::this_thread::sleep_for(std::chrono::microseconds(40));
+    }
+  });
+  BlockingClient client("127.0.0.1", acceptor.local_endpoint().port(), 2s);
+  int next = 0;
+  const auto deadline = std::chrono::steady_clock::now() + 20s;
+  while (next < n && std::chrono::steady_clock::now() < deadline) {
+    if (auto f = client.try_receive(next % 2 == 0 ? 0us : 30us)) {
+      REQUIRE(*f == std::to_string(next));
+      ++next;
+    }
+  }
+  pusher.join();
+  CHECK(next == n);
 }
 
 TEST_CASE("connecting to a closed port fails with a clear error", "[e2e][net]") {

@@ -11,3 +11,7 @@ add_test(NAME sim_perception_bench COMMAND gs-bench-perception 0.02)
 set_tests_properties(sim_perception_bench PROPERTIES LABELS bench PASS_REGULAR_EXPRESSION "bytes identical on all paths")
 # the walk recording of a real rcssserver3d, replayed over loopback (about 1 s a replay)
 gs_add_test(sim_walk_replay_test SOURCES walk_replay_test.cpp DEPS gs::sim_net nlohmann_json::nlohmann_json LABELS e2e)
+# the load client against an emulation of rcssserver3d's sync-mode joining
+gs_add_test(sim_load_client_test SOURCES load_client_test.cpp DEPS gs::proto nlohmann_json::nlohmann_json LABELS e2e)
+target_compile_definitions(sim_load_client_test PRIVATE GS_SIM_LOAD_EXE="$<TARGET_FILE:gaitswarm-sim-load>")
+add_dependencies(sim_load_client_test gaitswarm-sim-load)

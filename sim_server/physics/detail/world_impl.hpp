@@ -98,6 +98,7 @@ struct Robot {
   std::uint64_t steps = 0;
   // where a fault reset puts the robot
   double home_x = 0.0, home_y = 0.0, home_heading = 0.0;
+  bool placed = false;  ///< moved from the creation point (init, beam, trainer): then it meets other robots
 };
 
 /// One ODE world with its collision space, the static field and the robots in it.
