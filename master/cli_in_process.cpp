@@ -29,9 +29,10 @@ po::options_description in_process_options() {
     ("target", po::value<double>(), "stop once the best fitness is at or below this value")
     ("seed", po::value<std::uint64_t>()->default_value(1), "run seed")
     ("algorithm", po::value<std::string>()->default_value("clpso"), "clpso or pso")
-    ("variant", po::value<std::string>()->default_value("paper"),
-     "CLPSO settings of the paper text or the released code: paper (Pc Eq. 10, m = 7, "
-     "w 0.9->0.4) or code (Pc of the code, m = 5 without reset, w 0.9->0.2)")
+    ("variant", po::value<std::string>()->default_value("code"),
+     "CLPSO settings of the released code or of the paper text: code (Pc of the code, m = 5 "
+     "without reset, w 0.9->0.2; reproduces Liang et al.'s Table IV) or paper (Pc Eq. 10, "
+     "m = 7, w 0.9->0.4)")
     ("migration-period", po::value<int>(), "P, rounds between exchanges (default 10)")
     ("refresh-gap", po::value<int>(), "m, overrides the variant's refreshing gap")
     ("w0", po::value<double>(), "initial inertia weight (default 0.9)")

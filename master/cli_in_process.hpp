@@ -1,6 +1,6 @@
 // The in-process mode of gaitswarm-master: the whole PCLPSO run (n swarms, the master/swap
 // exchange in memory) on one of the CLPSO paper's benchmark functions, for tests, baselines and
-// tables. The distributed mode (--listen) is another engineer's work and not in yet.
+// tables. The distributed mode (--listen) is master.hpp.
 #pragma once
 
 #include "common/swarm/params.hpp"
@@ -18,7 +18,7 @@ struct InProcessOptions {
   int dimension = 30;
   std::uint64_t rotation_seed = 2006;   ///< seed of the rotated functions' matrix
   swarm::Params params;                 ///< validated, with the objective's ranges
-  std::string variant = "paper";        ///< the CLPSO variant the defaults came from
+  std::string variant = "code";         ///< the CLPSO variant the defaults came from
   bool json = false;                    ///< print one JSON object instead of a summary
   double progress_seconds = 2.0;        ///< seconds between progress lines on stderr (0: none)
 };

@@ -81,7 +81,7 @@ RunConfig make_run_config(const json& file, const ConfigOverrides& o, const std:
   // the algorithm's defaults, the variant, then every key, then the flags
   const auto algorithm = swarm::parse_algorithm(get<std::string>(f, "algorithm").value_or("clpso"));
   swarm::Params p = swarm::with_variant(swarm::default_params(algorithm),
-                                        swarm::parse_variant(get<std::string>(f, "variant").value_or("paper")));
+                                        swarm::parse_variant(get<std::string>(f, "variant").value_or("code")));
   p.swarms = o.swarms.value_or(get<int>(f, "swarms").value_or(p.swarms));
   p.particles = o.particles.value_or(get<int>(f, "particles").value_or(p.particles));
   p.migration_period = o.migration_period.value_or(get<int>(f, "migration_period").value_or(p.migration_period));

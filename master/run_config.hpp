@@ -3,8 +3,8 @@
 // configs/walk_forward.json. Every key is optional (flags of gaitswarm-master override the file):
 //
 //   {"swarms": 2, "particles": 4, "migration_period": 5, "iterations": 30, "seed": 1,
-//    "algorithm": "clpso" | "pso", "variant": "paper" | "code",
-//    "c1": 1.49445, "c2": 0.0, "w0": 0.9, "w1": 0.4, "refresh_gap": 7, "vmax_fraction": 0.2,
+//    "algorithm": "clpso" | "pso", "variant": "code" | "paper",
+//    "c1": 1.49445, "c2": 0.0, "w0": 0.9, "w1": 0.2, "refresh_gap": 5, "vmax_fraction": 0.2,
 //    "adopt_migrant": true,
 //    "objective": "walk_forward" | "rastrigin" | any name of gs::swarm::benchmark_names(),
 //    "dim": 30, "rotation_seed": 2006                        (benchmarks only),
@@ -16,7 +16,8 @@
 //    "timeouts": {"client_s": 120, "swap_s": 300, "master_s": 600}}
 //
 // Defaults: the algorithm's (default_params), then the variant's settings (with_variant, default
-// "paper"), then each key. A walk objective is any name starting with "walk".
+// "code": the released CLPSO code's, which reproduces Liang et al.'s Table IV; "paper" is the
+// paper text's), then each key. A walk objective is any name starting with "walk".
 // NOTE: "gait" given as a path that is not a preset name (a previous run's best.json, whose
 // "gait" object is taken, or a plain gait file) is read by the master and sent inline, so the
 // clients need no files; that is how the layered learning of §4.3 chains runs. A relative path

@@ -60,9 +60,9 @@ struct Params {
   int n_swarms = 1;          ///< n >= 1
   int k_particles = 10;      ///< particles per swarm, k >= 1
   int migration_period = 1;  ///< P >= 1, iterations between migrations
-  int refreshing_gap = 7;    ///< m >= 1, CLPSO's refreshing gap
+  int refreshing_gap = 5;    ///< m >= 1, CLPSO's refreshing gap
   double w0 = 0.9;           ///< inertia weight at the start
-  double w1 = 0.4;           ///< inertia weight at the end
+  double w1 = 0.2;           ///< inertia weight at the end
   double c1 = 1.49445;       ///< acceleration coefficients, finite and >= 0
   double c2 = 1.49445;
   std::vector<std::string> dimension_names;  ///< one per dimension, non-empty
@@ -71,11 +71,12 @@ struct Params {
   std::uint64_t seed = 0;
   StopCriterion stop;
   std::string objective;  ///< e.g. "walk_forward", "sphere"; non-empty
-  // the rest of gs::swarm::Params, so that clients run bit for bit as the in-process runner
+  // the rest of gs::swarm::Params, so that clients run bit for bit as the in-process runner;
+  // the defaults (when a message leaves a key out) are the released CLPSO code's, as there
   std::string algorithm = "clpso";      ///< "clpso" or "pso"
-  std::string pc_formula = "paper";     ///< "paper" or "code"
-  bool reset_on_improvement = true;
-  bool tournament_excludes_self = true;
+  std::string pc_formula = "code";      ///< "code" or "paper"
+  bool reset_on_improvement = false;
+  bool tournament_excludes_self = false;
   bool adopt_migrant = true;
   double vmax_fraction = 0.2;           ///< > 0
   std::vector<double> init_lower;       ///< empty (the search range) or one per dimension

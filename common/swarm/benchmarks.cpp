@@ -111,20 +111,25 @@ Eigen::MatrixXd rotation_matrix(int dimension, std::uint64_t seed) {
   if (dimension < 1)
     throw std::invalid_argument("rotation_matrix: dimension " + std::to_string(dimension));
   Rng rng(seed);
-  Eigen::MatrixXd m = Eigen::MatrixXd::Identity(dimension, dimension);
-  // one plane rotation per pair of axes, applied from the left
-  for (int i = 0; i < dimension; ++i) {
-    for (int j = i + 1; j < dimension; ++j) {
-      const double angle = rng.uniform(-std::numbers::pi, std::numbers::pi);
-      const double c = std::cos(angle);
-      const double s = std::sin(angle);
-      const Eigen::RowVectorXd ri = m.row(i);
-      const Eigen::RowVectorXd rj = m.row(j);
-      m.row(i) = c * ri - s * rj;
-      m.row(j) = s * ri + c * rj;
-    }
+  Eigen::MatrixXd r = Eigen::MatrixXd::Identity(dimension, dimension);
+  if (dimension == 1) return r;
+  // D plane rotations, each of two distinct random axes by an angle on [0, pi/2), multiplied
+  // from the right: R = G_1 G_2 ... G_D
+  for (int k = 0; k < dimension; ++k) {
+    const auto a = static_cast<Eigen::Index>(rng.below(static_cast<std::uint64_t>(dimension)));
+    auto b = static_cast<Eigen::Index>(rng.below(static_cast<std::uint64_t>(dimension - 1)));
+    if (b >= a) ++b;
+    const double angle = rng.uniform(0.0, std::numbers::pi / 2.0);
+    const double c = std::cos(angle);
+    const double s = std::sin(angle);
+    // columns a and b of R G, G = I except G_aa = G_bb = c, G_ab = -s, G_ba = s
+    const Eigen::VectorXd ca = r.col(a);
+    const Eigen::VectorXd cb = r.col(b);
+    r.col(a) = c * ca + s * cb;
+    r.col(b) = c * cb - s * ca;
   }
-  return m;
+  // y = R^T x: the released code multiplies the row vector x by R
+  return r.transpose();
 }
 
 std::vector<std::string> benchmark_names() {

@@ -12,7 +12,8 @@
 //   schwefel     f = 418.9828872724338 D - sum x_d sin(sqrt|x_d|)   +-500, init the same;
 //                minimiser x_d = 420.9687462275036
 //   rot_<name>   <name>(M x) for ackley, griewank, weierstrass, rastrigin, noncont_rastrigin,
-//                with M an orthogonal matrix (rotation_matrix) and the ranges of <name>.
+//                with M a rotation matrix (rotation_matrix) and the ranges of <name>; the
+//                search range bounds x (a particle outside it is not evaluated), not M x.
 // NOTE: Schwefel's constant is the exact minimum of x sin(sqrt x) (418.98288727...); the
 // rounded 418.9829 would leave 1.3e-5 * D at the optimum, far above the published 1.27e-12.
 #pragma once
@@ -46,9 +47,18 @@ namespace gs::swarm {
 /// Schwefel, f = 418.9828872724338 D - sum x_d sin(sqrt|x_d|).
 [[nodiscard]] double schwefel(std::span<const double> x);
 
-/// A D x D orthogonal matrix drawn from `seed` (Salomon's coordinate rotation, 1996): the
-/// product of one plane (Givens) rotation for every pair of axes (i, j), i < j, each by an
-/// angle uniform on [-pi, pi). The same (dimension, seed) gives the same matrix.
+/// A D x D rotation matrix M drawn from `seed`, as the CLPSO authors' released code makes it
+/// (its orthm_generator, their reading of Salomon's method): R = G_1 G_2 ... G_D, D plane
+/// rotations, each of a pair of distinct axes drawn at random by an angle uniform on
+/// [0, pi/2), and M = R^T (the code evaluates the row vector x R). det M = +1. The same
+/// (dimension, seed) gives the same matrix; dimension 1 gives [1].
+/// NOTE: measured with CLPSO (code variant), 30-D, 200 000 evaluations, 5 seeds with a new
+/// matrix per seed: rot_rastrigin 35.1 +- 4.5 with this generator, published 34.6 +- 4.59
+/// (Table IV). A rotation in every one of the D(D-1)/2 planes by angles on [-pi, pi) (this
+/// file's generator before) gave 88 +- 15, a Haar-uniform matrix 94 +- 21, and the reading of
+/// Salomon (1996) in R's soobench (2D - 3 planes through the first and the last axis, angles on
+/// [-pi/4, pi/4]) 70 +- 15: the published rotated results need the released code's milder
+/// rotation, whose outputs mix about 2 coordinates each (Haar: about 11 of 30).
 [[nodiscard]] Eigen::MatrixXd rotation_matrix(int dimension, std::uint64_t seed);
 
 /// One benchmark problem of a given dimension, with its published ranges.

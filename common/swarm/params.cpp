@@ -118,7 +118,11 @@ Params with_variant(Params params, Variant variant) {
 Params default_params(Algorithm algorithm) {
   Params params;
   params.algorithm = algorithm;
-  if (algorithm == Algorithm::pso) params.c2 = 1.49445;
+  // PSO-w of the CLPSO paper's tables: w 0.9 -> 0.4, c1 = c2
+  if (algorithm == Algorithm::pso) {
+    params.c2 = 1.49445;
+    params.w1 = 0.4;
+  }
   return params;
 }
 

@@ -32,32 +32,35 @@ enum class PcFormula {
 /// NOTE: measured over 30 seeds at 30-D, 200 000 evaluations (gs-table-clpso), the code variant
 /// reproduces Table IV on Rastrigin (1.7e-10 vs 4.85e-10), noncontinuous Rastrigin and Schwefel
 /// and goes further than published on Sphere, Griewank and Weierstrass; the paper variant is at
-/// the published order on Sphere but 4-5 orders worse on both Rastrigins.
+/// the published order on Sphere but 4-5 orders worse on both Rastrigins. The code variant is
+/// therefore the default everywhere (Params, gaitswarm-master --in-process, run configs).
 enum class Variant {
   paper,  ///< Pc from Eq. (10), m = 7 reset on improvement, w: 0.9 -> 0.4, tournament of others
   code,   ///< Pc from the code, m = 5 never reset, w: 0.9 -> 0.2, tournament may draw itself
 };
 
-/// Every setting of a run. Defaults are those of CLPSO as the paper text gives them, one swarm
-/// of 40 particles; the bounds must be filled in (see apply_ranges in benchmarks.hpp).
+/// Every setting of a run. Defaults are those of CLPSO as the authors' released code has them
+/// (Variant::code, which reproduces Table IV; with_variant(params, Variant::paper) gives the
+/// paper text's), one swarm of 40 particles; the bounds must be filled in (see apply_ranges in
+/// benchmarks.hpp).
 struct Params {
   Algorithm algorithm = Algorithm::clpso;
   int swarms = 1;             ///< n, number of slave swarms (1: no master exchange at all)
   int particles = 40;         ///< k, particles per swarm (ps in the CLPSO paper), >= 2
   int migration_period = 10;  ///< P, rounds between exchanges with the master (Algorithm 2)
-  int refresh_gap = 7;        ///< m, non-improving rounds before a particle redraws exemplars
+  int refresh_gap = 5;        ///< m, non-improving rounds before a particle redraws exemplars
   /// Whether an improvement of pbest resets the refresh counter (paper: yes; code: no).
-  bool reset_on_improvement = true;
+  bool reset_on_improvement = false;
   double w0 = 0.9;            ///< inertia weight at the first move
-  double w1 = 0.4;            ///< inertia weight at the end of the inertia horizon
+  double w1 = 0.2;            ///< inertia weight at the end of the inertia horizon (paper: 0.4)
   double c1 = 1.49445;        ///< c: coefficient of the exemplar term (CLPSO) or of pbest (PSO)
   double c2 = 0.0;            ///< coefficient of the term toward the LocalPool's best (0: off)
   double vmax_fraction = 0.2; ///< |V_d| <= vmax_fraction * (upper_d - lower_d)
-  PcFormula pc_formula = PcFormula::paper;
+  PcFormula pc_formula = PcFormula::code;
   /// Whether the tournament draws its two particles among the others only (paper text: yes;
   /// released code: no, either may be the particle itself, and the dimension forced to learn
   /// when none did takes a tournament winner instead of a random other particle).
-  bool tournament_excludes_self = true;
+  bool tournament_excludes_self = false;
   /// Whether the particle whose LocalPool entry was replaced by the migrating gBest adopts it
   /// as its own pbest (true), or the replacement lives in the pool for one round only (false).
   bool adopt_migrant = true;
@@ -85,7 +88,8 @@ void validate(const Params& params);
 /// tournament's rule) applied.
 [[nodiscard]] Params with_variant(Params params, Variant variant);
 
-/// The defaults of `algorithm`: CLPSO as above; PSO with w 0.9 -> 0.4 and c1 = c2 = 1.49445.
+/// The defaults of `algorithm`: CLPSO as above (the code variant); PSO as the CLPSO paper's
+/// PSO-w, w 0.9 -> 0.4 and c1 = c2 = 1.49445 (with_variant then sets w1 as for CLPSO).
 [[nodiscard]] Params default_params(Algorithm algorithm);
 
 /// The learning probability Pc_i of the particle with zero-based index `index` in a swarm of

@@ -88,6 +88,17 @@ TEST_CASE("on 30-D Sphere the paper-text variant is at the published order, the 
   CHECK(code.mean > 0.0);
 }
 
+// NOTE: with a rotation in every plane by any angle (the generator before the released code's)
+// the same 3 seeds gave a mean of 92, far outside these bounds; see rotation_matrix.
+TEST_CASE("the released code's rotation reproduces Table IV on 30-D rotated Rastrigin", "[bench][clpso]") {
+  // the published mean within 3 standard errors of a 3-seed mean, from the published std
+  const auto& pub = published("rot_rastrigin");
+  const Summary ours = run_seeds(code_variant, "rot_rastrigin", 3);
+  const double bound = 3.0 * pub.clpso_std / std::sqrt(3.0);
+  INFO("ours " << ours.mean << " +- " << ours.std << ", published " << pub.clpso_mean << " +- " << pub.clpso_std);
+  CHECK(std::abs(ours.mean - pub.clpso_mean) < bound);
+}
+
 TEST_CASE("plain PSO is clearly worse than CLPSO on 30-D Rastrigin", "[bench][clpso]") {
   const Summary pso = run_seeds(sw::default_params(sw::Algorithm::pso), "rastrigin", 3);
   const Summary clpso = run_seeds(code_variant, "rastrigin", 3);

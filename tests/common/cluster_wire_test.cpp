@@ -8,7 +8,8 @@
 using namespace gs;
 
 TEST_CASE("every swarm parameter survives the wire form and JSON", "[unit][cluster]") {
-  auto p = swarm::with_variant(swarm::default_params(swarm::Algorithm::pso), swarm::Variant::code);
+  // the paper variant: every setting differs from the defaults, so a field lost on the wire shows
+  auto p = swarm::with_variant(swarm::default_params(swarm::Algorithm::pso), swarm::Variant::paper);
   swarm::apply_ranges(p, swarm::make_benchmark("sphere", 4));
   p.swarms = 3;
   p.particles = 7;

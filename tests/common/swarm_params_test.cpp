@@ -90,6 +90,20 @@ TEST_CASE("the variants set the paper-text or the released-code settings", "[uni
   CHECK_THROWS_WITH(sw::parse_variant("book"), Catch::Contains("'book'"));
 }
 
+TEST_CASE("the defaults are the released code's variant, which reproduces Table IV", "[unit][params]") {
+  // the variant whose 30-D Rastrigin reaches the published 4.85e-10 (clpso_tables_test)
+  const sw::Params d = valid();
+  const sw::Params code = sw::with_variant(d, sw::Variant::code);
+  CHECK(d.pc_formula == sw::PcFormula::code);
+  CHECK(d.refresh_gap == code.refresh_gap);
+  CHECK(d.reset_on_improvement == code.reset_on_improvement);
+  CHECK(d.w1 == code.w1);
+  CHECK(d.tournament_excludes_self == code.tournament_excludes_self);
+  CHECK(sw::default_params(sw::Algorithm::clpso).w1 == 0.2);
+  // PSO keeps PSO-w's 0.9 -> 0.4 of the CLPSO paper's tables
+  CHECK(sw::default_params(sw::Algorithm::pso).w1 == 0.4);
+}
+
 TEST_CASE("the learning probability follows Eq. (10) or the released code", "[unit][params]") {
   // values worked out independently: 0.05 + 0.45 (e^(10 (i-1)/39) - 1) / (e^10 - 1), ps = 40
   using sw::PcFormula;
@@ -113,13 +127,14 @@ TEST_CASE("the inertia falls linearly from w0 to w1 over max_evaluations / (n k)
   p.max_evaluations = 200000;
   p.particles = 40;
   CHECK(sw::inertia_horizon(p) == 5000);
+  // the default w 0.9 -> 0.2 (code variant)
   CHECK(sw::inertia(p, 0) == Approx(0.9));
-  CHECK(sw::inertia(p, 2500) == Approx(0.65));
-  CHECK(sw::inertia(p, 5000) == Approx(0.4));
-  CHECK(sw::inertia(p, 6000) == Approx(0.4));
+  CHECK(sw::inertia(p, 2500) == Approx(0.55));
+  CHECK(sw::inertia(p, 5000) == Approx(0.2));
+  CHECK(sw::inertia(p, 6000) == Approx(0.2));
   p.swarms = 4;
   CHECK(sw::inertia_horizon(p) == 1250);
   p.max_iterations = 100;
   CHECK(sw::inertia_horizon(p) == 100);
-  CHECK(sw::inertia(p, 25) == Approx(0.775));
+  CHECK(sw::inertia(p, 25) == Approx(0.725));
 }

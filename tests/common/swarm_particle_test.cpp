@@ -9,6 +9,7 @@ namespace sw = gs::swarm;
 
 namespace {
 
+// the default settings (the released code's variant) in a box of `range` either way
 sw::Params box(int dim, int particles, double range = 10.0) {
   sw::Params p;
   p.particles = particles;
@@ -58,7 +59,7 @@ TEST_CASE("a particle starts in the initialisation range from its own stream", "
 }
 
 TEST_CASE("record keeps the best value and counts rounds without improvement", "[unit][particle]") {
-  sw::Params p = box(3, 4);
+  sw::Params p = sw::with_variant(box(3, 4), sw::Variant::paper);
   sw::Particle a(p, {0, 0});
   CHECK(a.record(p, 5.0));
   CHECK(a.pbest().fitness == 5.0);
@@ -87,7 +88,7 @@ TEST_CASE("the exemplar of a dimension is the tournament winner among the other 
   // three particles: for particle 2 the others are 0 and 1, and 1 is better, so every learning
   // dimension follows 1; for particle 0 the others are 1 and 2, and again 1 wins
   const int dim = 400;
-  sw::Params p = box(dim, 3);
+  sw::Params p = sw::with_variant(box(dim, 3), sw::Variant::paper);
   const auto seed = GENERATE(1u, 2u, 3u);
   p.seed = seed;
   for (int self : {0, 2}) {
@@ -124,8 +125,9 @@ TEST_CASE("the released code's tournament may draw the particle itself", "[unit]
 
 TEST_CASE("a particle whose dimensions all chose itself learns one dimension from another",
           "[unit][particle]") {
-  // one dimension and Pc_1 = 0.05: mostly no tournament, then the fallback picks another particle
-  sw::Params p = box(1, 5);
+  // one dimension and Pc_1 = 0.05 (paper): mostly no tournament, then the fallback picks another
+  // particle
+  sw::Params p = sw::with_variant(box(1, 5), sw::Variant::paper);
   for (std::uint64_t seed = 1; seed <= 40; ++seed) {
     p.seed = seed;
     sw::Particle a(p, {0, 0});
@@ -137,7 +139,7 @@ TEST_CASE("a particle whose dimensions all chose itself learns one dimension fro
 }
 
 TEST_CASE("exemplars are redrawn once the counter reaches the refreshing gap", "[unit][particle]") {
-  sw::Params p = box(5, 4);
+  sw::Params p = sw::with_variant(box(5, 4), sw::Variant::paper);
   p.refresh_gap = 3;
   sw::Particle a(p, {0, 1});
   a.record(p, 2.0);
@@ -173,7 +175,7 @@ TEST_CASE("the velocity update follows w V + c1 r (pbest_f(d) - X) with the clam
   a.record(p, 1.0);
   const std::vector<double> x0(a.position().begin(), a.position().end());
   const std::vector<double> v0(a.velocity().begin(), a.velocity().end());
-  const double w = 0.9 - 0.5 * 25.0 / 100.0;  // move 25 of 100
+  const double w = 0.9 - 0.7 * 25.0 / 100.0;  // move 25 of 100, w 0.9 -> 0.2 (code variant)
 
   SECTION("every exemplar at X: the move is the inertia term alone") {
     a.step(p, pool_at(x0, {1.0, 1.0}), 25);
@@ -217,8 +219,9 @@ TEST_CASE("the velocity update follows w V + c1 r (pbest_f(d) - X) with the clam
     sw::LocalPool pool = pool_at(xb, {0.5, 1.0});
     for (double& v : pool[0].position) v -= 0.5;
     b.step(pso, pool, 25);
+    const double w_pso = 0.9 - 0.5 * 25.0 / 100.0;  // PSO-w: 0.9 -> 0.4
     for (std::size_t d = 0; d < dim; ++d) {
-      const double pull = b.velocity()[d] - w * vb[d];
+      const double pull = b.velocity()[d] - w_pso * vb[d];
       CHECK(pull <= 1e-15);
       CHECK(pull > -1.49445 * 0.5 - 1e-12);
     }
