@@ -13,8 +13,9 @@
 #   --out DIR         output folder (default runs/walk-YYYYmmdd-HHMMSS)
 #   BUILD_DIR=...     where to build (default build/)
 #   SIM_ARGS=...      extra gaitswarm-sim flags (e.g. "--threads 1")
-# Ctrl-C stops every process it started; the run can be continued with
-#   gaitswarm-master --resume DIR ... (see README.md).
+# Ctrl-C stops every process it started. A master that stopped while its swaps and clients still run
+#   (they retry for the run's master_s) continues with (README.md, "Runs, logs and outputs"):
+#   build/master/gaitswarm-master --listen 127.0.0.1:$(cat DIR/logs/master.port) --resume DIR
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -29,7 +30,7 @@ while [[ $# -gt 0 ]]; do
     --swarms) swarms=$2; overrides+=(--swarms "$2"); shift 2 ;;
     --particles) particles=$2; overrides+=(--particles "$2"); shift 2 ;;
     --out) out=$2; shift 2 ;;
-    -h|--help) sed -n '2,17p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
+    -h|--help) sed -n '2,18p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
     *) echo "run.sh: unknown option '$1' (see --help)" >&2; exit 2 ;;
   esac
 done
@@ -39,9 +40,29 @@ read_key() { /usr/bin/python3 -c "import json,sys; print(json.load(open(sys.argv
 # ---- build ---------------------------------------------------------------------------------
 scripts/setup-deps.sh
 build=${BUILD_DIR:-build}
-echo "run.sh: building in $build/ (first time: a few minutes)"
+echo "run.sh: building in $build/ (first time: a few minutes; the whole output goes to $build/run-build.log)"
 cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=Release >/dev/null
-cmake --build "$build" -j "$(nproc)" --target gaitswarm-sim gaitswarm-master gaitswarm-swap gaitswarm-agent >/dev/null
+# the build's percentage (make's "[ 42%]" or ninja's "[12/80]"), one line each time it changes
+# (rewritten in place on a terminal); on failure the log's last lines
+show_percent() {
+  local last="" pct line
+  while IFS= read -r line; do
+    if [[ $line =~ ^\[\ *([0-9]+)%\] ]]; then pct=${BASH_REMATCH[1]}
+    elif [[ $line =~ ^\[([0-9]+)/([0-9]+)\] ]]; then pct=$((100 * BASH_REMATCH[1] / BASH_REMATCH[2]))
+    else continue; fi
+    [[ $pct == "$last" ]] && continue
+    last=$pct
+    if [[ -t 1 ]]; then printf '\rrun.sh: build %3d%%' "$pct"; else echo "run.sh: build $pct%"; fi
+  done
+  [[ -t 1 && -n $last ]] && echo
+  return 0
+}
+if ! cmake --build "$build" -j "$(nproc)" --target gaitswarm-sim gaitswarm-master gaitswarm-swap gaitswarm-agent 2>&1 |
+    tee "$build/run-build.log" | show_percent; then
+  echo "run.sh: the build failed; the end of $build/run-build.log:" >&2
+  tail -n 40 "$build/run-build.log" >&2
+  exit 1
+fi
 bin=$build
 
 swarms=${swarms:-$(read_key swarms)}

@@ -1,7 +1,9 @@
 #!/usr/bin/env bash
-# Installs the Debian packages gaitswarm builds and runs with. Idempotent: quiet when all is there.
+# Installs the Debian packages gaitswarm builds and runs with. Idempotent: quiet when all is there;
+# otherwise apt's own progress shows while it works.
 #   scripts/setup-deps.sh          build, test and plot dependencies
 #   scripts/setup-deps.sh --fuzz   also clang's libFuzzer runtime (for scripts/fuzz.sh)
+#   scripts/setup-deps.sh --help   this text
 set -euo pipefail
 
 packages=(
@@ -10,9 +12,13 @@ packages=(
   nlohmann-json3-dev libspdlog-dev catch2
   python3 python3-matplotlib
 )
-if [[ "${1:-}" == "--fuzz" ]]; then
-  packages+=(clang libclang-rt-14-dev)
-fi
+for arg in "$@"; do
+  case "$arg" in
+    --fuzz) packages+=(clang libclang-rt-14-dev) ;;
+    -h|--help) sed -n '2,6p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
+    *) echo "setup-deps.sh: unknown option '$arg' (see --help)" >&2; exit 2 ;;
+  esac
+done
 
 missing=()
 for p in "${packages[@]}"; do
@@ -22,13 +28,17 @@ for p in "${packages[@]}"; do
 done
 [[ ${#missing[@]} -eq 0 ]] && exit 0
 
-echo "setup-deps: installing ${missing[*]}"
 if [[ $(id -u) -ne 0 ]]; then
   sudo=sudo
 else
   sudo=
 fi
 export DEBIAN_FRONTEND=noninteractive
-$sudo apt-get update -qq
-$sudo apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null
+# apt's own progress: its Get/Unpacking/Setting up lines, and dpkg's percentage bar on a terminal
+progress=(-q)
+[[ -t 1 ]] && progress=(-o Dpkg::Progress-Fancy=1)
+echo "setup-deps: ${#missing[@]} packages missing (${missing[*]})"
+echo "setup-deps: apt-get update, then apt-get install (on a fresh machine about 5 minutes; apt's output follows)"
+$sudo apt-get update "${progress[@]}"
+$sudo apt-get install -y --no-install-recommends "${progress[@]}" "${missing[@]}"
 echo "setup-deps: done"
