@@ -1,13 +1,12 @@
 # Helpers shared by every folder's CMakeLists.
 
 # gs_warnings(target): the project's warning set, as errors, for our own code only.
-# NOTE: GCC 12 reports false -Wrestrict warnings inside libstdc++ for `"literal" + std::string`
-# at -O2 (GCC bug 105329); they stay warnings there, not errors.
+# NOTE: GCC 12 reports false -Wrestrict warnings inside libstdc++ at -O2 for `"literal" +
+# std::string` and for assigning a literal to a std::string (GCC bug 105329). They are errors
+# like every other warning; the code avoids the two forms where GCC 12 flags them (e.g.
+# std::string("m") + s, or building the string instead of assigning the literal).
 function(gs_warnings target)
   target_compile_options(${target} PRIVATE -Wall -Wextra -Wpedantic -Werror)
-  if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
-    target_compile_options(${target} PRIVATE -Wno-error=restrict)
-  endif()
 endfunction()
 
 # gs_library(name SOURCES ... [DEPS ...]): a static library gs_<name> with the alias gs::<name>.

@@ -35,8 +35,9 @@ int run_distributed(const po::variables_map& vm) {
     std::string dir = ".";
     if (vm.count("config")) {
       file = gs::master::read_config_file(vm["config"].as<std::string>());
-      dir = std::filesystem::path(vm["config"].as<std::string>()).parent_path().string();
-      if (dir.empty()) dir = ".";
+      // NOTE: not `dir = "."`, which GCC 12 flags with a false -Wrestrict (bug 105329)
+      const std::string parent = std::filesystem::path(vm["config"].as<std::string>()).parent_path().string();
+      if (!parent.empty()) dir = parent;
     }
     // a flag overrides the file only when it was given
     auto given = [&](const char* name) { return vm.count(name) && !vm[name].defaulted(); };

@@ -74,7 +74,10 @@ TEST_CASE("a blocking client and a framed session exchange messages on loopback"
   EchoServer server;
   BlockingClient client("127.0.0.1", server.port(), 2s);
   for (int i = 0; i < 100; ++i) {
-    client.send("m" + std::to_string(i), 1s);
+    // NOTE: appended, not "m" + std::to_string(i): GCC 12 flags that with a false -Wrestrict (bug 105329)
+    std::string text(1, 'm');
+    text += std::to_string(i);
+    client.send(text, 1s);
     CHECK(client.receive(1s) == "echo:m" + std::to_string(i));
   }
   // several frames in one burst come back in order
