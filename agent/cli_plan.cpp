@@ -45,7 +45,7 @@ int run_plan(const std::vector<std::string>& args) {
   opts.add_options()
       ("help,h", "show this help")
       ("gait", po::value<std::string>(), "gait parameters: a preset name or a JSON file {\"a0\": 0.195, ...} (keys override the defaults)")
-      ("forward", po::value<double>()->default_value(0.1, "0.1"), "forward body motion, m per step (|forward| <= Ds)")
+      ("forward", po::value<double>(), "forward body motion, m per step (|forward| <= Ds; default: the gait's own Ds)")
       ("lateral", po::value<double>()->default_value(0.0), "sideways body motion, m per step, + to the left (|lateral| <= D_lat)")
       ("turn", po::value<double>()->default_value(0.0), "turn, DEGREES per step, + counter-clockwise (|turn| <= S_theta)")
       ("steps", po::value<int>()->default_value(20), "number of steps (a closing step is added)")
@@ -77,7 +77,11 @@ int run_plan(const std::vector<std::string>& args) {
     if (!vm.count("gait")) throw std::invalid_argument("--gait is required");
     if (!vm.count("out")) throw std::invalid_argument("--out is required");
     params = load_gait(vm["gait"].as<std::string>());
-    request = {vm["forward"].as<double>(), vm["lateral"].as<double>(), vm["turn"].as<double>() * deg};
+    // the defaults work with any gait: full steps forward (the gait's Ds), straight
+    const bool forward_given = vm.count("forward") > 0;
+    request = {forward_given ? vm["forward"].as<double>() : params.step_length, vm["lateral"].as<double>(),
+               vm["turn"].as<double>() * deg};
+    if (!forward_given) log->info("forward {:.4f} m/step (the gait's Ds; --forward to change it)", request.forward);
     steps = vm["steps"].as<int>();
     if (steps < 0 || steps > 10000) throw std::invalid_argument("--steps " + std::to_string(steps) + " is outside [0, 10000]");
     options.plan_dt = vm["dt"].as<double>();

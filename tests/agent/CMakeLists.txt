@@ -19,3 +19,10 @@ set_tests_properties(agent_trial_without_server PROPERTIES LABELS e2e TIMEOUT 20
 add_test(NAME agent_trial_bad_flag COMMAND gaitswarm-agent trial --gait default --duration -1)
 set_tests_properties(agent_trial_bad_flag PROPERTIES LABELS e2e TIMEOUT 20
   PASS_REGULAR_EXPRESSION "duration = -1.* must be in")
+
+# the plan command as a user runs it: its defaults work together
+if(TARGET gaitswarm-agent)
+  gs_add_test(cli_plan_test SOURCES cli_plan_test.cpp DEPS gs::walk LABELS e2e)
+  target_compile_definitions(cli_plan_test PRIVATE GS_AGENT_EXE="$<TARGET_FILE:gaitswarm-agent>")
+  add_dependencies(cli_plan_test gaitswarm-agent)
+endif()
