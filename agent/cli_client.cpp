@@ -6,6 +6,7 @@
 #include "agent/cli.hpp"
 #include "agent/runtime/walk_objective.hpp"
 #include "common/cluster/client.hpp"
+#include "common/cluster/sense.hpp"
 #include "common/cluster/wire.hpp"
 #include "common/log.hpp"
 #include "common/net/framed_session.hpp"
@@ -92,8 +93,9 @@ int run_client(const std::vector<std::string>& args) {
       return [walk](std::span<const double> x) { return (*walk)(x); };
     };
     const cluster::ClientResult r = cluster::run_client(o, factory);
-    log->info("client {}/{} done ({}): {} evaluations, pbest {:.9e}", r.swarm_id, r.client_id, r.stop_reason,
-              r.evaluations, r.best_fitness);
+    const cluster::Sense sense = cluster::sense_of(r.objective);
+    log->info("client {}/{} done ({}): {} evaluations, pbest {} {:.9e} ({})", r.swarm_id, r.client_id, r.stop_reason,
+              r.evaluations, sense.quantity, sense.report(r.best_fitness), sense.word());
     return 0;
   } catch (const std::exception& e) {
     log->error("{}", e.what());

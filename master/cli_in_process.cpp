@@ -100,8 +100,8 @@ int run_in_process(const InProcessOptions& options, std::ostream& out) {
     const auto now = clock::now();
     if (std::chrono::duration<double>(now - last).count() < options.progress_seconds) return;
     last = now;
-    logger->info("round {}: {} evaluations, best {:.6e}", p.iteration, p.evaluations,
-                 p.best_fitness);
+    logger->info("round {}: {} evaluations (+{} positions out of the search range, not evaluated), best f {:.6e}",
+                 p.iteration, p.evaluations, p.out_of_range, p.best_fitness);
   });
   const double seconds = std::chrono::duration<double>(clock::now() - start).count();
 
@@ -117,7 +117,10 @@ int run_in_process(const InProcessOptions& options, std::ostream& out) {
     j["particles"] = params.particles;
     j["seed"] = params.seed;
     j["best_fitness"] = r.best.fitness;
+    j["quantity"] = "f";
+    j["sense"] = "minimised";
     j["evaluations"] = r.evaluations;
+    j["out_of_range"] = r.out_of_range;
     j["iterations"] = r.iterations;
     j["migrations"] = r.migrations;
     j["stop_reason"] = swarm::to_string(r.stop);
@@ -128,8 +131,9 @@ int run_in_process(const InProcessOptions& options, std::ostream& out) {
     out << swarm::to_string(params.algorithm) << " (" << options.variant << " variant) on "
         << options.objective << ", " << options.dimension << " dimensions, " << params.swarms
         << " swarm(s) of " << params.particles << " particles, seed " << params.seed << '\n'
-        << "best fitness " << r.best.fitness << " after " << r.evaluations << " evaluations, "
-        << r.iterations << " iterations, " << r.migrations << " migrations (stopped on "
+        << "best f " << r.best.fitness << " (minimised) after " << r.evaluations << " evaluations ("
+        << r.out_of_range << " more positions out of the search range, not evaluated), " << r.iterations
+        << " iterations, " << r.migrations << " migrations (stopped on "
         << swarm::to_string(r.stop) << ", " << seconds << " s)\n"
         << "best position:";
     for (double x : r.best.position) out << ' ' << x;

@@ -32,8 +32,10 @@ struct InProcessOptions {
 [[nodiscard]] InProcessOptions read_in_process(const boost::program_options::variables_map& vm);
 
 /// Runs the whole optimisation and prints the result to `out`: with options.json one JSON
-/// object (algorithm, objective, dimension, swarms, particles, seed, variant, best_fitness,
-/// evaluations, iterations, migrations, stop_reason, seconds, best_position), else a summary.
+/// object (algorithm, objective, dimension, swarms, particles, seed, variant, quantity "f",
+/// sense "minimised", best_fitness, evaluations, out_of_range (positions not evaluated because
+/// they lay outside the search range), iterations, migrations, stop_reason, seconds,
+/// best_position), else a summary.
 /// Progress goes to the "opt" logger on stderr. Returns the process exit code (0).
 int run_in_process(const InProcessOptions& options, std::ostream& out);
 

@@ -3,6 +3,7 @@
 #include "common/cluster/wire.hpp"
 #include "common/log.hpp"
 #include "common/swarm/runner.hpp"
+#include "master/report.hpp"
 
 #include <chrono>
 #include <cmath>
@@ -36,8 +37,6 @@ void write_atomically(const std::filesystem::path& path, const std::string& text
   std::filesystem::rename(tmp, path);
 }
 
-json fitness_json(double f) { return std::isfinite(f) ? json(f) : json(nullptr); }
-double fitness_of(const json& j) { return j.is_number() ? j.get<double>() : std::numeric_limits<double>::infinity(); }
 
 }  // namespace
 
@@ -56,6 +55,7 @@ Master::Master(MasterOptions options)
     wire_ = options_.config->wire;
     params_ = options_.config->params;
     walk_ = options_.config->walk;
+    sense_ = cluster::sense_of(wire_.objective);
     // a new run starts a new history
     std::ofstream(std::filesystem::path(options_.out_dir) / "history.jsonl", std::ios::trunc);
   }
@@ -156,8 +156,9 @@ double Master::elapsed() const { return seconds_before_ + since(start_); }
 int Master::run() {
   start_ = clock::now();
   accept_next();
-  log_->info("listening on {}:{} for {} swarms (objective {}, {} dimensions, {} particles each)", options_.listen_host,
-             port_, params_.swarms, wire_.objective, params_.dimension(), params_.particles);
+  log_->info("listening on {}:{} for {} swarms (objective {}: {}, {}; {} dimensions, {} particles each)",
+             options_.listen_host, port_, params_.swarms, wire_.objective, sense_.quantity, sense_.word(),
+             params_.dimension(), params_.particles);
 
   // the n swaps, then the parameters
   const auto wait_start = clock::now();
@@ -225,7 +226,8 @@ int Master::run() {
         elite.push_back(swarm::PoolEntry{l.pending->position, l.pending->fitness});
         reporting.push_back(static_cast<int>(s));
         l.evaluations = l.pending->evaluations;
-        lbest_fitness.push_back(fitness_json(l.pending->fitness));
+        l.out_of_range = l.pending->out_of_range;
+        lbest_fitness.push_back(reported(l.pending->fitness, sense_));
         lbest_position.push_back(l.pending->position);
         swap_wait.push_back(l.pending->wait_seconds);
         swap_fit.push_back(l.pending->fitness_seconds);
@@ -251,7 +253,11 @@ int Master::run() {
     }
     const std::int64_t evaluations_before = evaluations_;
     evaluations_ = 0;
-    for (const auto& l : swaps_) evaluations_ += l.evaluations;
+    out_of_range_ = 0;
+    for (const auto& l : swaps_) {
+      evaluations_ += l.evaluations;
+      out_of_range_ += l.out_of_range;
+    }
     const swarm::StopReason reason = swarm::stop_reason(params_, collecting_, evaluations_, best_.fitness);
     if (reason != swarm::StopReason::none) {
       stopped_ = true;
@@ -260,6 +266,7 @@ int Master::run() {
       stopped_ = true;
       stop_reason_ = "wall_seconds";
     }
+    const std::int64_t first_iteration = last_iteration_ + 1;
     last_iteration_ = collecting_;
     last_gbest_ = proto::GBest{static_cast<int>(collecting_), gbest.position, gbest.fitness};
 
@@ -268,9 +275,12 @@ int Master::run() {
     json h;
     h["round"] = round_;
     h["iteration"] = collecting_;
+    name_sense(h, sense_);
     h["evaluations"] = evaluations_;
-    h["gbest_fitness"] = fitness_json(best_.fitness);
-    if (walk_) h["gbest_F"] = fitness_json(-best_.fitness);
+    h["out_of_range"] = out_of_range_;
+    h["positions"] = evaluations_ + out_of_range_;
+    h["gbest_fitness"] = reported(best_.fitness, sense_);
+    if (walk_) h["gbest_F"] = h["gbest_fitness"];
     h["gbest_position"] = best_.position;
     h["gbest_change"] = std::isfinite(previous) ? json(previous - best_.fitness) : json(nullptr);
     h["lbest_fitness"] = lbest_fitness;
@@ -302,22 +312,22 @@ int Master::run() {
       l.last = l.pending;
       l.pending.reset();
     }
-    // a walk run speaks of the walk fitness F (maximised); the core minimises -F
-    const double sign = walk_ ? -1.0 : 1.0;
-    const char* what = walk_ ? "F" : "fitness";
+    // the log line in the objective's sense, as the history line
     std::string lbests;
-    for (const auto& f : lbest_fitness)
-      lbests += (lbests.empty() ? "" : " ") +
-                (f.is_number() ? fmt::format("{:.6g}", sign * f.get<double>()) : std::string("-"));
-    log_->info("round {} (iteration {}): {} evaluations, lbest {} [{}], gbest {} {:.6g} (improved by {:.3g}), {:.0f} evaluations/min",
-               round_, collecting_, evaluations_, what, lbests, what, sign * best_.fitness,
-               std::isfinite(previous) ? previous - best_.fitness : 0.0, h["rate_per_minute"].get<double>());
+    for (const auto& f : lbest_fitness) {
+      if (!lbests.empty()) lbests += ' ';
+      lbests += f.is_number() ? fmt::format("{:.6g}", f.get<double>()) : std::string(1, '-');
+    }
+    log_->info("round {} ({}): {}, lbest {} [{}], gbest {} {:.6g} ({}), {:.0f} evaluations/min", round_,
+               iterations_text(first_iteration, collecting_, params_.max_iterations),
+               evaluations_text(evaluations_, out_of_range_), sense_.quantity, lbests, sense_.quantity,
+               sense_.report(best_.fitness), change_text(previous, best_.fitness), h["rate_per_minute"].get<double>());
   }
 
   // let the stop messages go out
-  log_->info("run stopped ({}) after round {} (iteration {}): best {} {:.9g}, {} evaluations, {:.1f} s", stop_reason_,
-             round_, last_iteration_, walk_ ? "F" : "fitness", walk_ ? -best_.fitness : best_.fitness, evaluations_,
-             elapsed());
+  log_->info("run stopped ({}) after round {} (iteration {}): best {} {:.9g} ({}), {}, {:.1f} s", stop_reason_,
+             round_, last_iteration_, sense_.quantity, sense_.report(best_.fitness), sense_.word(),
+             evaluations_text(evaluations_, out_of_range_), elapsed());
   for (auto& l : swaps_)
     if (l.session) l.session->close("stopped", true);
   const auto flush_start = clock::now();
@@ -341,33 +351,38 @@ void Master::write_best() const {
   b["iteration"] = best_iteration_;
   b["evaluations"] = evaluations_;
   b["seed"] = wire_.seed;
+  name_sense(b, sense_);
+  b["fitness"] = reported(best_.fitness, sense_);
+  b["out_of_range"] = out_of_range_;
   if (walk_) {
-    b["fitness"] = fitness_json(-best_.fitness);
-    b["minimised"] = fitness_json(best_.fitness);
     try {
       b["gait"] = gait_json_at(wire_, best_.position);
     } catch (const std::exception& e) {
       log_->warn("best.json: the best position is not a valid gait: {}", e.what());
     }
-  } else {
-    b["fitness"] = fitness_json(best_.fitness);
   }
   write_atomically(std::filesystem::path(options_.out_dir) / "best.json", b.dump(2) + "\n");
 }
 
 void Master::write_checkpoint(const json& history_line) const {
   json c;
-  c["version"] = 1;
+  c["version"] = 2;
+  name_sense(c, sense_);
   c["params"] = json::parse(proto::to_json(proto::ClusterMessage{proto::kClusterProtocolVersion, "checkpoint", wire_}));
   c["walk"] = walk_;
   c["round"] = round_;
   c["iteration"] = last_iteration_;
-  c["gbest"] = {{"round", last_gbest_->round}, {"position", last_gbest_->position}, {"fitness", fitness_json(last_gbest_->fitness)}};
-  c["best"] = {{"position", best_.position}, {"fitness", fitness_json(best_.fitness)}, {"round", best_round_},
+  c["gbest"] = {{"round", last_gbest_->round}, {"position", last_gbest_->position},
+                {"fitness", reported(last_gbest_->fitness, sense_)}};
+  c["best"] = {{"position", best_.position}, {"fitness", reported(best_.fitness, sense_)}, {"round", best_round_},
                {"iteration", best_iteration_}};
-  json evals = json::array();
-  for (const auto& l : swaps_) evals.push_back(l.evaluations);
+  json evals = json::array(), skipped = json::array();
+  for (const auto& l : swaps_) {
+    evals.push_back(l.evaluations);
+    skipped.push_back(l.out_of_range);
+  }
   c["evaluations"] = evals;
+  c["out_of_range"] = skipped;
   c["seconds"] = elapsed();
   c["stopped"] = stopped_;
   c["stop_reason"] = stop_reason_;
@@ -380,7 +395,8 @@ void Master::load_checkpoint() {
   std::ifstream in(dir / "checkpoint.json");
   if (!in) throw std::runtime_error("--resume: no checkpoint.json in " + options_.out_dir);
   const json c = json::parse(in, nullptr, false);
-  if (c.is_discarded() || !c.is_object() || c.value("version", 0) != 1)
+  const int version = c.is_object() ? c.value("version", 0) : 0;
+  if (c.is_discarded() || (version != 1 && version != 2))
     throw std::runtime_error("--resume: " + (dir / "checkpoint.json").string() + " is not a checkpoint");
   auto params = proto::parse_cluster_message(c["params"].dump());
   if (!params || !std::holds_alternative<proto::Params>(params.value().body))
@@ -388,6 +404,10 @@ void Master::load_checkpoint() {
   wire_ = std::get<proto::Params>(params.value().body);
   params_ = cluster::to_swarm(wire_);
   walk_ = c.value("walk", false);
+  sense_ = cluster::sense_of(wire_.objective);
+  // version 1 held the core's minimised values, version 2 holds them in the objective's sense
+  const cluster::Sense stored = version == 1 ? cluster::Sense{} : sense_;
+  auto fitness_of = [&stored](const json& j) { return core_of(j, stored); };
   round_ = c["round"].get<std::int64_t>();
   last_iteration_ = c["iteration"].get<std::int64_t>();
   last_gbest_ = proto::GBest{c["gbest"]["round"].get<int>(), c["gbest"]["position"].get<std::vector<double>>(),
@@ -399,10 +419,15 @@ void Master::load_checkpoint() {
   stopped_ = c.value("stopped", false);
   stop_reason_ = c.value("stop_reason", std::string());
   const auto evals = c["evaluations"].get<std::vector<std::int64_t>>();
+  const auto skipped = c.value("out_of_range", std::vector<std::int64_t>{});
   swaps_.resize(static_cast<std::size_t>(params_.swarms));
   for (std::size_t s = 0; s < swaps_.size() && s < evals.size(); ++s) {
     swaps_[s].evaluations = evals[s];
     evaluations_ += evals[s];
+    if (s < skipped.size()) {
+      swaps_[s].out_of_range = skipped[s];
+      out_of_range_ += skipped[s];
+    }
   }
 
   // the history ends exactly at the checkpoint's round: later or repeated lines go, a missing last one comes back
@@ -424,8 +449,8 @@ void Master::load_checkpoint() {
   std::string text;
   for (const auto& l : kept) text += l + "\n";
   write_atomically(dir / "history.jsonl", text);
-  log_->info("resuming {} at round {} (after iteration {}), best {:.9e}", options_.out_dir, round_ + 1, last_iteration_,
-             best_.fitness);
+  log_->info("resuming {} at round {} (after iteration {}), best {} {:.9g} ({})", options_.out_dir, round_ + 1,
+             last_iteration_, sense_.quantity, sense_.report(best_.fitness), sense_.word());
 }
 
 }  // namespace gs::master

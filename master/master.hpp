@@ -5,20 +5,28 @@
 // evaluations, target fitness, wall time; see run_config.hpp for when they are checked).
 //
 // Files in the output folder (written after every report round, each atomically by a temporary
-// file and a rename, except the history which is appended):
+// file and a rename, except the history which is appended). Every fitness in them is in the
+// objective's own sense, named in the record by "quantity" and "sense" (cluster::Sense): a walk's
+// F, maximised, or a benchmark's f, minimised; the wire and the swarm core minimise (-F).
 //   history.jsonl   one JSON line per report round: round (1, 2, ...), iteration (the swaps'
-//                   round t), evaluations, gbest_fitness, gbest_position, gbest_change,
-//                   lbest_fitness and lbest_position per swarm (null for a swarm that did not
-//                   report), swarms_reporting, seconds (since the start of the run, over
-//                   resumes), round_seconds, rate_per_minute, master_wait_seconds (waiting for
-//                   lBests), master_work_seconds (the exchange and the files), swap_wait_seconds
-//                   and swap_fitness_seconds per swarm (time the swap waited for pbests, and the
+//                   round t), quantity, sense, evaluations, out_of_range (positions not
+//                   evaluated because they lay outside the search range, as CLPSO does),
+//                   positions (evaluations + out_of_range: the pbests the swaps received),
+//                   gbest_fitness, gbest_position, gbest_change (how much gBest improved in the
+//                   round, >= 0 in either sense; null in round 1), lbest_fitness and
+//                   lbest_position per swarm (null for a swarm that did not report),
+//                   swarms_reporting, seconds (since the start of the run, over resumes),
+//                   round_seconds, rate_per_minute, master_wait_seconds (waiting for lBests),
+//                   master_work_seconds (the exchange and the files), swap_wait_seconds and
+//                   swap_fitness_seconds per swarm (time the swap waited for pbests, and the
 //                   slowest client's objective time summed over the rounds), stop (the reason
-//                   or null); for a walk run also gbest_F = -gbest_fitness.
-//   best.json       the best found so far: objective, names, position, fitness (for a walk the
-//                   walk fitness F = -minimised value, with "minimised" and the full "gait"),
-//                   round, iteration, evaluations.
-//   checkpoint.json everything a resumed master needs (--resume DIR).
+//                   or null); for a walk run also gbest_F, the same F as gbest_fitness (the key
+//                   of the first runs' history).
+//   best.json       the best found so far: objective, names, position, quantity, sense,
+//                   fitness, round, iteration, evaluations, out_of_range, seed, and for a walk
+//                   the full "gait".
+//   checkpoint.json everything a resumed master needs (--resume DIR); version 2, its fitness
+//                   values in the same sense (a version 1 checkpoint, minimised, still reads).
 //
 // NOTE (decisions): gBest is the best of the ElitePool, or the best ever found when that is
 // better (a swarm lost with the best takes nothing with it; in a run without failures the two
@@ -31,6 +39,7 @@
 #pragma once
 
 #include "common/cluster/peers.hpp"
+#include "common/cluster/sense.hpp"
 #include "common/net/framed_session.hpp"
 #include "common/swarm/params.hpp"
 #include "common/swarm/particle.hpp"
@@ -78,6 +87,7 @@ class Master {
     std::optional<proto::LBest> pending;
     std::optional<proto::LBest> last;  // the last lBest it reported
     std::int64_t evaluations = 0;
+    std::int64_t out_of_range = 0;  // positions it did not evaluate (outside the search range)
     bool lost = false;
   };
 
@@ -102,6 +112,7 @@ class Master {
   proto::Params wire_;
   swarm::Params params_;
   bool walk_ = false;
+  cluster::Sense sense_;  // F maximised (walks) or f minimised: every record and log line
   std::vector<SwapLink> swaps_;
   bool params_out_ = false;  // whether params go out at once on a hello
   std::int64_t collecting_ = -1;      // the swaps' round being collected
@@ -112,6 +123,7 @@ class Master {
   std::int64_t best_round_ = 0;
   std::int64_t best_iteration_ = 0;
   std::int64_t evaluations_ = 0;
+  std::int64_t out_of_range_ = 0;  // positions not evaluated, all swarms
   double seconds_before_ = 0.0;  // run time before a resume
   std::chrono::steady_clock::time_point start_;
   bool stopped_ = false;

@@ -1,6 +1,7 @@
 #include "master/run_config.hpp"
 
 #include "agent/walk/gait_params.hpp"
+#include "common/cluster/sense.hpp"
 #include "common/cluster/wire.hpp"
 #include "common/swarm/benchmarks.hpp"
 
@@ -64,7 +65,7 @@ walk::GaitParams base_gait(const json& gait) {
 
 }  // namespace
 
-bool is_walk_objective(const std::string& objective) { return objective.rfind("walk", 0) == 0; }
+bool is_walk_objective(const std::string& objective) { return cluster::is_walk_objective(objective); }
 
 json read_config_file(const std::string& path) { return read_json_file(path); }
 

@@ -258,6 +258,7 @@ Result<ClusterBody> read_body(const json& j, std::string_view type) {
     if (j.contains("evaluations")) GS_TRY(b.evaluations, get_int(j, type, "evaluations"));
     if (j.contains("wait_seconds")) GS_TRY(b.wait_seconds, get_double(j, type, "wait_seconds"));
     if (j.contains("fitness_seconds")) GS_TRY(b.fitness_seconds, get_double(j, type, "fitness_seconds"));
+    if (j.contains("out_of_range")) GS_TRY(b.out_of_range, get_int(j, type, "out_of_range"));
     return ClusterBody{std::move(b)};
   }
   if (type == "welcome") return read_welcome(j);
@@ -404,6 +405,7 @@ std::optional<Error> check_body(const ClusterBody& body, std::size_t dim) {
   if (const auto* b = std::get_if<LBest>(&body)) {
     if (auto e = check_position(b->position, "lbest.position", dim)) return e;
     if (auto e = check_at_least(b->evaluations, 0, "lbest.evaluations")) return e;
+    if (auto e = check_at_least(b->out_of_range, 0, "lbest.out_of_range")) return e;
     if (auto e = check_seconds(b->wait_seconds, "lbest.wait_seconds")) return e;
     if (auto e = check_seconds(b->fitness_seconds, "lbest.fitness_seconds")) return e;
     return check_fitness(b->fitness, "lbest.fitness");
@@ -531,6 +533,7 @@ std::string to_json(const ClusterMessage& message) {
       j["evaluations"] = b.evaluations;
       j["wait_seconds"] = b.wait_seconds;
       j["fitness_seconds"] = b.fitness_seconds;
+      j["out_of_range"] = b.out_of_range;
     }
     void operator()(const GBest& b) const {
       j["round"] = b.round;

@@ -124,6 +124,10 @@ struct LBest {
   std::int64_t evaluations = 0;  ///< >= 0, fitness values computed in this swarm so far
   double wait_seconds = 0.0;     ///< >= 0, swap time waiting for pbests since the last report, s
   double fitness_seconds = 0.0;  ///< >= 0, sum over those rounds of the slowest client's objective time, s
+  /// >= 0, positions of this swarm so far that were not evaluated because they lay outside the
+  /// search range (CLPSO does not evaluate them); evaluations + out_of_range = pbests delivered.
+  /// Optional on the wire (default 0).
+  std::int64_t out_of_range = 0;
   bool operator==(const LBest&) const = default;
 };
 

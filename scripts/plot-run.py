@@ -4,9 +4,11 @@
 usage: scripts/plot-run.py DIR [--out FILE.png] [--log]
 
 One line per swarm (its lBest at each report round) and the gBest, against the number of
-evaluations. For a walk run (history lines with gbest_F) the walk fitness F = -minimised value
-is drawn (higher is better); for a benchmark the minimised value (with --log on a log scale).
-Writes DIR/convergence.png unless --out says otherwise. Uses Debian's matplotlib (/usr/bin/python3).
+evaluations, in the objective's own sense as each history line names it ("quantity", "sense"):
+a walk's fitness F, maximised (higher is better), or a benchmark's f, minimised (with --log on a
+log scale). History written before lines named their sense (a walk's lines had gbest_F beside a
+minimised gbest_fitness) is read too. Writes DIR/convergence.png unless --out says otherwise.
+Uses Debian's matplotlib (/usr/bin/python3).
 """
 import argparse
 import json
@@ -35,8 +37,14 @@ def main():
     if not rows:
         sys.exit(f"plot-run: {path} has no rounds")
 
-    walk = "gbest_F" in rows[0]
-    sign = -1.0 if walk else 1.0
+    # the values as the lines give them; older walk lines held -F beside gbest_F
+    first = rows[0]
+    if "sense" in first:
+        quantity, maximised, sign = first["quantity"], first["sense"] == "maximised", 1.0
+    elif "gbest_F" in first:
+        quantity, maximised, sign = "F", True, -1.0
+    else:
+        quantity, maximised, sign = "f", False, 1.0
     evals = [r["evaluations"] for r in rows]
     n = len(rows[0]["lbest_fitness"])
     fig, ax = plt.subplots(figsize=(7, 4.5))
@@ -50,8 +58,8 @@ def main():
         ax.plot(xs, ys, lw=1, alpha=0.7, label=f"swarm {s} lBest")
     ax.plot(evals, [sign * r["gbest_fitness"] for r in rows], "k-", lw=2, label="gBest")
     ax.set_xlabel("evaluations")
-    ax.set_ylabel("walk fitness F" if walk else "fitness (minimised)")
-    if args.log and not walk:
+    ax.set_ylabel("walk fitness F (maximised)" if maximised else f"{quantity} (minimised)")
+    if args.log and not maximised:
         ax.set_yscale("log")
     ax.set_title(f"{os.path.basename(os.path.normpath(args.dir))}: {rows[-1]['round']} rounds, "
                  f"{rows[-1]['evaluations']} evaluations, {rows[-1]['seconds']:.0f} s")

@@ -31,6 +31,12 @@ void write_atomically(const std::string& path, const std::string& text) {
   if (std::rename(tmp.c_str(), path.c_str()) != 0) throw std::runtime_error("cannot rename " + tmp + " to " + path);
 }
 
+// " (+N positions out of the search range, not evaluated ...)" after an evaluation count; "" for 0
+std::string out_of_range_note(std::int64_t n) {
+  if (n == 0) return {};
+  return fmt::format(" (+{} position{} out of the search range, not evaluated as in CLPSO)", n, n == 1 ? "" : "s");
+}
+
 }  // namespace
 
 Swap::Swap(SwapOptions options)
@@ -65,8 +71,8 @@ void Swap::on_close(net::FramedSession* s, int index, const std::string& reason)
   if (index >= 0 && slots_[static_cast<std::size_t>(index)].session.get() == s) {
     slots_[static_cast<std::size_t>(index)].session.reset();
     if (!stopped_)
-      log_->warn("swarm {}: client {} left at round {} ({}); its pbest {:.6g} stays in the pool", options_.swarm_id,
-                 index, round_, reason, pool_[static_cast<std::size_t>(index)].fitness);
+      log_->warn("swarm {}: client {} left at round {} ({}); its pbest {} {:.6g} stays in the pool", options_.swarm_id,
+                 index, round_, reason, sense_.quantity, sense_.report(pool_[static_cast<std::size_t>(index)].fitness));
   }
 }
 
@@ -124,6 +130,7 @@ void Swap::on_message(const std::shared_ptr<net::FramedSession>& s, int& peer_in
   auto& slot = slots_[static_cast<std::size_t>(index)];
   auto& held = pool_[static_cast<std::size_t>(index)];
   if (pb->evaluated) ++evaluations_;
+  else ++out_of_range_;
   if (pb->iteration == round_) {
     held = swarm::PoolEntry{pb->position, pb->fitness};
     slot.delivered = round_;
@@ -177,9 +184,9 @@ void Swap::gather() {
         auto& slot = slots_[j];
         if (slot.delivered == round_ || slot.lagging) continue;
         slot.lagging = slot.session != nullptr;
-        log_->warn("swarm {}: client {} {} its pbest of round {} within {} s; going on with the held one {:.6g}",
+        log_->warn("swarm {}: client {} {} its pbest of round {} within {} s; going on with the held one, {} {:.6g}",
                    options_.swarm_id, j, slot.session ? "did not send" : "is gone and did not send", round_,
-                   wire_->client_timeout_s, pool_[j].fitness);
+                   wire_->client_timeout_s, sense_.quantity, sense_.report(pool_[j].fitness));
       }
       break;
     }
@@ -282,6 +289,7 @@ int Swap::run() {
     return 0;
   }
   params_ = cluster::to_swarm(*wire_);
+  sense_ = cluster::sense_of(wire_->objective);
   if (options_.swarm_id >= params_.swarms)
     throw std::runtime_error("swarm " + std::to_string(options_.swarm_id) + " is not below n = " + std::to_string(params_.swarms));
 
@@ -294,8 +302,9 @@ int Swap::run() {
   }
   sent_pool_ = pool_;
   swarm::Rng swap_stream = swarm::swap_rng(params_.seed, options_.swarm_id);
-  log_->info("swarm {}: params received ({} swarms of {} particles, {} dimensions, objective {}); waiting for clients",
-             options_.swarm_id, params_.swarms, params_.particles, params_.dimension(), wire_->objective);
+  log_->info("swarm {}: params received ({} swarms of {} particles, {} dimensions, objective {}: {}, {}); waiting for clients",
+             options_.swarm_id, params_.swarms, params_.particles, params_.dimension(), wire_->objective,
+             sense_.quantity, sense_.word());
   wait_for_joins();
 
   // rounds
@@ -311,12 +320,13 @@ int Swap::run() {
     for (const auto& slot : slots_) connected += slot.session ? 1 : 0;
     const bool report = (round_ + 1) % params_.migration_period == 0 ||
                         (params_.max_iterations > 0 && round_ >= params_.max_iterations);
-    log_->info("swarm {} round {}: {} evaluations, lbest {:.6e}, {}/{} clients connected", options_.swarm_id, round_,
-               evaluations_, pool[best].fitness, connected, slots_.size());
+    log_->info("swarm {} round {}: {} evaluations{}, lbest {} {:.6e}, {}/{} clients connected", options_.swarm_id, round_,
+               evaluations_, out_of_range_note(out_of_range_), sense_.quantity, sense_.report(pool[best].fitness),
+               connected, slots_.size());
     if (report) {
       // lBest to the master, gBest (or stop) back; inject it on migration rounds
       proto::LBest lb{options_.swarm_id, static_cast<int>(round_), pool[best].position, pool[best].fitness,
-                      evaluations_,      period_wait_s_,           period_fitness_s_};
+                      evaluations_,      period_wait_s_,           period_fitness_s_,  out_of_range_};
       period_wait_s_ = period_fitness_s_ = 0.0;
       proto::ClusterBody reply = exchange(lb);
       if (auto* s = std::get_if<proto::Stop>(&reply)) {
@@ -327,7 +337,8 @@ int Swap::run() {
       const auto& g = std::get<proto::GBest>(reply);
       if (swarm::is_migration_round(params_, round_ + 1)) {
         const std::size_t at = swarm::inject_migrant(pool, swarm::PoolEntry{g.position, g.fitness}, swap_stream);
-        log_->debug("swarm {}: gbest {:.6e} replaces entry {}", options_.swarm_id, g.fitness, at);
+        log_->debug("swarm {}: gbest {} {:.6e} replaces entry {}", options_.swarm_id, sense_.quantity,
+                    sense_.report(g.fitness), at);
       }
     }
     // the LocalPool to every client

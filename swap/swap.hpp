@@ -25,6 +25,7 @@
 #pragma once
 
 #include "common/cluster/peers.hpp"
+#include "common/cluster/sense.hpp"
 #include "common/net/framed_session.hpp"
 #include "common/swarm/params.hpp"
 #include "common/swarm/particle.hpp"
@@ -107,6 +108,8 @@ class Swap {
   swarm::LocalPool sent_pool_;  // the LocalPool last sent to the clients
   std::int64_t round_ = 0;
   std::int64_t evaluations_ = 0;
+  std::int64_t out_of_range_ = 0;  // pbests of positions outside the search range (not evaluated)
+  cluster::Sense sense_;           // how the logs speak of the objective (F or f)
   double round_fitness_s_ = 0.0;  // the slowest client's objective time this round
   double period_wait_s_ = 0.0;
   double period_fitness_s_ = 0.0;

@@ -1,5 +1,6 @@
 #include "common/cluster/client.hpp"
 
+#include "common/cluster/sense.hpp"
 #include "common/cluster/wire.hpp"
 #include "common/log.hpp"
 #include "common/swarm/benchmarks.hpp"
@@ -49,7 +50,9 @@ LinkEnd serve(const ClientOptions& o, const ObjectiveFactory& make_objective, Cl
     st.wire = w->params;
     st.params = to_swarm(w->params);
     st.objective = make_objective(w->params);
+    st.result.objective = w->params.objective;
   }
+  const Sense sense = sense_of(st.wire->objective);
   st.connected = true;
   st.result.swarm_id = w->swarm_id;
   st.result.client_id = w->client_id;
@@ -61,9 +64,11 @@ LinkEnd serve(const ClientOptions& o, const ObjectiveFactory& make_objective, Cl
     particle.rejoin(to_swarm(*w->pbest));
     particle.step(st.params, to_swarm(w->pool), t);
     ++st.result.rejoins;
-    log->info("client {}/{} rejoined at round {} from pbest {:.6g}", w->swarm_id, w->client_id, t, w->pbest->fitness);
+    log->info("client {}/{} rejoined at round {} from pbest {} {:.6g}", w->swarm_id, w->client_id, t, sense.quantity,
+              sense.report(w->pbest->fitness));
   } else {
-    log->info("client {}/{} joined{}", w->swarm_id, w->client_id, rejoining ? " again at round 0" : "");
+    log->info("client {}/{} joined{} (objective {}: {}, {})", w->swarm_id, w->client_id,
+              rejoining ? " again at round 0" : "", st.wire->objective, sense.quantity, sense.word());
   }
 
   for (;;) {

@@ -23,7 +23,7 @@
 
 namespace gs::cluster {
 
-/// The fitness of one position, minimised (for a walk: -F).
+/// The fitness of one position, minimised (for a walk: -F; see sense.hpp).
 using Objective = std::function<double(std::span<const double>)>;
 
 /// Builds the objective of a run from its parameters (objective name, dimension names,
@@ -47,13 +47,14 @@ struct ClientResult {
   int client_id = 0;
   std::int64_t evaluations = 0;  ///< objective calls made by this process
   std::int64_t rounds = 0;       ///< pbests sent
-  double best_fitness = 0.0;     ///< the particle's pbest at the end (minimised)
+  double best_fitness = 0.0;     ///< the particle's pbest at the end (minimised, the core's value)
+  std::string objective;         ///< the run's objective (sense_of(objective) reports best_fitness)
   std::string stop_reason;       ///< the swap's stop reason
   int rejoins = 0;               ///< times it rejoined after losing the swap
 };
 
 /// Runs the client until the swap says stop. Logs to the "client" logger (one line per
-/// connection event, never per round at info). Throws std::runtime_error when the swap refuses
+/// connection event, never per round at info), fitness values in the objective's sense (F or f). Throws std::runtime_error when the swap refuses
 /// it (an error message) or cannot be reached again within reconnect_seconds, and whatever the
 /// objective factory or objective throws.
 ClientResult run_client(const ClientOptions& options, const ObjectiveFactory& make_objective);

@@ -63,11 +63,13 @@ void Runner::advance() {
     for (std::size_t s = 0; s < swarms_.size(); ++s)
       for (auto& p : swarms_[s]) p.step(params_, pools_[s], t);
 
-  // one batch of the particles inside the search range
+  // one batch of the particles inside the search range; the others are counted, not evaluated
   batch_.clear();
   for (const auto& swarm : swarms_)
-    for (const auto& p : swarm)
+    for (const auto& p : swarm) {
       if (p.in_range(params_)) batch_.emplace_back(p.position().begin(), p.position().end());
+      else ++out_of_range_;
+    }
   std::vector<double> values;
   if (!batch_.empty()) values = evaluator_(batch_);
   if (values.size() != batch_.size())
@@ -106,6 +108,7 @@ void Runner::advance() {
   iteration_ = t;
   progress_.iteration = t;
   progress_.evaluations = evaluations_;
+  progress_.out_of_range = out_of_range_;
   progress_.best_fitness = best_.fitness;
   stop_ = stop_reason(params_, iteration_, evaluations_, best_.fitness);
 }
@@ -123,7 +126,7 @@ const std::vector<Particle>& Runner::particles(int s) const {
 }
 
 RunResult Runner::result() const {
-  return RunResult{best_, iteration_, evaluations_, migrations_, stop_};
+  return RunResult{best_, iteration_, evaluations_, migrations_, stop_, out_of_range_};
 }
 
 }  // namespace gs::swarm

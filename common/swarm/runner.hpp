@@ -53,6 +53,7 @@ enum class StopReason { none, target, evaluations, iterations };
 struct Progress {
   std::int64_t iteration = 0;    ///< the round just done (0 = initial evaluation)
   std::int64_t evaluations = 0;  ///< fitness values computed so far, all swarms
+  std::int64_t out_of_range = 0; ///< positions so far not evaluated (outside the search range)
   double best_fitness = 0.0;     ///< the best pbest over all swarms
   bool migrated = false;         ///< whether the exchange ran after this round
   double gbest_fitness = 0.0;    ///< the migrating gBest's fitness (when migrated)
@@ -65,6 +66,9 @@ struct RunResult {
   std::int64_t evaluations = 0;   ///< fitness values computed
   std::int64_t migrations = 0;    ///< exchanges with the master
   StopReason stop = StopReason::none;
+  /// Positions not evaluated because they lay outside the search range; evaluations +
+  /// out_of_range = (iterations + 1) * swarms * particles.
+  std::int64_t out_of_range = 0;
 };
 
 /// Drives params.swarms swarms of params.particles particles in memory.
@@ -90,6 +94,8 @@ class Runner {
   [[nodiscard]] std::int64_t iteration() const { return iteration_; }
   /// Fitness values computed so far.
   [[nodiscard]] std::int64_t evaluations() const { return evaluations_; }
+  /// Positions so far not evaluated because they lay outside the search range.
+  [[nodiscard]] std::int64_t out_of_range() const { return out_of_range_; }
   /// Exchanges done so far.
   [[nodiscard]] std::int64_t migrations() const { return migrations_; }
   /// The best pbest so far over all swarms (fitness +inf before the first round).
@@ -112,6 +118,7 @@ class Runner {
   std::vector<std::vector<double>> batch_;
   std::int64_t iteration_ = -1;
   std::int64_t evaluations_ = 0;
+  std::int64_t out_of_range_ = 0;
   std::int64_t migrations_ = 0;
   PoolEntry best_;
   Progress progress_;

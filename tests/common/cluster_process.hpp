@@ -153,7 +153,8 @@ struct ClusterRun {
 
   /// The in-process runner on the same run: the reference the transport must not change.
   [[nodiscard]] swarm::RunResult reference() const {
-    auto p = swarm::with_variant(swarm::default_params(swarm::Algorithm::clpso), swarm::Variant::paper);
+    // the defaults, as a master without a config file has them (the released code's variant)
+    auto p = swarm::default_params(swarm::Algorithm::clpso);
     p.swarms = swarms;
     p.particles = particles;
     p.migration_period = period;

@@ -72,7 +72,21 @@ TEST_CASE("out-of-range particles are not evaluated, and every evaluation is cou
     }
     return f;
   });
-  const sw::RunResult r = runner.run();
+  // round by round, the particles found outside the box by the test are the runner's count
+  std::int64_t recounted = 0;
+  while (!runner.done()) {
+    runner.advance();
+    for (int s = 0; s < 2; ++s)
+      for (const auto& particle : runner.particles(s)) {
+        bool in = true;
+        for (std::size_t d = 0; d < particle.position().size(); ++d)
+          in = in && particle.position()[d] >= q.lower[d] && particle.position()[d] <= q.upper[d];
+        recounted += in ? 0 : 1;
+      }
+    REQUIRE(runner.out_of_range() == recounted);
+    CHECK(runner.progress().out_of_range == recounted);
+  }
+  const sw::RunResult r = runner.result();
   CHECK_FALSE(outside);
   CHECK(r.evaluations == counted);
   CHECK(r.iterations == 300);
@@ -81,6 +95,9 @@ TEST_CASE("out-of-range particles are not evaluated, and every evaluation is cou
   INFO(counted << " of " << all << " positions evaluated");
   CHECK(counted < all);
   CHECK(counted > all / 2);
+  // every position is either evaluated or counted out of range
+  CHECK(r.out_of_range == all - counted);
+  CHECK(r.out_of_range == recounted);
 }
 
 TEST_CASE("the n-swarm exchange brings gBest into every LocalPool and gBest never gets worse",

@@ -20,3 +20,4 @@ set_tests_properties(master_rejects_bad_params PROPERTIES LABELS e2e
   PASS_REGULAR_EXPRESSION "particles = 1 is out of range \\(allowed: 2 to")
 add_test(NAME master_listen_needs_out COMMAND gaitswarm-master --listen 127.0.0.1:0 --token t)
 set_tests_properties(master_listen_needs_out PROPERTIES LABELS e2e PASS_REGULAR_EXPRESSION "needs --out DIR")
+gs_add_test(report_test SOURCES report_test.cpp DEPS gs::master LABELS unit)

@@ -5,7 +5,11 @@
 #include <catch2/catch.hpp>
 #include <csignal>
 #include <fstream>
+#include <memory>
+#include <sstream>
 
+#include "common/cluster/wire.hpp"
+#include "common/net/blocking_client.hpp"
 #include "tests/common/cluster_process.hpp"
 
 using gs::test::ClusterRun;
@@ -23,6 +27,9 @@ void check_history(const ClusterRun& c, const std::vector<json>& h) {
                             "lbest_position", "master_wait_seconds", "swap_wait_seconds", "swap_fitness_seconds"})
       CHECK(h[i].contains(key));
     CHECK(h[i]["lbest_fitness"].size() == static_cast<std::size_t>(c.swarms));
+    CHECK(h[i]["quantity"] == "f");
+    CHECK(h[i]["sense"] == "minimised");
+    CHECK(h[i]["positions"].get<long>() == h[i]["evaluations"].get<long>() + h[i]["out_of_range"].get<long>());
     if (i > 0) {
       CHECK(h[i]["gbest_fitness"].get<double>() <= h[i - 1]["gbest_fitness"].get<double>());
       CHECK(h[i]["evaluations"].get<long>() >= h[i - 1]["evaluations"].get<long>());
@@ -56,6 +63,11 @@ TEST_CASE("the distributed run gives the in-process runner's result bit for bit"
   CHECK(h.size() == 5);
   CHECK(h.back()["evaluations"].get<std::int64_t>() == ref.evaluations);
   CHECK(h.back()["gbest_fitness"].get<double>() == ref.best.fitness);
+  // every position of rounds 0-20 of 2 x 4 particles is either evaluated or out of range
+  CHECK(h.back()["out_of_range"].get<std::int64_t>() == ref.out_of_range);
+  CHECK(h.back()["positions"] == 21 * 2 * 4);
+  CHECK(best["quantity"] == "f");
+  CHECK(best["sense"] == "minimised");
 }
 
 TEST_CASE("one swarm: the swap still reports every P rounds and the run matches the runner", "[e2e][cluster]") {
@@ -152,7 +164,8 @@ TEST_CASE("a swap that dies is waited for, then the master goes on with the othe
   c.dir = gs::test::fresh_dir("cluster-kill-swap");
   c.iterations = 40;
   c.delay_ms = 10;
-  std::ofstream(c.dir + "/run.json") << R"({"timeouts": {"client_s": 5, "swap_s": 0.5, "master_s": 30}})";
+  // NOTE: swap_s also bounds the first round, clients starting included: 0.5 s failed on a loaded machine
+  std::ofstream(c.dir + "/run.json") << R"({"timeouts": {"client_s": 5, "swap_s": 3, "master_s": 30}})";
   c.extra_master = {"--config", c.dir + "/run.json"};
   c.start_all();
   REQUIRE(gs::test::wait_lines(c.out() + "/history.jsonl", 2, 30.0));
@@ -169,6 +182,125 @@ TEST_CASE("a swap that dies is waited for, then the master goes on with the othe
   CHECK(h.back()["lbest_fitness"][1].is_null());
   CHECK(h.back()["swarms_reporting"] == json::array({0}));
   CHECK_THAT(gs::test::read_text(c.dir + "/master0.log"), Catch::Contains("swarm 1 sent no lbest of round"));
+}
+
+namespace {
+
+// one swap played by the test: its hello and the params, then the lBests it is told to send
+struct FakeSwap {
+  std::unique_ptr<gs::net::BlockingClient> link;
+  std::string token;
+
+  void join(const std::string& port, int swarm) {
+    link = std::make_unique<gs::net::BlockingClient>("127.0.0.1", static_cast<unsigned short>(std::stoi(port)),
+                                                     std::chrono::seconds(3));
+    gs::cluster::send(*link, token, gs::proto::Hello{gs::proto::Role::swap, swarm, 0}, std::chrono::seconds(3));
+  }
+  gs::proto::ClusterBody next() { return gs::cluster::receive(*link, token, std::chrono::seconds(20)).body; }
+  void report(const gs::proto::LBest& lb) { gs::cluster::send(*link, token, lb, std::chrono::seconds(3)); }
+};
+
+// kills the processes it holds when the test ends, however it ends
+struct Reaper {
+  std::vector<gs::test::Process*> held;
+  ~Reaper() {
+    for (auto* p : held) gs::test::kill_process(*p);
+  }
+};
+
+}  // namespace
+
+TEST_CASE("a walk run speaks of F, maximised, in every record and log line, also after a resume", "[e2e][cluster]") {
+  using namespace gs::proto;
+  const std::string dir = gs::test::fresh_dir("cluster-walk-sense");
+  const std::string out = dir + "/out";
+  std::ofstream(dir + "/walk.json") << R"({"objective": "walk_forward", "swarms": 2, "particles": 4,
+    "migration_period": 5, "iterations": 9,
+    "parameters": [{"name": "Ds", "lower": 0.04, "upper": 0.12}, {"name": "Ts", "lower": 0.15, "upper": 0.3}]})";
+  const std::string token = "walk-token";
+  auto start = [&](const std::string& listen, bool resume, int n) {
+    std::vector<std::string> a = {GS_MASTER_EXE, "--listen", "127.0.0.1:" + listen, "--token", token, "--port-file",
+                                  dir + "/master.port"};
+    if (resume) a.insert(a.end(), {"--resume", out});
+    else a.insert(a.end(), {"--config", dir + "/walk.json", "--out", out});
+    std::filesystem::remove(dir + "/master.port");
+    auto p = gs::test::spawn(a, dir + "/master" + std::to_string(n) + ".log");
+    return std::make_pair(p, gs::test::wait_port(dir + "/master.port"));
+  };
+  auto [master, port] = start("0", false, 0);
+  Reaper reaper{{&master}};
+  const std::vector<double> x{0.08, 0.2};
+  FakeSwap swaps[2] = {{nullptr, token}, {nullptr, token}};
+  for (int s = 0; s < 2; ++s) swaps[s].join(port, s);
+  for (auto& sw : swaps) REQUIRE(std::holds_alternative<Params>(sw.next()));
+
+  // round 1 covers rounds 0-4 of 2 swarms x 4 particles: 40 positions, 37 evaluated. The wire
+  // carries the core's values, -F
+  swaps[0].report(LBest{0, 4, x, -1.75, 18, 0.1, 0.2, 2});
+  swaps[1].report(LBest{1, 4, x, -1.5, 19, 0.1, 0.2, 1});
+  auto g0 = swaps[0].next();
+  auto g1 = swaps[1].next();
+  REQUIRE(std::holds_alternative<GBest>(g0));
+  REQUIRE(std::holds_alternative<GBest>(g1));
+  CHECK(std::get<GBest>(g0).fitness == -1.75);
+
+  // the master dies and is resumed on the same port; the swaps say hello again
+  gs::test::kill_process(master);
+  auto [resumed, port2] = start(port, true, 1);
+  reaper.held.push_back(&resumed);
+  CHECK(port2 == port);
+  for (int s = 0; s < 2; ++s) swaps[s].join(port, s);
+  for (auto& sw : swaps) REQUIRE(std::holds_alternative<Params>(sw.next()));
+  // the last round (9) is worse: gBest stays the checkpoint's F = 1.75
+  swaps[0].report(LBest{0, 9, x, -1.6, 36, 0.1, 0.2, 4});
+  swaps[1].report(LBest{1, 9, x, -1.5, 38, 0.1, 0.2, 2});
+  CHECK(std::holds_alternative<Stop>(swaps[0].next()));
+  CHECK(std::holds_alternative<Stop>(swaps[1].next()));
+  REQUIRE(gs::test::wait_exit(resumed, 20.0) == 0);
+
+  // the history: F as it is, named, with the positions not evaluated
+  std::vector<json> h;
+  {
+    std::istringstream in(gs::test::read_text(out + "/history.jsonl"));
+    for (std::string line; std::getline(in, line);) h.push_back(json::parse(line));
+  }
+  REQUIRE(h.size() == 2);
+  for (const auto& r : h) {
+    CHECK(r["quantity"] == "F");
+    CHECK(r["sense"] == "maximised");
+    CHECK(r["gbest_fitness"] == 1.75);
+    CHECK(r["gbest_F"] == 1.75);
+  }
+  CHECK(h[0]["lbest_fitness"] == json::array({1.75, 1.5}));
+  CHECK(h[0]["evaluations"] == 37);
+  CHECK(h[0]["out_of_range"] == 3);
+  CHECK(h[0]["positions"] == 40);
+  CHECK(h[0]["gbest_change"].is_null());
+  CHECK(h[1]["lbest_fitness"] == json::array({1.6, 1.5}));
+  CHECK(h[1]["evaluations"] == 74);
+  CHECK(h[1]["out_of_range"] == 6);
+  CHECK(h[1]["positions"] == 80);  // 2 x 4 x rounds 0-9
+  CHECK(h[1]["gbest_change"] == 0.0);
+  const json best = json::parse(gs::test::read_text(out + "/best.json"));
+  CHECK(best["quantity"] == "F");
+  CHECK(best["sense"] == "maximised");
+  CHECK(best["fitness"] == 1.75);
+  CHECK_FALSE(best.contains("minimised"));
+  CHECK(best["gait"]["Ds"] == 0.08);
+  const json checkpoint = json::parse(gs::test::read_text(out + "/checkpoint.json"));
+  CHECK(checkpoint["sense"] == "maximised");
+  CHECK(checkpoint["best"]["fitness"] == 1.75);
+
+  // the log lines: F, never the core's -F
+  const std::string log0 = gs::test::read_text(dir + "/master0.log");
+  const std::string log1 = gs::test::read_text(dir + "/master1.log");
+  CHECK_THAT(log0, Catch::Contains("objective walk_forward: F, maximised"));
+  CHECK_THAT(log0, Catch::Contains("round 1 (iterations 0-4 of 9): 37 evaluations of 40 positions (3 out of the search "
+                                   "range, not evaluated, as in CLPSO), lbest F [1.75 1.5], gbest F 1.75 (first report)"));
+  CHECK_THAT(log1, Catch::Contains("best F 1.75"));
+  CHECK_THAT(log1, Catch::Contains("round 2 (iterations 5-9 of 9): 74 evaluations of 80 positions"));
+  CHECK_THAT(log1, Catch::Contains("gbest F 1.75 (no improvement)"));
+  CHECK_THAT(log0 + log1, !Catch::Contains("-1.75") && !Catch::Contains("-1.6"));
 }
 
 TEST_CASE("30-D Rastrigin, 2 swarms x 10 clients, 200 rounds: still the runner's result", "[e2e][cluster][long]") {
