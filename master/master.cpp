@@ -302,16 +302,6 @@ int Master::run() {
     }
     write_checkpoint(h);
 
-    // answers: gBest, or stop
-    for (auto& l : swaps_) {
-      if (!l.pending) continue;
-      if (l.session) {
-        if (stopped_) peers_.send(*l.session, proto::Stop{stop_reason_});
-        else peers_.send(*l.session, *last_gbest_);
-      }
-      l.last = l.pending;
-      l.pending.reset();
-    }
     // the log line in the objective's sense, as the history line
     std::string lbests;
     for (const auto& f : lbest_fitness) {
@@ -322,6 +312,17 @@ int Master::run() {
                iterations_text(first_iteration, collecting_, params_.max_iterations),
                evaluations_text(evaluations_, out_of_range_), sense_.quantity, lbests, sense_.quantity,
                sense_.report(best_.fitness), change_text(previous, best_.fitness), h["rate_per_minute"].get<double>());
+
+    // answers: gBest, or stop
+    for (auto& l : swaps_) {
+      if (!l.pending) continue;
+      if (l.session) {
+        if (stopped_) peers_.send(*l.session, proto::Stop{stop_reason_});
+        else peers_.send(*l.session, *last_gbest_);
+      }
+      l.last = l.pending;
+      l.pending.reset();
+    }
   }
 
   // let the stop messages go out
