@@ -42,27 +42,31 @@ scripts/setup-deps.sh
 build=${BUILD_DIR:-build}
 echo "run.sh: building in $build/ (first time: a few minutes; the whole output goes to $build/run-build.log)"
 cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=Release >/dev/null
-# the build's percentage (make's "[ 42%]" or ninja's "[12/80]"), one line each time it changes
-# (rewritten in place on a terminal); on failure the log's last lines
+# the build's percentage (make's "[ 42%]" or ninja's "[12/80]") per program, one line each time it
+# changes (rewritten in place on a terminal); on failure the log's last lines
 show_percent() {
-  local last="" pct line
+  local label=$1 last="" pct line
   while IFS= read -r line; do
     if [[ $line =~ ^\[\ *([0-9]+)%\] ]]; then pct=${BASH_REMATCH[1]}
     elif [[ $line =~ ^\[([0-9]+)/([0-9]+)\] ]]; then pct=$((100 * BASH_REMATCH[1] / BASH_REMATCH[2]))
     else continue; fi
     [[ $pct == "$last" ]] && continue
     last=$pct
-    if [[ -t 1 ]]; then printf '\rrun.sh: build %3d%%' "$pct"; else echo "run.sh: build $pct%"; fi
+    if [[ -t 1 ]]; then printf '\rrun.sh: build %s %3d%%' "$label" "$pct"; else echo "run.sh: build $label $pct%"; fi
   done
   [[ -t 1 && -n $last ]] && echo
   return 0
 }
-if ! cmake --build "$build" -j "$(nproc)" --target gaitswarm-sim gaitswarm-master gaitswarm-swap gaitswarm-agent 2>&1 |
-    tee "$build/run-build.log" | show_percent; then
-  echo "run.sh: the build failed; the end of $build/run-build.log:" >&2
-  tail -n 40 "$build/run-build.log" >&2
-  exit 1
-fi
+: >"$build/run-build.log"
+programs=(gaitswarm-sim gaitswarm-master gaitswarm-swap gaitswarm-agent)
+for ((i = 0; i < ${#programs[@]}; ++i)); do
+  if ! cmake --build "$build" -j "$(nproc)" --target "${programs[i]}" 2>&1 | tee -a "$build/run-build.log" |
+      show_percent "$((i + 1))/${#programs[@]} ${programs[i]}"; then
+    echo "run.sh: the build failed; the end of $build/run-build.log:" >&2
+    tail -n 40 "$build/run-build.log" >&2
+    exit 1
+  fi
+done
 bin=$build
 
 swarms=${swarms:-$(read_key swarms)}
