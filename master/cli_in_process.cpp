@@ -43,7 +43,7 @@ po::options_description in_process_options() {
     ("vmax-fraction", po::value<double>(), "Vmax as a fraction of the range (default 0.2)")
     ("no-adopt-migrant", "the particle whose pool entry gBest replaced keeps its own pbest")
     ("rotation-seed", po::value<std::uint64_t>()->default_value(2006),
-     "seed of the rotation matrix of the rot_* functions")
+     "seed of the rotation matrix of the rot_* functions (made as the released CLPSO code makes it)")
     ("json", "print one JSON object instead of a summary")
     ("progress-seconds", po::value<double>()->default_value(2.0),
      "seconds between progress lines on stderr (0: none)");

@@ -1,9 +1,10 @@
 // The swap program of PCLPSO (gait paper §3.3, Algorithm 2): one per swarm. It gets the run's
 // parameters from the master and relays them to its k clients (in their welcome); every round
 // it gathers the k pbests into the LocalPool; every P rounds (and at the last one) it sends
-// lBest to the master and waits for gBest (or stop), and when is_migration_round says so it
-// replaces a LocalPool entry drawn from its swap stream (one swap_rng(seed, swarm) for the whole
-// run) with gBest; then it sends the LocalPool to every client. Rounds follow
+// lBest to the master (with its counts of evaluations and of positions not evaluated because
+// they lay outside the search range) and waits for gBest (or stop), and when is_migration_round
+// says so it replaces a LocalPool entry drawn from its swap stream (one swap_rng(seed, swarm) for
+// the whole run) with gBest; then it sends the LocalPool to every client. Rounds follow
 // common/swarm/runner.hpp exactly: round t = 0 is the initial evaluation, d = t + 1.
 //
 // Robustness (NOTE: decisions of this program):
