@@ -70,7 +70,7 @@ struct VisionSense {
   std::vector<SeenPlayer> players;
   std::vector<SeenLine> lines;
   std::optional<Eigen::Vector3d> my_pos;   ///< camera (head) position, m
-  std::optional<double> my_orien;          ///< heading of the torso's forward axis, rad (0 = +x)
+  std::optional<double> my_orien;          ///< heading of the camera's (head's) forward axis, rad (0 = +x)
   std::optional<Eigen::Vector3d> ball_pos; ///< m
 };
 
@@ -91,6 +91,7 @@ struct Perception {
   std::vector<double> joint_angles;                   ///< rad, in RobotType::joints order
   std::vector<ForceSense> frp;                        ///< only the feet in contact this cycle
   std::optional<VisionSense> vision;                  ///< every VisionParams::interval_cycles cycles
+  bool initialized = false;  ///< the robot's init was realized in this step (its GS then names unum and team)
 };
 
 }  // namespace gs::sim
