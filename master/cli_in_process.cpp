@@ -29,9 +29,10 @@ po::options_description in_process_options() {
     ("target", po::value<double>(), "stop once the best fitness is at or below this value")
     ("seed", po::value<std::uint64_t>()->default_value(1), "run seed")
     ("algorithm", po::value<std::string>()->default_value("clpso"), "clpso or pso")
-    ("variant", po::value<std::string>()->default_value("paper"),
-     "CLPSO settings of the paper text or the released code: paper (Pc Eq. 10, m = 7, "
-     "w 0.9->0.4) or code (Pc of the code, m = 5 without reset, w 0.9->0.2)")
+    ("variant", po::value<std::string>()->default_value("code"),
+     "CLPSO settings of the released code or of the paper text: code (Pc of the code, m = 5 "
+     "without reset, w 0.9->0.2; reproduces Liang et al.'s Table IV) or paper (Pc Eq. 10, "
+     "m = 7, w 0.9->0.4)")
     ("migration-period", po::value<int>(), "P, rounds between exchanges (default 10)")
     ("refresh-gap", po::value<int>(), "m, overrides the variant's refreshing gap")
     ("w0", po::value<double>(), "initial inertia weight (default 0.9)")
@@ -42,7 +43,7 @@ po::options_description in_process_options() {
     ("vmax-fraction", po::value<double>(), "Vmax as a fraction of the range (default 0.2)")
     ("no-adopt-migrant", "the particle whose pool entry gBest replaced keeps its own pbest")
     ("rotation-seed", po::value<std::uint64_t>()->default_value(2006),
-     "seed of the rotation matrix of the rot_* functions")
+     "seed of the rotation matrix of the rot_* functions (made as the released CLPSO code makes it)")
     ("json", "print one JSON object instead of a summary")
     ("progress-seconds", po::value<double>()->default_value(2.0),
      "seconds between progress lines on stderr (0: none)");
@@ -99,8 +100,8 @@ int run_in_process(const InProcessOptions& options, std::ostream& out) {
     const auto now = clock::now();
     if (std::chrono::duration<double>(now - last).count() < options.progress_seconds) return;
     last = now;
-    logger->info("round {}: {} evaluations, best {:.6e}", p.iteration, p.evaluations,
-                 p.best_fitness);
+    logger->info("round {}: {} evaluations (+{} positions out of the search range, not evaluated), best f {:.6e}",
+                 p.iteration, p.evaluations, p.out_of_range, p.best_fitness);
   });
   const double seconds = std::chrono::duration<double>(clock::now() - start).count();
 
@@ -116,7 +117,10 @@ int run_in_process(const InProcessOptions& options, std::ostream& out) {
     j["particles"] = params.particles;
     j["seed"] = params.seed;
     j["best_fitness"] = r.best.fitness;
+    j["quantity"] = "f";
+    j["sense"] = "minimised";
     j["evaluations"] = r.evaluations;
+    j["out_of_range"] = r.out_of_range;
     j["iterations"] = r.iterations;
     j["migrations"] = r.migrations;
     j["stop_reason"] = swarm::to_string(r.stop);
@@ -127,8 +131,9 @@ int run_in_process(const InProcessOptions& options, std::ostream& out) {
     out << swarm::to_string(params.algorithm) << " (" << options.variant << " variant) on "
         << options.objective << ", " << options.dimension << " dimensions, " << params.swarms
         << " swarm(s) of " << params.particles << " particles, seed " << params.seed << '\n'
-        << "best fitness " << r.best.fitness << " after " << r.evaluations << " evaluations, "
-        << r.iterations << " iterations, " << r.migrations << " migrations (stopped on "
+        << "best f " << r.best.fitness << " (minimised) after " << r.evaluations << " evaluations ("
+        << r.out_of_range << " more positions out of the search range, not evaluated), " << r.iterations
+        << " iterations, " << r.migrations << " migrations (stopped on "
         << swarm::to_string(r.stop) << ", " << seconds << " s)\n"
         << "best position:";
     for (double x : r.best.position) out << ' ' << x;

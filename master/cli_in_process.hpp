@@ -1,6 +1,6 @@
 // The in-process mode of gaitswarm-master: the whole PCLPSO run (n swarms, the master/swap
 // exchange in memory) on one of the CLPSO paper's benchmark functions, for tests, baselines and
-// tables. The distributed mode (--listen) is another engineer's work and not in yet.
+// tables. The distributed mode (--listen) is master.hpp.
 #pragma once
 
 #include "common/swarm/params.hpp"
@@ -18,7 +18,7 @@ struct InProcessOptions {
   int dimension = 30;
   std::uint64_t rotation_seed = 2006;   ///< seed of the rotated functions' matrix
   swarm::Params params;                 ///< validated, with the objective's ranges
-  std::string variant = "paper";        ///< the CLPSO variant the defaults came from
+  std::string variant = "code";         ///< the CLPSO variant the defaults came from
   bool json = false;                    ///< print one JSON object instead of a summary
   double progress_seconds = 2.0;        ///< seconds between progress lines on stderr (0: none)
 };
@@ -32,8 +32,10 @@ struct InProcessOptions {
 [[nodiscard]] InProcessOptions read_in_process(const boost::program_options::variables_map& vm);
 
 /// Runs the whole optimisation and prints the result to `out`: with options.json one JSON
-/// object (algorithm, objective, dimension, swarms, particles, seed, variant, best_fitness,
-/// evaluations, iterations, migrations, stop_reason, seconds, best_position), else a summary.
+/// object (algorithm, objective, dimension, swarms, particles, seed, variant, quantity "f",
+/// sense "minimised", best_fitness, evaluations, out_of_range (positions not evaluated because
+/// they lay outside the search range), iterations, migrations, stop_reason, seconds,
+/// best_position), else a summary.
 /// Progress goes to the "opt" logger on stderr. Returns the process exit code (0).
 int run_in_process(const InProcessOptions& options, std::ostream& out);
 

@@ -2,6 +2,7 @@
 
 #include "agent/walk/gait_params.hpp"
 #include "common/cluster/fixed_cost.hpp"
+#include "common/cluster/sense.hpp"
 #include "common/cluster/wire.hpp"
 #include "common/swarm/benchmarks.hpp"
 
@@ -65,7 +66,7 @@ walk::GaitParams base_gait(const json& gait) {
 
 }  // namespace
 
-bool is_walk_objective(const std::string& objective) { return objective.rfind("walk", 0) == 0; }
+bool is_walk_objective(const std::string& objective) { return cluster::is_walk_objective(objective); }
 
 json read_config_file(const std::string& path) { return read_json_file(path); }
 
@@ -82,7 +83,7 @@ RunConfig make_run_config(const json& file, const ConfigOverrides& o, const std:
   // the algorithm's defaults, the variant, then every key, then the flags
   const auto algorithm = swarm::parse_algorithm(get<std::string>(f, "algorithm").value_or("clpso"));
   swarm::Params p = swarm::with_variant(swarm::default_params(algorithm),
-                                        swarm::parse_variant(get<std::string>(f, "variant").value_or("paper")));
+                                        swarm::parse_variant(get<std::string>(f, "variant").value_or("code")));
   p.swarms = o.swarms.value_or(get<int>(f, "swarms").value_or(p.swarms));
   p.particles = o.particles.value_or(get<int>(f, "particles").value_or(p.particles));
   p.migration_period = o.migration_period.value_or(get<int>(f, "migration_period").value_or(p.migration_period));

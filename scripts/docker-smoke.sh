@@ -126,15 +126,15 @@ rows = [json.loads(l) for l in open(data + "/history.jsonl") if l.strip()]
 best = json.load(open(data + "/best.json"))
 rounds = [r["round"] for r in rows]
 expected = list(range(1, iterations + 2))  # migration period 1: a report round per iteration 0..N
-g = [r["gbest_fitness"] for r in rows]
-worse = [rows[i]["round"] for i in range(1, len(g)) if g[i] > g[i - 1]]
+g = [r["gbest_F"] for r in rows]  # the walk fitness F, maximised (in old and new history lines)
+worse = [rows[i]["round"] for i in range(1, len(g)) if g[i] < g[i - 1]]
 problems = []
 if rounds != expected: problems.append(f"rounds {rounds}, expected {expected}")
 if worse: problems.append(f"gBest got worse at rounds {worse}")
-if best["fitness"] != -g[-1]: problems.append(f"best.json F {best['fitness']} is not the last gBest F {-g[-1]}")
+if best["fitness"] != g[-1]: problems.append(f"best.json F {best['fitness']} is not the last gBest F {g[-1]}")
 if rows[-1]["stop"] is None: problems.append("the last round has no stop reason")
 print(f"docker-smoke.sh: {len(rows)} report rounds {rounds[0]}..{rounds[-1]} (expected {len(expected)}, killed after {killed_after}), "
-      f"none twice or missing: {rounds == expected}; gBest F by round: {' '.join(f'{-x:.4g}' for x in g)}; monotone: {not worse}; "
+      f"none twice or missing: {rounds == expected}; gBest F by round: {' '.join(f'{x:.4g}' for x in g)}; monotone: {not worse}; "
       f"stop: {rows[-1]['stop']}; best.json F {best['fitness']:.6g} (round {best['round']})")
 for p in problems: print("docker-smoke.sh: FAIL:", p)
 sys.exit(1 if problems else 0)

@@ -1,9 +1,10 @@
 // The swap program of PCLPSO (gait paper §3.3, Algorithm 2): one per swarm. It gets the run's
 // parameters from the master and relays them to its k clients (in their welcome); every round
 // it gathers the k pbests into the LocalPool; every P rounds (and at the last one) it sends
-// lBest to the master and waits for gBest (or stop), and when is_migration_round says so it
-// replaces a LocalPool entry drawn from its swap stream (one swap_rng(seed, swarm) for the whole
-// run) with gBest; then it sends the LocalPool to every client. Rounds follow
+// lBest to the master (with its counts of evaluations and of positions not evaluated because
+// they lay outside the search range) and waits for gBest (or stop), and when is_migration_round
+// says so it replaces a LocalPool entry drawn from its swap stream (one swap_rng(seed, swarm) for
+// the whole run) with gBest; then it sends the LocalPool to every client. Rounds follow
 // common/swarm/runner.hpp exactly: round t = 0 is the initial evaluation, d = t + 1.
 //
 // Robustness (NOTE: decisions of this program):
@@ -25,6 +26,7 @@
 #pragma once
 
 #include "common/cluster/peers.hpp"
+#include "common/cluster/sense.hpp"
 #include "common/net/framed_session.hpp"
 #include "common/swarm/params.hpp"
 #include "common/swarm/particle.hpp"
@@ -107,6 +109,8 @@ class Swap {
   swarm::LocalPool sent_pool_;  // the LocalPool last sent to the clients
   std::int64_t round_ = 0;
   std::int64_t evaluations_ = 0;
+  std::int64_t out_of_range_ = 0;  // pbests of positions outside the search range (not evaluated)
+  cluster::Sense sense_;           // how the logs speak of the objective (F or f)
   double round_fitness_s_ = 0.0;  // the slowest client's objective time this round
   double period_wait_s_ = 0.0;
   double period_fitness_s_ = 0.0;
