@@ -6,7 +6,7 @@ option(GS_BUILD_TESTS "Build the Catch2 test suites and register them with CTest
 option(GS_LONG_TESTS "Also register the suites tagged [long] (slow; off in the default run)" OFF)
 option(GS_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(GS_FUZZ "Build the libFuzzer targets (needs clang)" OFF)
-set(GS_FOLDERS "common;proto;sim_server;agent;swap;master" CACHE STRING
+set(GS_FOLDERS "common;proto;sim_server;agent;swap;master;view" CACHE STRING
     "Code folders to build (a subset speeds up work on one part; dependencies must be included)")
 
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)

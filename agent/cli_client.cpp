@@ -89,7 +89,15 @@ int run_client(const std::vector<std::string>& args) {
       session.validate();
       walk = std::make_shared<WalkObjective>(
           session, monitor, walk_objective_config(p.dimension_names, nlohmann::json::parse(p.objective_config)));
-      return [walk](std::span<const double> x) { return (*walk)(x); };
+      // one line per trial: which robot this particle drives and how it did (gaitswarm-view reads it)
+      return [walk, log, trials = 0](std::span<const double> x) mutable {
+        const double value = (*walk)(x);
+        const TrialResult& t = walk->last();
+        log->info("trial {} as robot {} {}: F {:.9g}, speed {:.4f} m/s, walked {:.2f} s{}", ++trials,
+                  walk->side() == proto::Side::right ? "right" : "left", walk->unum().value_or(0), t.terms.F, t.speed,
+                  t.walked, t.fell ? ", fell" : "");
+        return value;
+      };
     };
     const cluster::ClientResult r = cluster::run_client(o, factory);
     log->info("client {}/{} done ({}): {} evaluations, pbest {:.9e}", r.swarm_id, r.client_id, r.stop_reason,

@@ -4,13 +4,14 @@
 # 2 swaps and 2 x 4 particle clients on loopback, shows the master's progress, and ends by saying
 # where the logs, the best gait and the convergence plot are.
 #
-#   scripts/run.sh [--config FILE] [--iterations N] [--out DIR] [--swarms N --particles K]
+#   scripts/run.sh [--config FILE] [--iterations N] [--out DIR] [--swarms N --particles K] [--view]
 #
 #   --config FILE     run config (default configs/walk_forward.json)
 #   --iterations N    override the config's iterations
 #   --swarms N        number of swarms (one swap each; default from the config)
 #   --particles K     particles (clients) per swarm (default from the config)
 #   --out DIR         output folder (default runs/walk-YYYYmmdd-HHMMSS)
+#   --view            also start gaitswarm-view and print its address (VIEW_HTTP=HOST:PORT, default 127.0.0.1:8080)
 #   BUILD_DIR=...     where to build (default build/)
 #   SIM_ARGS=...      extra gaitswarm-sim flags (e.g. "--threads 1")
 # Ctrl-C stops every process it started; the run can be continued with
@@ -22,6 +23,7 @@ config=configs/walk_forward.json
 out=""
 overrides=()
 swarms="" particles=""
+view=0
 while [[ $# -gt 0 ]]; do
   case "$1" in
     --config) config=$2; shift 2 ;;
@@ -29,7 +31,8 @@ while [[ $# -gt 0 ]]; do
     --swarms) swarms=$2; overrides+=(--swarms "$2"); shift 2 ;;
     --particles) particles=$2; overrides+=(--particles "$2"); shift 2 ;;
     --out) out=$2; shift 2 ;;
-    -h|--help) sed -n '2,17p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
+    --view) view=1; shift ;;
+    -h|--help) sed -n '2,18p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
     *) echo "run.sh: unknown option '$1' (see --help)" >&2; exit 2 ;;
   esac
 done
@@ -41,7 +44,9 @@ scripts/setup-deps.sh
 build=${BUILD_DIR:-build}
 echo "run.sh: building in $build/ (first time: a few minutes)"
 cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=Release >/dev/null
-cmake --build "$build" -j "$(nproc)" --target gaitswarm-sim gaitswarm-master gaitswarm-swap gaitswarm-agent >/dev/null
+targets=(gaitswarm-sim gaitswarm-master gaitswarm-swap gaitswarm-agent)
+if [[ $view -eq 1 ]]; then targets+=(gaitswarm-view); fi
+cmake --build "$build" -j "$(nproc)" --target "${targets[@]}" >/dev/null
 bin=$build
 
 swarms=${swarms:-$(read_key swarms)}
@@ -75,6 +80,15 @@ port_of() {
 pids+=($!)
 sim_port=$(port_of "$out/logs/sim.port" gaitswarm-sim)
 monitor_port=$(cut -d' ' -f2 "$out/logs/sim.port")
+
+if [[ $view -eq 1 ]]; then
+  view_http=${VIEW_HTTP:-127.0.0.1:8080}
+  "$bin/view/gaitswarm-view" --sim 127.0.0.1:"$monitor_port" --run "$out" --http "$view_http" \
+    --port-file "$out/logs/view.port" >"$out/logs/view.log" 2>&1 &
+  pids+=($!)
+  view_port=$(port_of "$out/logs/view.port" gaitswarm-view)
+  echo "run.sh: watch it at http://${view_http%:*}:$view_port/ (until the run ends)"
+fi
 
 "$bin/master/gaitswarm-master" --listen 127.0.0.1:0 --config "$config" "${overrides[@]}" --out "$out" \
   --port-file "$out/logs/master.port" >"$out/logs/master.log" 2>&1 &

@@ -9,6 +9,7 @@ packages=(
   libode-dev libeigen3-dev libboost-dev libboost-program-options-dev
   nlohmann-json3-dev libspdlog-dev catch2
   python3 python3-matplotlib
+  libjs-three chromium
 )
 if [[ "${1:-}" == "--fuzz" ]]; then
   packages+=(clang libclang-rt-14-dev)

@@ -2,7 +2,7 @@
 add_library(gs_catch_main STATIC catch_main.cpp)
 target_link_libraries(gs_catch_main PUBLIC Catch2::Catch2)
 
-foreach(folder IN ITEMS common proto sim_server agent swap master)
+foreach(folder IN ITEMS common proto sim_server agent swap master view)
   if(folder IN_LIST GS_FOLDERS AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${folder}/CMakeLists.txt)
     add_subdirectory(${folder})
   endif()

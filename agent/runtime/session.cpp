@@ -42,6 +42,11 @@ AgentSession::AgentSession(const SessionOptions& options)
   if (options_.sync) init.emplace_back(proto::SynCommand{});
   client_.send(proto::format_commands(init), options_.cycle_timeout);
   receive(options_.first_perception_timeout);
+  // NOTE: a real-time server may send a perception or two before it has taken the init; in sync
+  // mode it cannot (it waits for our (syn)), and reading on without replying would stall it
+  const auto deadline = std::chrono::steady_clock::now() + options_.first_perception_timeout;
+  while (!options_.sync && !estimator_.state().unum && std::chrono::steady_clock::now() < deadline)
+    receive(options_.cycle_timeout);
 }
 
 void AgentSession::receive(std::chrono::milliseconds timeout) {

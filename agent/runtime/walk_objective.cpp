@@ -78,6 +78,8 @@ WalkObjectiveConfig walk_objective_config(const std::vector<std::string>& names,
 WalkObjective::WalkObjective(const SessionOptions& session, unsigned short monitor_port, WalkObjectiveConfig config)
     : config_(std::move(config)), session_(std::make_unique<AgentSession>(session)) {
   if (monitor_port != 0) trainer_ = std::make_unique<Trainer>(session.host, monitor_port, session.connect_timeout);
+  unum_ = session_->state().unum;
+  side_ = session_->state().side;
   start_idling();
 }
 

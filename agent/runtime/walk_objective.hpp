@@ -13,6 +13,7 @@
 #include <memory>
 #include <thread>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <span>
 #include <string>
 #include <vector>
@@ -56,6 +57,11 @@ class WalkObjective {
   /// The gait a position stands for (the base with the optimized values set).
   [[nodiscard]] walk::GaitParams gait_at(std::span<const double> position) const;
 
+  /// The uniform number and side the server gave the robot when it joined (read in the
+  /// constructor, before the idle thread starts).
+  [[nodiscard]] std::optional<int> unum() const { return unum_; }
+  [[nodiscard]] std::optional<proto::Side> side() const { return side_; }
+
  private:
   void start_idling();
   void stop_idling();
@@ -67,6 +73,8 @@ class WalkObjective {
   std::thread idler_;
   std::atomic<bool> idle_{false};
   std::exception_ptr idle_error_;
+  std::optional<int> unum_;
+  std::optional<proto::Side> side_;
 };
 
 }  // namespace gs::agent

@@ -1,0 +1,142 @@
+#include "view/app.hpp"
+
+#include <cmath>
+#include <fstream>
+#include <stdexcept>
+
+#include "common/robot_model.hpp"
+#include "proto/monitor_messages.hpp"
+#include "view/assets.hpp"
+#include "view/frames.hpp"
+
+namespace gs::view {
+
+void AppOptions::validate() const {
+  if (!(fps >= 1.0 && fps <= 120.0)) throw std::invalid_argument("--fps " + std::to_string(fps) + " must be in 1..120");
+  if (run_poll.count() < 10) throw std::invalid_argument("run poll period under 10 ms");
+  monitor.validate();
+  web.validate();
+}
+
+App::App(asio::io_context& io, AppOptions options, std::shared_ptr<spdlog::logger> log)
+    : io_(io),
+      options_((options.validate(), std::move(options))),
+      log_(std::move(log)),
+      web_(io, options_.web, load_assets(options_.three_dir, options_.web_dir)),
+      link_(std::make_shared<MonitorLink>(io, options_.monitor)),
+      frame_timer_(io),
+      run_timer_(io) {
+  if (!options_.run_dir.empty()) run_.emplace(options_.run_dir);
+  last_status_ = std::make_shared<const std::string>(status_frame("connecting", "", 0));
+}
+
+void App::start() {
+  web_.on_welcome([this] { return welcome(); });
+  web_.on_event([this](const std::string& e) { log_->info("{}", e); });
+  link_->on_frames([this](const std::vector<std::string_view>& frames) { on_frames(frames); });
+  link_->on_state([this](LinkState s, const std::string& detail) { on_link(s, detail); });
+  web_.start();
+  link_->start();
+  if (!options_.port_file.empty()) {
+    // written whole, then renamed, so a reader never sees half a number
+    const std::string tmp = options_.port_file + ".tmp";
+    std::ofstream(tmp) << web_.port() << '\n';
+    std::filesystem::rename(tmp, options_.port_file);
+  }
+  log_->info("serving http://{}:{}/ (scene from the monitor at {}:{}{}{})", options_.web.bind, web_.port(),
+             options_.monitor.host, options_.monitor.port, run_ ? ", run " : "", run_ ? run_->dir().string() : "");
+  tick();
+  if (run_) poll_run();
+}
+
+void App::stop() {
+  if (stopped_) return;
+  stopped_ = true;
+  frame_timer_.cancel();
+  run_timer_.cancel();
+  link_->stop();
+  web_.stop();
+}
+
+std::vector<Frame> App::welcome() {
+  std::vector<Frame> frames;
+  HelloInfo info{options_.monitor.host + ":" + std::to_string(options_.monitor.port),
+                 run_ ? run_->dir().string() : ""};
+  frames.push_back(std::make_shared<const std::string>(hello_frame(model::nao_models(), info)));
+  frames.push_back(last_status_);
+  if (run_) frames.push_back(std::make_shared<const std::string>(run_frame(run_->state(), info.run, 0, true)));
+  if (last_scene_) frames.push_back(last_scene_);
+  return frames;
+}
+
+void App::on_link(LinkState state, const std::string& detail) {
+  const char* name = state == LinkState::connected ? "connected" : state == LinkState::lost ? "lost" : "connecting";
+  if (state == LinkState::connected) {
+    log_->info("monitor: {}", detail);
+    last_failure_.clear();
+    tracker_.reset();
+    asked_full_ = false;
+    sent_messages_ = ~std::uint64_t{0};
+  } else if (state == LinkState::lost) {
+    // the first failure of a kind is a warning; the same failure again while retrying is not news
+    if (detail != last_failure_) log_->warn("monitor: {}; trying again", detail);
+    else log_->debug("monitor: {}; trying again", detail);
+    last_failure_ = detail;
+  }
+  last_status_ = std::make_shared<const std::string>(status_frame(name, detail, link_->frames()));
+  web_.send_all(last_status_);
+}
+
+void App::on_frames(const std::vector<std::string_view>& frames) {
+  for (std::string_view text : frames) {
+    auto message = proto::parse_monitor_message(text);
+    if (!message) {
+      // a message that does not parse is skipped; the next ones may be fine
+      if (++bad_frames_ <= 5 || bad_frames_ % 1000 == 0)
+        log_->warn("monitor: skipped a message that does not parse ({} so far): {}", bad_frames_,
+                   message.error().message());
+      continue;
+    }
+    const FeedResult r = tracker_.feed(message.value());
+    if (r == FeedResult::need_full_state && !asked_full_) {
+      log_->debug("monitor: {}; asking for the full state", tracker_.last_error());
+      link_->send("(reqfullstate)");
+      asked_full_ = true;
+    } else if (r == FeedResult::applied && message.value().scene->full) {
+      asked_full_ = false;
+    }
+  }
+}
+
+void App::tick() {
+  if (stopped_) return;
+  // a scene frame when messages came since the last one
+  if (tracker_.has_graph() && tracker_.messages() != sent_messages_) {
+    sent_messages_ = tracker_.messages();
+    ParticleLookup lookup;
+    if (run_) lookup = [this](const std::string& side, int unum) { return run_->particle_of(side, unum); };
+    last_scene_ = std::make_shared<const std::string>(scene_frame(tracker_.view(), ++seq_, lookup));
+    web_.send_scene(last_scene_);
+  }
+  frame_timer_.expires_after(std::chrono::microseconds(static_cast<long>(std::llround(1e6 / options_.fps))));
+  frame_timer_.async_wait([this](const boost::system::error_code& ec) {
+    if (!ec) tick();
+  });
+}
+
+void App::poll_run() {
+  if (stopped_ || !run_) return;
+  if (run_->poll()) {
+    const auto& state = run_->state();
+    const bool reset = run_->restarted() || rows_sent_ > state.rounds.size();
+    web_.send_all(std::make_shared<const std::string>(run_frame(state, run_->dir().string(), rows_sent_, reset)));
+    if (reset) log_->info("run: history.jsonl started over ({} rounds)", state.rounds.size());
+    rows_sent_ = state.rounds.size();
+  }
+  run_timer_.expires_after(options_.run_poll);
+  run_timer_.async_wait([this](const boost::system::error_code& ec) {
+    if (!ec) poll_run();
+  });
+}
+
+}  // namespace gs::view

@@ -1,0 +1,74 @@
+// gaitswarm-view's wiring: the monitor link feeds a SceneTracker, a timer sends the scene to the
+// browsers at the frame rate, another polls the run folder, and the web server serves the page.
+// One io_context thread runs it all; the simulator is only ever read from, so the view cannot
+// hold it back (a view that falls behind is the one that loses frames, see MonitorLink).
+#pragma once
+
+#include <chrono>
+#include <filesystem>
+#include <memory>
+#include <optional>
+#include <spdlog/spdlog.h>
+#include <string>
+
+#include "view/monitor_link.hpp"
+#include "view/run_watch.hpp"
+#include "view/scene.hpp"
+#include "view/web_server.hpp"
+
+namespace gs::view {
+
+/// Everything gaitswarm-view is told on its command line.
+struct AppOptions {
+  MonitorLinkOptions monitor;
+  WebOptions web;
+  std::filesystem::path run_dir;    ///< empty: no run panel
+  double fps = 30.0;                ///< scene frames per second to the browsers, 1..120
+  std::chrono::milliseconds run_poll{500};
+  std::filesystem::path three_dir;  ///< libjs-three's folder
+  std::filesystem::path web_dir;    ///< empty: the page compiled in
+  std::string port_file;            ///< when set, the HTTP port is written there once listening
+
+  /// Throws std::invalid_argument naming the option when a value is out of range.
+  void validate() const;
+};
+
+class App {
+ public:
+  /// Loads the assets and binds the HTTP port; throws std::runtime_error when either fails.
+  App(asio::io_context& io, AppOptions options, std::shared_ptr<spdlog::logger> log);
+
+  /// Starts the monitor link, the web server and the timers.
+  void start();
+  /// Stops them all; io_context::run returns once their handlers are done.
+  void stop();
+
+  [[nodiscard]] unsigned short http_port() const { return web_.port(); }
+
+ private:
+  void on_frames(const std::vector<std::string_view>& frames);
+  void on_link(LinkState state, const std::string& detail);
+  void tick();
+  void poll_run();
+  std::vector<Frame> welcome();
+
+  asio::io_context& io_;
+  AppOptions options_;
+  std::shared_ptr<spdlog::logger> log_;
+  WebServer web_;
+  std::shared_ptr<MonitorLink> link_;
+  SceneTracker tracker_;
+  std::optional<RunWatcher> run_;
+  asio::steady_timer frame_timer_;
+  asio::steady_timer run_timer_;
+  Frame last_scene_, last_status_;
+  std::uint64_t seq_ = 0;
+  std::uint64_t sent_messages_ = ~std::uint64_t{0};
+  std::size_t rows_sent_ = 0;
+  bool asked_full_ = false;
+  std::uint64_t bad_frames_ = 0;
+  std::string last_failure_;
+  bool stopped_ = false;
+};
+
+}  // namespace gs::view
