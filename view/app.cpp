@@ -52,6 +52,8 @@ void App::start() {
 void App::stop() {
   if (stopped_) return;
   stopped_ = true;
+  log_->info("monitor: {} messages on {} connections, {} stale updates skipped, {} that did not parse; {} scene frames sent",
+             link_->frames(), link_->connections(), skipped_frames_, bad_frames_, seq_);
   frame_timer_.cancel();
   run_timer_.cancel();
   link_->stop();
@@ -88,7 +90,23 @@ void App::on_link(LinkState state, const std::string& detail) {
 }
 
 void App::on_frames(const std::vector<std::string_view>& frames) {
-  for (std::string_view text : frames) {
+  // NOTE: when every update carries every transform (gaitswarm-sim's do), the newest update of a
+  // batch makes the others moot: only it is parsed, after the batch's last full state if any
+  std::size_t last_full = frames.size();
+  if (tracker_.updates_complete() && frames.size() > 1) {
+    for (std::size_t i = frames.size(); i-- > 0;) {
+      if (frames[i].find("(RSG ") != std::string_view::npos) {
+        last_full = i;
+        break;
+      }
+    }
+  }
+  for (std::size_t i = 0; i < frames.size(); ++i) {
+    if (tracker_.updates_complete() && i + 1 < frames.size() && i != last_full) {
+      ++skipped_frames_;
+      continue;
+    }
+    const std::string_view text = frames[i];
     auto message = proto::parse_monitor_message(text);
     if (!message) {
       // a message that does not parse is skipped; the next ones may be fine

@@ -67,6 +67,7 @@ class App {
   std::size_t rows_sent_ = 0;
   bool asked_full_ = false;
   std::uint64_t bad_frames_ = 0;
+  std::uint64_t skipped_frames_ = 0;  // stale updates not parsed (see on_frames)
   std::string last_failure_;
   bool stopped_ = false;
 };

@@ -14,6 +14,8 @@ void MonitorLinkOptions::validate() const {
     bad("monitor retry pauses " + std::to_string(retry_first.count()) + ".." + std::to_string(retry_max.count()) +
         " ms: need 1 <= first <= max");
   if (max_frame < 1024) bad("monitor max frame " + std::to_string(max_frame) + " bytes is under 1024");
+  if (read_pause.count() < 0 || read_pause.count() > 1000)
+    bad("monitor read pause " + std::to_string(read_pause.count()) + " ms must be in 0..1000");
 }
 
 MonitorLink::MonitorLink(asio::io_context& io, MonitorLinkOptions options)
@@ -23,8 +25,9 @@ MonitorLink::MonitorLink(asio::io_context& io, MonitorLinkOptions options)
       socket_(io),
       timer_(io),
       stall_timer_(io),
+      pause_timer_(io),
       decoder_(options_.max_frame),
-      buf_(1u << 16),
+      buf_(1u << 20),
       pause_(options_.retry_first) {
   options_.validate();
 }
@@ -42,6 +45,7 @@ void MonitorLink::stop() {
   socket_.close(ignored);
   timer_.cancel();
   stall_timer_.cancel();
+  pause_timer_.cancel();
 }
 
 void MonitorLink::set_state(LinkState s, const std::string& detail) {
@@ -120,7 +124,12 @@ void MonitorLink::read_more() {
     } else if (count > 0) {
       stall_timer_.cancel();
     }
-    read_more();
+    // a full buffer: more is waiting now; else give the next frames time to gather
+    if (n == buf_.size() || options_.read_pause.count() == 0) return read_more();
+    pause_timer_.expires_after(options_.read_pause);
+    pause_timer_.async_wait([this, self, gen](const boost::system::error_code& pec) {
+      if (!pec && gen == generation_) read_more();
+    });
   });
 }
 
@@ -158,6 +167,7 @@ void MonitorLink::fail(const std::string& reason) {
   resolver_.cancel();
   socket_.close(ignored);
   stall_timer_.cancel();
+  pause_timer_.cancel();
   set_state(LinkState::lost, reason);
   retry_later();
 }

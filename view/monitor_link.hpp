@@ -5,6 +5,10 @@
 // (and a new one starts). Silence between frames is normal: a sync-mode server without agents
 // does not step. TCP keep-alive notices a peer that vanished.
 //
+// NOTE: after each read the link waits read_pause before it reads again, and then takes all that
+// came meanwhile in one read: a few hundred reads a second instead of one per simulator cycle,
+// and the frames of one read arrive together, so that the caller may skip the stale ones.
+//
 // All callbacks run on the io_context's thread.
 #pragma once
 
@@ -33,6 +37,7 @@ struct MonitorLinkOptions {
   std::chrono::milliseconds retry_max{5000};        ///< the pause doubles up to this
   std::chrono::milliseconds stall_timeout{5000};    ///< a frame begun must be complete within this
   std::size_t max_frame = proto::kDefaultMaxFrame;  ///< largest frame accepted, bytes
+  std::chrono::milliseconds read_pause{5};          ///< between two reads (0: read at once)
 
   /// Throws std::invalid_argument naming the field when a value is out of range.
   void validate() const;
@@ -84,6 +89,7 @@ class MonitorLink : public std::enable_shared_from_this<MonitorLink> {
   tcp::socket socket_;
   asio::steady_timer timer_;        // connect deadline, then retry pause
   asio::steady_timer stall_timer_;  // a frame in progress
+  asio::steady_timer pause_timer_;  // between reads
   proto::FrameDecoder decoder_;
   std::vector<char> buf_;
   std::vector<std::string> frames_buf_;  // frames of one read, owned while the callback runs

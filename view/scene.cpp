@@ -178,6 +178,14 @@ SceneView scene_of(const proto::SceneGraph& graph) {
 
 // ---- SceneTracker ------------------------------------------------------------------------------
 
+namespace {
+std::size_t count_transforms(const std::vector<proto::SceneNode>& nodes) {
+  std::size_t n = 0;
+  for (const auto& node : nodes) n += (node.transform ? 1 : 0) + count_transforms(node.children);
+  return n;
+}
+}  // namespace
+
 void SceneTracker::reset() {
   graph_.reset();
   play_modes_.clear();
@@ -185,6 +193,9 @@ void SceneTracker::reset() {
   dirty_ = true;
   messages_ = 0;
   last_error_.clear();
+  graph_transforms_ = 0;
+  updates_seen_ = 0;
+  updates_complete_ = true;
 }
 
 void SceneTracker::apply_header(const proto::EnvironmentHeader& h) {
@@ -221,8 +232,11 @@ FeedResult SceneTracker::feed(const proto::MonitorMessage& message) {
       last_error_ = e->message();
       return FeedResult::need_full_state;
     }
+    ++updates_seen_;
+    updates_complete_ = updates_complete_ && count_transforms(message.scene->nodes) == graph_transforms_;
   } else if (message.scene) {
     graph_ = *message.scene;
+    graph_transforms_ = count_transforms(graph_->nodes);
   }
   apply_header(message.header);
   dirty_ = true;

@@ -92,6 +92,11 @@ class SceneTracker {
   /// Why the last need_full_state was answered.
   [[nodiscard]] const std::string& last_error() const { return last_error_; }
 
+  /// Whether every update since the last reset carried every transform of the graph (as
+  /// gaitswarm-sim's do; rcssserver3d's carry only what changed). Then an update makes all
+  /// earlier ones moot, and a reader that falls behind may apply only the newest.
+  [[nodiscard]] bool updates_complete() const { return updates_seen_ > 0 && updates_complete_; }
+
  private:
   void apply_header(const proto::EnvironmentHeader& h);
 
@@ -101,6 +106,9 @@ class SceneTracker {
   bool dirty_ = true;
   std::uint64_t messages_ = 0;
   std::string last_error_;
+  std::size_t graph_transforms_ = 0;  // TRF nodes with a transform in the full graph
+  std::uint64_t updates_seen_ = 0;
+  bool updates_complete_ = true;
 };
 
 /// The robots and the ball of a full scene graph, without the header's names and field (those

@@ -126,6 +126,9 @@ walk::GaitParams WalkObjective::gait_at(std::span<const double> position) const 
 double WalkObjective::operator()(std::span<const double> position) {
   stop_idling();
   last_ = run_trial(*session_, trainer_.get(), gait_at(position), config_.trial);
+  // a sync-mode server names the robot a cycle or two after the init
+  if (!unum_) unum_ = session_->state().unum;
+  if (!side_) side_ = session_->state().side;
   start_idling();
   return -last_.terms.F;
 }

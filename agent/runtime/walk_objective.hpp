@@ -57,8 +57,8 @@ class WalkObjective {
   /// The gait a position stands for (the base with the optimized values set).
   [[nodiscard]] walk::GaitParams gait_at(std::span<const double> position) const;
 
-  /// The uniform number and side the server gave the robot when it joined (read in the
-  /// constructor, before the idle thread starts).
+  /// The uniform number and side the server gave the robot (read while no idle thread runs: when
+  /// connected, and after each trial until known); empty until the server has said.
   [[nodiscard]] std::optional<int> unum() const { return unum_; }
   [[nodiscard]] std::optional<proto::Side> side() const { return side_; }
 

@@ -124,6 +124,8 @@ TEST_CASE("the real server's monitor stream: one robot, its bodies, the ball and
     CHECK(result == view::FeedResult::applied);
   }
   CHECK(tracker.messages() == 50);
+  // the real server's updates carry only the transforms that changed
+  CHECK(!tracker.updates_complete());
   const view::RobotView& later = tracker.view().robots.at(0);
   CHECK(later.bodies.size() == 12);
   CHECK_THAT(body(later, "torso")->pos[0], WithinAbs(-6.0, 1e-9));
@@ -167,6 +169,7 @@ TEST_CASE("gaitswarm-sim's monitor messages give back its physics state", "[unit
   // what the monitor port writes, through the wire text and back
   const std::string full = proto::format_monitor_message(simnet::monitor_full_state(world, model, {"Alpha", "Beta"}));
   REQUIRE(tracker.feed(parsed(full)) == view::FeedResult::applied);
+  CHECK(!tracker.updates_complete());  // no update seen yet
 
   auto check_robots = [&](const view::SceneView& v) {
     REQUIRE(v.robots.size() == 2);
@@ -195,6 +198,8 @@ TEST_CASE("gaitswarm-sim's monitor messages give back its physics state", "[unit
   for (int i = 0; i < 20; ++i) world.step();
   const std::string update = proto::format_monitor_message(simnet::monitor_update(world, model, {"Alpha", "Beta"}));
   REQUIRE(tracker.feed(parsed(update)) == view::FeedResult::applied);
+  // gaitswarm-sim's updates carry every transform
+  CHECK(tracker.updates_complete());
   check_robots(tracker.view());
   const auto ball = world.ball_state();
   REQUIRE(tracker.view().ball.has_value());

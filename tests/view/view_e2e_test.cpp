@@ -12,6 +12,7 @@
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <memory>
 #include <thread>
 
 #include "proto/framing.hpp"
@@ -98,15 +99,33 @@ class FakeMonitor {
   std::atomic<bool> stop_{false};
 };
 
+// a child process that is ended when it goes out of scope, also when a check fails: SIGTERM,
+// then SIGKILL after 5 s
+class Child {
+ public:
+  Child(const std::vector<std::string>& args, const std::string& log) : p_(test::spawn(args, log)) {}
+  ~Child() { stop(); }
+  Child(const Child&) = delete;
+  Child& operator=(const Child&) = delete;
+  void stop() {
+    if (p_.pid <= 0) return;
+    ::kill(p_.pid, SIGTERM);
+    test::wait_exit(p_, 5.0);
+  }
+
+ private:
+  test::Process p_;
+};
+
 // gaitswarm-view on port 0 with its log in `dir`
-test::Process start_view(const std::string& dir, unsigned short monitor_port, const std::string& run_dir = "") {
+std::unique_ptr<Child> start_view(const std::string& dir, unsigned short monitor_port, const std::string& run_dir = "") {
   std::vector<std::string> args = {GS_VIEW_EXE, "--sim", "127.0.0.1:" + std::to_string(monitor_port), "--http",
                                    "127.0.0.1:0", "--port-file", dir + "/view.port", "--fps", "30"};
   if (!run_dir.empty()) {
     args.emplace_back("--run");
     args.push_back(run_dir);
   }
-  return test::spawn(args, dir + "/view.log");
+  return std::make_unique<Child>(args, dir + "/view.log");
 }
 
 const json* robot(const json& scene, const std::string& side, int unum) {
@@ -138,7 +157,7 @@ bool wait_scene(test::WsClient& c, double seconds, F ok, json* last = nullptr) {
 TEST_CASE("gaitswarm-view streams the real server's recorded scene, reconnects, and asks for a full state", "[e2e]") {
   const std::string dir = test::fresh_dir("view-fake");
   FakeMonitor monitor;
-  test::Process view = start_view(dir, monitor.port());
+  const auto view = start_view(dir, monitor.port());
   const unsigned short port = static_cast<unsigned short>(std::stoi(test::wait_port(dir + "/view.port")));
   test::WsClient c(port);
 
@@ -171,7 +190,7 @@ TEST_CASE("gaitswarm-view streams the real server's recorded scene, reconnects, 
   CHECK(monitor.saw_reqfullstate);
   CHECK(monitor.connections == 2);
 
-  test::kill_process(view, SIGTERM);
+  view->stop();
   const std::string log = test::read_text(dir + "/view.log");
   CHECK(log.find("monitor: the server closed the connection; trying again") != std::string::npos);
   CHECK(log.find("error [view]") == std::string::npos);
@@ -207,21 +226,21 @@ TEST_CASE("a running gaitswarm-sim with two robots standing, in the frames and i
   }
 
   // the simulator in real time (50 cycles per second) and two robots standing, one per team
-  test::Process sim = test::spawn({GS_SIM_EXE, "--agent-port", "0", "--monitor-port", "0", "--port-file", dir + "/sim.port",
+  Child sim({GS_SIM_EXE, "--agent-port", "0", "--monitor-port", "0", "--port-file", dir + "/sim.port",
                                    "--no-robot-collisions", "--sense-mypos", "--log-level", "warn"},
                                   dir + "/sim.log");
   const std::string ports = test::wait_port(dir + "/sim.port");
   const std::string agent_port = ports.substr(0, ports.find(' '));
   const unsigned short monitor_port = static_cast<unsigned short>(std::stoi(ports.substr(ports.find(' ') + 1)));
-  test::Process left = test::spawn({GS_AGENT_EXE, "stand", "--async", "--port", agent_port, "--monitor-port",
+  Child left({GS_AGENT_EXE, "stand", "--async", "--port", agent_port, "--monitor-port",
                                     std::to_string(monitor_port), "--team", "gaitswarm", "--x", "-0.6", "--y", "0.3"},
                                    dir + "/left.log");
   // the second team joins once the first stands (its first status line): it plays on the right
   REQUIRE(test::wait_lines(dir + "/left.log", 1, 15));
-  test::Process right = test::spawn({GS_AGENT_EXE, "stand", "--async", "--port", agent_port, "--monitor-port",
+  Child right({GS_AGENT_EXE, "stand", "--async", "--port", agent_port, "--monitor-port",
                                      std::to_string(monitor_port), "--team", "rivals", "--x", "0.6", "--y", "-0.3"},
                                     dir + "/right.log");
-  test::Process view = start_view(dir, monitor_port, run);
+  const auto view = start_view(dir, monitor_port, run);
   const unsigned short port = static_cast<unsigned short>(std::stoi(test::wait_port(dir + "/view.port")));
 
   {
@@ -326,9 +345,6 @@ TEST_CASE("a running gaitswarm-sim with two robots standing, in the frames and i
     CHECK(bright > 300);
   }
 
-  test::kill_process(view, SIGTERM);
-  test::kill_process(left, SIGTERM);
-  test::kill_process(right, SIGTERM);
-  test::kill_process(sim, SIGTERM);
+  view->stop();
   CHECK(test::read_text(dir + "/view.log").find("error [view]") == std::string::npos);
 }

@@ -87,7 +87,7 @@ TEST_CASE("the page and Debian's Three.js over HTTP", "[e2e]") {
   CHECK(stats["requests"].get<int>() >= 6);
 }
 
-TEST_CASE("a browser that reads nothing loses its own frames and is dropped; the others get theirs", "[e2e]") {
+TEST_CASE("a browser that reads nothing loses its own frames and is dropped, while the others get theirs", "[e2e]") {
   view::WebOptions o;
   o.max_queued_bytes = 64 * 1024;
   ServerThread s(o);

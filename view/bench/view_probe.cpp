@@ -2,6 +2,8 @@
 // connects to the view's WebSocket and reads frames for --seconds, then prints one JSON line:
 // frames and bytes received, scene frames, the robots in the last scene frame and its sequence
 // number. With --stall it reads nothing (a browser that hangs) and keeps the connection open.
+// With --monitor HOST:PORT it is instead a plain monitor client of the simulator that reads and
+// drops every message (what the particle clients' trainers cost the simulator in a run).
 #include <boost/beast/core/buffers_to_string.hpp>
 #include <boost/beast/core/flat_buffer.hpp>
 #include <boost/beast/websocket.hpp>
@@ -11,6 +13,7 @@
 #include <nlohmann/json.hpp>
 #include <sys/socket.h>
 #include <thread>
+#include <vector>
 
 #include "common/net/asio.hpp"
 #include "common/net/framed_session.hpp"
@@ -23,11 +26,13 @@ using tcp = boost::asio::ip::tcp;
 int main(int argc, char** argv) {
   po::options_description desc(
       "gs-view-probe: read gaitswarm-view's WebSocket like a browser and count what comes\n"
-      "usage: gs-view-probe --http HOST:PORT [--seconds S] [--stall]\n\noptions");
+      "usage: gs-view-probe --http HOST:PORT [--seconds S] [--stall]\n"
+      "       gs-view-probe --monitor HOST:PORT [--seconds S]\n\noptions");
   desc.add_options()("help,h", "show this help")
       ("http", po::value<std::string>(), "the view's HOST:PORT (required)")
       ("seconds", po::value<double>()->default_value(5.0), "how long to stay connected")
-      ("stall", "read nothing (a hung browser; the receive buffer is made small)");
+      ("stall", "read nothing (a hung browser; the receive buffer is made small)")
+      ("monitor", po::value<std::string>(), "read a simulator's monitor port instead and drop what comes");
   try {
     po::variables_map vm;
     po::store(po::parse_command_line(argc, argv, desc), vm);
@@ -35,10 +40,31 @@ int main(int argc, char** argv) {
       std::cout << desc << "\n";
       return 0;
     }
-    if (!vm.count("http")) throw std::invalid_argument("--http HOST:PORT is required");
-    const auto [host, port] = gs::net::split_host_port(vm["http"].as<std::string>(), "--http");
     const double seconds = vm["seconds"].as<double>();
     if (!(seconds > 0.0 && seconds <= 3600.0)) throw std::invalid_argument("--seconds must be in (0, 3600]");
+    const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(seconds);
+    if (vm.count("monitor")) {
+      // a plain monitor: read and drop, until the deadline or the server closes
+      const auto [mhost, mport] = gs::net::split_host_port(vm["monitor"].as<std::string>(), "--monitor");
+      boost::asio::io_context io;
+      tcp::socket s(io);
+      s.connect(tcp::endpoint(boost::asio::ip::make_address(mhost), mport));
+      timeval tv{0, 200000};
+      ::setsockopt(s.native_handle(), SOL_SOCKET, SO_RCVTIMEO, &tv, sizeof tv);
+      std::vector<char> buf(1u << 20);
+      std::uint64_t bytes = 0;
+      while (std::chrono::steady_clock::now() < end) {
+        boost::system::error_code ec;
+        const std::size_t n = s.read_some(boost::asio::buffer(buf), ec);
+        if (ec == boost::asio::error::would_block || ec == boost::asio::error::try_again) continue;
+        if (ec) break;
+        bytes += n;
+      }
+      std::cout << nlohmann::json{{"monitor_bytes", bytes}}.dump() << "\n";
+      return 0;
+    }
+    if (!vm.count("http")) throw std::invalid_argument("--http HOST:PORT (or --monitor HOST:PORT) is required");
+    const auto [host, port] = gs::net::split_host_port(vm["http"].as<std::string>(), "--http");
     const bool stall = vm.count("stall") > 0;
 
     boost::asio::io_context io;
@@ -48,7 +74,6 @@ int main(int argc, char** argv) {
     ws.next_layer().connect(tcp::endpoint(boost::asio::ip::make_address(host), port));
     ws.read_message_max(64u << 20);
     ws.handshake(host + ":" + std::to_string(port), "/ws");
-    const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(seconds);
     if (stall) {
       std::this_thread::sleep_until(end);
       std::cout << nlohmann::json{{"stalled_seconds", seconds}}.dump() << "\n";

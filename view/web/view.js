@@ -261,9 +261,12 @@
   }
   followSel.onchange = () => { dirty = true; };
 
+  // labels above the heads; robots that stand in one place (the training scene starts every
+  // particle's robot at the same spot, each in a world of its own) get their labels stacked
   const v = new THREE.Vector3();
   function placeLabels() {
     const w = stage.clientWidth, h = stage.clientHeight;
+    const shown = [];
     for (const rob of robots.values()) {
       const head = rob.bodies.get("head") || rob.bodies.get("torso");
       if (!head) continue;
@@ -272,10 +275,25 @@
       v.project(camera);
       const visible = v.z < 1 && Math.abs(v.x) < 1.2 && Math.abs(v.y) < 1.2;
       rob.label.style.display = visible ? "" : "none";
-      if (visible) {
-        rob.label.style.left = ((v.x + 1) / 2 * w).toFixed(1) + "px";
-        rob.label.style.top = ((1 - v.y) / 2 * h).toFixed(1) + "px";
+      if (visible) shown.push({ rob, x: (v.x + 1) / 2 * w, y: (1 - v.y) / 2 * h });
+    }
+    shown.sort((a, b) => b.y - a.y);
+    const placed = [];
+    for (const s of shown) {
+      const lw = s.rob.label.offsetWidth, lh = s.rob.label.offsetHeight;
+      let y = s.y;
+      for (let moved = true; moved;) {
+        moved = false;
+        for (const p of placed) {
+          if (Math.abs(p.x - s.x) < (p.w + lw) / 2 && y > p.y - p.h && y - lh < p.y) {
+            y = p.y - p.h - 2;
+            moved = true;
+          }
+        }
       }
+      placed.push({ x: s.x, y, w: lw, h: lh });
+      s.rob.label.style.left = s.x.toFixed(1) + "px";
+      s.rob.label.style.top = y.toFixed(1) + "px";
     }
   }
 
@@ -399,8 +417,8 @@
   }
   function applyStatus(f) {
     state.link = f.monitor;
-    if (f.monitor === "connected") setLink("simulator: " + f.detail.replace(/^connected to /, "connected to "), false);
-    else setLink("simulator " + f.monitor + (f.detail ? ": " + f.detail : ""), f.monitor === "lost");
+    if (f.monitor === "connected") setLink("simulator: " + f.detail, false);
+    else setLink("simulator " + f.monitor + (f.detail ? ": " + f.detail : ""), true);
   }
   function setLink(text, bad) {
     document.getElementById("link").textContent = text;
