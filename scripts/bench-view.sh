@@ -10,12 +10,15 @@
 # The set-ups take turns, REPEATS times each, so that a busy machine weighs on all alike. Prints
 # each load run's JSON line, then the medians and their ratios (view and stall to none,
 # trainer+view to trainer).
+# On a busy machine wall-clock figures scatter; COUNT=instructions runs the server under
+# valgrind's callgrind instead and prints the instructions it executed per cycle, which repeat.
 #   scripts/bench-view.sh [CYCLES] [REPEATS]   (default 3000 cycles, 3 repeats)
 #   AGENTS="1 11"  MODES="idle active"          the loads (agents; head and arms still or moving)
+#   COUNT=instructions                          instructions per cycle (callgrind), not cycles/s
 #   BUILD_DIR=...                               where the programs are (default build/)
 set -euo pipefail
 cd "$(dirname "$0")/.."
-case "${1:-}" in -h|--help) sed -n '2,17p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;; esac
+case "${1:-}" in -h|--help) sed -n '2,18p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;; esac
 cycles=${1:-3000}
 repeats=${2:-3}
 build=${BUILD_DIR:-build}
@@ -44,8 +47,11 @@ wait_file() {
 one_run() {
   local setup=$1 agents=$2 mode=$3
   rm -f "$work"/*.port
-  "$sim" --sync --no-robot-collisions --agent-port 0 --monitor-port 0 --port-file "$work/sim.port" --log-level info \
-    >"$work/sim.log" 2>&1 &
+  local prefix=()
+  [[ ${COUNT:-} == instructions ]] && prefix=(valgrind --tool=callgrind --callgrind-out-file="$work/callgrind.out")
+  rm -f "$work/callgrind.out"
+  "${prefix[@]}" "$sim" --sync --no-robot-collisions --agent-port 0 --monitor-port 0 --port-file "$work/sim.port" \
+    --log-level info >"$work/sim.log" 2>&1 &
   pids+=($!)
   wait_file "$work/sim.port"
   local agent_port monitor_port
@@ -75,8 +81,13 @@ one_run() {
   # P ms for perceptions and monitors"
   local split
   split=$(sed -nE 's/.*per cycle: ([0-9.]+) ms in the physics step, ([0-9.]+) ms for perceptions.*/\2/p' "$work/sim.log")
-  echo "$setup $agents $mode $line perceptions+monitors ${split:-?} ms/cycle" >&2
-  echo "$(sed -E 's/.*"cycles_per_s":([0-9.]+).*/\1/' <<<"$line") ${split:-0}"
+  # callgrind's total over the server's life (start-up included) per load cycle (with the warm-up's 50)
+  local per_cycle=0
+  if [[ -s $work/callgrind.out ]]; then
+    per_cycle=$(awk -v c=$((cycles + 50)) '/^(summary|totals):/ { printf "%.0f", $2 / c; exit }' "$work/callgrind.out")
+  fi
+  echo "$setup $agents $mode $line perceptions+monitors ${split:-?} ms/cycle${COUNT:+, $per_cycle instructions/cycle}" >&2
+  echo "$(sed -E 's/.*"cycles_per_s":([0-9.]+).*/\1/' <<<"$line") ${split:-0} $per_cycle"
 }
 
 results=$work/results
@@ -91,9 +102,7 @@ for agents in ${AGENTS:-1 11}; do
 done
 
 # medians per load and set-up, and the ratios
-echo
-echo "cycles per second (ratio: view and stall to none, trainer+view to trainer)"
-table() {  # $1 = the column of results to take (4: cycles/s, 5: ms per cycle), $2 = its printf format
+table() {  # $1 = the column of results (4: cycles/s, 5: ms per cycle, 6: instructions per cycle), $2 = printf format
   sort -k1,1n -k2,2 -k3,3 -k"$1","$1"n "$results" | awk -v col="$1" -v fmt="$2" '
     { key = $1 " " $2; v[key, $3, ++n[key, $3]] = $col; keys[key] = 1 }
     function median(k, s,   c, i, a) { c = n[k, s]; for (i = 1; i <= c; ++i) a[i] = v[k, s, i]; return c % 2 ? a[(c + 1) / 2] : (a[c / 2] + a[c / 2 + 1]) / 2 }
@@ -108,6 +117,13 @@ table() {  # $1 = the column of results to take (4: cycles/s, 5: ms per cycle), 
       }
     }' | sort -n
 }
+echo
+if [[ ${COUNT:-} == instructions ]]; then
+  echo "instructions the server executed per cycle, start-up included (ratio: view and stall to none, trainer+view to trainer)"
+  table 6 "%10.0f"
+  exit 0
+fi
+echo "cycles per second (ratio: view and stall to none, trainer+view to trainer)"
 table 4 "%10.0f"
 echo
 echo "the server's own time for perceptions and monitors, ms per cycle"
