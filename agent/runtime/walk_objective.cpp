@@ -78,6 +78,8 @@ WalkObjectiveConfig walk_objective_config(const std::vector<std::string>& names,
 WalkObjective::WalkObjective(const SessionOptions& session, unsigned short monitor_port, WalkObjectiveConfig config)
     : config_(std::move(config)), session_(std::make_unique<AgentSession>(session)) {
   if (monitor_port != 0) trainer_ = std::make_unique<Trainer>(session.host, monitor_port, session.connect_timeout);
+  unum_ = session_->state().unum;
+  side_ = session_->state().side;
   start_idling();
 }
 
@@ -124,6 +126,9 @@ walk::GaitParams WalkObjective::gait_at(std::span<const double> position) const 
 double WalkObjective::operator()(std::span<const double> position) {
   stop_idling();
   last_ = run_trial(*session_, trainer_.get(), gait_at(position), config_.trial);
+  // a sync-mode server names the robot a cycle or two after the init
+  if (!unum_) unum_ = session_->state().unum;
+  if (!side_) side_ = session_->state().side;
   start_idling();
   return -last_.terms.F;
 }
