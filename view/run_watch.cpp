@@ -96,17 +96,12 @@ bool RunWatcher::read_history() {
     r.round = h["round"].get<int>();
     r.evaluations = h.value("evaluations", std::int64_t{0});
     r.seconds = h.contains("seconds") && h["seconds"].is_number() ? h["seconds"].get<double>() : 0.0;
-    // a walk run's history carries gbest_F; its lbests are the core's -F
-    state_.walk = state_.walk || h.contains("gbest_F");
-    const double sign = state_.walk ? -1.0 : 1.0;
-    r.gbest = state_.walk ? number_of(h.value("gbest_F", json())) : number_of(h.value("gbest_fitness", json()));
-    if (h.contains("lbest_fitness") && h["lbest_fitness"].is_array()) {
-      for (const auto& f : h["lbest_fitness"]) {
-        auto v = number_of(f);
-        if (v) *v *= sign;
-        r.lbest.push_back(v);
-      }
-    }
+    // every record names its quantity and sense and holds its values in that sense; a walk
+    // run's quantity is F (maximised), which it also writes as gbest_F
+    state_.walk = state_.walk || h.value("quantity", json()) == "F" || h.contains("gbest_F");
+    r.gbest = number_of(h.value("gbest_fitness", json()));
+    if (h.contains("lbest_fitness") && h["lbest_fitness"].is_array())
+      for (const auto& f : h["lbest_fitness"]) r.lbest.push_back(number_of(f));
     state_.swarms = std::max(state_.swarms, static_cast<int>(r.lbest.size()));
     if (h.contains("stop") && h["stop"].is_string()) state_.stop = h["stop"].get<std::string>();
     // a resumed master may repeat a round: the later line stands
@@ -138,7 +133,7 @@ bool RunWatcher::read_best() {
   g.round = b.value("round", 0);
   g.evaluations = b.value("evaluations", std::int64_t{0});
   if (b.contains("gait")) g.gait_json = b["gait"].dump();
-  if (b.contains("minimised")) state_.walk = true;
+  if (b.value("quantity", json()) == "F") state_.walk = true;
   state_.best = std::move(g);
   return true;
 }

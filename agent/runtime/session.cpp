@@ -42,11 +42,14 @@ AgentSession::AgentSession(const SessionOptions& options)
   if (options_.sync) init.emplace_back(proto::SynCommand{});
   client_.send(proto::format_commands(init), options_.cycle_timeout);
   receive(options_.first_perception_timeout);
-  // NOTE: a real-time server may send a perception or two before it has taken the init; in sync
-  // mode it cannot (it waits for our (syn)), and reading on without replying would stall it
+  // NOTE: rcssserver3d takes the init like an effector: the number shows in the perception two
+  // cycles after it. In sync mode each of those cycles needs our (syn); in real time the server
+  // goes on by itself
   const auto deadline = std::chrono::steady_clock::now() + options_.first_perception_timeout;
-  while (!options_.sync && !estimator_.state().unum && std::chrono::steady_clock::now() < deadline)
+  while (!estimator_.state().unum && std::chrono::steady_clock::now() < deadline) {
+    if (options_.sync) client_.send(proto::format_commands({proto::SynCommand{}}), options_.cycle_timeout);
     receive(options_.cycle_timeout);
+  }
 }
 
 void AgentSession::receive(std::chrono::milliseconds timeout) {

@@ -50,7 +50,7 @@ TEST_CASE("the vertical CoM follows Eq. 1 in single support and is C1 across the
   CHECK(gs::walk::com_height(plan, p, plan.end_time).z == p.a0);
 }
 
-TEST_CASE("Table 2's vertical trajectory is reported infeasible with a reason; constant height is feasible", "[unit][references]") {
+TEST_CASE("Table 2's vertical trajectory is reported infeasible with a reason, constant height is feasible", "[unit][references]") {
   const auto t2 = gs::walk::check_vertical(gs::walk::gait_preset("table2"));
   CHECK_FALSE(t2.feasible);
   CHECK_THAT(t2.reason, Catch::Contains("g + cdd_z") && Catch::Contains("single support"));

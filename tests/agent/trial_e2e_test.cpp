@@ -54,7 +54,7 @@ TEST_CASE("a robot holding the standing pose stands for 10 simulated seconds", "
   for (double f : forces) CHECK(f == Approx(4.607 * 9.81).epsilon(0.02));
 }
 
-TEST_CASE("the default gait walks forward without falling; f_dis agrees with ground truth", "[e2e][trial]") {
+TEST_CASE("the default gait walks forward without falling, f_dis agrees with ground truth", "[e2e][trial]") {
   SimFixture sim(gs::testing::training_server(), gs::testing::training_world());
   gs::agent::AgentSession session(session_to(sim));
   gs::agent::Trainer trainer("127.0.0.1", sim.monitor_port(), 2s);

@@ -74,7 +74,7 @@ TEST_CASE("the goals are obstacles", "[unit][contacts]") {
   CHECK(w.ball_state().pos.x() < 15.0);
 }
 
-TEST_CASE("a rolled ball rolls and slows down; its spin stays bounded", "[unit][contacts]") {
+TEST_CASE("a rolled ball rolls and slows down, its spin stays bounded", "[unit][contacts]") {
   // NOTE: the ball's angular drag is 0.00005 N m s (server-facts.md): with the robots' 0.01 the
   // explicit torque changes the spin by -10.9 times itself per step (I = 2/5 m r^2 = 1.8e-5 kg m^2)
   // and the ball blows up within a few cycles

@@ -144,7 +144,7 @@ TEST_CASE("an agent creates a robot and its hinge joints follow the effectors", 
   CHECK(agent.time() - t0 == Approx(0.02).margin(1e-6));
 }
 
-TEST_CASE("two agents step together; a silent one is stepped past, then dropped", "[e2e][net]") {
+TEST_CASE("two agents step together, a silent one is stepped past, then dropped", "[e2e][net]") {
   TestServer server(sync_options(300ms));
   TestAgent a(server.server->agent_port(), "A");
   TestAgent b(server.server->agent_port(), "A");
@@ -199,7 +199,7 @@ TEST_CASE("an agent that disconnects takes its robot out of the world", "[e2e][n
   CHECK(server.on_server([&] { return server.server->world().robots().size(); }) == 1);
 }
 
-TEST_CASE("trainer commands move a robot and the ball; the state stream shows it", "[e2e][net]") {
+TEST_CASE("trainer commands move a robot and the ball, the state stream shows it", "[e2e][net]") {
   TestServer server(sync_options());
   TestAgent agent(server.server->agent_port(), "T");
   join_all({&agent});
@@ -245,7 +245,7 @@ TEST_CASE("trainer commands move a robot and the ball; the state stream shows it
   CHECK(saw_torso);
 }
 
-TEST_CASE("bad input costs only its own session; a good agent misses no cycle", "[e2e][net]") {
+TEST_CASE("bad input costs only its own session, a good agent misses no cycle", "[e2e][net]") {
   gs::simnet::ServerOptions options = sync_options(500ms);
   options.max_frame = 4096;
   options.stall_timeout = 300ms;

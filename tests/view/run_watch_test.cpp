@@ -26,14 +26,16 @@ void append(const fs::path& file, const std::string& text) {
   out << text;
 }
 
-// a history line as gaitswarm-master writes it for a walk run (core values are -F)
+// a history line as gaitswarm-master writes it for a walk run (values in F, maximised)
 std::string walk_line(int round, long evaluations, double gbest_F, double l0_F, double l1_F) {
   json h = {{"round", round},
             {"iteration", round * 5},
             {"evaluations", evaluations},
-            {"gbest_fitness", -gbest_F},
+            {"quantity", "F"},
+            {"sense", "maximised"},
+            {"gbest_fitness", gbest_F},
             {"gbest_F", gbest_F},
-            {"lbest_fitness", {-l0_F, -l1_F}},
+            {"lbest_fitness", {l0_F, l1_F}},
             {"seconds", 1.5 * round},
             {"stop", nullptr}};
   return h.dump() + "\n";
@@ -57,7 +59,7 @@ TEST_CASE("RunWatcher follows history.jsonl line by line, and starts over when i
   CHECK(w.state().swarms == 2);
   CHECK(w.state().rounds[0].evaluations == 40);
   CHECK(*w.state().rounds[0].gbest == 10.5);
-  // lbests are shown as F: the sign of the core's values turned
+  // lbests are shown as F, as the history holds them
   CHECK(*w.state().rounds[0].lbest[0] == 10.5);
   CHECK(*w.state().rounds[0].lbest[1] == 8.0);
 
@@ -110,7 +112,7 @@ TEST_CASE("RunWatcher: best.json and the clients' logs name each robot's particl
   append(dir / "logs" / "master.log", "2026-01-01 10:00:00.000 info  [master] trial 1 as robot left 9: F 1\n");
   append(dir / "best.json",
          json({{"objective", "walk_forward"}, {"names", {"Ds", "Ts"}}, {"position", {0.08, 0.2}}, {"round", 1},
-               {"evaluations", 8}, {"fitness", 14.123456789}, {"minimised", -14.123456789}, {"gait", {{"Ds", 0.08}}}})
+               {"evaluations", 8}, {"fitness", 14.123456789}, {"quantity", "F"}, {"sense", "maximised"}, {"gait", {{"Ds", 0.08}}}})
              .dump());
   view::RunWatcher w(dir);
   REQUIRE(w.poll());
