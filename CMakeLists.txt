@@ -8,6 +8,11 @@ option(GS_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" 
 option(GS_FUZZ "Build the libFuzzer targets (needs clang)" OFF)
 set(GS_FOLDERS "common;proto;sim_server;agent;swap;master;view" CACHE STRING
     "Code folders to build (a subset speeds up work on one part; dependencies must be included)")
+# a build folder configured before view/ existed holds the old default list: bring it up to date
+if(GS_FOLDERS STREQUAL "common;proto;sim_server;agent;swap;master")
+  message(STATUS "GS_FOLDERS: the cached default of an older checkout; adding view")
+  set(GS_FOLDERS "common;proto;sim_server;agent;swap;master;view" CACHE STRING "Code folders to build" FORCE)
+endif()
 
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
