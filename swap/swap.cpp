@@ -5,6 +5,7 @@
 #include "common/net/blocking_client.hpp"
 #include "common/swarm/exchange.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <csignal>
 #include <cstdio>
@@ -150,6 +151,37 @@ void Swap::run_for(double seconds) {
   io_.run_one_for(std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::duration<double>(seconds)));
 }
 
+// a signal while the swap waits on the master (the blocking link): what unwinds run_rounds()
+struct Interrupted {};
+
+void Swap::serve_for(double seconds) {
+  // the clients' links and the signals, for `seconds` (at least what is ready now)
+  const auto start = clock::now();
+  do {
+    if (io_.stopped()) io_.restart();
+    io_.poll();
+    if (interrupted_) throw Interrupted{};
+    if (since(start) < seconds) run_for(std::min(0.05, seconds - since(start)));
+  } while (since(start) < seconds);
+  if (interrupted_) throw Interrupted{};
+}
+
+proto::ClusterMessage Swap::receive_master(double seconds, std::size_t dimension) {
+  // NOTE: the master link blocks; waiting in slices keeps the clients' links and SIGTERM served
+  const auto start = clock::now();
+  for (;;) {
+    serve_for(0.0);
+    const double left = seconds - since(start);
+    const double slice = std::clamp(left, 0.0, 0.2);
+    if (auto text = master_->try_receive(std::chrono::duration_cast<std::chrono::nanoseconds>(
+            std::chrono::duration<double>(slice))))
+      return cluster::checked(*text, master_->address(), options_.token, dimension);
+    if (left <= 0.2)
+      throw net::NetError(net::NetError::Kind::timeout,
+                          "no message from " + master_->address() + " within " + std::to_string(seconds) + " s");
+  }
+}
+
 void Swap::wait_for_joins() {
   // round 0 starts when all k clients are there, or after client_s with those that are
   const auto start = clock::now();
@@ -207,7 +239,7 @@ void Swap::connect_master(double deadline_s) {
       master_ = std::make_unique<net::BlockingClient>(options_.master_host, options_.master_port, std::chrono::seconds(3));
       cluster::send(*master_, options_.token, proto::Hello{proto::Role::swap, options_.swarm_id, 0}, std::chrono::seconds(5));
       const double left = std::max(1.0, deadline_s - since(start));
-      proto::ClusterMessage m = cluster::receive(*master_, options_.token, cluster::seconds(left));
+      proto::ClusterMessage m = receive_master(left, 0);
       if (auto* e = std::get_if<proto::ErrorMessage>(&m.body)) throw std::runtime_error("the master refused swarm " + std::to_string(options_.swarm_id) + ": " + e->reason);
       if (auto* s = std::get_if<proto::Stop>(&m.body)) {
         stopped_ = true;
@@ -225,7 +257,7 @@ void Swap::connect_master(double deadline_s) {
         throw std::runtime_error("no master at " + options_.master_host + ":" + std::to_string(options_.master_port) +
                                  " within " + std::to_string(deadline_s) + " s: " + e.what());
       log_->debug("swarm {}: master: {}; trying again", options_.swarm_id, e.what());
-      std::this_thread::sleep_for(backoff);
+      serve_for(std::chrono::duration<double>(backoff).count());
       backoff = std::min(backoff * 2, std::chrono::milliseconds(2000));
     }
   }
@@ -243,8 +275,7 @@ proto::ClusterBody Swap::exchange(const proto::LBest& lbest) {
       cluster::send(*master_, options_.token, lbest, std::chrono::seconds(5));
       for (;;) {
         const double left = std::max(1.0, wire_->master_timeout_s - since(start));
-        proto::ClusterMessage m = cluster::receive(*master_, options_.token, cluster::seconds(left),
-                                                   static_cast<std::size_t>(params_.dimension()));
+        proto::ClusterMessage m = receive_master(left, static_cast<std::size_t>(params_.dimension()));
         if (std::holds_alternative<proto::GBest>(m.body) || std::holds_alternative<proto::Stop>(m.body)) return m.body;
         if (std::holds_alternative<proto::Heartbeat>(m.body)) continue;
         throw std::runtime_error("expected gbest or stop from the master, got " + std::string(proto::cluster_type(m.body)));
@@ -279,6 +310,15 @@ void Swap::finish(const std::string& reason) {
 }
 
 int Swap::run() {
+  try {
+    return run_rounds();
+  } catch (const Interrupted&) {
+    finish("swap interrupted");
+    return 1;
+  }
+}
+
+int Swap::run_rounds() {
   accept_next();
   log_->info("swarm {}: listening on {}:{}", options_.swarm_id, options_.listen_host, port_);
 

@@ -90,6 +90,9 @@ class Swap {
   void gather();
   proto::ClusterBody exchange(const proto::LBest& lbest);
   void connect_master(double deadline_s);
+  proto::ClusterMessage receive_master(double seconds, std::size_t dimension);
+  void serve_for(double seconds);
+  int run_rounds();
   void finish(const std::string& reason);
   void run_for(double seconds);
 

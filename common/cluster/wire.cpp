@@ -113,10 +113,14 @@ void send(net::BlockingClient& link, const std::string& token, proto::ClusterBod
 
 proto::ClusterMessage receive(net::BlockingClient& link, const std::string& token,
                               std::chrono::steady_clock::duration timeout, std::size_t dimension) {
-  const std::string text = link.receive(timeout);
+  return checked(link.receive(timeout), link.address(), token, dimension);
+}
+
+proto::ClusterMessage checked(const std::string& text, const std::string& from, const std::string& token,
+                              std::size_t dimension) {
   auto m = proto::parse_cluster_message(text, dimension);
-  if (!m) throw std::runtime_error("bad message from " + link.address() + ": " + m.error().message());
-  if (m.value().token != token) throw std::runtime_error("message from " + link.address() + " with a wrong token");
+  if (!m) throw std::runtime_error("bad message from " + from + ": " + m.error().message());
+  if (m.value().token != token) throw std::runtime_error("message from " + from + " with a wrong token");
   return std::move(m).value();
 }
 

@@ -51,6 +51,11 @@ inline constexpr const char* kTokenVariable = "GAITSWARM_TOKEN";
 void send(net::BlockingClient& link, const std::string& token, proto::ClusterBody body,
           std::chrono::steady_clock::duration timeout);
 
+/// Checks `text` received from `from`: it must parse (with `dimension` coordinates when
+/// non-zero) and carry `token`. Throws std::runtime_error naming the reason.
+[[nodiscard]] proto::ClusterMessage checked(const std::string& text, const std::string& from, const std::string& token,
+                                            std::size_t dimension = 0);
+
 /// Waits up to `timeout` for the next message on `link` and checks it: it must parse (with
 /// `dimension` coordinates when non-zero) and carry `token`. Throws net::NetError on a network
 /// failure and std::runtime_error naming the reason for a bad message (a peer we refuse).
