@@ -20,6 +20,9 @@ gs_library(agent_runtime
           runtime/trainer.cpp runtime/trial.cpp runtime/walk_objective.cpp
   DEPS gs::walk gs::proto gs::net gs::robot_model Eigen3::Eigen nlohmann_json::nlohmann_json)
 
+# walking to a target point (goto): steering and the walk loop
+gs_library(agent_goto SOURCES runtime/goto_steer.cpp runtime/goto_walk.cpp DEPS gs::agent_runtime gs::walk)
+
 gs_executable(gaitswarm-agent
-  SOURCES main.cpp cli_common.cpp cli_plan.cpp cli_trial.cpp cli_client.cpp
-  DEPS gs::agent_runtime gs::walk gs::log gs::cluster_client Boost::program_options)
+  SOURCES main.cpp cli_common.cpp cli_plan.cpp cli_trial.cpp cli_client.cpp cli_goto.cpp
+  DEPS gs::agent_runtime gs::agent_goto gs::walk gs::log gs::cluster_client Boost::program_options)

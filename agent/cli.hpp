@@ -19,4 +19,7 @@ int run_trial_command(const std::vector<std::string>& args);
 /// `gaitswarm-agent client ...`: one particle of the distributed run (agent/cli_client.cpp).
 int run_client(const std::vector<std::string>& args);
 
+/// `gaitswarm-agent goto ...`: walks to a target point, prints time and path (agent/cli_goto.cpp).
+int run_goto(const std::vector<std::string>& args);
+
 }  // namespace gs::agent

@@ -23,6 +23,7 @@ constexpr Subcommand subcommands[] = {
     {"stand", "connect one NAO to a server and hold the standing pose", gs::agent::run_stand},
     {"trial", "run walk trials on a server and print their fitness (Eq. 19-23)", gs::agent::run_trial_command},
     {"client", "one particle of the distributed optimisation (Algorithm 3)", gs::agent::run_client},
+    {"goto", "walk to a target point with the omnidirectional walk; prints time and path", gs::agent::run_goto},
 };
 
 void usage(std::ostream& out) {

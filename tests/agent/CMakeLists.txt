@@ -9,6 +9,7 @@ gs_add_test(leg_kinematics_test SOURCES leg_kinematics_test.cpp DEPS gs::walk LA
 gs_add_test(walk_engine_test SOURCES walk_engine_test.cpp DEPS gs::walk LABELS unit)
 gs_add_test(fitness_test SOURCES fitness_test.cpp DEPS gs::agent_runtime LABELS unit)
 gs_add_test(robot_state_test SOURCES robot_state_test.cpp DEPS gs::agent_runtime nlohmann_json::nlohmann_json LABELS unit)
+gs_add_test(goto_steer_test SOURCES goto_steer_test.cpp DEPS gs::agent_goto LABELS unit)
 if(TARGET gs::sim_net)
   gs_add_test(trial_e2e_test SOURCES trial_e2e_test.cpp DEPS gs::agent_runtime gs::sim_net LABELS e2e)
 endif()

@@ -1,0 +1,160 @@
+// `gaitswarm-agent goto`: the walk-to-target behaviour of the omnidirectional walk (paper §4.3,
+// Table 3): one NAO placed at a start pose walks to a target point, steering by turning steps
+// (up to the gait's S_theta), lateral steps (up to D_lat) and forward steps (up to Ds). Prints
+// the time taken and the path.
+#include <cmath>
+#include <fstream>
+#include <iostream>
+#include <nlohmann/json.hpp>
+#include <numbers>
+
+#include "agent/cli.hpp"
+#include "agent/cli_common.hpp"
+#include "agent/runtime/goto_walk.hpp"
+#include "common/log.hpp"
+
+namespace gs::agent {
+namespace {
+
+namespace po = boost::program_options;
+constexpr double kDeg = std::numbers::pi / 180.0;
+
+nlohmann::json sample_json(const GotoSample& s) {
+  return {{"t", s.t},
+          {"x", s.xy.x()},
+          {"y", s.xy.y()},
+          {"heading_deg", s.heading / kDeg},
+          {"distance", s.distance},
+          {"forward", s.request.forward},
+          {"lateral", s.request.lateral},
+          {"turn_deg", s.request.turn / kDeg}};
+}
+
+nlohmann::json summary_json(const GotoResult& r, const GotoOptions& o) {
+  nlohmann::json j{{"summary", true},
+                   {"reached", r.reached},
+                   {"fell", r.fell},
+                   {"time", r.time},
+                   {"walked", r.walked},
+                   {"speed", r.speed()},
+                   {"start_distance", r.start_distance},
+                   {"start_bearing_deg", r.start_bearing / kDeg},
+                   {"path_length", r.path_length},
+                   {"steps", r.steps},
+                   {"walks", r.walks},
+                   {"start", {r.start.x(), r.start.y()}},
+                   {"end", {r.end.x(), r.end.y()}},
+                   {"target", {o.target.x(), o.target.y()}},
+                   {"x_f", r.x_f}};
+  if (!r.error.empty()) j["error"] = r.error;
+  return j;
+}
+
+}  // namespace
+
+int run_goto(const std::vector<std::string>& args) {
+  po::options_description opts(
+      "usage: gaitswarm-agent goto --target X Y [--gait FILE] [options]\n\n"
+      "Walks one NAO to a target point with the omnidirectional walk: places it at (--x, --y) facing\n"
+      "--heading, lets it settle, then steers every step (turns up to the gait's S_theta, lateral steps\n"
+      "up to D_lat when close, forward up to Ds) until the torso is within --arrive-radius of the target.\n"
+      "Prints the time taken and the path: a line per simulated second and a summary, or with --json one\n"
+      "JSON object per cycle and a last one with \"summary\": true (time, speed = start distance / time,\n"
+      "path length, steps, x_f of Eq. 21 at each double support). --out FILE writes the path as CSV.\n"
+      "The server must send ground truth (gaitswarm-sim --sense-mypos). Exit 3 when the target was not\n"
+      "reached (fell, or --max-time ran out).\n\noptions");
+  opts.add_options()("help,h", "show this help")
+      ("target", po::value<std::vector<double>>()->multitoken()->required(), "the target point X Y on the field, m")
+      ("gait", po::value<std::string>()->default_value("default"), "gait parameters: a preset or a JSON file (a best.json works)")
+      ("x", po::value<double>()->default_value(-7.5), "start position x, m")
+      ("y", po::value<double>()->default_value(0.0), "start position y, m")
+      ("heading", po::value<double>()->default_value(0.0), "start heading, degrees (0 faces +x)")
+      ("settle", po::value<double>()->default_value(2.0), "standing still at the start before walking, s")
+      ("max-time", po::value<double>()->default_value(120.0), "give up after this much walking, s")
+      ("arrive-radius", po::value<double>()->default_value(SteerOptions{}.arrive_radius), "arrived within this distance, m")
+      ("turn-gain", po::value<double>()->default_value(SteerOptions{}.turn_gain), "fraction of the heading error turned per step")
+      ("min-forward", po::value<double>()->default_value(SteerOptions{}.min_forward), "forward step while turning, fraction of Ds")
+      ("kp", po::value<double>()->default_value(JointControlOptions{}.kp), "joint controller gain, 1/s")
+      ("json", "print the path and the summary as JSON lines")
+      ("out", po::value<std::string>(), "write the path as CSV to this file")
+      ("no-trainer", "place the robot with beam instead of the monitor port's trainer commands")
+      ("log-level", po::value<std::string>()->default_value("info"), "trace, debug, info, warn, error, off");
+  add_session_options(opts);
+  po::variables_map vm;
+  try {
+    po::store(po::command_line_parser(args).options(opts).run(), vm);
+    if (vm.count("help")) {
+      std::cout << opts << "\n";
+      return 0;
+    }
+    po::notify(vm);
+    gs::log::set_level(vm["log-level"].as<std::string>());
+    if (vm["target"].as<std::vector<double>>().size() != 2) throw std::invalid_argument("--target takes two numbers, X Y");
+  } catch (const std::exception& e) {
+    std::cerr << "gaitswarm-agent goto: " << e.what() << "\n(see gaitswarm-agent goto --help)\n";
+    return 1;
+  }
+  auto log = gs::log::get("agent");
+  try {
+    const auto gait = load_gait(vm["gait"].as<std::string>());
+    GotoOptions o;
+    const auto target = vm["target"].as<std::vector<double>>();
+    o.target = {target[0], target[1]};
+    o.start_x = vm["x"].as<double>();
+    o.start_y = vm["y"].as<double>();
+    o.start_heading = vm["heading"].as<double>() * kDeg;
+    o.settle = vm["settle"].as<double>();
+    o.max_time = vm["max-time"].as<double>();
+    o.steer.arrive_radius = vm["arrive-radius"].as<double>();
+    o.steer.turn_gain = vm["turn-gain"].as<double>();
+    o.steer.min_forward = vm["min-forward"].as<double>();
+    o.control.kp = vm["kp"].as<double>();
+    o.validate();
+    std::ofstream csv;
+    if (vm.count("out")) {
+      csv.open(vm["out"].as<std::string>());
+      if (!csv) throw std::invalid_argument("--out: cannot write " + vm["out"].as<std::string>());
+      csv << "t,x,y,heading_deg,distance,forward,lateral,turn_deg\n";
+    }
+    const bool json = vm.count("json") > 0;
+
+    AgentSession session(session_options(vm));
+    std::optional<Trainer> trainer;
+    if (monitor_port(vm)) trainer.emplace(vm["host"].as<std::string>(), monitor_port(vm), std::chrono::seconds(3));
+    double next_line = 0.0;
+    const GotoResult r = walk_to(session, trainer ? &*trainer : nullptr, gait, o, [&](const GotoSample& s) {
+      if (csv.is_open())
+        csv << s.t << ',' << s.xy.x() << ',' << s.xy.y() << ',' << s.heading / kDeg << ',' << s.distance << ','
+            << s.request.forward << ',' << s.request.lateral << ',' << s.request.turn / kDeg << '\n';
+      if (json) {
+        std::cout << sample_json(s).dump() << '\n';
+      } else if (s.t >= next_line - 1e-9) {
+        std::printf("t %6.2f s  at (%7.3f, %7.3f)  heading %7.2f deg  %6.3f m to go  step fwd %.3f lat %+.3f turn %+.2f deg\n",
+                    s.t, s.xy.x(), s.xy.y(), s.heading / kDeg, s.distance, s.request.forward, s.request.lateral,
+                    s.request.turn / kDeg);
+        next_line += 1.0;
+      }
+    });
+    if (!r.error.empty()) {
+      log->error("goto: {}", r.error);
+      if (json) std::cout << summary_json(r, o).dump() << std::endl;
+      return 2;
+    }
+    if (json) {
+      std::cout << summary_json(r, o).dump() << std::endl;
+    } else if (r.reached) {
+      std::printf("reached (%.2f, %.2f) in %.2f s: %.2f m at %.3f m/s (start bearing %.1f deg), path %.2f m, %d steps\n",
+                  o.target.x(), o.target.y(), r.time, r.start_distance, r.speed(), r.start_bearing / kDeg,
+                  r.path_length, r.steps);
+    } else {
+      std::printf("did not reach (%.2f, %.2f): %s after %.2f s, %.2f m to go\n", o.target.x(), o.target.y(),
+                  r.fell ? "fell" : "out of time", r.time, r.path.empty() ? r.start_distance : r.path.back().distance);
+    }
+    return r.reached ? 0 : 3;
+  } catch (const std::exception& e) {
+    log->error("goto: {}", e.what());
+    return 2;
+  }
+}
+
+}  // namespace gs::agent

@@ -1,0 +1,225 @@
+#include "agent/runtime/goto_walk.hpp"
+
+#include <Eigen/Geometry>
+#include <cmath>
+#include <optional>
+#include <stdexcept>
+
+#include "agent/runtime/trial.hpp"
+
+namespace gs::agent {
+namespace {
+
+constexpr double kCycle = 0.02;  // s, the server's cycle
+
+std::array<std::size_t, 12> leg_indices(const model::RobotType& type) {
+  std::array<std::size_t, 12> idx{};
+  for (std::size_t k = 0; k < 12; ++k) {
+    const int i = type.joint_index(walk::leg_joint_names[k]);
+    if (i < 0) throw std::runtime_error("robot type has no joint " + std::string(walk::leg_joint_names[k]));
+    idx[k] = static_cast<std::size_t>(i);
+  }
+  return idx;
+}
+
+// x_f of Eq. 21 from the measured leg angles: the whole-body CoM ahead of the feet centre in the
+// levelled torso frame
+double measured_xf(const walk::LegGeometry& geometry, const std::array<std::size_t, 12>& idx, const RobotState& s,
+                   const Eigen::Matrix3d& level) {
+  walk::LegAngles left{}, right{};
+  for (std::size_t k = 0; k < 6; ++k) {
+    left[k] = s.joint_angle[idx[k]];
+    right[k] = s.joint_angle[idx[k + 6]];
+  }
+  const Eigen::Vector3d com = level * geometry.com(left, right);
+  const Eigen::Vector3d lf = level * walk::leg_fk(geometry, walk::Side::left, left).translation();
+  const Eigen::Vector3d rf = level * walk::leg_fk(geometry, walk::Side::right, right).translation();
+  return com.x() - 0.5 * (lf.x() + rf.x());
+}
+
+// the plan's body pose now: the torso's position and heading
+walk::Pose2 plan_pose(const walk::WalkTargets& tg) { return {tg.torso.x(), tg.torso.y(), tg.torso_yaw}; }
+
+// the plan's body pose once the steps the engine keeps on a change are walked: set_request keeps
+// those lifting off before the committed CoM's end plus change_delay steps; at a lift-off the CoM
+// is committed to the middle of that step's single support
+walk::Pose2 plan_pose_committed(const walk::WalkEngine& engine, const walk::WalkTargets& now, double t) {
+  const walk::GaitParams& g = engine.params();
+  const double horizon = t + 0.5 * g.step_period + engine.options().change_delay * (g.step_period + g.double_support);
+  const auto& steps = engine.footsteps().steps;
+  std::optional<std::size_t> last;
+  for (std::size_t k = 0; k < steps.size() && steps[k].lift <= horizon; ++k) last = k;
+  if (!last || steps[*last].land <= t) return plan_pose(now);
+  return body_after_step(engine.footsteps(), *last);
+}
+
+}  // namespace
+
+void GotoOptions::validate() const {
+  auto bad = [](const char* name, double v, const char* range) {
+    throw std::invalid_argument(std::string("goto option ") + name + " = " + std::to_string(v) + " must be " + range);
+  };
+  if (!target.allFinite() || std::abs(target.x()) > 15.0 || std::abs(target.y()) > 10.0)
+    throw std::invalid_argument("goto target (" + std::to_string(target.x()) + ", " + std::to_string(target.y()) +
+                                ") is off the 30 m x 20 m field");
+  if (!(std::abs(start_x) <= 15.0 && std::abs(start_y) <= 10.0))
+    throw std::invalid_argument("goto start (" + std::to_string(start_x) + ", " + std::to_string(start_y) +
+                                ") is off the 30 m x 20 m field");
+  if (!std::isfinite(start_heading)) bad("start_heading", start_heading, "finite");
+  if (!(settle >= 0.0 && settle <= 60.0)) bad("settle", settle, "in [0, 60] s");
+  if (!(max_time > 0.0 && max_time <= 3600.0)) bad("max_time", max_time, "in (0, 3600] s");
+  if (steps_ahead < 1 || steps_ahead > 50) bad("steps_ahead", steps_ahead, "in 1..50");
+  if (lead_cycles < 0 || lead_cycles > 5) bad("lead_cycles", lead_cycles, "in 0..5");
+  steer.validate();
+  control.validate();
+}
+
+GotoResult walk_to(AgentSession& session, Trainer* trainer, const walk::GaitParams& gait, const GotoOptions& options,
+                   const std::function<void(const GotoSample&)>& each_sample) {
+  options.validate();
+  GotoResult result;
+  const model::RobotType& type = session.robot_type();
+  const auto geometry = walk::LegGeometry::from_model(type);
+  const auto idx = leg_indices(type);
+  try {
+    gait.validate();
+    (void)walk::standing_pose(gait, geometry, options.walk);
+  } catch (const std::invalid_argument& e) {
+    result.error = std::string("gait rejected: ") + e.what();
+    return result;
+  }
+
+  // place and settle as a trial does, then wait for fresh ground truth of the pose
+  TrialOptions placement;
+  placement.start_x = options.start_x;
+  placement.start_y = options.start_y;
+  placement.start_heading = options.start_heading;
+  placement.settle = options.settle;
+  placement.control = options.control;
+  placement.walk = options.walk;
+  if (!stand_still(session, trainer, gait, placement, kCycle)) {
+    result.fell = true;
+    result.error = "the robot fell while standing at the start";
+    return result;
+  }
+  const double placed_at = session.state().time;
+  const walk::WalkTargets stand = walk::standing_pose(gait, geometry, options.walk);
+  JointController control(type, options.control);
+  std::vector<double> targets(type.joints.size(), 0.0);
+  auto set_legs = [&](const walk::WalkTargets& tg) {
+    for (std::size_t k = 0; k < 12; ++k) targets[idx[k]] = tg.joints[k];
+  };
+  set_legs(stand);
+  for (int c = 0; c < 6 && session.state().ground_truth_time < placed_at - 1e-9; ++c) {
+    session.step(control.commands(targets, session.state().joint_angle));
+    if (trainer) trainer->drain();
+  }
+  auto measured = [&]() -> std::optional<walk::Pose2> {
+    const auto xy = session.estimator().torso_xy();
+    const auto heading = session.state().heading;
+    if (!xy || !heading) return std::nullopt;
+    return walk::Pose2{xy->x(), xy->y(), *heading};
+  };
+  const auto start = measured();
+  if (!start) {
+    result.error = "the server sends no ground truth (mypos and myorien): start gaitswarm-sim with --sense-mypos";
+    return result;
+  }
+  result.start = {start->x, start->y};
+  const SteerCommand first = steer(*start, options.target, gait, options.steer);
+  result.start_distance = first.distance;
+  result.start_bearing = first.bearing_error;
+
+  // walk: one engine per walk from a stand; each step re-steers the steps not committed yet
+  const double t0 = session.state().time;
+  double t = 0.0, walk_t0 = 0.0;
+  std::optional<walk::WalkEngine> engine;
+  walk::StepRequest request;
+  int last_step = -2, steps_before = 0;
+  bool stopping = false;
+  Eigen::Vector2d path_mark = Eigen::Vector2d::Zero();
+  walk::SupportPhase last_phase = walk::SupportPhase::stand;
+  control.reset();
+  while (true) {
+    const RobotState& s = session.state();
+    t = s.time - t0;
+    const auto pose = measured();
+    if (!pose) throw std::runtime_error("goto: ground truth of the pose stopped");
+
+    // a new walk from the stand when there is none (or the last one closed short of the target)
+    if (!engine) {
+      if (result.reached || t >= options.max_time) break;
+      const SteerCommand c = steer(*pose, options.target, gait, options.steer);
+      request = c.request;
+      engine.emplace(gait, geometry, request, c.arrived ? 0 : options.steps_ahead, options.walk);
+      walk_t0 = t;
+      last_step = -2;
+      stopping = c.arrived;
+      ++result.walks;
+    }
+    const double tw = t - walk_t0;
+    const walk::WalkTargets now = engine->targets_at(tw);
+
+    // the sample, the arrival, a fall
+    GotoSample sample{t, {pose->x, pose->y}, pose->theta, (options.target - Eigen::Vector2d(pose->x, pose->y)).norm(),
+                      request};
+    // the path's length counts moves of 5 cm or more (not the torso's sway within a step)
+    if (result.path.empty()) {
+      path_mark = sample.xy;
+    } else if ((sample.xy - path_mark).norm() >= 0.05) {
+      result.path_length += (sample.xy - path_mark).norm();
+      path_mark = sample.xy;
+    }
+    result.path.push_back(sample);
+    if (each_sample) each_sample(sample);
+    if (!result.reached && sample.distance <= options.steer.arrive_radius) {
+      result.reached = true;
+      result.time = t;
+    }
+    if (session.estimator().fallen()) {
+      result.fell = true;
+      break;
+    }
+
+    // x_f at each double-support start
+    if (now.phase == walk::SupportPhase::double_support && last_phase != walk::SupportPhase::double_support)
+      result.x_f.push_back(measured_xf(geometry, idx, s, session.estimator().levelling()));
+    last_phase = now.phase;
+
+    // each new step: steer the steps not committed yet from the pose the committed ones lead to
+    if (now.step != last_step && now.step >= 0 && !stopping) {
+      last_step = now.step;
+      const walk::Pose2 ahead = predict_pose(*pose, plan_pose(now), plan_pose_committed(*engine, now, tw));
+      const SteerCommand c = steer(ahead, options.target, gait, options.steer);
+      if (c.arrived || result.reached || t >= options.max_time) {
+        (void)engine->set_request(walk::StepRequest{}, 0);  // false: the walk closes already
+        stopping = true;
+      } else if (engine->set_request(c.request, options.steps_ahead)) {
+        request = c.request;
+      }
+    }
+
+    // the walk's end: count its steps; stop when reached, else walk again
+    if (tw >= engine->end_time()) {
+      steps_before += static_cast<int>(engine->footsteps().steps.size());
+      engine.reset();
+      if (result.reached || t >= options.max_time) break;
+      continue;
+    }
+
+    // command the targets one latency ahead
+    set_legs(engine->targets_at(tw + options.lead_cycles * kCycle));
+    session.step(control.commands(targets, s.joint_angle));
+    if (trainer) trainer->drain();
+  }
+  result.walked = t;
+  if (engine)
+    for (const auto& st : engine->footsteps().steps)
+      if (st.lift <= t - walk_t0) ++steps_before;
+  result.steps = steps_before;
+  if (!result.reached) result.time = t;
+  result.end = result.path.empty() ? result.start : result.path.back().xy;
+  return result;
+}
+
+}  // namespace gs::agent

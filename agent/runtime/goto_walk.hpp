@@ -1,0 +1,87 @@
+// Walk to a target point (paper §4.3: the omnidirectional walk's behaviour, Table 3's turning
+// test): place the robot at a start pose, then walk with the walk engine and, at the start of
+// every step, change the steps not yet committed to the request the steering rule gives
+// (goto_steer.hpp: turn up to S_theta per step, lateral steps up to D_lat, forward up to Ds),
+// until the torso is within the arrival radius; the walk then closes and the robot stands.
+//
+// Pose: the torso's (x, y) and heading from ground truth (`mypos` and `myorien`: gaitswarm-sim
+// --sense-mypos, or rcssserver3d with SenseMyPos/SenseMyOrien on). World frame, SI units.
+// The time reported is the time from the first step's plan start (the walk's t = 0) to the
+// first cycle with the torso within the arrival radius. If the walk closes before the target is
+// reached (the closing step already planned), a new walk starts from the stand.
+//
+// x_f of Eq. 21 (the measured CoM ahead of the feet centre at each double-support start, in
+// the levelled torso frame) is recorded along the way, as the walk trial does (trial.hpp).
+#pragma once
+
+#include <Eigen/Core>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "agent/runtime/goto_steer.hpp"
+#include "agent/runtime/joint_control.hpp"
+#include "agent/runtime/session.hpp"
+#include "agent/runtime/trainer.hpp"
+#include "agent/walk/gait_params.hpp"
+#include "agent/walk/walk_engine.hpp"
+
+namespace gs::agent {
+
+/// How a walk to a target runs.
+struct GotoOptions {
+  Eigen::Vector2d target{7.5, 0.0};  ///< world (x, y), m
+  double start_x = -7.5;             ///< start pose, world, m
+  double start_y = 0.0;
+  double start_heading = 0.0;        ///< rad; 0 faces +x
+  double settle = 2.0;               ///< standing still at the start before walking, s
+  double max_time = 120.0;           ///< give up after this much walking, s
+  int steps_ahead = 4;               ///< steps of each request planned beyond the committed ones
+  int lead_cycles = 1;               ///< targets are taken this many cycles ahead (the server's latency)
+  SteerOptions steer;
+  JointControlOptions control;
+  walk::WalkOptions walk;
+
+  /// Throws std::invalid_argument naming the field when a value is out of range.
+  void validate() const;
+};
+
+/// One cycle of the walk.
+struct GotoSample {
+  double t = 0.0;                                 ///< s since the walk started
+  Eigen::Vector2d xy = Eigen::Vector2d::Zero();   ///< torso, world, m
+  double heading = 0.0;                           ///< torso heading, rad
+  double distance = 0.0;                          ///< to the target, m
+  walk::StepRequest request;                      ///< the latest request given to the walk
+};
+
+/// What the walk did.
+struct GotoResult {
+  bool reached = false;    ///< the torso came within the arrival radius
+  bool fell = false;
+  double time = 0.0;       ///< walk start to arrival, s (the walking time when not reached)
+  double walked = 0.0;     ///< walk start to the end (the stand after the closing step), s
+  double start_distance = 0.0;  ///< from the start to the target, m
+  double start_bearing = 0.0;   ///< the target's bearing from the start heading, rad
+  double path_length = 0.0;     ///< the torso's path (in moves of 5 cm or more), m
+  int steps = 0;                ///< steps started
+  int walks = 0;                ///< walks started (more than 1 when one closed short of the target)
+  Eigen::Vector2d start = Eigen::Vector2d::Zero();
+  Eigen::Vector2d end = Eigen::Vector2d::Zero();
+  std::vector<GotoSample> path;  ///< one sample per cycle
+  std::vector<double> x_f;       ///< Eq. 21 at each double-support start, m
+  std::string error;             ///< non-empty when the walk could not run (bad gait, no ground truth)
+
+  /// start_distance over time when reached, else 0, m/s.
+  [[nodiscard]] double speed() const { return reached && time > 0.0 ? start_distance / time : 0.0; }
+};
+
+/// Places the robot (trainer's reset or move when `trainer` is set, else beam), lets it settle
+/// and walks it to the target. `each_sample` (when set) sees every cycle's sample as it comes.
+/// A gait the walk engine rejects gives a result with `error` set; a lost or silent server
+/// throws net::NetError.
+[[nodiscard]] GotoResult walk_to(AgentSession& session, Trainer* trainer, const walk::GaitParams& gait,
+                                 const GotoOptions& options,
+                                 const std::function<void(const GotoSample&)>& each_sample = {});
+
+}  // namespace gs::agent

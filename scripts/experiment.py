@@ -1,0 +1,552 @@
+#!/usr/bin/python3
+"""The paper's three experiments (scripts/experiment.sh is the entry point; see its --help).
+
+usage: scripts/experiment.py N [--quick] [--out DIR] [--build DIR]
+
+Reads configs/exp/expN.json, runs the optimisations with scripts/run.sh (the project's own cluster:
+one gaitswarm-sim, the master, a swap per swarm, a particle client per particle), replays the
+best gaits on a gaitswarm-sim of its own (gaitswarm-agent trial, goto, plan), and writes into
+the output folder: runs/<arm>-s<seed>/ (history.jsonl, best.json, run_config.json, the master's
+log gzipped), table*.json/.csv/.md and fig*.png.
+"""
+import argparse
+import copy
+import csv
+import gzip
+import json
+import math
+import os
+import shutil
+import signal
+import subprocess
+import sys
+import time
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+PAPER_SPEEDS = {"pso": 0.56, "pclpso": 0.65, "constant": 0.65, "variable": 0.74}
+PAPER_TABLE2 = {"a0": 0.1954, "a1": 0.0831, "a2": -8.7899, "a3": 98.7102, "a4": -293.648,
+                "Ds": 0.141, "Hsw": 0.083, "Ts": 0.168, "Td": 0.016}
+
+
+def say(msg):
+    print(f"experiment: {msg}", flush=True)
+
+
+def read_json(path):
+    with open(path) as f:
+        return json.load(f)
+
+
+def write_json(path, obj):
+    with open(path, "w") as f:
+        json.dump(obj, f, indent=2)
+        f.write("\n")
+
+
+def read_history(run_dir):
+    rows = []
+    with open(os.path.join(run_dir, "history.jsonl")) as f:
+        for line in f:
+            line = line.strip()
+            if line:
+                rows.append(json.loads(line))
+    return rows
+
+
+def write_table(out, stem, rows, columns, title, note=""):
+    """rows as JSON, CSV and a Markdown table (columns: [(key, heading)])."""
+    write_json(os.path.join(out, stem + ".json"), rows)
+    with open(os.path.join(out, stem + ".csv"), "w", newline="") as f:
+        w = csv.writer(f)
+        w.writerow([k for k, _ in columns])
+        for r in rows:
+            w.writerow([r.get(k, "") for k, _ in columns])
+
+    def fmt(v):
+        if v is None or v == "":
+            return "-"
+        if isinstance(v, float):
+            return f"{v:.4g}" if abs(v) < 1000 else f"{v:.1f}"
+        return str(v)
+    lines = [f"### {title}", ""]
+    if note:
+        lines += [note, ""]
+    lines.append("| " + " | ".join(h for _, h in columns) + " |")
+    lines.append("|" + "---|" * len(columns))
+    for r in rows:
+        lines.append("| " + " | ".join(fmt(r.get(k)) for k, _ in columns) + " |")
+    with open(os.path.join(out, stem + ".md"), "w") as f:
+        f.write("\n".join(lines) + "\n")
+
+
+# ---- the cluster: one optimisation through scripts/run.sh ---------------------------------------
+
+def walk_config(exp_cfg, cfg_path):
+    path = os.path.normpath(os.path.join(os.path.dirname(cfg_path), exp_cfg["walk"]))
+    return path, read_json(path)
+
+
+def run_optimisation(name, config, out_dir, build):
+    """Runs one optimisation; returns its folder. A folder with a finished history is kept."""
+    os.makedirs(out_dir, exist_ok=True)
+    cfg_file = os.path.join(out_dir, "run_config.json")
+    if os.path.exists(os.path.join(out_dir, "best.json")) and os.path.exists(os.path.join(out_dir, "history.jsonl")):
+        hist = read_history(out_dir)
+        if hist and hist[-1].get("round", 0) >= 1 and os.path.exists(cfg_file) and read_json(cfg_file) == config:
+            say(f"{name}: already done in {out_dir} (delete it to run again)")
+            return out_dir
+    for f in ("history.jsonl", "best.json", "checkpoint.json"):
+        if os.path.exists(os.path.join(out_dir, f)):
+            os.remove(os.path.join(out_dir, f))
+    write_json(cfg_file, config)
+    say(f"{name}: {config['algorithm']} {config['swarms']} x {config['particles']} particles, "
+        f"{config['iterations']} iterations, seed {config['seed']} -> {out_dir}")
+    t0 = time.time()
+    env = dict(os.environ, BUILD_DIR=build)
+    proc = subprocess.Popen([os.path.join(ROOT, "scripts", "run.sh"), "--config", cfg_file, "--out", out_dir],
+                            cwd=ROOT, env=env, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+    log_lines = []
+    # progress: the master's round lines as they come
+    for line in proc.stdout:
+        log_lines.append(line.rstrip("\n"))
+        if " round " in line and "gbest" in line.lower():
+            print(f"  {name}: {line.rstrip().split('] ')[-1][:160]}", flush=True)
+    proc.wait()
+    if proc.returncode != 0:
+        print("\n".join(log_lines[-30:]), file=sys.stderr)
+        sys.exit(f"experiment: {name} failed (scripts/run.sh exit {proc.returncode}); logs in {out_dir}/logs")
+    # keep the history, best gait and config; the master's log gzipped; drop the rest
+    logs = os.path.join(out_dir, "logs")
+    if os.path.isdir(logs):
+        master_log = os.path.join(logs, "master.log")
+        if os.path.exists(master_log):
+            with open(master_log, "rb") as src, gzip.open(os.path.join(out_dir, "master.log.gz"), "wb") as dst:
+                shutil.copyfileobj(src, dst)
+        shutil.rmtree(logs)
+    for f in ("checkpoint.json", "convergence.png"):
+        if os.path.exists(os.path.join(out_dir, f)):
+            os.remove(os.path.join(out_dir, f))
+    hist = read_history(out_dir)
+    say(f"{name}: done in {time.time() - t0:.0f} s: {hist[-1]['evaluations']} evaluations, "
+        f"gBest F {hist[-1]['gbest_fitness']:.4f}")
+    return out_dir
+
+
+def arm_config(walk, overrides, seed, iterations):
+    c = copy.deepcopy(walk)
+    c.pop("comment", None)
+    c.update(copy.deepcopy(overrides))
+    c["seed"] = seed
+    c["iterations"] = iterations
+    return c
+
+
+# ---- a simulator of our own for replays ---------------------------------------------------------
+
+class Sim:
+    def __init__(self, build, workdir):
+        self.port_file = os.path.join(workdir, "replay-sim.port")
+        if os.path.exists(self.port_file):
+            os.remove(self.port_file)
+        self.log = open(os.path.join(workdir, "replay-sim.log"), "w")
+        self.proc = subprocess.Popen(
+            [os.path.join(build, "sim_server", "gaitswarm-sim"), "--sync", "--no-robot-collisions", "--sense-mypos",
+             "--agent-port", "0", "--monitor-port", "0", "--sync-timeout-ms", "10000", "--port-file", self.port_file,
+             "--log-level", "warn"], stdout=self.log, stderr=subprocess.STDOUT)
+        for _ in range(200):
+            if os.path.exists(self.port_file) and os.path.getsize(self.port_file) > 0:
+                break
+            time.sleep(0.05)
+        else:
+            self.close()
+            sys.exit("experiment: the replay gaitswarm-sim did not start")
+        parts = open(self.port_file).read().split()
+        self.port, self.monitor = parts[0], parts[1]
+        self.agent = os.path.join(build, "agent", "gaitswarm-agent")
+
+    def args(self):
+        return ["--port", self.port, "--monitor-port", self.monitor, "--log-level", "warn"]
+
+    def json_lines(self, sub, extra, ok=(0,)):
+        cmd = [self.agent, sub] + extra + self.args() + ["--json"]
+        p = subprocess.run(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+        if p.returncode not in ok:
+            sys.exit(f"experiment: {' '.join(cmd)} failed ({p.returncode}): {p.stderr.strip()[-400:]}")
+        return [json.loads(x) for x in p.stdout.splitlines() if x.startswith("{")]
+
+    def trial(self, gait):
+        return self.json_lines("trial", ["--gait", gait])[-1]
+
+    def goto(self, gait, target, start, heading_deg, max_time):
+        lines = self.json_lines("goto", ["--gait", gait, "--target", str(target[0]), str(target[1]),
+                                         "--x", str(start[0]), "--y", str(start[1]), "--heading", str(heading_deg),
+                                         "--max-time", str(max_time)], ok=(0, 3))
+        return lines[:-1], lines[-1]
+
+    def close(self):
+        if self.proc.poll() is None:
+            self.proc.send_signal(signal.SIGTERM)
+            try:
+                self.proc.wait(10)
+            except subprocess.TimeoutExpired:
+                self.proc.kill()
+                self.proc.wait()
+        self.log.close()
+
+
+def plan_csv(build, gait, out_csv, steps=8):
+    subprocess.run([os.path.join(build, "agent", "gaitswarm-agent"), "plan", "--gait", gait, "--steps", str(steps),
+                    "--out", out_csv], check=True, stdout=subprocess.DEVNULL)
+    cols = {}
+    with open(out_csv, newline="") as f:
+        for row in csv.DictReader(f):
+            for k, v in row.items():
+                cols.setdefault(k, []).append(float(v))
+    return cols
+
+
+# ---- figures ------------------------------------------------------------------------------------
+
+def save(fig, path):
+    fig.tight_layout()
+    fig.savefig(path, dpi=80)
+    plt.close(fig)
+    say(f"wrote {os.path.relpath(path, ROOT)}")
+
+
+def convergence_figure(path, arms, title):
+    """gBest F against evaluations per arm: the mean over seeds and the min-max band (Fig. 4)."""
+    fig, ax = plt.subplots(figsize=(6.4, 4.0))
+    for arm, runs in arms.items():
+        series = [[(h["positions"], h["gbest_fitness"]) for h in read_history(r)] for r in runs]
+        n = min(len(s) for s in series)
+        x = [series[0][i][0] for i in range(n)]
+        ys = [[s[i][1] for s in series] for i in range(n)]
+        mean = [sum(v) / len(v) for v in ys]
+        ax.plot(x, mean, marker="o", ms=3, label=f"{arm} (mean of {len(runs)} seeds)")
+        ax.fill_between(x, [min(v) for v in ys], [max(v) for v in ys], alpha=0.25)
+    ax.set_xlabel("positions evaluated (budget)")
+    ax.set_ylabel("gBest F (Eq. 23, maximised)")
+    ax.set_title(title)
+    ax.grid(alpha=0.3)
+    ax.legend()
+    save(fig, path)
+
+
+def swing_of(cols):
+    """The swing foot of each sample: the foot that is higher (z > 1 mm), as (t, x, z)."""
+    t, x, z = [], [], []
+    for i in range(len(cols["t"])):
+        lz, rz = cols["lfoot_z"][i], cols["rfoot_z"][i]
+        if max(lz, rz) > 0.001:
+            left = lz > rz
+            t.append(cols["t"][i])
+            x.append(cols["lfoot_x" if left else "rfoot_x"][i])
+            z.append(lz if left else rz)
+    return t, x, z
+
+
+# ---- experiment 1 -------------------------------------------------------------------------------
+
+def best_of(runs):
+    return max(runs, key=lambda r: read_json(os.path.join(r, "best.json")).get("gbest_fitness",
+                                                                               read_history(r)[-1]["gbest_fitness"]))
+
+
+def experiment1(cfg, cfg_path, out, quick, build):
+    walk_path, walk = walk_config(cfg, cfg_path)
+    iterations = cfg["iterations"]["quick" if quick else "full"]
+    arms = {}
+    for arm, over in cfg["arms"].items():
+        for seed in cfg["seeds"]:
+            c = arm_config(walk, over, seed, iterations)
+            arms.setdefault(arm, []).append(
+                run_optimisation(f"exp1 {arm} seed {seed}", c, os.path.join(out, "runs", f"{arm}-s{seed}"), build))
+
+    # replays: each run's best gait walks a trial; the best of each arm also walks 10 s straight
+    # toward a far target (x_f per double support, Fig. 5) and is planned (Figs. 6-7)
+    sim = Sim(build, out)
+    rows, xf, plans = [], {}, {}
+    try:
+        for arm, runs in arms.items():
+            for r in runs:
+                h = read_history(r)[-1]
+                t = sim.trial(os.path.join(r, "best.json"))
+                rows.append({"arm": arm, "seed": read_json(os.path.join(r, "run_config.json"))["seed"],
+                             "algorithm": read_json(os.path.join(r, "run_config.json"))["algorithm"],
+                             "swarms": h.get("swarms", len(h.get("lbest_fitness", [])) or None),
+                             "positions": h["positions"], "evaluations": h["evaluations"],
+                             "gbest_F": h["gbest_fitness"], "replay_F": t["F"], "replay_speed": t["speed"],
+                             "replay_fell": t["fell"], "paper_speed": PAPER_SPEEDS[arm],
+                             "run": os.path.relpath(r, out)})
+                say(f"exp1 replay {arm} {os.path.basename(r)}: F {t['F']:.3f}, speed {t['speed']:.3f} m/s")
+            best = best_of(runs)
+            _, s = sim.goto(os.path.join(best, "best.json"), (7.5, 0.0), (-7.5, 0.0), 0.0, 10.0)
+            xf[arm] = s["x_f"]
+            plans[arm] = plan_csv(build, os.path.join(best, "best.json"), os.path.join(out, f"plan-{arm}.csv"))
+    finally:
+        sim.close()
+
+    # table: per run, then per arm (mean and spread over seeds)
+    cols = [("arm", "arm"), ("seed", "seed"), ("algorithm", "algorithm"), ("positions", "positions (budget)"),
+            ("evaluations", "evaluations"), ("gbest_F", "gBest F"), ("replay_F", "replay F"),
+            ("replay_speed", "replay speed m/s"), ("paper_speed", "paper speed m/s"), ("run", "run folder")]
+    write_table(out, "table-runs", rows, cols, "Experiment 1: every run")
+    summary = []
+    for arm in arms:
+        rs = [r for r in rows if r["arm"] == arm]
+        sp = [r["replay_speed"] for r in rs]
+        fs = [r["gbest_F"] for r in rs]
+        summary.append({"arm": arm, "seeds": len(rs), "positions": rs[0]["positions"],
+                        "evaluations_mean": sum(r["evaluations"] for r in rs) / len(rs),
+                        "gbest_F_mean": sum(fs) / len(fs), "gbest_F_min": min(fs), "gbest_F_max": max(fs),
+                        "speed_mean": sum(sp) / len(sp), "speed_best": max(sp), "paper_speed": PAPER_SPEEDS[arm]})
+    if "pso" in arms and "pclpso" in arms:
+        a = next(s for s in summary if s["arm"] == "pso")
+        b = next(s for s in summary if s["arm"] == "pclpso")
+        gain = (b["speed_best"] / a["speed_best"] - 1) * 100 if a["speed_best"] > 0 else None
+        for s in summary:
+            s["best_speed_gain_pclpso_over_pso_pct"] = gain
+            s["paper_gain_pct"] = 16.0
+    write_table(out, "table-speeds", summary,
+                [("arm", "arm"), ("seeds", "seeds"), ("positions", "positions per run"),
+                 ("evaluations_mean", "evaluations (mean)"), ("gbest_F_mean", "gBest F mean"),
+                 ("gbest_F_min", "min"), ("gbest_F_max", "max"), ("speed_mean", "speed mean m/s"),
+                 ("speed_best", "best speed m/s"), ("paper_speed", "paper m/s"),
+                 ("best_speed_gain_pclpso_over_pso_pct", "gain % (ours)"), ("paper_gain_pct", "gain % (paper)")],
+                "Experiment 1: PSO against multi-swarm PCLPSO, equal budgets")
+
+    convergence_figure(os.path.join(out, "fig4-convergence.png"), arms,
+                       "Fig. 4: gBest F, PSO vs PCLPSO (band: min-max over seeds)")
+    fig, ax = plt.subplots(figsize=(6.4, 3.6))
+    for arm, v in xf.items():
+        ax.plot(range(1, len(v) + 1), v, marker=".", label=f"{arm} best gait")
+    ax.axhline(0.03, color="grey", ls=":", lw=1)
+    ax.axhline(-0.03, color="grey", ls=":", lw=1, label="th of Eq. 22")
+    ax.set_xlabel("double support")
+    ax.set_ylabel("x_f (Eq. 21), m")
+    ax.set_title("Fig. 5: x_f over a 10 s walk")
+    ax.grid(alpha=0.3)
+    ax.legend()
+    save(fig, os.path.join(out, "fig5-xf.png"))
+    for fig_no, axis, label in ((6, "z", "height"), (7, "x", "forward position")):
+        fig, ax = plt.subplots(figsize=(6.4, 3.6))
+        for arm, cols_ in plans.items():
+            t, x, z = swing_of(cols_)
+            ax.plot(t, z if axis == "z" else x, ".", ms=2, label=f"{arm} best gait")
+        ax.set_xlabel("t, s")
+        ax.set_ylabel(f"swing foot {axis}, m")
+        ax.set_title(f"Fig. {fig_no}: swing foot {label} (planned, 8 steps)")
+        ax.grid(alpha=0.3)
+        ax.legend()
+        save(fig, os.path.join(out, f"fig{fig_no}-swing-{axis}.png"))
+    write_json(os.path.join(out, "meta.json"), {"experiment": 1, "quick": quick, "walk_config": os.path.relpath(walk_path, ROOT),
+                                                "iterations": iterations, "seeds": cfg["seeds"]})
+
+
+# ---- experiment 2 -------------------------------------------------------------------------------
+
+def layered_base(spec, results):
+    """The best gait of an earlier experiment's arm ("exp1:pclpso"), or None when not there."""
+    if not spec:
+        return None
+    exp, arm = spec.split(":")
+    runs_dir = os.path.join(results, exp, "runs")
+    if not os.path.isdir(runs_dir):
+        return None
+    runs = [os.path.join(runs_dir, d) for d in sorted(os.listdir(runs_dir))
+            if d.startswith(arm) and os.path.exists(os.path.join(runs_dir, d, "best.json"))]
+    return best_of(runs) if runs else None
+
+
+def experiment2(cfg, cfg_path, out, quick, build, results):
+    walk_path, walk = walk_config(cfg, cfg_path)
+    iterations = cfg["iterations"]["quick" if quick else "full"]
+    seeds = cfg["seeds_quick"] if quick else cfg["seeds"]
+    base_run = layered_base(cfg.get("base_gait_from"), results)
+    base = walk["objective_config"].get("gait", "default")
+    if base_run:
+        base = read_json(os.path.join(base_run, "best.json"))["gait"]
+        say(f"exp2: base gait = the best of {os.path.relpath(base_run, ROOT)}")
+    else:
+        say(f"exp2: base gait = {base} (no {cfg.get('base_gait_from')} results found)")
+    arms = {}
+    for arm, spec in cfg["arms"].items():
+        over = dict(cfg["optimizer"])
+        over["parameters"] = copy.deepcopy(walk["parameters"]) + copy.deepcopy(spec["add"])
+        oc = copy.deepcopy(walk["objective_config"])
+        g = copy.deepcopy(base) if isinstance(base, dict) else base
+        if arm == "constant" and isinstance(g, dict):
+            g.update({"a1": 0.0, "a2": 0.0, "a3": 0.0, "a4": 0.0})
+        oc["gait"] = g
+        over["objective_config"] = oc
+        for seed in seeds:
+            c = arm_config(walk, over, seed, iterations)
+            arms.setdefault(arm, []).append(
+                run_optimisation(f"exp2 {arm} seed {seed}", c, os.path.join(out, "runs", f"{arm}-s{seed}"), build))
+
+    sim = Sim(build, out)
+    rows, plans = [], {}
+    try:
+        for arm, runs in arms.items():
+            for r in runs:
+                h = read_history(r)[-1]
+                t = sim.trial(os.path.join(r, "best.json"))
+                rows.append({"arm": arm, "seed": read_json(os.path.join(r, "run_config.json"))["seed"],
+                             "positions": h["positions"], "evaluations": h["evaluations"],
+                             "gbest_F": h["gbest_fitness"], "replay_F": t["F"], "replay_speed": t["speed"],
+                             "paper_speed": PAPER_SPEEDS[arm], "run": os.path.relpath(r, out)})
+                say(f"exp2 replay {arm} {os.path.basename(r)}: F {t['F']:.3f}, speed {t['speed']:.3f} m/s")
+            plans[arm] = plan_csv(build, os.path.join(best_of(runs), "best.json"), os.path.join(out, f"plan-{arm}.csv"))
+    finally:
+        sim.close()
+    write_table(out, "table-speeds", rows,
+                [("arm", "arm"), ("seed", "seed"), ("positions", "positions (budget)"), ("evaluations", "evaluations"),
+                 ("gbest_F", "gBest F"), ("replay_F", "replay F"), ("replay_speed", "replay speed m/s"),
+                 ("paper_speed", "paper m/s"), ("run", "run folder")],
+                "Experiment 2: constant against variable CoM height and ZMP ramp",
+                "Paper: 0.65 m/s (constant, from experiment 1) and 0.74 m/s (variable).")
+    best_var = read_json(os.path.join(best_of(arms["variable"]), "best.json"))["gait"]
+    t2 = [{"parameter": k, "ours": best_var.get(k), "paper": v} for k, v in PAPER_TABLE2.items()]
+    t2 += [{"parameter": k, "ours": best_var.get(k), "paper": None} for k in ("Dw", "x_f", "p_xmin", "p_xmax", "Zmp_off")]
+    write_table(out, "table2", t2, [("parameter", "parameter"), ("ours", "ours (best variable gait)"), ("paper", "paper Table 2")],
+                "Table 2: the optimized forward-walk parameters (SI units: m, s)")
+    convergence_figure(os.path.join(out, "fig-convergence.png"), arms, "gBest F, constant vs variable CoM height")
+    fig, ax = plt.subplots(figsize=(6.4, 3.6))
+    for arm, c in plans.items():
+        ax.plot(c["t"], c["com_z"], label=f"{arm} best gait")
+    ax.set_xlabel("t, s")
+    ax.set_ylabel("pendulum CoM height, m")
+    ax.set_title("Fig. 8: vertical CoM (planned)")
+    ax.grid(alpha=0.3)
+    ax.legend()
+    save(fig, os.path.join(out, "fig8-com-z.png"))
+    fig, ax = plt.subplots(figsize=(6.4, 3.6))
+    c = plans["variable"]
+    ax.plot(c["t"], c["com_x"], label="CoM x")
+    ax.plot(c["t"], c["zmp_ref_x"], label="ZMP reference x")
+    ax.plot(c["t"], c["zmp_x"], ":", label="ZMP of the CoM (Eq. 3)")
+    ax.set_xlabel("t, s")
+    ax.set_ylabel("x, m")
+    ax.set_title("Fig. 9: CoM and ZMP in x, best variable gait (planned)")
+    ax.grid(alpha=0.3)
+    ax.legend()
+    save(fig, os.path.join(out, "fig9-com-zmp-x.png"))
+    write_json(os.path.join(out, "meta.json"), {"experiment": 2, "quick": quick, "walk_config": os.path.relpath(walk_path, ROOT),
+                                                "iterations": iterations, "seeds": seeds,
+                                                "base_gait_from": os.path.relpath(base_run, ROOT) if base_run else base})
+
+
+# ---- experiment 3 -------------------------------------------------------------------------------
+
+def experiment3(cfg, cfg_path, out, quick, build, results):
+    walk_path, walk = walk_config(cfg, cfg_path)
+    iterations = cfg["iterations"]["quick" if quick else "full"]
+    base_run = layered_base(cfg.get("base_gait_from"), results) or layered_base("exp1:pclpso", results)
+    gait = walk["objective_config"].get("gait", "default")
+    if base_run:
+        gait = read_json(os.path.join(base_run, "best.json"))["gait"]
+        say(f"exp3: layer 1 starts from the best of {os.path.relpath(base_run, ROOT)}")
+    layer_runs = []
+    for layer in cfg["layers"]:
+        over = dict(cfg["optimizer"])
+        over["parameters"] = copy.deepcopy(cfg["parameters"])
+        oc = copy.deepcopy(walk["objective_config"])
+        oc["gait"] = gait
+        oc.setdefault("trial", {}).update(layer["trial"])
+        over["objective_config"] = oc
+        c = arm_config(walk, over, cfg["seed"], iterations)
+        r = run_optimisation(f"exp3 layer {layer['name']}", c, os.path.join(out, "runs", f"layer-{layer['name']}"), build)
+        layer_runs.append((layer["name"], r))
+        gait = read_json(os.path.join(r, "best.json"))["gait"]
+    final = os.path.join(layer_runs[-1][1], "best.json")
+
+    # the turning test: a target 15 m away, the robot turned away from it by each initial angle
+    tt = cfg["turning_test"]
+    sim = Sim(build, out)
+    rows, paths = [], {}
+    try:
+        start = tt["start"]
+        target = (start[0] + tt["distance"], start[1])
+        for angle in tt["angles_deg"]:
+            path, s = sim.goto(final, target, start, angle, tt["max_time"])
+            paper = next(p for p in cfg["paper_table3"] if p["angle_deg"] == angle)
+            rows.append({"distance_m": tt["distance"], "angle_deg": angle, "reached": s["reached"], "fell": s["fell"],
+                         "time_s": s["time"] if s["reached"] else None, "speed": s["speed"] if s["reached"] else None,
+                         "path_m": s["path_length"], "steps": s["steps"], "paper_time_s": paper["time_s"],
+                         "paper_speed": paper["speed"]})
+            paths[angle] = path
+            say(f"exp3 turning test {angle} deg: " + (f"{s['time']:.2f} s, {s['speed']:.3f} m/s" if s["reached"] else
+                                                       f"not reached ({'fell' if s['fell'] else 'out of time'})"))
+        layer_rows = []
+        for name, r in layer_runs:
+            h = read_history(r)[-1]
+            layer_rows.append({"layer": name, "positions": h["positions"], "evaluations": h["evaluations"],
+                               "gbest_F": h["gbest_fitness"], "run": os.path.relpath(r, out)})
+    finally:
+        sim.close()
+    write_table(out, "table3", rows,
+                [("distance_m", "walking distance m"), ("angle_deg", "initial angle deg"), ("time_s", "time s (ours)"),
+                 ("speed", "speed m/s (ours)"), ("paper_time_s", "time s (paper)"), ("paper_speed", "speed m/s (paper)"),
+                 ("path_m", "path m"), ("steps", "steps"), ("reached", "reached"), ("fell", "fell")],
+                "Table 3: turning test (gaitswarm-agent goto with the layered gait)",
+                "speed = 15 m / time, as the paper's (15 / 21.27 = 0.705).")
+    write_table(out, "table-layers", layer_rows, [("layer", "layer"), ("positions", "positions"),
+                                                  ("evaluations", "evaluations"), ("gbest_F", "gBest F"), ("run", "run")],
+                "Experiment 3: the layers")
+    fig, ax = plt.subplots(figsize=(7.2, 3.6))
+    for angle, p in paths.items():
+        ax.plot([q["x"] for q in p], [q["y"] for q in p], label=f"{angle} deg")
+    ax.plot([target[0]], [target[1]], "k*", ms=12, label="target")
+    ax.set_aspect("equal")
+    ax.set_xlabel("x, m")
+    ax.set_ylabel("y, m")
+    ax.set_title("Turning test: paths to a target 15 m away")
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=8)
+    save(fig, os.path.join(out, "fig-turning-paths.png"))
+    write_json(os.path.join(out, "meta.json"), {"experiment": 3, "quick": quick, "walk_config": os.path.relpath(walk_path, ROOT),
+                                                "iterations": iterations,
+                                                "base_gait_from": os.path.relpath(base_run, ROOT) if base_run else "walk config"})
+
+
+def main():
+    ap = argparse.ArgumentParser(description="the paper's experiments (see scripts/experiment.sh --help)")
+    ap.add_argument("n", type=int, choices=(1, 2, 3))
+    ap.add_argument("--quick", action="store_true")
+    ap.add_argument("--out")
+    ap.add_argument("--build", default=os.path.join(ROOT, "build"))
+    ap.add_argument("--results", default=os.path.join(ROOT, "results"),
+                    help="where earlier experiments' results are read from (layered learning)")
+    ap.add_argument("--seeds", help="comma-separated seeds instead of the config's")
+    ap.add_argument("--iterations", type=int, help="iterations instead of the mode's")
+    a = ap.parse_args()
+    cfg_path = os.path.join(ROOT, "configs", "exp", f"exp{a.n}.json")
+    cfg = read_json(cfg_path)
+    if a.seeds:
+        seeds = [int(x) for x in a.seeds.split(",")]
+        cfg["seeds"] = cfg["seeds_quick"] = seeds
+        cfg["seed"] = seeds[0]
+    if a.iterations:
+        cfg["iterations"] = {"quick": a.iterations, "full": a.iterations}
+    out = os.path.abspath(a.out or os.path.join(ROOT, "results", f"exp{a.n}"))
+    os.makedirs(out, exist_ok=True)
+    build = os.path.abspath(a.build)
+    t0 = time.time()
+    say(f"experiment {a.n} ({'quick' if a.quick else 'full'}) into {out}")
+    if a.n == 1:
+        experiment1(cfg, cfg_path, out, a.quick, build)
+    elif a.n == 2:
+        experiment2(cfg, cfg_path, out, a.quick, build, os.path.abspath(a.results))
+    else:
+        experiment3(cfg, cfg_path, out, a.quick, build, os.path.abspath(a.results))
+    say(f"experiment {a.n} done in {time.time() - t0:.0f} s; tables and figures in {out}")
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,69 @@
+#!/usr/bin/env bash
+# The paper's three experiments, with fixed seeds and budgets that fit a 2-core machine:
+#
+#   scripts/experiment.sh 1|2|3 [--quick] [--out DIR]
+#
+#   1  single-swarm PSO (1 x 8 particles) against multi-swarm PCLPSO (2 x 4) on the forward walk,
+#      constant CoM height, equal budgets, seeds 1 2 3: convergence with its spread (Fig. 4), x_f
+#      over a walk (Fig. 5), swing foot (Figs. 6-7), best speeds (paper 0.56 vs 0.65 m/s).
+#   2  constant against variable CoM height and ZMP ramp (Eq. 1 a1-a4, Eq. 2), PCLPSO 2 x 4, from
+#      experiment 1's best gait: Figs. 8-9, speeds (paper 0.74 m/s), Table 2 beside the paper's.
+#   3  layered learning of the omnidirectional walk (a sidestepping and a curving layer, from
+#      experiment 2's best gait), then Table 3's turning test with gaitswarm-agent goto: a target
+#      15 m away, initial angles 30 45 60 90 deg, time and speed beside the paper's.
+#
+#   --quick     small budgets; each experiment takes a few minutes (the e2e test runs 1 --quick)
+#               exp1: 3 seeds x 2 arms x 4 iterations x 8 particles (32 trials a run), ~6 min
+#               exp2: 1 seed x 2 arms x 4 iterations x 8 (32 trials a run), ~3 min
+#               exp3: 2 layers x 3 iterations x 8 (24 trials a layer) + 4 goto walks, ~4 min
+#   (full)      exp1: 3 seeds x 2 arms x 40 iterations x 8 (320 trials a run), ~40 min
+#               exp2: 3 seeds x 2 arms x 40 iterations x 8, ~40 min
+#               exp3: 2 layers x 30 iterations x 8 + 4 goto walks, ~15 min
+#               (times measured on this 2-core machine while shared; a trial is 12.6 s of
+#               simulated time, 8 robots run side by side on one gaitswarm-sim)
+#   --out DIR   output folder (default results/expN)
+#   --results D where earlier experiments' results are read from (default results/)
+#   --seeds LIST, --iterations N   override the seeds (e.g. "1,2") and iterations of the mode
+#               (the e2e test runs 1 --quick --seeds 1 --iterations 2: about 2 minutes)
+#
+# Budgets, seeds, arms and the walk (the base run config, configs/walk_forward.json) are in
+# configs/exp/expN.json. Output: runs/<arm>-s<seed>/ (history.jsonl, best.json, run_config.json,
+# master.log.gz), table-*.json/.csv/.md, fig*.png, meta.json. A run folder whose config is
+# unchanged and finished is kept (delete it to run again). Ctrl-C stops every process started.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+usage() { awk 'NR > 1 && /^#/ { sub(/^# ?/, ""); print; next } NR > 1 { exit }' "$0"; }
+
+[[ $# -ge 1 ]] || { usage; exit 2; }
+case "$1" in
+  -h|--help) usage; exit 0 ;;
+  1|2|3) ;;
+  *) echo "experiment.sh: the first argument is the experiment, 1, 2 or 3 (see --help)" >&2; exit 2 ;;
+esac
+n=$1; shift
+args=()
+while [[ $# -gt 0 ]]; do
+  case "$1" in
+    --quick) args+=(--quick); shift ;;
+    --out) args+=(--out "$2"); shift 2 ;;
+    --results) args+=(--results "$2"); shift 2 ;;
+    --seeds) args+=(--seeds "$2"); shift 2 ;;
+    --iterations) args+=(--iterations "$2"); shift 2 ;;
+    -h|--help) usage; exit 0 ;;
+    *) echo "experiment.sh: unknown option '$1' (see --help)" >&2; exit 2 ;;
+  esac
+done
+
+# packages (matplotlib among them) and the programs the replays use; run.sh builds the rest
+scripts/setup-deps.sh
+build=${BUILD_DIR:-build}
+echo "experiment.sh: building gaitswarm-sim and gaitswarm-agent in $build/ (output in $build/experiment-build.log)"
+mkdir -p "$build"
+cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=Release >"$build/experiment-build.log" 2>&1
+if ! cmake --build "$build" -j "$(nproc)" --target gaitswarm-sim gaitswarm-agent gaitswarm-master gaitswarm-swap \
+    >>"$build/experiment-build.log" 2>&1; then
+  echo "experiment.sh: the build failed; the end of $build/experiment-build.log:" >&2
+  tail -n 30 "$build/experiment-build.log" >&2
+  exit 1
+fi
+exec /usr/bin/python3 scripts/experiment.py "$n" "${args[@]}" --build "$build"
