@@ -17,6 +17,7 @@ import json
 import math
 import os
 import shutil
+import re
 import signal
 import subprocess
 import sys
@@ -27,6 +28,7 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
+TRIAL_LINE = re.compile(r"trial (\d+) as robot .*?: F ([-+0-9.eE]+|nan|-?inf), speed ([-+0-9.eE]+) m/s")
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 PAPER_SPEEDS = {"pso": 0.56, "pclpso": 0.65, "constant": 0.65, "variable": 0.74}
 PAPER_TABLE2 = {"a0": 0.1954, "a1": 0.0831, "a2": -8.7899, "a3": 98.7102, "a4": -293.648,
@@ -120,9 +122,25 @@ def run_optimisation(name, config, out_dir, build):
     if proc.returncode != 0:
         print("\n".join(log_lines[-30:]), file=sys.stderr)
         sys.exit(f"experiment: {name} failed (scripts/run.sh exit {proc.returncode}); logs in {out_dir}/logs")
-    # keep the history, best gait and config; the master's log gzipped; drop the rest
+    # keep the history, best gait and config, every trial's F from the clients' logs (trials.jsonl,
+    # in time order), the master's log gzipped; drop the rest
     logs = os.path.join(out_dir, "logs")
     if os.path.isdir(logs):
+        trials = []
+        for f in sorted(os.listdir(logs)):
+            m = re.match(r"client-(\d+)-(\d+)\.log$", f)
+            if not m:
+                continue
+            for line in open(os.path.join(logs, f), errors="replace"):
+                t = TRIAL_LINE.search(line)
+                if t:
+                    trials.append({"time": line[:23], "swarm": int(m.group(1)), "client": int(m.group(2)),
+                                   "trial": int(t.group(1)), "F": float(t.group(2)), "speed": float(t.group(3)),
+                                   "fell": line.rstrip().endswith("fell")})
+        trials.sort(key=lambda x: (x["time"], x["swarm"], x["client"]))
+        with open(os.path.join(out_dir, "trials.jsonl"), "w") as tf:
+            for x in trials:
+                tf.write(json.dumps(x) + "\n")
         master_log = os.path.join(logs, "master.log")
         if os.path.exists(master_log):
             with open(master_log, "rb") as src, gzip.open(os.path.join(out_dir, "master.log.gz"), "wb") as dst:
@@ -182,10 +200,10 @@ class Sim:
     def trial(self, gait):
         return self.json_lines("trial", ["--gait", gait])[-1]
 
-    def goto(self, gait, target, start, heading_deg, max_time):
+    def goto(self, gait, target, start, heading_deg, max_time, turn_gain=0.5):
         lines = self.json_lines("goto", ["--gait", gait, "--target", str(target[0]), str(target[1]),
                                          "--x", str(start[0]), "--y", str(start[1]), "--heading", str(heading_deg),
-                                         "--max-time", str(max_time)], ok=(0, 3))
+                                         "--max-time", str(max_time), "--turn-gain", str(turn_gain)], ok=(0, 3))
         return lines[:-1], lines[-1]
 
     def close(self):
@@ -197,11 +215,14 @@ class Sim:
                 self.proc.kill()
                 self.proc.wait()
         self.log.close()
+        for f in (self.port_file, self.log.name):
+            if os.path.exists(f) and (f == self.port_file or os.path.getsize(f) == 0):
+                os.remove(f)
 
 
 def plan_csv(build, gait, out_csv, steps=8):
     subprocess.run([os.path.join(build, "agent", "gaitswarm-agent"), "plan", "--gait", gait, "--steps", str(steps),
-                    "--out", out_csv], check=True, stdout=subprocess.DEVNULL)
+                    "--out", out_csv], check=True, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
     cols = {}
     with open(out_csv, newline="") as f:
         for row in csv.DictReader(f):
@@ -219,19 +240,32 @@ def save(fig, path):
     say(f"wrote {os.path.relpath(path, ROOT)}")
 
 
+def best_so_far(run):
+    """(evaluations, best F so far) after every trial of a run, from its trials.jsonl."""
+    xs, ys, best = [], [], -math.inf
+    with open(os.path.join(run, "trials.jsonl")) as f:
+        for i, line in enumerate(f, 1):
+            best = max(best, json.loads(line)["F"])
+            xs.append(i)
+            ys.append(best)
+    return xs, ys
+
+
 def convergence_figure(path, arms, title):
-    """gBest F against evaluations per arm: the mean over seeds and the min-max band (Fig. 4)."""
+    """Best F so far against trials run, per arm: the mean over seeds and the min-max band (Fig. 4)."""
     fig, ax = plt.subplots(figsize=(6.4, 4.0))
     for arm, runs in arms.items():
-        series = [[(h["positions"], h["gbest_fitness"]) for h in read_history(r)] for r in runs]
-        n = min(len(s) for s in series)
-        x = [series[0][i][0] for i in range(n)]
-        ys = [[s[i][1] for s in series] for i in range(n)]
+        series = [best_so_far(r) for r in runs]
+        n = min(len(s[0]) for s in series)
+        if n == 0:
+            continue
+        x = series[0][0][:n]
+        ys = [[s[1][i] for s in series] for i in range(n)]
         mean = [sum(v) / len(v) for v in ys]
-        ax.plot(x, mean, marker="o", ms=3, label=f"{arm} (mean of {len(runs)} seeds)")
+        ax.plot(x, mean, label=f"{arm} (mean of {len(runs)} seeds)")
         ax.fill_between(x, [min(v) for v in ys], [max(v) for v in ys], alpha=0.25)
-    ax.set_xlabel("positions evaluated (budget)")
-    ax.set_ylabel("gBest F (Eq. 23, maximised)")
+    ax.set_xlabel("walk trials (evaluations)")
+    ax.set_ylabel("best F so far (Eq. 23, maximised)")
     ax.set_title(title)
     ax.grid(alpha=0.3)
     ax.legend()
@@ -295,7 +329,8 @@ def experiment1(cfg, cfg_path, out, quick, build):
     # table: per run, then per arm (mean and spread over seeds)
     cols = [("arm", "arm"), ("seed", "seed"), ("algorithm", "algorithm"), ("positions", "positions (budget)"),
             ("evaluations", "evaluations"), ("gbest_F", "gBest F"), ("replay_F", "replay F"),
-            ("replay_speed", "replay speed m/s"), ("paper_speed", "paper speed m/s"), ("run", "run folder")]
+            ("replay_speed", "replay speed m/s"), ("replay_fell", "replay fell"), ("paper_speed", "paper speed m/s"),
+            ("run", "run folder")]
     write_table(out, "table-runs", rows, cols, "Experiment 1: every run")
     summary = []
     for arm in arms:
@@ -352,16 +387,21 @@ def experiment1(cfg, cfg_path, out, quick, build):
 # ---- experiment 2 -------------------------------------------------------------------------------
 
 def layered_base(spec, results):
-    """The best gait of an earlier experiment's arm ("exp1:pclpso"), or None when not there."""
+    """The best gait of an earlier experiment ("exp1:pclpso": one arm, "exp2": any arm; a list:
+    the first that has one) that walked without falling (F > 0), or None."""
     if not spec:
         return None
-    exp, arm = spec.split(":")
-    runs_dir = os.path.join(results, exp, "runs")
-    if not os.path.isdir(runs_dir):
-        return None
-    runs = [os.path.join(runs_dir, d) for d in sorted(os.listdir(runs_dir))
-            if d.startswith(arm) and os.path.exists(os.path.join(runs_dir, d, "best.json"))]
-    return best_of(runs) if runs else None
+    for one in ([spec] if isinstance(spec, str) else spec):
+        exp, _, arm = one.partition(":")
+        runs_dir = os.path.join(results, exp, "runs")
+        if not os.path.isdir(runs_dir):
+            continue
+        runs = [os.path.join(runs_dir, d) for d in sorted(os.listdir(runs_dir))
+                if d.startswith(arm) and os.path.exists(os.path.join(runs_dir, d, "best.json"))]
+        runs = [r for r in runs if read_history(r)[-1]["gbest_fitness"] > 0]
+        if runs:
+            return best_of(runs)
+    return None
 
 
 def experiment2(cfg, cfg_path, out, quick, build, results):
@@ -447,7 +487,7 @@ def experiment2(cfg, cfg_path, out, quick, build, results):
 def experiment3(cfg, cfg_path, out, quick, build, results):
     walk_path, walk = walk_config(cfg, cfg_path)
     iterations = cfg["iterations"]["quick" if quick else "full"]
-    base_run = layered_base(cfg.get("base_gait_from"), results) or layered_base("exp1:pclpso", results)
+    base_run = layered_base(cfg.get("base_gait_from"), results)
     gait = walk["objective_config"].get("gait", "default")
     if base_run:
         gait = read_json(os.path.join(base_run, "best.json"))["gait"]
@@ -474,7 +514,7 @@ def experiment3(cfg, cfg_path, out, quick, build, results):
         start = tt["start"]
         target = (start[0] + tt["distance"], start[1])
         for angle in tt["angles_deg"]:
-            path, s = sim.goto(final, target, start, angle, tt["max_time"])
+            path, s = sim.goto(final, target, start, angle, tt["max_time"], tt.get("turn_gain", 0.5))
             paper = next(p for p in cfg["paper_table3"] if p["angle_deg"] == angle)
             rows.append({"distance_m": tt["distance"], "angle_deg": angle, "reached": s["reached"], "fell": s["fell"],
                          "time_s": s["time"] if s["reached"] else None, "speed": s["speed"] if s["reached"] else None,
@@ -495,7 +535,7 @@ def experiment3(cfg, cfg_path, out, quick, build, results):
                  ("speed", "speed m/s (ours)"), ("paper_time_s", "time s (paper)"), ("paper_speed", "speed m/s (paper)"),
                  ("path_m", "path m"), ("steps", "steps"), ("reached", "reached"), ("fell", "fell")],
                 "Table 3: turning test (gaitswarm-agent goto with the layered gait)",
-                "speed = 15 m / time, as the paper's (15 / 21.27 = 0.705).")
+                f"speed = 15 m / time, as the paper's (15 / 21.27 = 0.705); goto --turn-gain {tt.get('turn_gain', 0.5)}.")
     write_table(out, "table-layers", layer_rows, [("layer", "layer"), ("positions", "positions"),
                                                   ("evaluations", "evaluations"), ("gbest_F", "gBest F"), ("run", "run")],
                 "Experiment 3: the layers")
@@ -513,6 +553,92 @@ def experiment3(cfg, cfg_path, out, quick, build, results):
     write_json(os.path.join(out, "meta.json"), {"experiment": 3, "quick": quick, "walk_config": os.path.relpath(walk_path, ROOT),
                                                 "iterations": iterations,
                                                 "base_gait_from": os.path.relpath(base_run, ROOT) if base_run else "walk config"})
+
+# ---- results/README.md ------------------------------------------------------------------------
+
+README_HEAD = """# Results: the paper's three experiments
+
+Made by `scripts/experiment.sh N [--quick]` (its `--help` gives the budgets and times); the
+budgets, seeds and arms are in `configs/exp/expN.json`. Each folder holds the runs
+(`runs/*/history.jsonl`, `best.json`, `run_config.json`, `trials.jsonl`: every trial's F from the
+clients' logs, `master.log.gz`), the tables as JSON, CSV and Markdown, and the figures.
+This file is rewritten by every experiment run from what the folders hold.
+
+**Walk used:** every run's walk layer (objective, optimized parameters and bounds, base gait,
+trial) comes from `%(walk)s` (main's forward walk, 10 s trials after a 2 s stand), not the fast
+walk of issue 12: switch the `"walk"` key of `configs/exp/expN.json` to rerun on it.
+
+**Replays:** the speeds are those of each run's `best.json` walked again in a trial of its own
+(`gaitswarm-agent trial`, one robot on a fresh `gaitswarm-sim`); a replay can fall where the run's
+trial did not (the trial is not bit-identical: another robot slot and start cycle), and it is
+shown so.
+"""
+
+
+def md_of(path):
+    return open(path).read().strip() if os.path.exists(path) else "(not made yet)"
+
+
+def write_readme(results):
+    parts = []
+    walk = "configs/walk_forward.json"
+    for n in (1, 2, 3):
+        meta_path = os.path.join(results, f"exp{n}", "meta.json")
+        if os.path.exists(meta_path):
+            walk = read_json(meta_path)["walk_config"]
+            break
+    parts.append(README_HEAD % {"walk": walk})
+    titles = {1: "Experiment 1: single-swarm PSO against multi-swarm PCLPSO (paper §4.1, Figs. 4-7)",
+              2: "Experiment 2: variable against constant CoM height and ZMP (paper §4.2, Figs. 8-9, Table 2)",
+              3: "Experiment 3: layered learning of the omnidirectional walk, Table 3's turning test (paper §4.3)"}
+    tables = {1: ["table-speeds.md", "table-runs.md"], 2: ["table-speeds.md", "table2.md"],
+              3: ["table3.md", "table-layers.md"]}
+    notes = {
+        1: "Both arms: the same walk, parameters, bounds, CLPSO/PSO coefficients of the swarm core and the same "
+           "budget of positions (8 particles per iteration: PSO 1 x 8, PCLPSO 2 x 4, migration every 5 "
+           "iterations). Positions outside the search range are counted but not evaluated (as in CLPSO), "
+           "so evaluations can differ a little between arms. Paper: 0.56 m/s (PSO) and 0.65 m/s "
+           "(multi-swarm), +16 %. Fig. 5 walks each arm's best gait 10 s toward a far target "
+           "(`gaitswarm-agent goto`, which records x_f of Eq. 21 at every double support); Figs. 6-7 are "
+           "the planned swing foot of each arm's best gait (`gaitswarm-agent plan`).",
+        2: "Both arms start from experiment 1's best multi-swarm gait (layered learning) with the same budget; "
+           "the variable arm adds a1-a4 of Eq. 1 and the ends of the Eq. 2 ZMP ramp (p_xmin, p_xmax) to "
+           "the optimized parameters. Our a1-a4 bounds (configs/exp/exp2.json) keep each term within about "
+           "2 cm over a step; the paper's Table 2 polynomial lies outside them (and is infeasible in the "
+           "pendulum model near the step ends: g + c_z'' < 0, see the walk notes), so our Table 2 is not "
+           "expected to resemble the paper's in a1-a4. Paper: 0.74 m/s.",
+        3: "Layered learning: each layer is a PCLPSO run whose base gait is the previous layer's best "
+           "(the first: experiment 2's best variable gait). The paper's two target points are stood in "
+           "for by the two layers' walk requests (a sidestepping walk at the gait's largest lateral step, "
+           "0.04 m, and a curving walk); the paper's fitness toward targets is not implemented. The "
+           "gait's limits stay D_lat = 0.04 m and S_theta = 15 deg. The turning test walks the final "
+           "gait with `gaitswarm-agent goto` to a target 15 m away from (-7.5, 0), the robot turned "
+           "away from it by the initial angle; speed = 15 m / time as in the paper.",
+    }
+    for n in (1, 2, 3):
+        d = os.path.join(results, f"exp{n}")
+        parts.append(f"## {titles[n]}")
+        if not os.path.exists(os.path.join(d, "meta.json")):
+            parts.append(f"Not run yet: `scripts/experiment.sh {n} --quick` (quick) or `scripts/experiment.sh {n}` (full).")
+            continue
+        meta = read_json(os.path.join(d, "meta.json"))
+        mode = "QUICK run (small budget; not a reproduction of the paper's numbers)" if meta["quick"] else "full run"
+        parts.append(f"**{mode}.** Command: `scripts/experiment.sh {n}{' --quick' if meta['quick'] else ''}`; "
+                     f"{meta.get('iterations')} iterations per run"
+                     + (f", seeds {meta['seeds']}" if "seeds" in meta else "")
+                     + (f", base gait from `{meta['base_gait_from']}`" if "base_gait_from" in meta else "")
+                     + ". " + ("Full run not made yet: `scripts/experiment.sh %d` (see its --help for the time)." % n
+                               if meta["quick"] else ""))
+        parts.append(notes[n])
+        for t in tables[n]:
+            parts.append(md_of(os.path.join(d, t)))
+        pngs = sorted(f for f in os.listdir(d) if f.endswith(".png"))
+        if pngs:
+            parts.append(" ".join(f'<img src="exp{n}/{f}" width="360" alt="{f}">' for f in pngs))
+    with open(os.path.join(results, "README.md"), "w") as f:
+        f.write("\n\n".join(parts) + "\n")
+    say(f"wrote {os.path.join(results, 'README.md')}")
+
 
 
 def main():
@@ -545,6 +671,8 @@ def main():
         experiment2(cfg, cfg_path, out, a.quick, build, os.path.abspath(a.results))
     else:
         experiment3(cfg, cfg_path, out, a.quick, build, os.path.abspath(a.results))
+    if os.path.dirname(out) == os.path.abspath(a.results):
+        write_readme(os.path.abspath(a.results))
     say(f"experiment {a.n} done in {time.time() - t0:.0f} s; tables and figures in {out}")
 
 

@@ -34,12 +34,22 @@ SteerCommand steer(const walk::Pose2& pose, const Eigen::Vector2d& target, const
     return c;
   }
 
-  // turn toward it, keep walking (slower the more it lies aside), sidestep onto it when close
+  // close: step onto it without turning (or close the walk when it lies behind)
   const double e = c.bearing_error;
+  if (c.distance < options.lateral_range) {
+    const double ahead = c.distance * std::cos(e), aside = c.distance * std::sin(e);
+    if (ahead < 0.0) {
+      c.passed = true;
+      return c;
+    }
+    c.request.forward = std::min(ahead, gait.step_length);
+    c.request.lateral = std::clamp(aside, -gait.lateral_step, gait.lateral_step);
+    return c;
+  }
+
+  // far: turn toward it and keep walking, slower the more it lies aside
   c.request.turn = std::clamp(options.turn_gain * e, -gait.turn_angle, gait.turn_angle);
-  c.request.forward = std::min(gait.step_length * std::max(options.min_forward, std::cos(e)), c.distance);
-  if (c.distance < options.lateral_range)
-    c.request.lateral = std::clamp(c.distance * std::sin(e), -gait.lateral_step, gait.lateral_step);
+  c.request.forward = gait.step_length * std::max(options.min_forward, std::cos(e));
   return c;
 }
 

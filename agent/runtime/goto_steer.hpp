@@ -5,9 +5,12 @@
 // The rule, per step (e = the target's bearing minus the heading, wrapped to (-pi, pi], d = the
 // distance to the target):
 //   arrived     d <= arrive_radius: the zero request (the walk closes)
-//   turn        clamp(turn_gain * e, -S_theta, S_theta)
-//   forward     Ds * max(min_forward, cos e), and no more than d (no step past the target)
-//   lateral     0, unless d < lateral_range: clamp(d * sin e, -D_lat, D_lat) (sidestep onto it)
+//   far         (d >= lateral_range) turn clamp(turn_gain * e, -S_theta, S_theta),
+//               forward Ds * max(min_forward, cos e), lateral 0
+//   close       (d < lateral_range) no turn; forward clamp(d cos e, 0, Ds), lateral
+//               clamp(d sin e, -D_lat, D_lat): the target's own offset in the body frame, within
+//               the gait's limits; when the target lies behind (cos e < 0) it is `passed`: the
+//               walk should close (the steps already committed carry the robot to it)
 //
 // NOTE: the walk engine keeps the steps it has already committed (set_request's change_delay),
 // so a request takes effect a step or two later. Steering from the measured pose alone would
@@ -28,7 +31,7 @@ struct SteerOptions {
   double arrive_radius = 0.2;  ///< the target is reached within this distance, m
   double turn_gain = 0.5;      ///< fraction of the heading error turned per step (0, 1]
   double min_forward = 0.3;    ///< forward step while turning, as a fraction of Ds [0, 1]
-  double lateral_range = 0.5;  ///< sidestep onto the target when closer than this, m (>= 0)
+  double lateral_range = 0.5;  ///< closer than this, step onto the target without turning, m (>= 0)
 
   /// Throws std::invalid_argument naming the field, its value and the allowed range.
   void validate() const;
@@ -38,6 +41,7 @@ struct SteerOptions {
 struct SteerCommand {
   walk::StepRequest request;  ///< the step to walk (zero when arrived)
   bool arrived = false;       ///< the pose is within arrive_radius of the target
+  bool passed = false;        ///< closer than lateral_range with the target behind: close the walk
   double distance = 0.0;      ///< from the pose to the target, m
   double bearing_error = 0.0; ///< the target's bearing minus the heading, rad in (-pi, pi]
 };

@@ -151,10 +151,12 @@ GotoResult walk_to(AgentSession& session, Trainer* trainer, const walk::GaitPara
       if (result.reached || t >= options.max_time) break;
       const SteerCommand c = steer(*pose, options.target, gait, options.steer);
       request = c.request;
-      engine.emplace(gait, geometry, request, c.arrived ? 0 : options.steps_ahead, options.walk);
+      const bool stop = c.arrived || c.passed;
+      engine.emplace(gait, geometry, stop ? walk::StepRequest{} : request, stop ? 0 : options.steps_ahead,
+                     options.walk);
       walk_t0 = t;
       last_step = -2;
-      stopping = c.arrived;
+      stopping = stop;
       ++result.walks;
     }
     const double tw = t - walk_t0;
@@ -163,10 +165,10 @@ GotoResult walk_to(AgentSession& session, Trainer* trainer, const walk::GaitPara
     // the sample, the arrival, a fall
     GotoSample sample{t, {pose->x, pose->y}, pose->theta, (options.target - Eigen::Vector2d(pose->x, pose->y)).norm(),
                       request};
-    // the path's length counts moves of 5 cm or more (not the torso's sway within a step)
+    // the path's length counts moves of 25 cm or more (not the torso's sway from step to step)
     if (result.path.empty()) {
       path_mark = sample.xy;
-    } else if ((sample.xy - path_mark).norm() >= 0.05) {
+    } else if ((sample.xy - path_mark).norm() >= 0.25) {
       result.path_length += (sample.xy - path_mark).norm();
       path_mark = sample.xy;
     }
@@ -191,7 +193,7 @@ GotoResult walk_to(AgentSession& session, Trainer* trainer, const walk::GaitPara
       last_step = now.step;
       const walk::Pose2 ahead = predict_pose(*pose, plan_pose(now), plan_pose_committed(*engine, now, tw));
       const SteerCommand c = steer(ahead, options.target, gait, options.steer);
-      if (c.arrived || result.reached || t >= options.max_time) {
+      if (c.arrived || c.passed || result.reached || t >= options.max_time) {
         (void)engine->set_request(walk::StepRequest{}, 0);  // false: the walk closes already
         stopping = true;
       } else if (engine->set_request(c.request, options.steps_ahead)) {

@@ -63,7 +63,7 @@ struct GotoResult {
   double walked = 0.0;     ///< walk start to the end (the stand after the closing step), s
   double start_distance = 0.0;  ///< from the start to the target, m
   double start_bearing = 0.0;   ///< the target's bearing from the start heading, rad
-  double path_length = 0.0;     ///< the torso's path (in moves of 5 cm or more), m
+  double path_length = 0.0;     ///< the torso's path (in moves of 25 cm or more, so the sway does not count), m
   int steps = 0;                ///< steps started
   int walks = 0;                ///< walks started (more than 1 when one closed short of the target)
   Eigen::Vector2d start = Eigen::Vector2d::Zero();

@@ -75,19 +75,41 @@ TEST_CASE("steer: a target behind turns at S_theta", "[unit][goto]") {
   CHECK(c.request.forward == Approx(0.024));
 }
 
-TEST_CASE("steer: close to the target it sidesteps onto it, within D_lat", "[unit][goto]") {
-  // (0.3, 0.3): d = 0.4243 < 0.5, e = 45 deg; lateral clamp(0.4243 sin 45 deg = 0.3) = 0.04,
-  // forward 0.08 cos 45 deg = 0.05657, turn clamp(45 deg) = 15 deg
+TEST_CASE("steer: close to the target it steps onto it without turning, within Ds and D_lat", "[unit][goto]") {
+  // (0.3, 0.3): d = 0.4243 < 0.5; in the body frame 0.3 ahead and 0.3 aside: forward
+  // min(0.3, Ds) = 0.08, lateral clamp(0.3) = 0.04, no turn
   const auto c = steer(Pose2{0, 0, 0}, {0.3, 0.3}, gait);
   CHECK(c.distance == Approx(0.424264).epsilon(1e-5));
+  CHECK(c.request.forward == Approx(0.08));
   CHECK(c.request.lateral == Approx(0.04));
-  CHECK(c.request.forward == Approx(0.0565685).epsilon(1e-5));
-  CHECK(c.request.turn == Approx(15 * kDeg));
-  // (0.45, 0.02): d = 0.4504, e = 2.545 deg; lateral 0.4504 sin e = 0.02, below D_lat
+  CHECK(c.request.turn == 0.0);
+  CHECK_FALSE(c.passed);
+  // (0.45, 0.02): lateral 0.02, below D_lat
   const auto small = steer(Pose2{0, 0, 0}, {0.45, 0.02}, gait);
   CHECK(small.request.lateral == Approx(0.02).epsilon(1e-9));
-  // farther than lateral_range: no sidestep
-  CHECK(steer(Pose2{0, 0, 0}, {3, 3}, gait).request.lateral == 0.0);
+  CHECK(small.request.forward == Approx(0.08));
+  // facing +y at (1, 1), the target (0.75, 1.05) is 0.05 ahead and 0.25 to the left
+  const auto turned = steer(Pose2{1, 1, std::numbers::pi / 2}, {0.75, 1.05}, gait, [] {
+    SteerOptions o;
+    o.arrive_radius = 0.05;
+    return o;
+  }());
+  CHECK(turned.request.forward == Approx(0.05));
+  CHECK(turned.request.lateral == Approx(0.04));
+  // farther than lateral_range: no sidestep, a turn
+  const auto far = steer(Pose2{0, 0, 0}, {3, 3}, gait);
+  CHECK(far.request.lateral == 0.0);
+  CHECK(far.request.turn == Approx(15 * kDeg));
+}
+
+TEST_CASE("steer: a close target behind is passed, a far one is turned to", "[unit][goto]") {
+  // (-0.3, 0.1): d = 0.316 < 0.5 and behind: close the walk
+  const auto c = steer(Pose2{0, 0, 0}, {-0.3, 0.1}, gait);
+  CHECK(c.passed);
+  CHECK_FALSE(c.arrived);
+  CHECK(c.request.forward == 0.0);
+  CHECK(c.request.turn == 0.0);
+  CHECK_FALSE(steer(Pose2{0, 0, 0}, {-3, 0}, gait).passed);
 }
 
 TEST_CASE("steer: no forward step past the target, and within the radius it has arrived", "[unit][goto]") {

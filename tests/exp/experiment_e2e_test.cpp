@@ -68,9 +68,10 @@ TEST_CASE("experiment 1 --quick writes tables, figures and runs with equal budge
     CHECK(r["evaluations"] == h.back()["evaluations"]);
     CHECK(r["gbest_F"].get<double>() == Approx(h.back()["gbest_fitness"].get<double>()));
     CHECK(h.back()["sense"] == "maximised");
-    // 8 particles x 2 iterations = 16 positions; out-of-range ones are counted, not evaluated
-    CHECK(h.back()["positions"].get<int>() == 16);
-    CHECK(h.back()["evaluations"].get<int>() + h.back()["out_of_range"].get<int>() == 16);
+    // 8 particles x (the initial one + 2 iterations) = 24 positions; out-of-range ones are
+    // counted, not evaluated
+    CHECK(h.back()["positions"].get<int>() == 24);
+    CHECK(h.back()["evaluations"].get<int>() + h.back()["out_of_range"].get<int>() == 24);
     // a replayed best gait walks at a speed a NAO can walk (or falls and scores 0)
     CHECK(r["replay_speed"].get<double>() >= 0.0);
     CHECK(r["replay_speed"].get<double>() < 1.5);
