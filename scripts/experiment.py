@@ -440,7 +440,7 @@ def experiment2(cfg, cfg_path, out, quick, build, results):
                 rows.append({"arm": arm, "seed": read_json(os.path.join(r, "run_config.json"))["seed"],
                              "positions": h["positions"], "evaluations": h["evaluations"],
                              "gbest_F": h["gbest_fitness"], "replay_F": t["F"], "replay_speed": t["speed"],
-                             "paper_speed": PAPER_SPEEDS[arm], "run": os.path.relpath(r, out)})
+                             "replay_fell": t["fell"], "paper_speed": PAPER_SPEEDS[arm], "run": os.path.relpath(r, out)})
                 say(f"exp2 replay {arm} {os.path.basename(r)}: F {t['F']:.3f}, speed {t['speed']:.3f} m/s")
             plans[arm] = plan_csv(build, os.path.join(best_of(runs), "best.json"), os.path.join(out, f"plan-{arm}.csv"))
     finally:
@@ -448,7 +448,7 @@ def experiment2(cfg, cfg_path, out, quick, build, results):
     write_table(out, "table-speeds", rows,
                 [("arm", "arm"), ("seed", "seed"), ("positions", "positions (budget)"), ("evaluations", "evaluations"),
                  ("gbest_F", "gBest F"), ("replay_F", "replay F"), ("replay_speed", "replay speed m/s"),
-                 ("paper_speed", "paper m/s"), ("run", "run folder")],
+                 ("replay_fell", "replay fell"), ("paper_speed", "paper m/s"), ("run", "run folder")],
                 "Experiment 2: constant against variable CoM height and ZMP ramp",
                 "Paper: 0.65 m/s (constant, from experiment 1) and 0.74 m/s (variable).")
     best_var = read_json(os.path.join(best_of(arms["variable"]), "best.json"))["gait"]
@@ -518,6 +518,7 @@ def experiment3(cfg, cfg_path, out, quick, build, results):
             paper = next(p for p in cfg["paper_table3"] if p["angle_deg"] == angle)
             rows.append({"distance_m": tt["distance"], "angle_deg": angle, "reached": s["reached"], "fell": s["fell"],
                          "time_s": s["time"] if s["reached"] else None, "speed": s["speed"] if s["reached"] else None,
+                         "walked_s": s["time"], "to_go_m": math.dist(s["end"], target),
                          "path_m": s["path_length"], "steps": s["steps"], "paper_time_s": paper["time_s"],
                          "paper_speed": paper["speed"]})
             paths[angle] = path
@@ -533,7 +534,8 @@ def experiment3(cfg, cfg_path, out, quick, build, results):
     write_table(out, "table3", rows,
                 [("distance_m", "walking distance m"), ("angle_deg", "initial angle deg"), ("time_s", "time s (ours)"),
                  ("speed", "speed m/s (ours)"), ("paper_time_s", "time s (paper)"), ("paper_speed", "speed m/s (paper)"),
-                 ("path_m", "path m"), ("steps", "steps"), ("reached", "reached"), ("fell", "fell")],
+                 ("reached", "reached"), ("fell", "fell"), ("walked_s", "walked s"), ("to_go_m", "left to go m"),
+                 ("path_m", "path m"), ("steps", "steps")],
                 "Table 3: turning test (gaitswarm-agent goto with the layered gait)",
                 f"speed = 15 m / time, as the paper's (15 / 21.27 = 0.705); goto --turn-gain {tt.get('turn_gain', 0.5)}.")
     write_table(out, "table-layers", layer_rows, [("layer", "layer"), ("positions", "positions"),
@@ -571,7 +573,7 @@ walk of issue 12: switch the `"walk"` key of `configs/exp/expN.json` to rerun on
 **Replays:** the speeds are those of each run's `best.json` walked again in a trial of its own
 (`gaitswarm-agent trial`, one robot on a fresh `gaitswarm-sim`); a replay can fall where the run's
 trial did not (the trial is not bit-identical: another robot slot and start cycle), and it is
-shown so.
+shown so; the speed of a replay that fell is its distance over the time it walked.
 """
 
 
@@ -588,6 +590,17 @@ def write_readme(results):
             walk = read_json(meta_path)["walk_config"]
             break
     parts.append(README_HEAD % {"walk": walk})
+    modes = {}
+    for n in (1, 2, 3):
+        mp = os.path.join(results, f"exp{n}", "meta.json")
+        modes[n] = ("quick" if read_json(mp)["quick"] else "full") if os.path.exists(mp) else "not run"
+    status = ", ".join(f"experiment {n}: {m}" for n, m in modes.items())
+    missing = [n for n, m in modes.items() if m != "full"]
+    parts.append(f"**Status:** {status}." + (
+        " The quick runs are a check that the pipeline works end to end with budgets of a few dozen trials, "
+        "not a reproduction of the paper: their numbers are far from converged. Full runs not made yet: "
+        + ", ".join(f"`scripts/experiment.sh {n}`" for n in missing) + " (in this order: 2 and 3 build on 1)."
+        if missing else ""))
     titles = {1: "Experiment 1: single-swarm PSO against multi-swarm PCLPSO (paper §4.1, Figs. 4-7)",
               2: "Experiment 2: variable against constant CoM height and ZMP (paper §4.2, Figs. 8-9, Table 2)",
               3: "Experiment 3: layered learning of the omnidirectional walk, Table 3's turning test (paper §4.3)"}
@@ -604,7 +617,7 @@ def write_readme(results):
         2: "Both arms start from experiment 1's best multi-swarm gait (layered learning) with the same budget; "
            "the variable arm adds a1-a4 of Eq. 1 and the ends of the Eq. 2 ZMP ramp (p_xmin, p_xmax) to "
            "the optimized parameters. Our a1-a4 bounds (configs/exp/exp2.json) keep each term within about "
-           "2 cm over a step; the paper's Table 2 polynomial lies outside them (and is infeasible in the "
+           "1 cm over a step (with 2 cm every quick-run trial of the variable arm fell); the paper's Table 2 polynomial lies outside them (and is infeasible in the "
            "pendulum model near the step ends: g + c_z'' < 0, see the walk notes), so our Table 2 is not "
            "expected to resemble the paper's in a1-a4. Paper: 0.74 m/s.",
         3: "Layered learning: each layer is a PCLPSO run whose base gait is the previous layer's best "

@@ -12,19 +12,20 @@
 #      experiment 2's best gait), then Table 3's turning test with gaitswarm-agent goto: a target
 #      15 m away, initial angles 30 45 60 90 deg, time and speed beside the paper's.
 #
-#   --quick     small budgets; each experiment takes a few minutes (the e2e test runs 1 --quick)
-#               exp1: 3 seeds x 2 arms x 4 iterations x 8 particles (32 trials a run), ~6 min
-#               exp2: 1 seed x 2 arms x 4 iterations x 8 (32 trials a run), ~3 min
-#               exp3: 2 layers x 3 iterations x 8 (24 trials a layer) + 4 goto walks, ~4 min
-#   (full)      exp1: 3 seeds x 2 arms x 40 iterations x 8 (320 trials a run), ~40 min
-#               exp2: 3 seeds x 2 arms x 40 iterations x 8, ~40 min
-#               exp3: 2 layers x 30 iterations x 8 + 4 goto walks, ~15 min
-#               (times measured on this 2-core machine while shared; a trial is 12.6 s of
-#               simulated time, 8 robots run side by side on one gaitswarm-sim)
+#   --quick     small budgets; each experiment takes a few minutes
+#               exp1: 3 seeds x 2 arms x 5 iterations x 8 particles (48 positions a run), ~3 min
+#               exp2: 3 seeds x 2 arms x 4 iterations x 8 (40 positions a run), ~5 min
+#               exp3: 2 layers x 3 iterations x 8 (32 positions a layer) + 4 goto walks, ~2 min
+#   (full)      exp1: 3 seeds x 2 arms x 40 iterations x 8 (328 positions a run), ~25 min
+#               exp2: 3 seeds x 2 arms x 40 iterations x 8, ~25 min
+#               exp3: 2 layers x 30 iterations x 8 + 4 goto walks, ~8 min
+#               (quick times measured on this 2-core machine while shared with other work: about
+#               0.6 s of wall time per position with 8 robots on one gaitswarm-sim, 12.6 s of
+#               simulated time per trial; the full times are estimated from that rate, not run)
 #   --out DIR   output folder (default results/expN)
 #   --results D where earlier experiments' results are read from (default results/)
 #   --seeds LIST, --iterations N   override the seeds (e.g. "1,2") and iterations of the mode
-#               (the e2e test runs 1 --quick --seeds 1 --iterations 2: about 2 minutes)
+#               (the e2e test runs 1 --quick --seeds 1 --iterations 2: about 85 s)
 #
 # Budgets, seeds, arms and the walk (the base run config, configs/walk_forward.json) are in
 # configs/exp/expN.json. Output: runs/<arm>-s<seed>/ (history.jsonl, best.json, run_config.json,

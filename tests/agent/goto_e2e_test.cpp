@@ -54,7 +54,8 @@ TEST_CASE("goto walks the default gait to a point 1.5 m ahead and 0.5 m to the l
   // phases and turning it cannot be faster, and it should not be three times slower
   CHECK(r.speed() < 0.34);
   CHECK(r.speed() > 0.11);
-  CHECK(r.path_length >= r.start_distance - 0.2 - 0.05);
+  // the path counts moves of 25 cm: at least the straight distance less the radius and one such move
+  CHECK(r.path_length >= r.start_distance - 0.2 - 0.25);
   CHECK(r.path_length < 2.0 * r.start_distance);
   // turned left toward it at some point, never beyond the gait's limits
   bool turned_left = false;
