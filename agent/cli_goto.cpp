@@ -74,6 +74,8 @@ int run_goto(const std::vector<std::string>& args) {
       ("arrive-radius", po::value<double>()->default_value(SteerOptions{}.arrive_radius), "arrived within this distance, m")
       ("turn-gain", po::value<double>()->default_value(SteerOptions{}.turn_gain), "fraction of the heading error turned per step")
       ("min-forward", po::value<double>()->default_value(SteerOptions{}.min_forward), "forward step while turning, fraction of Ds")
+      ("lateral-range", po::value<double>()->default_value(SteerOptions{}.lateral_range),
+       "closer than this, step onto the target without turning (lateral steps), m; 0: never")
       ("kp", po::value<double>()->default_value(JointControlOptions{}.kp), "joint controller gain, 1/s")
       ("json", "print the path and the summary as JSON lines")
       ("out", po::value<std::string>(), "write the path as CSV to this file")
@@ -108,6 +110,7 @@ int run_goto(const std::vector<std::string>& args) {
     o.steer.arrive_radius = vm["arrive-radius"].as<double>();
     o.steer.turn_gain = vm["turn-gain"].as<double>();
     o.steer.min_forward = vm["min-forward"].as<double>();
+    o.steer.lateral_range = vm["lateral-range"].as<double>();
     o.control.kp = vm["kp"].as<double>();
     o.validate();
     std::ofstream csv;

@@ -200,10 +200,11 @@ class Sim:
     def trial(self, gait):
         return self.json_lines("trial", ["--gait", gait])[-1]
 
-    def goto(self, gait, target, start, heading_deg, max_time, turn_gain=0.5):
+    def goto(self, gait, target, start, heading_deg, max_time, turn_gain=0.5, lateral_range=0.5):
         lines = self.json_lines("goto", ["--gait", gait, "--target", str(target[0]), str(target[1]),
                                          "--x", str(start[0]), "--y", str(start[1]), "--heading", str(heading_deg),
-                                         "--max-time", str(max_time), "--turn-gain", str(turn_gain)], ok=(0, 3))
+                                         "--max-time", str(max_time), "--turn-gain", str(turn_gain),
+                                         "--lateral-range", str(lateral_range)], ok=(0, 3))
         return lines[:-1], lines[-1]
 
     def close(self):
@@ -514,7 +515,8 @@ def experiment3(cfg, cfg_path, out, quick, build, results):
         start = tt["start"]
         target = (start[0] + tt["distance"], start[1])
         for angle in tt["angles_deg"]:
-            path, s = sim.goto(final, target, start, angle, tt["max_time"], tt.get("turn_gain", 0.5))
+            path, s = sim.goto(final, target, start, angle, tt["max_time"], tt.get("turn_gain", 0.5),
+                               tt.get("lateral_range", 0.5))
             paper = next(p for p in cfg["paper_table3"] if p["angle_deg"] == angle)
             rows.append({"distance_m": tt["distance"], "angle_deg": angle, "reached": s["reached"], "fell": s["fell"],
                          "time_s": s["time"] if s["reached"] else None, "speed": s["speed"] if s["reached"] else None,
@@ -522,6 +524,12 @@ def experiment3(cfg, cfg_path, out, quick, build, results):
                          "path_m": s["path_length"], "steps": s["steps"], "paper_time_s": paper["time_s"],
                          "paper_speed": paper["speed"]})
             paths[angle] = path
+            with open(os.path.join(out, f"turning-{angle}.csv"), "w", newline="") as f:
+                w = csv.writer(f)
+                keys = ["t", "x", "y", "heading_deg", "distance", "forward", "lateral", "turn_deg"]
+                w.writerow(keys)
+                for q in path[::5]:
+                    w.writerow([f"{q[k]:.4f}" for k in keys])
             say(f"exp3 turning test {angle} deg: " + (f"{s['time']:.2f} s, {s['speed']:.3f} m/s" if s["reached"] else
                                                        f"not reached ({'fell' if s['fell'] else 'out of time'})"))
         layer_rows = []
@@ -537,7 +545,9 @@ def experiment3(cfg, cfg_path, out, quick, build, results):
                  ("reached", "reached"), ("fell", "fell"), ("walked_s", "walked s"), ("to_go_m", "left to go m"),
                  ("path_m", "path m"), ("steps", "steps")],
                 "Table 3: turning test (gaitswarm-agent goto with the layered gait)",
-                f"speed = 15 m / time, as the paper's (15 / 21.27 = 0.705); goto --turn-gain {tt.get('turn_gain', 0.5)}.")
+                f"speed = 15 m / time, as the paper's (15 / 21.27 = 0.705); goto --turn-gain {tt.get('turn_gain', 0.5)} "
+                f"--lateral-range {tt.get('lateral_range', 0.5)} (the quick-run gait fell in the sidesteps close to the "
+                "target at the default 0.5 m, and in turns at the default gain 0.5).")
     write_table(out, "table-layers", layer_rows, [("layer", "layer"), ("positions", "positions"),
                                                   ("evaluations", "evaluations"), ("gbest_F", "gBest F"), ("run", "run")],
                 "Experiment 3: the layers")
@@ -545,9 +555,8 @@ def experiment3(cfg, cfg_path, out, quick, build, results):
     for angle, p in paths.items():
         ax.plot([q["x"] for q in p], [q["y"] for q in p], label=f"{angle} deg")
     ax.plot([target[0]], [target[1]], "k*", ms=12, label="target")
-    ax.set_aspect("equal")
     ax.set_xlabel("x, m")
-    ax.set_ylabel("y, m")
+    ax.set_ylabel("y, m (not to the scale of x)")
     ax.set_title("Turning test: paths to a target 15 m away")
     ax.grid(alpha=0.3)
     ax.legend(fontsize=8)
@@ -622,9 +631,11 @@ def write_readme(results):
            "expected to resemble the paper's in a1-a4. Paper: 0.74 m/s.",
         3: "Layered learning: each layer is a PCLPSO run whose base gait is the previous layer's best "
            "(the first: experiment 2's best variable gait). The paper's two target points are stood in "
-           "for by the two layers' walk requests (a sidestepping walk at the gait's largest lateral step, "
-           "0.04 m, and a curving walk); the paper's fitness toward targets is not implemented. The "
-           "gait's limits stay D_lat = 0.04 m and S_theta = 15 deg. The turning test walks the final "
+           "for by the two layers' walk requests (a sidestepping walk, Ds forward and 0.02 m to the left per "
+           "step: with 0.04 m, the gait's largest, every quick-run trial fell; and a curving walk, Ds forward "
+           "and 5 deg per step for 6 s); the paper's fitness toward target points is not implemented. The "
+           "gait's limits stay D_lat = 0.04 m and S_theta = 15 deg, which goto steers within. Each walk's "
+           "path is in `turning-<angle>.csv`. The turning test walks the final "
            "gait with `gaitswarm-agent goto` to a target 15 m away from (-7.5, 0), the robot turned "
            "away from it by the initial angle; speed = 15 m / time as in the paper.",
     }
