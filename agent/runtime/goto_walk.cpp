@@ -149,7 +149,13 @@ GotoResult walk_to(AgentSession& session, Trainer* trainer, const walk::GaitPara
     // a new walk from the stand when there is none (or the last one closed short of the target)
     if (!engine) {
       if (result.reached || t >= options.max_time) break;
-      const SteerCommand c = steer(*pose, options.target, gait, options.steer);
+      // from a stand a target left behind is turned to, not passed again
+      SteerCommand c = steer(*pose, options.target, gait, options.steer);
+      if (c.passed) {
+        SteerOptions turn_to = options.steer;
+        turn_to.lateral_range = 0.0;
+        c = steer(*pose, options.target, gait, turn_to);
+      }
       request = c.request;
       const bool stop = c.arrived || c.passed;
       engine.emplace(gait, geometry, stop ? walk::StepRequest{} : request, stop ? 0 : options.steps_ahead,
@@ -162,7 +168,7 @@ GotoResult walk_to(AgentSession& session, Trainer* trainer, const walk::GaitPara
     const double tw = t - walk_t0;
     const walk::WalkTargets now = engine->targets_at(tw);
 
-    // the sample, the arrival, a fall
+    // the sample (once per cycle: a new walk starts in the cycle the last one ended), the arrival, a fall
     GotoSample sample{t, {pose->x, pose->y}, pose->theta, (options.target - Eigen::Vector2d(pose->x, pose->y)).norm(),
                       request};
     // the path's length counts moves of 25 cm or more (not the torso's sway from step to step)
@@ -172,8 +178,10 @@ GotoResult walk_to(AgentSession& session, Trainer* trainer, const walk::GaitPara
       result.path_length += (sample.xy - path_mark).norm();
       path_mark = sample.xy;
     }
-    result.path.push_back(sample);
-    if (each_sample) each_sample(sample);
+    if (result.path.empty() || result.path.back().t < t) {
+      result.path.push_back(sample);
+      if (each_sample) each_sample(sample);
+    }
     if (!result.reached && sample.distance <= options.steer.arrive_radius) {
       result.reached = true;
       result.time = t;
