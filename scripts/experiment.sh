@@ -14,7 +14,7 @@
 #
 #   --quick     small budgets; each experiment takes a few minutes
 #               exp1: 3 seeds x 2 arms x 5 iterations x 8 particles (48 positions a run), ~3 min
-#               exp2: 3 seeds x 2 arms x 4 iterations x 8 (40 positions a run), ~5 min
+#               exp2: 3 seeds x 2 arms x 4 iterations x 8 (40 positions a run), ~3 min
 #               exp3: 2 layers x 3 iterations x 8 (32 positions a layer) + 4 goto walks, ~2 min
 #   (full)      exp1: 3 seeds x 2 arms x 40 iterations x 8 (328 positions a run), ~25 min
 #               exp2: 3 seeds x 2 arms x 40 iterations x 8, ~25 min
