@@ -627,7 +627,7 @@ def write_readme(results):
            "the variable arm adds a1-a4 of Eq. 1 and the ends of the Eq. 2 ZMP ramp (p_xmin, p_xmax) to "
            "the optimized parameters. Our a1-a4 bounds (configs/exp/exp2.json) keep each term within about "
            "1 cm over a step (with 2 cm every quick-run trial of the variable arm fell); the paper's Table 2 polynomial lies outside them (and is infeasible in the "
-           "pendulum model near the step ends: g + c_z'' < 0, see the walk notes), so our Table 2 is not "
+           "pendulum model near the step ends: c_z''(0) = 2 a2 = -17.6 m/s^2, so g + c_z'' < 0 there), so our Table 2 is not "
            "expected to resemble the paper's in a1-a4. Paper: 0.74 m/s.",
         3: "Layered learning: each layer is a PCLPSO run whose base gait is the previous layer's best "
            "(the first: experiment 2's best variable gait). The paper's two target points are stood in "
