@@ -277,6 +277,8 @@ void Server::on_agent_message(std::uint64_t id, std::string_view text) {
       }
       log_->info("agent {}: plays {} number {} for {}", id, agent.identity->team == sim::Team::left ? "left" : "right",
                  agent.identity->unum, init->team_name);
+      // its team and number are in the scene's materials, which only a full state carries
+      ++robots_version_;
     } else if (const auto* beam = std::get_if<proto::BeamCommand>(&command)) {
       if (agent.robot && agent.identity) world_.beam(*agent.robot, beam->x, beam->y, beam->angle);
     } else if (const auto* hinge = std::get_if<proto::HingeCommand>(&command)) {
