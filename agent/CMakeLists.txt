@@ -9,6 +9,7 @@ gs_library(walk
     walk/swing.cpp
     walk/leg_kinematics.cpp
     walk/walk_engine.cpp
+    walk/feedback.cpp
   DEPS gs::robot_model Eigen3::Eigen nlohmann_json::nlohmann_json)
 
 
@@ -17,6 +18,7 @@ gs_executable(gs-bench-walk SOURCES bench/bench_walk.cpp DEPS gs::walk)
 # the runtime: a session with a server, joint control, the walk trial and its fitness
 gs_library(agent_runtime
   SOURCES runtime/fitness.cpp runtime/robot_state.cpp runtime/joint_control.cpp runtime/session.cpp
+          runtime/walk_diagnostics.cpp
           runtime/trainer.cpp runtime/trial.cpp runtime/walk_objective.cpp
   DEPS gs::walk gs::proto gs::net gs::robot_model Eigen3::Eigen nlohmann_json::nlohmann_json)
 

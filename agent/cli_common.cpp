@@ -83,6 +83,16 @@ void add_trial_options(po::options_description& opts) {
       ("shake-penalty", po::value<double>()->default_value(f.shake_penalty), "Eq. 22 penalty c per shaky double support")
       ("fall-penalty", po::value<double>()->default_value(f.fall_penalty), "Eq. 23 f_falling when the robot falls")
       ("kp", po::value<double>()->default_value(d.control.kp), "joint controller gain, 1/s")
+      ("start-hold", po::value<double>()->default_value(d.walk.timing.start_hold),
+       "the walk stands this long before its ZMP starts to move, s (counts into --duration)")
+      ("start-shift", po::value<double>()->default_value(d.walk.timing.start_shift),
+       "the ZMP's shift onto the first support foot, s (>= 0.05)")
+      ("ramp-steps", po::value<int>()->default_value(0), "the first N steps grow linearly to the full step")
+      ("perturb-seed", po::value<std::uint64_t>()->default_value(0),
+       "seed of the trial's perturbations (0: none; trial i of --trials uses seed + i)")
+      ("perturb-heading", po::value<double>()->default_value(3.0), "perturbed start heading: uniform in +-this, degrees")
+      ("perturb-delay", po::value<double>()->default_value(0.5), "perturbed start: extra standing uniform in [0, this], s")
+      ("perturb-jolt", po::value<double>()->default_value(0.0), "a seeded hip pulse of this amplitude during the walk, rad")
       ("no-trainer", "place the robot with beam instead of the monitor port's trainer commands");
 }
 
@@ -104,6 +114,15 @@ TrialOptions trial_options(const po::variables_map& vm) {
   o.fitness.shake_penalty = vm["shake-penalty"].as<double>();
   o.fitness.fall_penalty = vm["fall-penalty"].as<double>();
   o.control.kp = vm["kp"].as<double>();
+  o.walk.timing.start_hold = vm["start-hold"].as<double>();
+  o.walk.timing.start_shift = vm["start-shift"].as<double>();
+  o.walk.timing.ramp_steps = vm["ramp-steps"].as<int>();
+  if (o.walk.timing.ramp_steps < 0 || o.walk.timing.ramp_steps > 50)
+    throw std::invalid_argument("--ramp-steps " + std::to_string(o.walk.timing.ramp_steps) + " must be in 0..50");
+  o.perturb.seed = vm["perturb-seed"].as<std::uint64_t>();
+  o.perturb.heading = vm["perturb-heading"].as<double>() * deg;
+  o.perturb.delay = vm["perturb-delay"].as<double>();
+  o.perturb.jolt = vm["perturb-jolt"].as<double>();
   o.validate();
   return o;
 }

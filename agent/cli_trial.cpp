@@ -2,6 +2,7 @@
 // trials scored with the fitness of Eq. 19-23.
 #include <cmath>
 #include <csignal>
+#include <fstream>
 #include <iostream>
 #include <nlohmann/json.hpp>
 
@@ -39,11 +40,30 @@ nlohmann::json to_json(const TrialResult& r) {
   nlohmann::json j{{"f_dis", r.terms.f_dis},     {"f_zmp", r.terms.f_zmp},   {"f_shake", r.terms.f_shake},
                    {"f_falling", r.terms.f_falling}, {"F", r.terms.F},       {"speed", r.speed},
                    {"steps", r.steps},           {"fell", r.fell},           {"walked", r.walked},
-                   {"feasible", r.feasible},     {"start", {r.start.x(), r.start.y()}},
+                   {"feasible", r.feasible},     {"cycles", r.cycles},       {"start", {r.start.x(), r.start.y()}},
                    {"end", {r.end.x(), r.end.y()}}};
   if (!r.infeasible_reason.empty()) j["infeasible_reason"] = r.infeasible_reason;
   if (!r.error.empty()) j["error"] = r.error;
+  j["diagnostics"] = to_json(r.diagnostics);
   return j;
+}
+
+// one CSV row per walk cycle: time, phase, attitude, ZMPs, CoM error, then target and measured
+// angle of every leg joint (rad, m)
+void write_trace(const std::string& path, const std::vector<TraceSample>& trace) {
+  std::ofstream out(path);
+  if (!out) throw std::runtime_error("--trace: cannot write " + path);
+  out << "t,phase,pitch,roll,zmp_expected_x,zmp_expected_y,zmp_measured_x,zmp_measured_y,com_error_x,com_error_y";
+  for (const auto n : walk::leg_joint_names) out << ",target_" << n << ",measured_" << n;
+  out << "\n";
+  out.precision(6);
+  for (const auto& s : trace) {
+    out << s.t << "," << s.phase << "," << s.pitch << "," << s.roll << "," << s.zmp_expected.x() << ","
+        << s.zmp_expected.y() << "," << s.zmp_measured.x() << "," << s.zmp_measured.y() << "," << s.com_error.x() << ","
+        << s.com_error.y();
+    for (std::size_t k = 0; k < 12; ++k) out << "," << s.target[k] << "," << s.measured[k];
+    out << "\n";
+  }
 }
 
 }  // namespace
@@ -115,7 +135,8 @@ int run_trial_command(const std::vector<std::string>& args) {
   opts.add_options()("help,h", "show this help")
       ("gait", po::value<std::string>()->required(), "gait parameters: a preset or a JSON file (a best.json works)")
       ("trials", po::value<int>()->default_value(1), "trials in a row on one connection")
-      ("json", "print each result as one JSON object")
+      ("json", "print each result as one JSON object (with the walk's diagnostics)")
+      ("trace", po::value<std::string>(), "write the last trial's walk, cycle by cycle, as CSV to this file")
       ("log-level", po::value<std::string>()->default_value("info"), "trace, debug, info, warn, error, off");
   add_session_options(opts);
   add_trial_options(opts);
@@ -131,8 +152,13 @@ int run_trial_command(const std::vector<std::string>& args) {
     std::optional<Trainer> trainer;
     if (monitor_port(vm)) trainer.emplace(vm["host"].as<std::string>(), monitor_port(vm), std::chrono::seconds(3));
     int failed = 0;
+    auto run_options = options;
+    run_options.keep_trace = vm.count("trace") > 0;
     for (int i = 0; i < trials; ++i) {
-      const TrialResult r = run_trial(session, trainer ? &*trainer : nullptr, gait, options);
+      // trial i of a perturbed series draws from seed + i
+      if (options.perturb.seed != 0) run_options.perturb.seed = options.perturb.seed + static_cast<std::uint64_t>(i);
+      const TrialResult r = run_trial(session, trainer ? &*trainer : nullptr, gait, run_options);
+      if (vm.count("trace") && i + 1 == trials) write_trace(vm["trace"].as<std::string>(), r.trace);
       if (!r.error.empty()) {
         log->error("trial {}: {}", i + 1, r.error);
         ++failed;

@@ -32,9 +32,11 @@ void StateEstimator::update(const proto::Perception& p) {
     s.joint_seen[static_cast<std::size_t>(i)] = true;
   }
 
-  // IMU
-  if (!p.gyros.empty()) s.gyro = Eigen::Vector3d(p.gyros[0].rate[0], p.gyros[0].rate[1], p.gyros[0].rate[2]);
-  if (!p.accels.empty()) s.accel = Eigen::Vector3d(p.accels[0].accel[0], p.accels[0].accel[1], p.accels[0].accel[2]);
+  // IMU, turned from the model's axes into the torso frame
+  if (!p.gyros.empty())
+    s.gyro = from_model_axes(Eigen::Vector3d(p.gyros[0].rate[0], p.gyros[0].rate[1], p.gyros[0].rate[2]));
+  if (!p.accels.empty())
+    s.accel = from_model_axes(Eigen::Vector3d(p.accels[0].accel[0], p.accels[0].accel[1], p.accels[0].accel[2]));
 
   // foot forces: a foot without FRP this cycle is in the air
   s.left_foot.reset();
@@ -55,13 +57,37 @@ void StateEstimator::update(const proto::Perception& p) {
     if (p.vision->myorien) s.heading = *p.vision->myorien;
   }
 
-  // tilt: the accelerometer's direction is the world's up seen from the torso (it reads -g
-  // rotated into the torso frame); low-pass it against the accelerations of walking
+  // tilt: the gyro turns the up vector, the accelerometer (which reads -g rotated into the
+  // torso frame, plus the body's acceleration) pulls it back slowly
+  const double dt = last_time_ >= 0.0 ? std::clamp(s.time - last_time_, 0.0, 0.1) : 0.0;
+  last_time_ = s.time;
   const double norm = s.accel.norm();
-  if (norm > 1.0) {
-    s.up = (0.7 * s.up + 0.3 * s.accel / norm).normalized();
-    s.up_z = s.up.z();
+  if (!have_attitude_) {
+    if (norm > 1.0) {
+      s.up = s.accel / norm;
+      have_attitude_ = true;
+    }
+  } else {
+    if (s.gyro.allFinite()) s.up = (s.up - dt * s.gyro.cross(s.up)).normalized();
+    const double gain = std::abs(norm - 9.81) < 4.0 ? std::min(1.0, dt / attitude_time_constant) : 0.0;
+    if (gain > 0.0 && norm > 1.0) s.up = ((1.0 - gain) * s.up + gain * s.accel / norm).normalized();
   }
+  derive_attitude();
+}
+
+void StateEstimator::level_from_accelerometer() {
+  const double norm = state_.accel.norm();
+  if (norm <= 1.0) return;
+  state_.up = state_.accel / norm;
+  have_attitude_ = true;
+  derive_attitude();
+}
+
+void StateEstimator::derive_attitude() {
+  RobotState& s = state_;
+  s.up_z = s.up.z();
+  s.pitch = std::atan2(-s.up.x(), s.up.z());
+  s.roll = std::atan2(s.up.y(), s.up.z());
 }
 
 Eigen::Matrix3d StateEstimator::levelling() const {

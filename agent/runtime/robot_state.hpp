@@ -28,27 +28,54 @@ struct RobotState {
   std::optional<proto::Side> side;   ///< as the server assigned it
   std::vector<double> joint_angle;   ///< rad, indexed like model::RobotType::joints
   std::vector<bool> joint_seen;      ///< whether the server reported that joint this cycle
-  Eigen::Vector3d gyro = Eigen::Vector3d::Zero();   ///< torso frame, rad/s
-  Eigen::Vector3d accel = Eigen::Vector3d::Zero();  ///< torso frame, m/s^2
+  /// Torso angular velocity, rad/s, in the walk's torso frame (x forward, y left, z up): x is
+  /// the roll rate, y the pitch rate (+: leaning forward), z the yaw rate. The server sends it
+  /// in the model's axes (x right, y forward); the estimator turns it.
+  Eigen::Vector3d gyro = Eigen::Vector3d::Zero();
+  /// Proper acceleration R^T (dv/dt - g), m/s^2, torso frame as `gyro` (+9.81 on z at rest).
+  Eigen::Vector3d accel = Eigen::Vector3d::Zero();
   std::optional<FootForce> left_foot;               ///< none when the foot is in the air
   std::optional<FootForce> right_foot;
   std::optional<Eigen::Vector3d> camera_pos;        ///< `mypos` (head), world, m: latest seen
   std::optional<double> heading;                    ///< `myorien`, rad: latest seen
   double ground_truth_time = -1.0;                  ///< server time of camera_pos, s
-  /// The world's up direction seen in the torso frame (the accelerometer's direction, low-pass
-  /// filtered against the accelerations of walking): (0, 0, 1) when upright.
+  /// The world's up direction seen in the torso frame, (0, 0, 1) when upright: the gyro
+  /// integrated each cycle, pulled towards the accelerometer's direction (see StateEstimator).
   Eigen::Vector3d up = Eigen::Vector3d::UnitZ();
-  double up_z = 1.0;  ///< z of the torso's up vector in the world (1 upright, 0 lying)
+  double up_z = 1.0;   ///< z of the torso's up vector in the world (1 upright, 0 lying)
+  double pitch = 0.0;  ///< torso pitch from `up`, rad, + leaning forward
+  double roll = 0.0;   ///< torso roll from `up`, rad, + leaning to the right
 };
 
 /// Folds perceptions into a RobotState for one robot type.
+///
+/// Attitude: a complementary filter. Each cycle the world's up vector seen in the torso frame
+/// turns against the measured rotation, up <- up - dt (omega x up), and is then pulled towards
+/// the accelerometer's direction by dt / attitude_time_constant. Readings far from g (impacts,
+/// flight: | |acc| - g | > 4 m/s^2) do not pull at all. The first perception with an
+/// acceleration sets `up` from it, and so does `level_from_accelerometer()` (for a robot that
+/// is known to stand still, e.g. after the trainer placed it).
+/// NOTE: the accelerometer also reads the torso's own acceleration, which a walk's steps make
+/// about 2-4 m/s^2 (and a slow weight shift looks exactly like a tilt); a slow pull (5 s)
+/// averages it out, and the simulated gyro has no bias.
 class StateEstimator {
  public:
   /// @param type the robot type, for the joint order and dimensions.
   explicit StateEstimator(const model::RobotType& type);
 
+  /// Time constant of the pull of `up` towards the accelerometer while moving, s.
+  static constexpr double attitude_time_constant = 5.0;
+
   /// Updates the state with one cycle's perception.
   void update(const proto::Perception& p);
+
+  /// Sets the attitude from the latest accelerometer reading alone (call it when the robot stands
+  /// still, e.g. after a placement: a teleport turns the torso without the gyro seeing it).
+  void level_from_accelerometer();
+
+  /// Turns a vector from the server's torso axes (model frame: x right, y forward, z up) into the
+  /// walk's torso frame (x forward, y left, z up).
+  [[nodiscard]] static Eigen::Vector3d from_model_axes(const Eigen::Vector3d& v) { return {v.y(), -v.x(), v.z()}; }
 
   /// The state after the latest update.
   [[nodiscard]] const RobotState& state() const { return state_; }
@@ -72,6 +99,9 @@ class StateEstimator {
   const model::RobotType& type_;
   double head_offset_;  // head centre above the torso centre, m
   RobotState state_;
+  bool have_attitude_ = false;
+  void derive_attitude();
+  double last_time_ = -1.0;
 };
 
 /// The centre of pressure of both feet in the frame the foot poses are given in: each foot's

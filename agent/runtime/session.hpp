@@ -52,6 +52,8 @@ class AgentSession {
   [[nodiscard]] const StateEstimator& estimator() const { return estimator_; }
   [[nodiscard]] const model::RobotType& robot_type() const { return type_; }
   [[nodiscard]] const SessionOptions& options() const { return options_; }
+  /// The state estimator, to re-level its attitude after a placement (see StateEstimator).
+  [[nodiscard]] StateEstimator& estimator() { return estimator_; }
   /// Number of perceptions received.
   [[nodiscard]] long cycles() const { return cycles_; }
 

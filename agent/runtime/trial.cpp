@@ -2,8 +2,12 @@
 
 #include <Eigen/Geometry>
 #include <cmath>
+#include <deque>
 #include <numbers>
+#include <random>
 #include <stdexcept>
+
+#include "agent/walk/feedback.hpp"
 
 namespace gs::agent {
 namespace {
@@ -19,6 +23,37 @@ std::array<std::size_t, 12> leg_indices(const model::RobotType& type) {
     idx[k] = static_cast<std::size_t>(i);
   }
   return idx;
+}
+
+// The shoulder pitch joints (laj1, raj1), or -1 where the type has none.
+std::array<int, 2> arm_indices(const model::RobotType& type) {
+  return {type.joint_index("laj1"), type.joint_index("raj1")};
+}
+
+// The seeded draws of one trial's perturbation.
+struct Draws {
+  double heading = 0.0;       // rad
+  double delay = 0.0;         // s
+  double jolt_start = -1.0;   // walk time, s (-1: none)
+  double jolt_pitch = 0.0;    // rad
+  double jolt_roll = 0.0;     // rad
+};
+
+Draws draw(const Perturbation& p, double duration) {
+  Draws d;
+  if (p.seed == 0) return d;
+  std::mt19937_64 rng(p.seed);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  d.heading = p.heading * u(rng);
+  d.delay = p.delay * 0.5 * (1.0 + u(rng));
+  const double when = 0.5 * (1.0 + u(rng));
+  const double sign_pitch = u(rng) < 0.0 ? -1.0 : 1.0, sign_roll = u(rng) < 0.0 ? -1.0 : 1.0;
+  if (p.jolt > 0.0 && duration > 2.0) {
+    d.jolt_start = 1.0 + when * (duration - 2.0);
+    d.jolt_pitch = sign_pitch * p.jolt;
+    d.jolt_roll = sign_roll * 0.5 * p.jolt;
+  }
+  return d;
 }
 
 // The sole frame of each foot in the torso frame, from the measured leg angles.
@@ -92,24 +127,38 @@ void TrialOptions::validate() const {
     throw std::invalid_argument("trial start (" + std::to_string(start_x) + ", " + std::to_string(start_y) +
                                 ") is off the 30 m x 20 m field");
   if (!std::isfinite(start_heading)) bad("start_heading", start_heading, "finite");
-  if (lead_cycles < 0 || lead_cycles > 5) bad("lead_cycles", lead_cycles, "in 0..5");
   control.validate();
   fitness.validate();
+  perturb.validate();
+}
+
+void Perturbation::validate() const {
+  auto bad = [](const char* name, double v, const char* range) {
+    throw std::invalid_argument(std::string("trial perturbation ") + name + " = " + std::to_string(v) + " must be " + range);
+  };
+  if (!(heading >= 0.0 && heading <= 0.5)) bad("heading", heading, "in [0, 0.5] rad");
+  if (!(delay >= 0.0 && delay <= 5.0)) bad("delay", delay, "in [0, 5] s");
+  if (!(jolt >= 0.0 && jolt <= 0.5)) bad("jolt", jolt, "in [0, 0.5] rad");
+  if (!(jolt_length > 0.0 && jolt_length <= 1.0)) bad("jolt_length", jolt_length, "in (0, 1] s");
 }
 
 TrialResult run_trial(AgentSession& session, Trainer* trainer, const walk::GaitParams& gait,
                       const TrialOptions& options) {
   options.validate();
   TrialResult result;
+  const long first_cycle = session.cycles();
   const model::RobotType& type = session.robot_type();
   const auto geometry = walk::LegGeometry::from_model(type);
   const auto idx = leg_indices(type);
+  const auto arms = arm_indices(type);
   const auto feet = foot_frames(type, geometry);
+  const Draws draws = draw(options.perturb, options.duration);
 
   // the walk: enough steps to fill the trial, then the closing step
   walk::StepRequest request = options.request;
   if (std::isnan(request.forward)) request.forward = gait.step_length;
-  const int steps = static_cast<int>(std::ceil(options.duration / (gait.step_period + gait.double_support))) + 2;
+  const double step_time = gait.step_period + gait.double_support;
+  const int steps = static_cast<int>(std::ceil((options.duration + gait.lead) / step_time)) + 2;
   std::optional<walk::WalkEngine> engine;
   walk::WalkTargets stand;
   try {
@@ -126,18 +175,35 @@ TrialResult run_trial(AgentSession& session, Trainer* trainer, const walk::GaitP
   result.infeasible_reason = engine->feasibility().reason;
 
   JointController control(type, options.control);
+  control.set_predict(gait.predict);
   std::vector<double> targets(type.joints.size(), 0.0);
-  auto set_legs = [&](const walk::WalkTargets& tg) {
+  auto set_targets = [&](const walk::WalkTargets& tg) {
     for (std::size_t k = 0; k < 12; ++k) targets[idx[k]] = tg.joints[k];
+    for (std::size_t a = 0; a < 2; ++a)
+      if (arms[a] >= 0) targets[static_cast<std::size_t>(arms[a])] = tg.arms[a];
   };
   auto hold_stand = [&](double seconds) {
-    set_legs(stand);
+    set_targets(stand);
     const int cycles = static_cast<int>(std::lround(seconds / kCycle));
     for (int c = 0; c < cycles; ++c) {
       session.step(control.commands(targets, session.state().joint_angle));
       if (trainer) trainer->drain();
     }
   };
+  // from wherever the joints are to the standing pose, every joint arriving at the same time
+  // (a smoothstep over `seconds`), so that the body stays balanced on the way
+  auto go_to_stand = [&](double seconds) {
+    set_targets(stand);
+    const std::vector<double> from = session.state().joint_angle, to = targets;
+    const int cycles = std::max(1, static_cast<int>(std::lround(seconds / kCycle)));
+    for (int c = 1; c <= cycles; ++c) {
+      const double u = static_cast<double>(c) / cycles, w = u * u * (3.0 - 2.0 * u);
+      for (std::size_t i = 0; i < targets.size(); ++i) targets[i] = from[i] + w * (to[i] - from[i]);
+      session.step(control.commands(targets, session.state().joint_angle));
+      if (trainer) trainer->drain();
+    }
+  };
+
 
   // place the robot at the start pose, upright: the trainer's reset where the server offers it
   // (every joint at zero, as after creation), else joints to the standing pose first and then
@@ -145,7 +211,8 @@ TrialResult run_trial(AgentSession& session, Trainer* trainer, const walk::GaitP
   const proto::Side side = session.state().side.value_or(proto::Side::left);
   const int unum = session.state().unum.value_or(session.options().unum);
   // the monitor's move and reset measure the yaw from +y; the walk's heading from +x
-  const double monitor_yaw = options.start_heading - std::numbers::pi / 2;
+  const double heading = options.start_heading + draws.heading;
+  const double monitor_yaw = heading - std::numbers::pi / 2;
   std::fill(targets.begin(), targets.end(), 0.0);
   if (trainer && trainer->supports_reset()) {
     proto::AgentCommand reset;
@@ -164,9 +231,9 @@ TrialResult run_trial(AgentSession& session, Trainer* trainer, const walk::GaitP
     for (int c = 0; c < 50 && !at_zero(); ++c) session.step(still);
     session.step(still);
     control.reset();
-    hold_stand(options.prepare);
+    go_to_stand(options.prepare);
   } else if (trainer) {
-    hold_stand(options.prepare);
+    go_to_stand(options.prepare);
     proto::AgentCommand move;
     move.unum = unum;
     move.team = side;
@@ -174,17 +241,18 @@ TrialResult run_trial(AgentSession& session, Trainer* trainer, const walk::GaitP
     trainer->send({move});
     session.step(control.commands(targets, session.state().joint_angle));
   } else {
-    hold_stand(options.prepare);
-    std::vector<proto::Command> beam{proto::BeamCommand{options.start_x, options.start_y, options.start_heading}};
+    go_to_stand(options.prepare);
+    std::vector<proto::Command> beam{proto::BeamCommand{options.start_x, options.start_y, heading}};
     const auto hinges = control.commands(targets, session.state().joint_angle);
     beam.insert(beam.end(), hinges.begin(), hinges.end());
     session.step(beam);
   }
 
-  // settle, then take the start from fresh ground truth
+  // settle, then take the start from fresh ground truth (and the attitude of the still robot)
   const double placed_at = session.state().time;
-  hold_stand(options.settle);
+  hold_stand(options.settle + draws.delay);
   for (int c = 0; c < 6 && session.state().ground_truth_time <= placed_at + kCycle; ++c) hold_stand(kCycle);
+  session.estimator().level_from_accelerometer();
   const auto start = session.estimator().torso_xy();
   if (!start) {
     result.error = "the server sends no ground truth (mypos): start gaitswarm-sim with --sense-mypos";
@@ -200,18 +268,29 @@ TrialResult run_trial(AgentSession& session, Trainer* trainer, const walk::GaitP
   const double t0 = session.state().time;
   double t = 0.0;
   control.reset();
+  std::array<std::string, 12> names;
+  for (std::size_t k = 0; k < 12; ++k) names[k] = std::string(walk::leg_joint_names[k]);
+  DiagnosticsRecorder diag(names);
+  std::deque<std::pair<double, std::array<double, 12>>> sent;  // (time meant for, clamped targets)
+  std::array<double, 12> last_sent{};
+  bool have_sent = false;
   while (t < options.duration - 1e-9) {
     const RobotState& s = session.state();
     t = s.time - t0;
+    if (options.observer) options.observer(session, t);
 
     // what the plan expects now, and what the robot measures
     const walk::WalkTargets now = engine->targets_at(t);
     const MeasuredLegs legs = measure_legs(geometry, idx, s);
     const Eigen::Matrix3d level = session.estimator().levelling();
-    if (auto zm = zmp_measured(s, legs, feet, level)) {
+    const auto zm = zmp_measured(s, legs, feet, level);
+    const Eigen::Vector2d ze = plan_to_torso(now, engine->expected_zmp(t));
+    if (zm) {
       record.zmp_measured.push_back(*zm);
-      record.zmp_expected.push_back(plan_to_torso(now, engine->expected_zmp(t)));
+      record.zmp_expected.push_back(ze);
     }
+    diag.zmp(zm, ze);
+    diag.attitude(s.pitch, s.roll, gait.torso_pitch);
     if (next_ds < ds_starts.size() && t >= ds_starts[next_ds]) {
       const Eigen::Vector3d com = level * geometry.com(legs.left, legs.right);
       const double feet_x = 0.5 * ((level * legs.left_sole.translation()).x() + (level * legs.right_sole.translation()).x());
@@ -221,15 +300,82 @@ TrialResult run_trial(AgentSession& session, Trainer* trainer, const walk::GaitP
     result.steps = 0;
     for (const auto& st : engine->footsteps().steps)
       if (st.lift <= t) ++result.steps;
+
+    // tracking: the measured legs against the targets that were meant for this instant
+    std::array<double, 12> measured{};
+    for (std::size_t k = 0; k < 12; ++k) measured[k] = s.joint_angle[idx[k]];
+    while (!sent.empty() && sent.front().first < t - 0.5 * kCycle) sent.pop_front();
+    TraceSample sample;
+    if (!sent.empty() && std::abs(sent.front().first - t) <= 0.5 * kCycle) {
+      std::array<bool, 12> sat{}, clamp{};
+      for (std::size_t k = 0; k < 12; ++k) {
+        sat[k] = control.saturated().size() > idx[k] && control.saturated()[idx[k]];
+        clamp[k] = control.clamped().size() > idx[k] && control.clamped()[idx[k]];
+      }
+      diag.track(measured, sent.front().second, sat, clamp);
+      sample.target = sent.front().second;
+    }
+
+    // slip: the stance sole in the world from fresh ground truth and the leg kinematics
+    if (now.phase == walk::SupportPhase::single_support && s.ground_truth_time == s.time) {
+      if (const auto torso = session.estimator().torso_xy()) {
+        const Eigen::Isometry3d& sole = now.support == walk::Side::left ? legs.left_sole : legs.right_sole;
+        const Eigen::Vector2d rel = (level * sole.translation()).head<2>();
+        diag.stance(now.step, *torso + Eigen::Rotation2Dd(s.heading.value_or(heading)) * rel);
+      }
+    }
     if (session.estimator().fallen()) {
       record.fell = true;
       break;
     }
 
-    // command the targets one latency ahead
-    set_legs(engine->targets_at(t + options.lead_cycles * kCycle));
+    // the targets one latency ahead, with the sensor feedback
+    walk::WalkTargets cmd = engine->targets_at(t + gait.lead);
+    Eigen::Vector2d com_error = Eigen::Vector2d::Zero();
+    if (gait.k_com != 0.0 || options.keep_trace) {
+      std::array<double, 12> planned = now.joints;
+      std::array<double, 2> arm_now{0.0, 0.0};
+      for (std::size_t a = 0; a < 2; ++a)
+        if (arms[a] >= 0) arm_now[a] = s.joint_angle[static_cast<std::size_t>(arms[a])];
+      const Eigen::Matrix3d lean = Eigen::AngleAxisd(now.torso_pitch, Eigen::Vector3d::UnitY()).toRotationMatrix();
+      com_error = walk::com_over_stance(geometry, measured, arm_now, level, now) -
+                  walk::com_over_stance(geometry, planned, now.arms, lean, now);
+      walk::apply_com_feedback(geometry, gait, com_error, cmd);
+    }
+    walk::apply_attitude_feedback(gait, walk::Attitude{s.pitch, s.roll, s.gyro.y(), s.gyro.x()}, cmd);
+    if (draws.jolt_start >= 0.0 && t >= draws.jolt_start && t < draws.jolt_start + options.perturb.jolt_length) {
+      for (std::size_t base : {std::size_t{0}, std::size_t{6}}) {
+        cmd.joints[base + 2] += draws.jolt_pitch;
+        cmd.joints[base + 1] += draws.jolt_roll;
+      }
+    }
+    diag.reach(cmd.reachable, cmd.within_limits);
+    set_targets(cmd);
     session.step(control.commands(targets, s.joint_angle));
     if (trainer) trainer->drain();
+
+    // what was sent, for the tracking error when its time comes, and its rate
+    std::array<double, 12> clamped{};
+    for (std::size_t k = 0; k < 12; ++k) clamped[k] = control.clamp_target(idx[k], targets[idx[k]]);
+    if (have_sent) {
+      std::array<double, 12> rate{};
+      for (std::size_t k = 0; k < 12; ++k) rate[k] = (clamped[k] - last_sent[k]) / kCycle;
+      diag.rates(rate);
+    }
+    last_sent = clamped;
+    have_sent = true;
+    sent.emplace_back(t + gait.lead, clamped);
+    if (options.keep_trace) {
+      sample.t = t;
+      sample.measured = measured;
+      sample.pitch = s.pitch;
+      sample.roll = s.roll;
+      sample.zmp_expected = ze;
+      if (zm) sample.zmp_measured = *zm;
+      sample.com_error = com_error;
+      sample.phase = now.phase == walk::SupportPhase::single_support ? 2 : now.phase == walk::SupportPhase::double_support ? 1 : 0;
+      result.trace.push_back(sample);
+    }
   }
   result.walked = t;
 
@@ -242,6 +388,8 @@ TrialResult run_trial(AgentSession& session, Trainer* trainer, const walk::GaitP
   result.fell = record.fell;
   result.terms = score(record, options.fitness);
   result.speed = result.walked > 0.0 ? result.terms.f_dis / result.walked : 0.0;
+  result.diagnostics = diag.finish(std::abs(request.forward) / step_time);
+  result.cycles = session.cycles() - first_cycle;
   return result;
 }
 
@@ -258,8 +406,11 @@ bool stand_still(AgentSession& session, Trainer* trainer, const walk::GaitParams
   const model::RobotType& type = session.robot_type();
   const auto stand = walk::standing_pose(gait, walk::LegGeometry::from_model(type), placement.walk);
   const auto idx = leg_indices(type);
+  const auto arms = arm_indices(type);
   std::vector<double> targets(type.joints.size(), 0.0);
   for (std::size_t k = 0; k < 12; ++k) targets[idx[k]] = stand.joints[k];
+  for (std::size_t a = 0; a < 2; ++a)
+    if (arms[a] >= 0) targets[static_cast<std::size_t>(arms[a])] = stand.arms[a];
   JointController control(type, placement.control);
   const double t0 = session.state().time;
   while (seconds <= 0.0 || session.state().time - t0 < seconds - 1e-9) {

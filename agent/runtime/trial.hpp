@@ -14,9 +14,16 @@
 // measured whole-body CoM's forward distance from the feet centre, in that levelled frame, at
 // the start of each double support. f_dis needs ground truth: the server must send `mypos`
 // (gaitswarm-sim --sense-mypos; rcssserver3d with its vision perceptor's SenseMyPos on).
+//
+// Each cycle the walk's targets for t + lead (GaitParams::lead: the command latency) get the
+// gait's sensor feedback (agent/walk/feedback.hpp: torso attitude from the IMU, CoM through
+// the leg kinematics), then the joint controller turns them into velocities. A fall ends the
+// trial at once (Eq. 23's f_falling), so a falling gait costs little simulated time.
 #pragma once
 
+#include <cstdint>
 #include <functional>
+#include <limits>
 #include <optional>
 #include <string>
 
@@ -24,10 +31,38 @@
 #include "agent/runtime/joint_control.hpp"
 #include "agent/runtime/session.hpp"
 #include "agent/runtime/trainer.hpp"
+#include "agent/runtime/walk_diagnostics.hpp"
 #include "agent/walk/gait_params.hpp"
 #include "agent/walk/walk_engine.hpp"
 
 namespace gs::agent {
+
+/// Seeded perturbations of a trial, so that a gait is not scored on one exact start alone. With
+/// seed 0 or all amplitudes 0 the trial is the plain one. The same seed gives the same draws.
+/// NOTE: neither rcssserver3d's trainer nor ours can push a robot (`move` and `pos` set every
+/// body's velocity to zero, and the one ball is shared by all robots of a run); the `jolt`
+/// disturbs the robot from inside instead: a seeded pulse on both hip pitch and roll targets.
+struct Perturbation {
+  std::uint64_t seed = 0;     ///< 0: no perturbation
+  double heading = 0.0;       ///< start heading drawn uniformly in +-heading, rad
+  double delay = 0.0;         ///< extra standing before the walk drawn uniformly in [0, delay], s
+  double jolt = 0.0;          ///< amplitude of the hip pulse, rad (signs drawn), 0: none
+  double jolt_length = 0.1;   ///< how long the pulse lasts, s
+  /// Throws std::invalid_argument naming the field when a value is out of range.
+  void validate() const;
+};
+
+/// One cycle of a trial's trace (TrialOptions::keep_trace), SI units.
+struct TraceSample {
+  double t = 0.0;                    ///< walk time, s
+  std::array<double, 12> target{};   ///< leg targets meant for this instant (sent `lead` earlier)
+  std::array<double, 12> measured{}; ///< leg angles measured
+  double pitch = 0.0, roll = 0.0;    ///< torso attitude, rad
+  Eigen::Vector2d zmp_expected = Eigen::Vector2d::Zero();  ///< levelled torso frame, m
+  Eigen::Vector2d zmp_measured = Eigen::Vector2d::Constant(std::numeric_limits<double>::quiet_NaN());
+  Eigen::Vector2d com_error = Eigen::Vector2d::Zero();     ///< measured minus planned CoM over the stance sole, m
+  int phase = 0;                     ///< 0 stand, 1 double support, 2 single support
+};
 
 /// How a trial runs.
 struct TrialOptions {
@@ -39,8 +74,11 @@ struct TrialOptions {
   double start_heading = 0.0;  ///< rad; 0 faces +x (the opponent's goal)
   /// The walk per step; a forward of NaN means "the gait's own step length Ds".
   walk::StepRequest request{std::numeric_limits<double>::quiet_NaN(), 0.0, 0.0};
-  int lead_cycles = 1;  ///< targets are taken this many cycles ahead (the server's latency)
-  JointControlOptions control;
+  JointControlOptions control;  ///< gains; `predict` is taken from the gait
+  Perturbation perturb;         ///< seeded perturbations (none by default)
+  bool keep_trace = false;      ///< keep every walk cycle in TrialResult::trace
+  /// Called with the session after every perception of the walk (before the reply), when set.
+  std::function<void(const AgentSession&, double walk_time)> observer;
   walk::WalkOptions walk;
   FitnessOptions fitness;
 
@@ -54,12 +92,15 @@ struct TrialResult {
   double speed = 0.0;     ///< f_dis over the time walked, m/s
   double walked = 0.0;    ///< time walked (less than the duration after a fall), s
   int steps = 0;          ///< steps started during the walk
+  long cycles = 0;        ///< server cycles the whole trial took (placing, settling, walking)
   bool fell = false;
   bool feasible = true;   ///< the gait's vertical CoM keeps g + cdd_z > 0 (see walk_engine.hpp)
   std::string infeasible_reason;
   Eigen::Vector2d start = Eigen::Vector2d::Zero();  ///< ground-truth torso (x, y) at the start, m
   Eigen::Vector2d end = Eigen::Vector2d::Zero();    ///< and at the end
   std::string error;      ///< non-empty when the trial could not run (bad gait, lost server)
+  WalkDiagnostics diagnostics;     ///< what limits the walk (walk_diagnostics.hpp)
+  std::vector<TraceSample> trace;  ///< every walk cycle when TrialOptions::keep_trace
 };
 
 /// Places the robot as a trial does (at `placement`'s start pose, settled), then holds the

@@ -1,5 +1,6 @@
 #include "agent/runtime/walk_objective.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <numbers>
@@ -55,6 +56,13 @@ WalkObjectiveConfig walk_objective_config(const std::vector<std::string>& names,
 
   const json& t = oc.contains("trial") ? oc["trial"] : none;
   if (!t.is_object()) throw std::invalid_argument("objective_config.trial must be an object");
+  static const std::vector<std::string> known{"duration", "settle", "x", "y", "heading_deg", "forward", "lateral",
+                                              "turn_deg", "gamma1", "gamma2", "gamma3", "shake_threshold",
+                                              "shake_penalty", "fall_penalty", "kp", "start_hold", "start_shift", "ramp_steps",
+                                              "repeats", "perturb"};
+  for (const auto& [key, value] : t.items())
+    if (std::find(known.begin(), known.end(), key) == known.end())
+      throw std::invalid_argument("objective_config.trial." + key + " is not a known trial key");
   TrialOptions& o = c.trial;
   o.duration = number(t, "duration", o.duration);
   o.settle = number(t, "settle", o.settle);
@@ -71,7 +79,34 @@ WalkObjectiveConfig walk_objective_config(const std::vector<std::string>& names,
   o.fitness.shake_penalty = number(t, "shake_penalty", o.fitness.shake_penalty);
   o.fitness.fall_penalty = number(t, "fall_penalty", o.fitness.fall_penalty);
   o.control.kp = number(t, "kp", o.control.kp);
+  o.walk.timing.start_hold = number(t, "start_hold", o.walk.timing.start_hold);
+  o.walk.timing.start_shift = number(t, "start_shift", o.walk.timing.start_shift);
+  const double ramp = number(t, "ramp_steps", 0.0);
+  if (!(ramp >= 0.0 && ramp <= 50.0 && ramp == std::floor(ramp)))
+    throw std::invalid_argument("objective_config.trial.ramp_steps = " + t["ramp_steps"].dump() + " must be a whole number in 0..50");
+  o.walk.timing.ramp_steps = static_cast<int>(ramp);
+  const double repeats = number(t, "repeats", 1.0);
+  if (!(repeats >= 1.0 && repeats <= 20.0 && repeats == std::floor(repeats)))
+    throw std::invalid_argument("objective_config.trial.repeats = " + t["repeats"].dump() + " must be a whole number in 1..20");
+  c.repeats = static_cast<int>(repeats);
+  if (t.contains("perturb")) {
+    const json& p = t["perturb"];
+    if (!p.is_object()) throw std::invalid_argument("objective_config.trial.perturb must be an object");
+    for (const auto& [key, value] : p.items())
+      if (key != "seed" && key != "heading_deg" && key != "delay" && key != "jolt" && key != "jolt_length")
+        throw std::invalid_argument("objective_config.trial.perturb." + key + " is not a known perturbation key");
+    const double seed = number(p, "seed", 0.0);
+    if (!(seed >= 0.0 && seed < 1e15 && seed == std::floor(seed)))
+      throw std::invalid_argument("objective_config.trial.perturb.seed must be a whole number >= 0");
+    o.perturb.seed = static_cast<std::uint64_t>(seed);
+    o.perturb.heading = number(p, "heading_deg", 0.0) * deg;
+    o.perturb.delay = number(p, "delay", 0.0);
+    o.perturb.jolt = number(p, "jolt", 0.0);
+    o.perturb.jolt_length = number(p, "jolt_length", o.perturb.jolt_length);
+  }
   o.validate();
+  // the walk engine checks its own options when it is built; check the timing here, once
+  (void)walk::WalkEngine(c.base, walk::LegGeometry::from_model(model::nao_models().type(0)), walk::StepRequest{}, 0, o.walk);
   return c;
 }
 
@@ -123,9 +158,24 @@ walk::GaitParams WalkObjective::gait_at(std::span<const double> position) const 
 
 double WalkObjective::operator()(std::span<const double> position) {
   stop_idling();
-  last_ = run_trial(*session_, trainer_.get(), gait_at(position), config_.trial);
+  const walk::GaitParams gait = gait_at(position);
+  scores_.clear();
+  double sum = 0.0;
+  for (int r = 0; r < config_.repeats; ++r) {
+    // trial r of every evaluation draws the same perturbation
+    TrialOptions options = config_.trial;
+    if (options.perturb.seed != 0) options.perturb.seed += static_cast<std::uint64_t>(r);
+    last_ = run_trial(*session_, trainer_.get(), gait, options);
+    scores_.push_back(last_.terms.F);
+    sum += last_.terms.F;
+    // a gait the engine rejects fails every trial alike
+    if (!last_.error.empty()) {
+      sum = last_.terms.F * config_.repeats;
+      break;
+    }
+  }
   start_idling();
-  return -last_.terms.F;
+  return -sum / config_.repeats;
 }
 
 }  // namespace gs::agent

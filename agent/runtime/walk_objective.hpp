@@ -28,13 +28,18 @@ struct WalkObjectiveConfig {
   std::vector<std::string> names;  ///< gait parameter names, one per position coordinate
   walk::GaitParams base;           ///< values of the parameters that are not optimized
   TrialOptions trial;              ///< how each trial runs
+  int repeats = 1;                 ///< trials per evaluation; F is their mean
 };
 
-/// Reads the run config's "objective_config" object: {"gait": PRESET-NAME | {gait json},
+/// Reads the run config's "objective_config" object: {"gait": PRESET-NAME | FILE | {gait json},
 /// "trial": {"duration": 10, "settle": 2, "x": -10, "y": 0, "heading_deg": 0, "forward": Ds,
 /// "lateral": 0, "turn_deg": 0, "gamma1": ..., "gamma2": ..., "gamma3": ..., "shake_threshold": ...,
-/// "shake_penalty": ..., "fall_penalty": ..., "kp": ...}}; every key is optional. Throws
-/// std::invalid_argument naming the key when a value is bad.
+/// "shake_penalty": ..., "fall_penalty": ..., "kp": ..., "start_hold": 0.5, "start_shift": 0.3, "ramp_steps": 0,
+/// "repeats": 1, "perturb": {"seed": 0, "heading_deg": 0, "delay": 0, "jolt": 0,
+/// "jolt_length": 0.1}}}; every key is optional. With repeats R > 1 every evaluation runs R
+/// trials, trial r with perturbation seed `seed + r` (the same R draws for every position, so
+/// that positions are compared on the same perturbations), and scores their mean F. Throws
+/// std::invalid_argument naming the key when a value is bad or unknown.
 [[nodiscard]] WalkObjectiveConfig walk_objective_config(const std::vector<std::string>& names,
                                                         const nlohmann::json& objective_config);
 
@@ -46,12 +51,15 @@ class WalkObjective {
   WalkObjective(const SessionOptions& session, unsigned short monitor_port, WalkObjectiveConfig config);
   ~WalkObjective();
 
-  /// Runs one trial with the gait at `position` and returns -F. A position the walk engine
-  /// rejects scores the fall penalty (F = -f_falling). Throws net::NetError when the server is lost.
+  /// Runs the evaluation's trials with the gait at `position` and returns -F (their mean F). A
+  /// position the walk engine rejects scores the fall penalty (F = -f_falling). Throws
+  /// net::NetError when the server is lost.
   [[nodiscard]] double operator()(std::span<const double> position);
 
   /// The last trial's full result.
   [[nodiscard]] const TrialResult& last() const { return last_; }
+  /// The F of each trial of the last evaluation.
+  [[nodiscard]] const std::vector<double>& last_scores() const { return scores_; }
 
   /// The gait a position stands for (the base with the optimized values set).
   [[nodiscard]] walk::GaitParams gait_at(std::span<const double> position) const;
@@ -64,6 +72,7 @@ class WalkObjective {
   std::unique_ptr<AgentSession> session_;
   std::unique_ptr<Trainer> trainer_;
   TrialResult last_;
+  std::vector<double> scores_;
   std::thread idler_;
   std::atomic<bool> idle_{false};
   std::exception_ptr idle_error_;

@@ -74,11 +74,16 @@ void replan_footsteps(FootstepPlan& plan, const GaitParams& params, const StepRe
     const Pose2 body = st.support.moved(0.0, s * half);
     Pose2 body_next = body;
     if (!closing) {
-      const double lat = (s * request.lateral > 0.0) ? 2.0 * request.lateral : 0.0;
-      const double turn = (s * request.turn > 0.0) ? 2.0 * request.turn : 0.0;
+      // the start ramp: the first steps from a stand are shorter
+      const std::size_t index = keep + static_cast<std::size_t>(k);
+      const double share = index < static_cast<std::size_t>(std::max(timing.ramp_steps, 0))
+                               ? static_cast<double>(index + 1) / (timing.ramp_steps + 1)
+                               : 1.0;
+      const double lat = (s * request.lateral > 0.0) ? 2.0 * request.lateral * share : 0.0;
+      const double turn = (s * request.turn > 0.0) ? 2.0 * request.turn * share : 0.0;
       // translate along the mean heading of the step, then turn
       const Pose2 mid{body.x, body.y, body.theta + 0.5 * turn};
-      const Pose2 moved = mid.moved(request.forward, lat);
+      const Pose2 moved = mid.moved(request.forward * share, lat);
       body_next = {moved.x, moved.y, wrap_angle(body.theta + turn)};
     }
     st.to = body_next.moved(0.0, s * half);

@@ -34,6 +34,9 @@ struct PlanTiming {
   double start_shift = 0.3;  ///< ZMP from the middle of the feet onto the first support foot
   double stop_shift = 0.3;   ///< ZMP from the last support foot back to the middle
   double stop_hold = 0.6;    ///< standing still at the end (the CoM settles)
+  /// The first steps from a stand grow linearly to the request: step k (0-based) moves the body by
+  /// (k + 1) / (ramp_steps + 1) of it, for k < ramp_steps (0: every step is the full request).
+  int ramp_steps = 0;
 };
 
 /// One step: a single support phase on `support` while `swing` moves `from` -> `to`, then the

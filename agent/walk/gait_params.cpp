@@ -22,8 +22,9 @@ const GaitParams defaults{};
 
 // NOTE: the bounds are the optimizer's search box and also the allowed range. They contain
 // Table 2 with margin; a0 stays below the straight-leg hip height of robot type 0 (0.22 m).
-const std::array<Entry, 16>& entries() {
-  static const std::array<Entry, 16> table{{
+// The feedback gains stay below what turns the 2-cycle command latency into an oscillation.
+const std::array<Entry, 29>& entries() {
+  static const std::array<Entry, 29> table{{
       {{"a0", "m", "Eq. 1 constant term: pelvis height above the ankle-pitch axis at lift-off", defaults.a0, {0.12, 0.215}}, &GaitParams::a0},
       {{"a1", "m/s", "Eq. 1 linear coefficient", defaults.a1, {-1.0, 1.0}}, &GaitParams::a1},
       {{"a2", "m/s^2", "Eq. 1 quadratic coefficient", defaults.a2, {-30.0, 30.0}}, &GaitParams::a2},
@@ -40,6 +41,19 @@ const std::array<Entry, 16>& entries() {
       {{"D_lat", "m", "largest sideways body motion per step (omnidirectional walk)", defaults.lateral_step, {0.0, 0.04}}, &GaitParams::lateral_step},
       {{"p_xmin", "m", "Eq. 2 ZMP at lift-off (heel end), forward of the sole centre", defaults.zmp_heel, {-0.06, 0.06}}, &GaitParams::zmp_heel},
       {{"p_xmax", "m", "Eq. 2 ZMP at landing (toe end), forward of the sole centre", defaults.zmp_toe, {-0.06, 0.06}}, &GaitParams::zmp_toe},
+      {{"swing_ramp", "", "swing profile: 0 quintic, else the share of the swing spent speeding up and down", defaults.swing_ramp, {0.0, 0.5}}, &GaitParams::swing_ramp},
+      {{"torso_pitch", "rad", "planned forward lean of the torso", defaults.torso_pitch, {-0.1, 0.4}}, &GaitParams::torso_pitch},
+      {{"arm_pitch", "rad", "shoulder pitch of both arms (0 forward, -pi/2 down)", defaults.arm_pitch, {-1.8, 0.3}}, &GaitParams::arm_pitch},
+      {{"arm_swing", "rad/m", "shoulder pitch per m the opposite foot is ahead of the feet's middle", defaults.arm_swing, {0.0, 12.0}}, &GaitParams::arm_swing},
+      {{"lead", "s", "targets are taken this far ahead of the perception (command latency)", defaults.lead, {0.0, 0.08}}, &GaitParams::lead},
+      {{"predict", "", "weight of the command in flight in the joint controller's prediction", defaults.predict, {0.0, 1.0}}, &GaitParams::predict},
+      {{"k_ankle_pitch", "rad/rad", "stance ankle pitch per rad of torso pitch error", defaults.k_ankle_pitch, {0.0, 1.5}}, &GaitParams::k_ankle_pitch},
+      {{"k_ankle_pitch_rate", "s", "stance ankle pitch per rad/s of torso pitch rate", defaults.k_ankle_pitch_rate, {0.0, 0.2}}, &GaitParams::k_ankle_pitch_rate},
+      {{"k_hip_pitch", "rad/rad", "stance hip pitch per rad of torso pitch error", defaults.k_hip_pitch, {0.0, 1.5}}, &GaitParams::k_hip_pitch},
+      {{"k_ankle_roll", "rad/rad", "stance ankle roll per rad of torso roll error", defaults.k_ankle_roll, {0.0, 1.5}}, &GaitParams::k_ankle_roll},
+      {{"k_ankle_roll_rate", "s", "stance ankle roll per rad/s of torso roll rate", defaults.k_ankle_roll_rate, {0.0, 0.2}}, &GaitParams::k_ankle_roll_rate},
+      {{"k_hip_roll", "rad/rad", "stance hip roll per rad of torso roll error", defaults.k_hip_roll, {0.0, 1.5}}, &GaitParams::k_hip_roll},
+      {{"k_com", "", "share of the measured CoM error fed back into the torso target", defaults.k_com, {0.0, 1.0}}, &GaitParams::k_com},
   }};
   return table;
 }

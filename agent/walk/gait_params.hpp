@@ -57,11 +57,29 @@ struct GaitParams {
   double zmp_heel = -0.01;    ///< p_xmin: Eq. 2 ZMP start, forward of the sole centre, m
   double zmp_toe = 0.02;      ///< p_xmax: Eq. 2 ZMP end, forward of the sole centre, m
 
+  // ---- beyond the paper's Table 1: posture, latency and feedback (defaults: off) -------------
+  // Each is a gait parameter so that an optimizer can reach it; the defaults reproduce the walk
+  // without them. Signs: every gain is corrective when positive (see feedback.hpp).
+  double swing_ramp = 0.0;    ///< swing profile: 0 quintic, else the share of the swing spent speeding up (and down)
+  double torso_pitch = 0.0;   ///< planned forward lean of the torso, rad
+  double arm_pitch = 0.0;     ///< shoulder pitch (laj1, raj1) of the walk, rad (0: arms forward, -pi/2: down)
+  double arm_swing = 0.0;     ///< shoulder pitch per m the opposite foot is ahead of the feet's middle, rad/m
+  double lead = 0.02;         ///< targets are taken this far ahead of the perception's time, s
+  double predict = 0.0;       ///< weight of the command in flight in the joint controller's prediction (0-1)
+  double k_ankle_pitch = 0.0; ///< stance ankle pitch per rad of torso pitch error, rad/rad
+  double k_ankle_pitch_rate = 0.0;  ///< stance ankle pitch per rad/s of torso pitch rate, s
+  double k_hip_pitch = 0.0;   ///< stance hip pitch per rad of torso pitch error, rad/rad
+  double k_ankle_roll = 0.0;  ///< stance ankle roll per rad of torso roll error, rad/rad
+  double k_ankle_roll_rate = 0.0;   ///< stance ankle roll per rad/s of torso roll rate, s
+  double k_hip_roll = 0.0;    ///< stance hip roll per rad of torso roll error, rad/rad
+  double k_com = 0.0;         ///< share of the measured CoM error (against the plan) fed back into the torso target
+
   /// The descriptors of every parameter, in a fixed order (the order of `names()`).
   [[nodiscard]] static std::span<const ParamInfo> info();
 
   /// The parameter names in the order of `info()`: a0 a1 a2 a3 a4 Ds Dw Hsw S_theta Ts Td
-  /// Zmp_off x_f D_lat p_xmin p_xmax.
+  /// Zmp_off x_f D_lat p_xmin p_xmax, then swing_ramp torso_pitch arm_pitch arm_swing lead predict
+  /// k_ankle_pitch k_ankle_pitch_rate k_hip_pitch k_ankle_roll k_ankle_roll_rate k_hip_roll k_com.
   [[nodiscard]] static std::vector<std::string> names();
 
   /// The descriptor of parameter `name`; throws std::invalid_argument for an unknown name.

@@ -90,7 +90,16 @@ LegGeometry LegGeometry::from_model(const gs::model::RobotType& type) {
   const Eigen::Vector3d thigh = J[0].anchor - J[3].anchor, shank = J[3].anchor - J[4].anchor;
   g.max_leg_height_ = (shank + pitch(thigh, -J[3].max)).norm();
 
-  // mass points: each body moves with the last leg hinge above it (torso-fixed otherwise)
+  // the shoulder pitch hinges
+  for (int a = 0; a < 2; ++a) {
+    const int idx = type.joint_index(a == 0 ? "laj1" : "raj1");
+    if (idx < 0) continue;
+    const auto& j = type.joints[static_cast<std::size_t>(idx)];
+    g.shoulders_[static_cast<std::size_t>(a)] = {to_torso(j.anchor), to_torso(j.axis).normalized()};
+  }
+
+  // mass points: each body moves with the last leg hinge above it, or with a shoulder pitch
+  // (torso-fixed otherwise)
   for (std::size_t bi = 0; bi < type.bodies.size(); ++bi) {
     MassPoint m{type.bodies[bi].mass, to_torso(type.bodies[bi].pos), -1, 0};
     int body = static_cast<int>(bi);
@@ -105,6 +114,7 @@ LegGeometry LegGeometry::from_model(const gs::model::RobotType& type) {
         m.link = n[3] - '1';
         break;
       }
+      if (n == "laj1" || n == "raj1") m.arm = n[0] == 'l' ? 0 : 1;
       body = parent_joint->parent_body;
     }
     g.masses_.push_back(m);
@@ -130,7 +140,7 @@ Eigen::Isometry3d leg_fk(const LegGeometry& geometry, Side side, const LegAngles
   return t * sole;
 }
 
-Eigen::Vector3d LegGeometry::com(const LegAngles& left, const LegAngles& right) const {
+Eigen::Vector3d LegGeometry::com(const LegAngles& left, const LegAngles& right, const std::array<double, 2>& arms) const {
   // partial products of exponentials per leg
   std::array<std::array<Eigen::Isometry3d, 6>, 2> link{};
   for (int l = 0; l < 2; ++l) {
@@ -146,10 +156,18 @@ Eigen::Vector3d LegGeometry::com(const LegAngles& left, const LegAngles& right) 
       link[static_cast<std::size_t>(l)][i] = t;
     }
   }
+  std::array<Eigen::Isometry3d, 2> shoulder{};
+  for (std::size_t a = 0; a < 2; ++a) {
+    const Eigen::Matrix3d r = Eigen::AngleAxisd(arms[a], shoulders_[a].axis).toRotationMatrix();
+    shoulder[a] = Eigen::Isometry3d::Identity();
+    shoulder[a].linear() = r;
+    shoulder[a].translation() = shoulders_[a].anchor - r * shoulders_[a].anchor;
+  }
   Eigen::Vector3d sum = Eigen::Vector3d::Zero();
   for (const auto& m : masses_) {
-    const Eigen::Vector3d p =
-        m.leg < 0 ? m.pos : Eigen::Vector3d(link[static_cast<std::size_t>(m.leg)][static_cast<std::size_t>(m.link)] * m.pos);
+    Eigen::Vector3d p = m.pos;
+    if (m.leg >= 0) p = link[static_cast<std::size_t>(m.leg)][static_cast<std::size_t>(m.link)] * m.pos;
+    else if (m.arm >= 0) p = shoulder[static_cast<std::size_t>(m.arm)] * m.pos;
     sum += m.mass * p;
   }
   return sum / mass_;

@@ -68,9 +68,11 @@ class LegGeometry {
   /// Pelvis height above the ankle-pitch axis with the knee at its straightest allowed angle, m.
   [[nodiscard]] double max_leg_height() const { return max_leg_height_; }
 
-  /// Whole-body CoM in the torso frame for the given leg angles (head, arms and toes at zero
-  /// angles), from the model's body masses and positions, m.
-  [[nodiscard]] Eigen::Vector3d com(const LegAngles& left, const LegAngles& right) const;
+  /// Whole-body CoM in the torso frame for the given leg angles and shoulder pitches
+  /// `arms` = {laj1, raj1} (head, the other arm joints and toes at zero angles), from the
+  /// model's body masses and positions, m.
+  [[nodiscard]] Eigen::Vector3d com(const LegAngles& left, const LegAngles& right,
+                                    const std::array<double, 2>& arms = {0.0, 0.0}) const;
 
   /// Total mass, kg.
   [[nodiscard]] double mass() const { return mass_; }
@@ -81,7 +83,13 @@ class LegGeometry {
     Eigen::Vector3d pos;  // torso frame, zero angles
     int leg;              // -1 torso-fixed, 0 left, 1 right
     int link;             // 0..5: the body moves with joint lj(link+1)
+    int arm = -1;         // 0 left, 1 right: the body turns with the shoulder pitch (laj1, raj1)
   };
+  struct Shoulder {
+    Eigen::Vector3d anchor = Eigen::Vector3d::Zero();  // torso frame
+    Eigen::Vector3d axis = Eigen::Vector3d::UnitY();
+  };
+  std::array<Shoulder, 2> shoulders_{};
   int type_id_ = 0;
   Leg left_, right_;
   std::vector<MassPoint> masses_;

@@ -11,12 +11,17 @@ namespace {
 
 double mean_angle(double a, double b) { return std::atan2(std::sin(a) + std::sin(b), std::cos(a) + std::cos(b)); }
 
+// the torso's orientation in the world: heading, then the forward lean
+Eigen::Matrix3d torso_rotation(double yaw, double pitch) {
+  return (Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()) * Eigen::AngleAxisd(pitch, Eigen::Vector3d::UnitY()))
+      .toRotationMatrix();
+}
+
 // a sole pose in the world as the IK's target in the torso frame
-Eigen::Isometry3d foot_in_torso(const FootPose& f, const Eigen::Vector3d& torso, double yaw) {
-  const Eigen::Matrix3d rt = Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+Eigen::Isometry3d foot_in_torso(const FootPose& f, const Eigen::Vector3d& torso, const Eigen::Matrix3d& rt) {
   Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
   t.translation() = rt.transpose() * (Eigen::Vector3d(f.x, f.y, f.z) - torso);
-  t.linear() = Eigen::AngleAxisd(f.yaw - yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  t.linear() = rt.transpose() * Eigen::AngleAxisd(f.yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix();
   return t;
 }
 
@@ -43,7 +48,7 @@ void fill_feet(const FootstepPlan& plan, const GaitParams& params, double t, Wal
   out.support = other(st.swing);
   FootPose swing;
   if (t < st.land) {
-    swing = swing_foot(st.from, st.to, params.swing_height, params.step_period, t - st.lift).pose;
+    swing = swing_foot(st.from, st.to, params.swing_height, params.step_period, t - st.lift, params.swing_ramp).pose;
     out.phase = SupportPhase::single_support;
     out.phase_start = st.lift;
   } else {
@@ -55,22 +60,23 @@ void fill_feet(const FootstepPlan& plan, const GaitParams& params, double t, Wal
   (st.swing == Side::left ? out.right : out.left) = flat(st.support);
 }
 
+// the arms: a fixed shoulder pitch plus a swing with the opposite foot (half the feet's
+// distance along the heading: zero with the feet side by side)
+void fill_arms(const GaitParams& params, WalkTargets& out) {
+  const Eigen::Vector2d heading(std::cos(out.torso_yaw), std::sin(out.torso_yaw));
+  const double right_ahead = 0.5 * (Eigen::Vector2d(out.right.x - out.left.x, out.right.y - out.left.y)).dot(heading);
+  out.arms = {params.arm_pitch + params.arm_swing * right_ahead, params.arm_pitch - params.arm_swing * right_ahead};
+}
+
 // pelvis, torso and the two legs' IK from the CoM (x, y), c_z and the feet
 void fill_body(const LegGeometry& geometry, const GaitParams& params, double cz, WalkTargets& out) {
   out.torso_yaw = mean_angle(out.left.yaw, out.right.yaw);
+  out.torso_pitch = params.torso_pitch;
   const double c = std::cos(out.torso_yaw), s = std::sin(out.torso_yaw);
   out.pelvis = {out.com.x() - params.com_offset * c, out.com.y() - params.com_offset * s, cz + geometry.ankle_height()};
-  const Eigen::Vector3d p = geometry.pelvis();
-  out.torso = out.pelvis - Eigen::Vector3d(c * p.x() - s * p.y(), s * p.x() + c * p.y(), p.z());
-  out.reachable = out.within_limits = true;
-  for (Side side : {Side::left, Side::right}) {
-    const FootPose& f = side == Side::left ? out.left : out.right;
-    const IkResult r = leg_ik(geometry, side, foot_in_torso(f, out.torso, out.torso_yaw));
-    const std::size_t base = side == Side::left ? 0 : 6;
-    for (std::size_t i = 0; i < 6; ++i) out.joints[base + i] = r.q[i];
-    out.reachable = out.reachable && r.reachable;
-    out.within_limits = out.within_limits && r.within_limits;
-  }
+  out.torso = out.pelvis - torso_rotation(out.torso_yaw, out.torso_pitch) * geometry.pelvis();
+  solve_legs(geometry, out);
+  fill_arms(params, out);
 }
 
 void check_options(const WalkOptions& o) {
@@ -85,9 +91,23 @@ void check_options(const WalkOptions& o) {
   if (!(t.start_hold >= 0.0 && t.start_shift >= 0.05 && t.stop_shift >= 0.05 && t.stop_hold >= 0.0 &&
         t.start_hold + t.start_shift + t.stop_shift + t.stop_hold < 60.0))
     bad("timing: start_hold and stop_hold must be >= 0 s and start_shift, stop_shift >= 0.05 s");
+  if (t.ramp_steps < 0 || t.ramp_steps > 50) bad("timing: ramp_steps = " + std::to_string(t.ramp_steps) + " is outside [0, 50]");
 }
 
 }  // namespace
+
+void solve_legs(const LegGeometry& geometry, WalkTargets& targets) {
+  const Eigen::Matrix3d rt = torso_rotation(targets.torso_yaw, targets.torso_pitch);
+  targets.reachable = targets.within_limits = true;
+  for (Side side : {Side::left, Side::right}) {
+    const FootPose& f = side == Side::left ? targets.left : targets.right;
+    const IkResult r = leg_ik(geometry, side, foot_in_torso(f, targets.torso, rt));
+    const std::size_t base = side == Side::left ? 0 : 6;
+    for (std::size_t i = 0; i < 6; ++i) targets.joints[base + i] = r.q[i];
+    targets.reachable = targets.reachable && r.reachable;
+    targets.within_limits = targets.within_limits && r.within_limits;
+  }
+}
 
 WalkEngine::WalkEngine(const GaitParams& params, const LegGeometry& geometry, const StepRequest& request, int steps,
                        const WalkOptions& options)
@@ -105,9 +125,10 @@ WalkEngine::WalkEngine(const GaitParams& params, const LegGeometry& geometry, co
   fill_body(geometry_, params_, params_.a0, stand);
   const LegAngles ql{stand.joints[0], stand.joints[1], stand.joints[2], stand.joints[3], stand.joints[4], stand.joints[5]};
   const LegAngles qr{stand.joints[6], stand.joints[7], stand.joints[8], stand.joints[9], stand.joints[10], stand.joints[11]};
-  const Eigen::Vector3d com_torso = geometry_.com(ql, qr);
-  pendulum_offset_ = stand.torso.z() + com_torso.z() - params_.a0;
-  model_com_offset_ = com_torso - geometry_.pelvis();
+  const Eigen::Vector3d com_torso = geometry_.com(ql, qr, stand.arms);
+  const Eigen::Matrix3d lean = Eigen::AngleAxisd(stand.torso_pitch, Eigen::Vector3d::UnitY()).toRotationMatrix();
+  pendulum_offset_ = stand.torso.z() + (lean * com_torso).z() - params_.a0;
+  model_com_offset_ = lean * (com_torso - geometry_.pelvis());
 
   cx_.assign(1, c0.x());
   cy_.assign(1, c0.y());

@@ -11,9 +11,10 @@
 // ankle-pitch axes, so the pelvis is at c_z + ankle_height (0.05 m) above the ground. The
 // pendulum of Eqs. 3-12 uses the whole-body CoM height above the ground, c_z +
 // pendulum_offset(), where the offset is the model's CoM height above the sole minus a0 in the
-// standing pose (legs from the IK, head and arms at zero angles); 0.091 m for type 0 (so the
-// pendulum is 0.286 m high for a0 = 0.195 m).
-// Horizontally the CoM is x_f ahead of the pelvis point along the torso heading.
+// standing pose (legs from the IK, head at zero, arms at arm_pitch); 0.091 m for type 0 with
+// the arms forward (so the pendulum is 0.286 m high for a0 = 0.195 m).
+// Horizontally the CoM is x_f ahead of the pelvis point along the torso heading. The torso
+// leans forward by torso_pitch about the pelvis point (0: upright, the paper's walk).
 //
 // Infeasible vertical trajectories (g + cdd_z <= 0, e.g. paper Table 2 near the step ends) are
 // clamped in the solve: h_i uses max(g + cdd_z, min_support_accel), so the plan stays finite and
@@ -68,12 +69,16 @@ struct WalkTargets {
   FootPose right;                                          ///< right sole centre, m, rad
   Eigen::Vector3d pelvis = Eigen::Vector3d::Zero();        ///< pelvis point (between the hip joints), m
   Eigen::Vector3d torso = Eigen::Vector3d::Zero();         ///< torso centre (the model's torso body), m
-  double torso_yaw = 0.0;                                  ///< torso heading (upright torso), rad
+  double torso_yaw = 0.0;                                  ///< torso heading, rad
+  double torso_pitch = 0.0;                                ///< torso forward lean (GaitParams::torso_pitch), rad
   SupportPhase phase = SupportPhase::stand;
   Side support = Side::left;   ///< the support foot; meaningful in single support only
   int step = -1;               ///< index into footsteps().steps, -1 when standing or shifting at start
   double phase_start = 0.0;    ///< when the current phase began, s
   std::array<double, 12> joints{};  ///< llj1..llj6, rlj1..rlj6, rad (see leg_joint_names)
+  /// Shoulder pitch laj1, raj1, rad: arm_pitch plus arm_swing times how far the opposite foot is
+  /// ahead of the middle of the feet along the heading (each arm swings with the opposite leg).
+  std::array<double, 2> arms{};
   bool reachable = true;       ///< both legs' IK targets were reachable
   bool within_limits = true;   ///< and inside the joint limits
 };
@@ -118,8 +123,9 @@ class WalkEngine {
   [[nodiscard]] int clamped_samples() const { return clamped_; }
   /// Pendulum CoM height above the ground minus c_z, m.
   [[nodiscard]] double pendulum_offset() const { return pendulum_offset_; }
-  /// The model's whole-body CoM minus the pelvis point in the standing pose, torso frame
-  /// (x forward), m: a guide for x_f (head and arms at zero angles; type 0: about 0.02 m ahead).
+  /// The model's whole-body CoM minus the pelvis point in the standing pose, in the heading
+  /// frame (x forward, z up), m: a guide for x_f (head at zero, arms at arm_pitch, the torso
+  /// leaning by torso_pitch; type 0 upright with the arms forward: about 0.02 m ahead).
   [[nodiscard]] const Eigen::Vector3d& model_com_offset() const { return model_com_offset_; }
   /// End of the plan (the robot stands from then on), s.
   [[nodiscard]] double end_time() const { return plan_.end_time; }
@@ -150,6 +156,11 @@ class WalkEngine {
   PendulumScratch scratch_;
   int clamped_ = 0;
 };
+
+/// Solves both legs' IK for the torso pose of `targets` (torso, torso_yaw, torso_pitch) and its
+/// feet, writing `joints`, `reachable` and `within_limits`. The walk engine calls it for every
+/// target; feedback that moves the torso (feedback.hpp) calls it again.
+void solve_legs(const LegGeometry& geometry, WalkTargets& targets);
 
 /// The standing pose the walk starts from and ends in (for the runtime to go to before t = 0):
 /// the targets at t = 0 of a plan of zero steps. Throws like the WalkEngine constructor.

@@ -8,8 +8,11 @@ gs_add_test(swing_test SOURCES swing_test.cpp DEPS gs::walk LABELS unit)
 gs_add_test(leg_kinematics_test SOURCES leg_kinematics_test.cpp DEPS gs::walk LABELS unit)
 gs_add_test(walk_engine_test SOURCES walk_engine_test.cpp DEPS gs::walk LABELS unit)
 gs_add_test(fitness_test SOURCES fitness_test.cpp DEPS gs::agent_runtime LABELS unit)
+gs_add_test(feedback_test SOURCES feedback_test.cpp DEPS gs::walk LABELS unit)
+gs_add_test(joint_control_test SOURCES joint_control_test.cpp DEPS gs::agent_runtime LABELS unit)
 if(TARGET gs::sim_net)
   gs_add_test(trial_e2e_test SOURCES trial_e2e_test.cpp DEPS gs::agent_runtime gs::sim_net LABELS e2e)
+  gs_add_test(attitude_e2e_test SOURCES attitude_e2e_test.cpp DEPS gs::agent_runtime gs::sim_net LABELS e2e)
 endif()
 
 # the command line: no server gives a clear error and a non-zero exit at once

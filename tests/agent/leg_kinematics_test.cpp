@@ -154,3 +154,23 @@ TEST_CASE("the whole-body CoM at zero angles is the model's recorded one", "[uni
     CHECK(g.mass() == Approx(type.total_mass).margin(1e-6));
   }
 }
+
+TEST_CASE("the whole-body CoM follows the shoulder pitch of the arms", "[unit][kinematics]") {
+  const auto g = gs::walk::LegGeometry::from_model(gs::model::nao_models().type(0));
+  const gs::walk::LegAngles zero{};
+  const Eigen::Vector3d forward = g.com(zero, zero);
+  CHECK((g.com(zero, zero, {0.0, 0.0}) - forward).norm() == 0.0);
+  // both arms down (shoulder pitch -90 degrees): each arm's parts at (forward f, up u) from the
+  // shoulder move to (forward u, up -f); worked from the model's arm bodies (type 0):
+  // upper arm 0.15 kg at f 0.02, u 0; elbow 0.035 kg at f 0.09, u 0.009; lower arm 0.2 kg at
+  // f 0.14, u 0.009; the shoulder sphere 0.07 kg sits on the axis
+  const double mf = 0.15 * 0.02 + 0.035 * 0.09 + 0.2 * 0.14, mu = 0.035 * 0.009 + 0.2 * 0.009;
+  const Eigen::Vector3d down = g.com(zero, zero, {-std::numbers::pi / 2, -std::numbers::pi / 2});
+  CHECK(down.x() - forward.x() == Approx(2.0 * (mu - mf) / g.mass()).margin(1e-9));
+  CHECK(down.z() - forward.z() == Approx(2.0 * (-mf - mu) / g.mass()).margin(1e-9));
+  CHECK(down.y() == Approx(forward.y()).margin(1e-12));
+  // one arm up (its parts go to (forward -u, up f)), one down: the forward offsets add up
+  const Eigen::Vector3d mixed = g.com(zero, zero, {std::numbers::pi / 2, -std::numbers::pi / 2});
+  CHECK(mixed.x() - forward.x() == Approx(-2.0 * mf / g.mass()).margin(1e-9));
+  CHECK(mixed.z() - forward.z() == Approx(-2.0 * mu / g.mass()).margin(1e-9));
+}
