@@ -82,6 +82,11 @@ void add_trial_options(po::options_description& opts) {
       ("shake-threshold", po::value<double>()->default_value(f.shake_threshold), "Eq. 22 threshold th, m")
       ("shake-penalty", po::value<double>()->default_value(f.shake_penalty), "Eq. 22 penalty c per shaky double support")
       ("fall-penalty", po::value<double>()->default_value(f.fall_penalty), "Eq. 23 f_falling when the robot falls")
+      ("infeasible-penalty", po::value<double>()->default_value(f.infeasible_penalty),
+       "subtracted from F when the vertical CoM plan is infeasible (g + cdd_z <= 0)")
+      ("overspeed-penalty", po::value<double>()->default_value(f.overspeed_penalty),
+       "subtracted from F per unit of planned peak joint rate / max speed above --overspeed-limit")
+      ("overspeed-limit", po::value<double>()->default_value(f.overspeed_limit), "planned peak joint rate / max speed allowed")
       ("kp", po::value<double>()->default_value(d.control.kp), "joint controller gain, 1/s")
       ("start-hold", po::value<double>()->default_value(d.walk.timing.start_hold),
        "the walk stands this long before its ZMP starts to move, s (counts into --duration)")
@@ -113,6 +118,9 @@ TrialOptions trial_options(const po::variables_map& vm) {
   o.fitness.shake_threshold = vm["shake-threshold"].as<double>();
   o.fitness.shake_penalty = vm["shake-penalty"].as<double>();
   o.fitness.fall_penalty = vm["fall-penalty"].as<double>();
+  o.fitness.infeasible_penalty = vm["infeasible-penalty"].as<double>();
+  o.fitness.overspeed_penalty = vm["overspeed-penalty"].as<double>();
+  o.fitness.overspeed_limit = vm["overspeed-limit"].as<double>();
   o.control.kp = vm["kp"].as<double>();
   o.walk.timing.start_hold = vm["start-hold"].as<double>();
   o.walk.timing.start_shift = vm["start-shift"].as<double>();

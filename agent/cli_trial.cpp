@@ -40,7 +40,8 @@ nlohmann::json to_json(const TrialResult& r) {
   nlohmann::json j{{"f_dis", r.terms.f_dis},     {"f_zmp", r.terms.f_zmp},   {"f_shake", r.terms.f_shake},
                    {"f_falling", r.terms.f_falling}, {"F", r.terms.F},       {"speed", r.speed},
                    {"steps", r.steps},           {"fell", r.fell},           {"walked", r.walked},
-                   {"feasible", r.feasible},     {"cycles", r.cycles},       {"start", {r.start.x(), r.start.y()}},
+                   {"feasible", r.feasible},     {"cycles", r.cycles},       {"plan_speed", r.plan_speed},
+                   {"f_infeasible", r.terms.f_infeasible}, {"f_overspeed", r.terms.f_overspeed},       {"start", {r.start.x(), r.start.y()}},
                    {"end", {r.end.x(), r.end.y()}}};
   if (!r.infeasible_reason.empty()) j["infeasible_reason"] = r.infeasible_reason;
   if (!r.error.empty()) j["error"] = r.error;

@@ -1,5 +1,6 @@
 #include "agent/runtime/fitness.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 #include <string>
@@ -22,6 +23,9 @@ void FitnessOptions::validate() const {
   require_nonnegative(shake_threshold, "shake_threshold");
   require_nonnegative(shake_penalty, "shake_penalty");
   require_nonnegative(fall_penalty, "fall_penalty");
+  require_nonnegative(infeasible_penalty, "infeasible_penalty");
+  require_nonnegative(overspeed_penalty, "overspeed_penalty");
+  require_nonnegative(overspeed_limit, "overspeed_limit");
   if (direction && std::abs(direction->norm() - 1.0) > 1e-9)
     throw std::invalid_argument("fitness option direction must be a unit vector");
 }
@@ -45,9 +49,12 @@ FitnessTerms score(const TrialRecord& record, const FitnessOptions& options) {
   for (double xf : record.shake_xf)
     if (!(std::abs(xf) < options.shake_threshold)) t.f_shake += options.shake_penalty;
 
-  // Eq. 23
+  // Eq. 23, and the penalties for a plan the robot cannot follow
   t.f_falling = record.fell ? options.fall_penalty : 0.0;
-  t.F = options.gamma1 * t.f_dis - options.gamma2 * t.f_zmp - options.gamma3 * t.f_shake - t.f_falling;
+  t.f_infeasible = record.feasible ? 0.0 : options.infeasible_penalty;
+  t.f_overspeed = options.overspeed_penalty * std::max(0.0, record.plan_speed - options.overspeed_limit);
+  t.F = options.gamma1 * t.f_dis - options.gamma2 * t.f_zmp - options.gamma3 * t.f_shake - t.f_falling - t.f_infeasible -
+        t.f_overspeed;
   return t;
 }
 

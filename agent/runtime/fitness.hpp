@@ -6,6 +6,12 @@
 //   F       = gamma1 f_dis - gamma2 f_zmp - gamma3 f_shake - f_falling (23)
 // NOTE: Eq. 22 states the penalty for one double support; over a trial we add it up for every
 // double-support start, so a gait that shakes at every step scores worse than one that shakes once.
+// Beyond the paper, two optional penalties (0 by default, so F is Eq. 23): a gait whose plan the
+// robot cannot follow — a vertical CoM trajectory with g + cdd_z <= 0 (walk_engine.hpp), or planned
+// leg joint rates above overspeed_limit times the motors' max speed — loses infeasible_penalty,
+// resp. overspeed_penalty per unit of (peak rate / max speed - overspeed_limit), so that an
+// optimizer cannot score with a plan that only the simulator's clamps turn into a walk:
+//   F = gamma1 f_dis - gamma2 f_zmp - gamma3 f_shake - f_falling - f_infeasible - f_overspeed
 // NOTE: Eq. 19 is the distance of the end point from the start in the plane (x, y); the optional
 // `direction` of FitnessOptions projects it onto the commanded direction instead (so walking
 // backwards or sideways does not count as progress for a forward walk).
@@ -26,6 +32,9 @@ struct FitnessOptions {
   double shake_threshold = 0.03;  ///< th_theta of Eq. 22, m
   double shake_penalty = 1.0;     ///< c of Eq. 22
   double fall_penalty = 5.0;      ///< f_falling of Eq. 23 when the robot fell
+  double infeasible_penalty = 0.0;  ///< f_infeasible when the vertical CoM plan is infeasible
+  double overspeed_penalty = 0.0;   ///< f_overspeed per unit of planned peak rate / max speed above the limit
+  double overspeed_limit = 1.2;     ///< planned peak joint rate / max speed allowed without penalty
   /// When set (a unit vector in the ground plane), f_dis is the signed progress along it
   /// instead of the plain distance of Eq. 19.
   std::optional<Eigen::Vector2d> direction;
@@ -42,6 +51,8 @@ struct TrialRecord {
   std::vector<Eigen::Vector2d> zmp_measured;        ///< per cycle: ZMP from the foot sensors
   std::vector<double> shake_xf;                     ///< x_f of Eq. 21 at each double-support start, m
   bool fell = false;
+  bool feasible = true;       ///< the vertical CoM plan keeps g + cdd_z > 0
+  double plan_speed = 0.0;    ///< largest planned leg joint rate over the walk / that joint's max speed
 };
 
 /// The terms of Eq. 19-23 and F.
@@ -50,6 +61,8 @@ struct FitnessTerms {
   double f_zmp = 0.0;
   double f_shake = 0.0;
   double f_falling = 0.0;
+  double f_infeasible = 0.0;
+  double f_overspeed = 0.0;
   double F = 0.0;
 };
 

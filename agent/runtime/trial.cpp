@@ -272,15 +272,25 @@ TrialResult run_trial(AgentSession& session, Trainer* trainer, const walk::GaitP
   for (std::size_t k = 0; k < 12; ++k) names[k] = std::string(walk::leg_joint_names[k]);
   DiagnosticsRecorder diag(names);
   std::deque<std::pair<double, std::array<double, 12>>> sent;  // (time meant for, clamped targets)
-  std::array<double, 12> last_sent{};
-  bool have_sent = false;
+  std::array<double, 12> last_sent{}, plan_q{};
+  bool have_sent = false, have_plan = false;
+  double plan_t = 0.0;
+  record.feasible = result.feasible;
   while (t < options.duration - 1e-9) {
     const RobotState& s = session.state();
     t = s.time - t0;
     if (options.observer) options.observer(session, t);
 
-    // what the plan expects now, and what the robot measures
+    // what the plan expects now (and how fast it moves the legs), and what the robot measures
     const walk::WalkTargets now = engine->targets_at(t);
+    if (have_plan && t > plan_t + 1e-9) {
+      for (std::size_t k = 0; k < 12; ++k)
+        record.plan_speed = std::max(record.plan_speed, std::abs(now.joints[k] - plan_q[k]) / (t - plan_t) /
+                                                            type.joints[idx[k]].max_speed);
+    }
+    plan_q = now.joints;
+    plan_t = t;
+    have_plan = true;
     const MeasuredLegs legs = measure_legs(geometry, idx, s);
     const Eigen::Matrix3d level = session.estimator().levelling();
     const auto zm = zmp_measured(s, legs, feet, level);
@@ -386,6 +396,7 @@ TrialResult run_trial(AgentSession& session, Trainer* trainer, const walk::GaitP
   record.end = session.estimator().torso_xy().value_or(record.start);
   result.end = record.end;
   result.fell = record.fell;
+  result.plan_speed = record.plan_speed;
   result.terms = score(record, options.fitness);
   result.speed = result.walked > 0.0 ? result.terms.f_dis / result.walked : 0.0;
   result.diagnostics = diag.finish(std::abs(request.forward) / step_time);

@@ -95,6 +95,7 @@ struct TrialResult {
   long cycles = 0;        ///< server cycles the whole trial took (placing, settling, walking)
   bool fell = false;
   bool feasible = true;   ///< the gait's vertical CoM keeps g + cdd_z > 0 (see walk_engine.hpp)
+  double plan_speed = 0.0;  ///< largest planned leg joint rate / max speed (above 1: the motors cannot follow)
   std::string infeasible_reason;
   Eigen::Vector2d start = Eigen::Vector2d::Zero();  ///< ground-truth torso (x, y) at the start, m
   Eigen::Vector2d end = Eigen::Vector2d::Zero();    ///< and at the end

@@ -58,7 +58,8 @@ WalkObjectiveConfig walk_objective_config(const std::vector<std::string>& names,
   if (!t.is_object()) throw std::invalid_argument("objective_config.trial must be an object");
   static const std::vector<std::string> known{"duration", "settle", "x", "y", "heading_deg", "forward", "lateral",
                                               "turn_deg", "gamma1", "gamma2", "gamma3", "shake_threshold",
-                                              "shake_penalty", "fall_penalty", "kp", "start_hold", "start_shift", "ramp_steps",
+                                              "shake_penalty", "fall_penalty", "infeasible_penalty",
+                                              "overspeed_penalty", "overspeed_limit", "kp", "start_hold", "start_shift", "ramp_steps",
                                               "repeats", "perturb"};
   for (const auto& [key, value] : t.items())
     if (std::find(known.begin(), known.end(), key) == known.end())
@@ -78,6 +79,9 @@ WalkObjectiveConfig walk_objective_config(const std::vector<std::string>& names,
   o.fitness.shake_threshold = number(t, "shake_threshold", o.fitness.shake_threshold);
   o.fitness.shake_penalty = number(t, "shake_penalty", o.fitness.shake_penalty);
   o.fitness.fall_penalty = number(t, "fall_penalty", o.fitness.fall_penalty);
+  o.fitness.infeasible_penalty = number(t, "infeasible_penalty", o.fitness.infeasible_penalty);
+  o.fitness.overspeed_penalty = number(t, "overspeed_penalty", o.fitness.overspeed_penalty);
+  o.fitness.overspeed_limit = number(t, "overspeed_limit", o.fitness.overspeed_limit);
   o.control.kp = number(t, "kp", o.control.kp);
   o.walk.timing.start_hold = number(t, "start_hold", o.walk.timing.start_hold);
   o.walk.timing.start_shift = number(t, "start_shift", o.walk.timing.start_shift);

@@ -73,13 +73,15 @@ struct GaitParams {
   double k_ankle_roll_rate = 0.0;   ///< stance ankle roll per rad/s of torso roll rate, s
   double k_hip_roll = 0.0;    ///< stance hip roll per rad of torso roll error, rad/rad
   double k_com = 0.0;         ///< share of the measured CoM error (against the plan) fed back into the torso target
+  double com_tracking = 0.0;  ///< share of the legs' own CoM motion the pelvis makes up for (0: the pendulum CoM is pelvis + x_f)
 
   /// The descriptors of every parameter, in a fixed order (the order of `names()`).
   [[nodiscard]] static std::span<const ParamInfo> info();
 
   /// The parameter names in the order of `info()`: a0 a1 a2 a3 a4 Ds Dw Hsw S_theta Ts Td
   /// Zmp_off x_f D_lat p_xmin p_xmax, then swing_ramp torso_pitch arm_pitch arm_swing lead predict
-  /// k_ankle_pitch k_ankle_pitch_rate k_hip_pitch k_ankle_roll k_ankle_roll_rate k_hip_roll k_com.
+  /// k_ankle_pitch k_ankle_pitch_rate k_hip_pitch k_ankle_roll k_ankle_roll_rate k_hip_roll k_com
+  /// com_tracking.
   [[nodiscard]] static std::vector<std::string> names();
 
   /// The descriptor of parameter `name`; throws std::invalid_argument for an unknown name.

@@ -68,15 +68,38 @@ void fill_arms(const GaitParams& params, WalkTargets& out) {
   out.arms = {params.arm_pitch + params.arm_swing * right_ahead, params.arm_pitch - params.arm_swing * right_ahead};
 }
 
-// pelvis, torso and the two legs' IK from the CoM (x, y), c_z and the feet
-void fill_body(const LegGeometry& geometry, const GaitParams& params, double cz, WalkTargets& out) {
+// the whole-body CoM minus the pelvis point, in the heading frame, for the targets' legs and arms
+Eigen::Vector3d com_from_pelvis(const LegGeometry& geometry, const WalkTargets& t) {
+  const LegAngles ql{t.joints[0], t.joints[1], t.joints[2], t.joints[3], t.joints[4], t.joints[5]};
+  const LegAngles qr{t.joints[6], t.joints[7], t.joints[8], t.joints[9], t.joints[10], t.joints[11]};
+  const Eigen::Matrix3d lean = Eigen::AngleAxisd(t.torso_pitch, Eigen::Vector3d::UnitY()).toRotationMatrix();
+  return lean * (geometry.com(ql, qr, t.arms) - geometry.pelvis());
+}
+
+// pelvis, torso and the two legs' IK from the CoM (x, y), c_z and the feet. With com_tracking
+// w > 0 and the standing pose's whole-body CoM offset from the pelvis (heading frame), the
+// pelvis also moves by -w times how far the whole-body CoM has moved from that offset (the
+// legs' own mass: a swinging leg carries the CoM with it), found by a few fixed-point steps.
+void fill_body(const LegGeometry& geometry, const GaitParams& params, double cz, WalkTargets& out,
+               const Eigen::Vector3d* standing_offset = nullptr) {
   out.torso_yaw = mean_angle(out.left.yaw, out.right.yaw);
   out.torso_pitch = params.torso_pitch;
   const double c = std::cos(out.torso_yaw), s = std::sin(out.torso_yaw);
-  out.pelvis = {out.com.x() - params.com_offset * c, out.com.y() - params.com_offset * s, cz + geometry.ankle_height()};
-  out.torso = out.pelvis - torso_rotation(out.torso_yaw, out.torso_pitch) * geometry.pelvis();
-  solve_legs(geometry, out);
+  const Eigen::Vector3d base{out.com.x() - params.com_offset * c, out.com.y() - params.com_offset * s,
+                             cz + geometry.ankle_height()};
+  const Eigen::Matrix3d rt = torso_rotation(out.torso_yaw, out.torso_pitch);
+  out.pelvis = base;
+  out.torso = out.pelvis - rt * geometry.pelvis();
   fill_arms(params, out);
+  solve_legs(geometry, out);
+  if (standing_offset == nullptr || params.com_tracking <= 0.0) return;
+  for (int iteration = 0; iteration < 3; ++iteration) {
+    const Eigen::Vector3d d = com_from_pelvis(geometry, out) - *standing_offset;
+    out.pelvis.x() = base.x() - params.com_tracking * (c * d.x() - s * d.y());
+    out.pelvis.y() = base.y() - params.com_tracking * (s * d.x() + c * d.y());
+    out.torso = out.pelvis - rt * geometry.pelvis();
+    solve_legs(geometry, out);
+  }
 }
 
 void check_options(const WalkOptions& o) {
@@ -261,7 +284,7 @@ WalkTargets WalkEngine::targets_at(double t) {
 
   // feet, pelvis and joints
   fill_feet(plan_, params_, out.t, out);
-  fill_body(geometry_, params_, z.z, out);
+  fill_body(geometry_, params_, z.z, out, &model_com_offset_);
   return out;
 }
 

@@ -14,7 +14,11 @@
 // standing pose (legs from the IK, head at zero, arms at arm_pitch); 0.091 m for type 0 with
 // the arms forward (so the pendulum is 0.286 m high for a0 = 0.195 m).
 // Horizontally the CoM is x_f ahead of the pelvis point along the torso heading. The torso
-// leans forward by torso_pitch about the pelvis point (0: upright, the paper's walk).
+// leans forward by torso_pitch about the pelvis point (0: upright, the paper's walk). The
+// pendulum is the whole robot, but its legs are a third of the mass: with com_tracking w the
+// pelvis also moves against w times the shift of the model's whole-body CoM (legs from the IK)
+// relative to the pelvis since the standing pose, so that with w = 1 the whole-body CoM follows
+// the pendulum's (x, y) while the legs swing.
 //
 // Infeasible vertical trajectories (g + cdd_z <= 0, e.g. paper Table 2 near the step ends) are
 // clamped in the solve: h_i uses max(g + cdd_z, min_support_accel), so the plan stays finite and

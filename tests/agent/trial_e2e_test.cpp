@@ -174,3 +174,77 @@ TEST_CASE("a particle waiting for its swarm keeps the sync-mode world going", "[
   CHECK(sim.on_world([](const gs::sim::World& w) { return w.robots().size(); }) == 2);
   CHECK_THAT(sim.logged(), !Catch::Contains("dropping"));
 }
+
+TEST_CASE("a fall ends the trial at once: a falling gait costs a fraction of a full trial's cycles", "[e2e][trial]") {
+  SimFixture sim(gs::testing::training_server(), gs::testing::training_world());
+  gs::agent::AgentSession session(session_to(sim));
+  gs::agent::Trainer trainer("127.0.0.1", sim.monitor_port(), 2s);
+  gs::agent::TrialOptions options;
+  options.duration = 6.0;
+  options.settle = 0.5;
+  const auto walks = gs::agent::run_trial(session, &trainer, gs::walk::gait_preset("default"), options);
+  const auto falls = gs::agent::run_trial(session, &trainer, gs::walk::gait_preset("table2"), options);
+  REQUIRE_FALSE(walks.fell);
+  REQUIRE(falls.fell);
+  // the walk part of a trial is duration / 20 ms cycles; placing and settling add the rest
+  const long overhead = walks.cycles - std::lround(options.duration / 0.02);
+  CHECK(overhead > 0);
+  CHECK(overhead < 150);
+  CHECK(falls.cycles == Approx(overhead + std::lround(falls.walked / 0.02)).margin(5));
+  CHECK(falls.cycles < walks.cycles / 2);
+  CHECK(falls.diagnostics.cycles < walks.diagnostics.cycles / 2);
+}
+
+TEST_CASE("a trial's diagnostics: the default gait's leg joints follow their targets, the plan's speed", "[e2e][trial]") {
+  SimFixture sim(gs::testing::training_server(), gs::testing::training_world());
+  gs::agent::AgentSession session(session_to(sim));
+  gs::agent::Trainer trainer("127.0.0.1", sim.monitor_port(), 2s);
+  gs::agent::TrialOptions options;
+  options.duration = 3.0;
+  auto gait = gs::walk::gait_preset("default");
+  const auto plain = gs::agent::run_trial(session, &trainer, gait, options);
+  const auto& d = plain.diagnostics;
+  CHECK(d.cycles == Approx(options.duration / 0.02).margin(2));
+  CHECK(d.speed_planned == Approx(gait.step_length / (gait.step_period + gait.double_support)));
+  CHECK(d.joints[3].name == "llj4");
+  CHECK(d.zmp_samples > 100);
+  CHECK(d.unreachable == 0);
+  // the roll joints hardly move in a straight walk; the pitch joints lag their targets
+  CHECK(d.joints[1].rms < 0.05);
+  CHECK(d.joints[3].rms > d.joints[1].rms);
+  // the same gait with the targets two cycles ahead and the command in flight predicted
+  gait.lead = 0.04;
+  gait.predict = 1.0;
+  const auto compensated = gs::agent::run_trial(session, &trainer, gait, options);
+  CHECK_FALSE(compensated.fell);
+  CHECK(compensated.diagnostics.tracking_rms < 0.6 * d.tracking_rms);
+}
+
+TEST_CASE("an evaluation of R perturbed trials scores their mean F; the same seeds give the same F", "[e2e][trial]") {
+  SimFixture sim(gs::testing::training_server(), gs::testing::training_world());
+  nlohmann::json oc = {{"gait", "default"},
+                       {"trial", {{"duration", 1.5}, {"settle", 0.3}, {"repeats", 3},
+                                  {"perturb", {{"seed", 7}, {"heading_deg", 5}, {"delay", 0.3}}}}}};
+  auto config = gs::agent::walk_objective_config({"Ds"}, oc);
+  CHECK(config.repeats == 3);
+  CHECK(config.trial.perturb.seed == 7);
+  gs::agent::WalkObjective objective(session_to(sim), sim.monitor_port(), config);
+  const double a = objective(std::vector<double>{0.07});
+  const auto scores = objective.last_scores();
+  REQUIRE(scores.size() == 3);
+  CHECK(a == Approx(-(scores[0] + scores[1] + scores[2]) / 3.0));
+  // the perturbations differ between the three trials, and repeat for the next evaluation
+  CHECK((scores[0] != scores[1] || scores[1] != scores[2]));
+  (void)objective(std::vector<double>{0.07});
+  for (std::size_t i = 0; i < 3; ++i) CHECK(objective.last_scores()[i] == Approx(scores[i]).margin(0.02));
+  // bad keys are named
+  nlohmann::json bad = oc;
+  bad["trial"]["repeat"] = 2;
+  CHECK_THROWS_WITH(gs::agent::walk_objective_config({"Ds"}, bad), Catch::Contains("repeat"));
+  bad = oc;
+  bad["trial"]["repeats"] = 0;
+  CHECK_THROWS_WITH(gs::agent::walk_objective_config({"Ds"}, bad), Catch::Contains("repeats"));
+  bad = oc;
+  bad["trial"]["perturb"]["jolt"] = 2.0;
+  CHECK_THROWS_WITH(gs::agent::walk_objective_config({"Ds"}, bad), Catch::Contains("jolt"));
+}
