@@ -10,6 +10,7 @@ gs_add_test(walk_engine_test SOURCES walk_engine_test.cpp DEPS gs::walk LABELS u
 gs_add_test(fitness_test SOURCES fitness_test.cpp DEPS gs::agent_runtime LABELS unit)
 gs_add_test(feedback_test SOURCES feedback_test.cpp DEPS gs::walk LABELS unit)
 gs_add_test(joint_control_test SOURCES joint_control_test.cpp DEPS gs::agent_runtime LABELS unit)
+gs_add_test(robot_state_test SOURCES robot_state_test.cpp DEPS gs::agent_runtime nlohmann_json::nlohmann_json LABELS unit)
 if(TARGET gs::sim_net)
   gs_add_test(trial_e2e_test SOURCES trial_e2e_test.cpp DEPS gs::agent_runtime gs::sim_net LABELS e2e)
   gs_add_test(attitude_e2e_test SOURCES attitude_e2e_test.cpp DEPS gs::agent_runtime gs::sim_net LABELS e2e)
