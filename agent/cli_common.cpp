@@ -87,12 +87,11 @@ void add_trial_options(po::options_description& opts) {
       ("overspeed-penalty", po::value<double>()->default_value(f.overspeed_penalty),
        "subtracted from F per unit of planned peak joint rate / max speed above --overspeed-limit")
       ("overspeed-limit", po::value<double>()->default_value(f.overspeed_limit), "planned peak joint rate / max speed allowed")
-      ("kp", po::value<double>()->default_value(d.control.kp), "joint controller gain, 1/s")
-      ("start-hold", po::value<double>()->default_value(d.walk.timing.start_hold),
-       "the walk stands this long before its ZMP starts to move, s (counts into --duration)")
-      ("start-shift", po::value<double>()->default_value(d.walk.timing.start_shift),
-       "the ZMP's shift onto the first support foot, s (>= 0.05)")
-      ("ramp-steps", po::value<int>()->default_value(0), "the first N steps grow linearly to the full step")
+      ("kp", po::value<double>(), "joint controller gain, 1/s (default: the gait's kp)")
+      ("start-hold", po::value<double>(),
+       "the walk stands this long before its ZMP starts to move, s, within --duration (default: the gait's)")
+      ("start-shift", po::value<double>(), "the ZMP's shift onto the first support foot, s (default: the gait's)")
+      ("ramp-steps", po::value<double>(), "the first N steps grow linearly to the full step (default: the gait's)")
       ("perturb-seed", po::value<std::uint64_t>()->default_value(0),
        "seed of the trial's perturbations (0: none; trial i of --trials uses seed + i)")
       ("perturb-heading", po::value<double>()->default_value(3.0), "perturbed start heading: uniform in +-this, degrees")
@@ -121,12 +120,14 @@ TrialOptions trial_options(const po::variables_map& vm) {
   o.fitness.infeasible_penalty = vm["infeasible-penalty"].as<double>();
   o.fitness.overspeed_penalty = vm["overspeed-penalty"].as<double>();
   o.fitness.overspeed_limit = vm["overspeed-limit"].as<double>();
-  o.control.kp = vm["kp"].as<double>();
-  o.walk.timing.start_hold = vm["start-hold"].as<double>();
-  o.walk.timing.start_shift = vm["start-shift"].as<double>();
-  o.walk.timing.ramp_steps = vm["ramp-steps"].as<int>();
-  if (o.walk.timing.ramp_steps < 0 || o.walk.timing.ramp_steps > 50)
-    throw std::invalid_argument("--ramp-steps " + std::to_string(o.walk.timing.ramp_steps) + " must be in 0..50");
+  auto optional = [&](const char* key) -> std::optional<double> {
+    if (!vm.count(key)) return std::nullopt;
+    return vm[key].as<double>();
+  };
+  o.kp = optional("kp");
+  o.start_hold = optional("start-hold");
+  o.start_shift = optional("start-shift");
+  o.ramp_steps = optional("ramp-steps");
   o.perturb.seed = vm["perturb-seed"].as<std::uint64_t>();
   o.perturb.heading = vm["perturb-heading"].as<double>() * deg;
   o.perturb.delay = vm["perturb-delay"].as<double>();

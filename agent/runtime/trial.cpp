@@ -130,6 +130,10 @@ void TrialOptions::validate() const {
   control.validate();
   fitness.validate();
   perturb.validate();
+  if (start_hold && !(*start_hold >= 0.0 && *start_hold <= 5.0)) bad("start_hold", *start_hold, "in [0, 5] s");
+  if (start_shift && !(*start_shift >= 0.05 && *start_shift <= 5.0)) bad("start_shift", *start_shift, "in [0.05, 5] s");
+  if (ramp_steps && !(*ramp_steps >= 0.0 && *ramp_steps <= 50.0)) bad("ramp_steps", *ramp_steps, "in [0, 50]");
+  if (kp && !(*kp > 0.0 && *kp <= 50.0)) bad("kp", *kp, "in (0, 50] 1/s");
 }
 
 void Perturbation::validate() const {
@@ -157,13 +161,21 @@ TrialResult run_trial(AgentSession& session, Trainer* trainer, const walk::GaitP
   // the walk: enough steps to fill the trial, then the closing step
   walk::StepRequest request = options.request;
   if (std::isnan(request.forward)) request.forward = gait.step_length;
+  walk::WalkOptions walk_options = options.walk;
+  walk_options.timing.start_hold = options.start_hold.value_or(gait.start_hold);
+  walk_options.timing.start_shift = options.start_shift.value_or(gait.start_shift);
+  walk_options.timing.ramp_steps = static_cast<int>(std::lround(options.ramp_steps.value_or(gait.ramp_steps)));
+  JointControlOptions control_options = options.control;
+  control_options.kp = options.kp.value_or(gait.kp);
+  control_options.predict = gait.predict;
   const double step_time = gait.step_period + gait.double_support;
   const int steps = static_cast<int>(std::ceil((options.duration + gait.lead) / step_time)) + 2;
   std::optional<walk::WalkEngine> engine;
   walk::WalkTargets stand;
   try {
-    engine.emplace(gait, geometry, request, steps, options.walk);
-    stand = walk::standing_pose(gait, geometry, options.walk);
+    control_options.validate();
+    engine.emplace(gait, geometry, request, steps, walk_options);
+    stand = walk::standing_pose(gait, geometry, walk_options);
   } catch (const std::invalid_argument& e) {
     result.error = std::string("gait rejected: ") + e.what();
     result.fell = true;
@@ -174,8 +186,7 @@ TrialResult run_trial(AgentSession& session, Trainer* trainer, const walk::GaitP
   result.feasible = engine->feasibility().feasible;
   result.infeasible_reason = engine->feasibility().reason;
 
-  JointController control(type, options.control);
-  control.set_predict(gait.predict);
+  JointController control(type, control_options);
   std::vector<double> targets(type.joints.size(), 0.0);
   auto set_targets = [&](const walk::WalkTargets& tg) {
     for (std::size_t k = 0; k < 12; ++k) targets[idx[k]] = tg.joints[k];
@@ -415,14 +426,20 @@ bool stand_still(AgentSession& session, Trainer* trainer, const walk::GaitParams
 
   // hold the standing pose
   const model::RobotType& type = session.robot_type();
-  const auto stand = walk::standing_pose(gait, walk::LegGeometry::from_model(type), placement.walk);
+  walk::WalkOptions walk_options = placement.walk;
+  walk_options.timing.start_hold = placement.start_hold.value_or(gait.start_hold);
+  walk_options.timing.start_shift = placement.start_shift.value_or(gait.start_shift);
+  const auto stand = walk::standing_pose(gait, walk::LegGeometry::from_model(type), walk_options);
   const auto idx = leg_indices(type);
   const auto arms = arm_indices(type);
   std::vector<double> targets(type.joints.size(), 0.0);
   for (std::size_t k = 0; k < 12; ++k) targets[idx[k]] = stand.joints[k];
   for (std::size_t a = 0; a < 2; ++a)
     if (arms[a] >= 0) targets[static_cast<std::size_t>(arms[a])] = stand.arms[a];
-  JointController control(type, placement.control);
+  JointControlOptions control_options = placement.control;
+  control_options.kp = placement.kp.value_or(gait.kp);
+  control_options.predict = gait.predict;
+  JointController control(type, control_options);
   const double t0 = session.state().time;
   while (seconds <= 0.0 || session.state().time - t0 < seconds - 1e-9) {
     if (each_cycle && !each_cycle(session)) break;

@@ -74,7 +74,9 @@ struct TrialOptions {
   double start_heading = 0.0;  ///< rad; 0 faces +x (the opponent's goal)
   /// The walk per step; a forward of NaN means "the gait's own step length Ds".
   walk::StepRequest request{std::numeric_limits<double>::quiet_NaN(), 0.0, 0.0};
-  JointControlOptions control;  ///< gains; `predict` is taken from the gait
+  JointControlOptions control;  ///< gains; `kp` and `predict` are taken from the gait (unless kp is set below)
+  /// When set, these replace the gait's own start_hold, start_shift, ramp_steps and kp.
+  std::optional<double> start_hold, start_shift, ramp_steps, kp;
   Perturbation perturb;         ///< seeded perturbations (none by default)
   bool keep_trace = false;      ///< keep every walk cycle in TrialResult::trace
   /// Called with the session after every perception of the walk (before the reply), when set.

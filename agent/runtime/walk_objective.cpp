@@ -82,13 +82,15 @@ WalkObjectiveConfig walk_objective_config(const std::vector<std::string>& names,
   o.fitness.infeasible_penalty = number(t, "infeasible_penalty", o.fitness.infeasible_penalty);
   o.fitness.overspeed_penalty = number(t, "overspeed_penalty", o.fitness.overspeed_penalty);
   o.fitness.overspeed_limit = number(t, "overspeed_limit", o.fitness.overspeed_limit);
-  o.control.kp = number(t, "kp", o.control.kp);
-  o.walk.timing.start_hold = number(t, "start_hold", o.walk.timing.start_hold);
-  o.walk.timing.start_shift = number(t, "start_shift", o.walk.timing.start_shift);
-  const double ramp = number(t, "ramp_steps", 0.0);
-  if (!(ramp >= 0.0 && ramp <= 50.0 && ramp == std::floor(ramp)))
-    throw std::invalid_argument("objective_config.trial.ramp_steps = " + t["ramp_steps"].dump() + " must be a whole number in 0..50");
-  o.walk.timing.ramp_steps = static_cast<int>(ramp);
+  // these replace the gait's own values when given
+  auto optional = [&](const char* key) -> std::optional<double> {
+    if (!t.contains(key) || t[key].is_null()) return std::nullopt;
+    return number(t, key, 0.0);
+  };
+  o.kp = optional("kp");
+  o.start_hold = optional("start_hold");
+  o.start_shift = optional("start_shift");
+  o.ramp_steps = optional("ramp_steps");
   const double repeats = number(t, "repeats", 1.0);
   if (!(repeats >= 1.0 && repeats <= 20.0 && repeats == std::floor(repeats)))
     throw std::invalid_argument("objective_config.trial.repeats = " + t["repeats"].dump() + " must be a whole number in 1..20");
@@ -109,8 +111,6 @@ WalkObjectiveConfig walk_objective_config(const std::vector<std::string>& names,
     o.perturb.jolt_length = number(p, "jolt_length", o.perturb.jolt_length);
   }
   o.validate();
-  // the walk engine checks its own options when it is built; check the timing here, once
-  (void)walk::WalkEngine(c.base, walk::LegGeometry::from_model(model::nao_models().type(0)), walk::StepRequest{}, 0, o.walk);
   return c;
 }
 

@@ -35,7 +35,7 @@ struct WalkObjectiveConfig {
 /// "trial": {"duration": 10, "settle": 2, "x": -10, "y": 0, "heading_deg": 0, "forward": Ds,
 /// "lateral": 0, "turn_deg": 0, "gamma1": ..., "gamma2": ..., "gamma3": ..., "shake_threshold": ...,
 /// "shake_penalty": ..., "fall_penalty": ..., "infeasible_penalty": 0, "overspeed_penalty": 0,
-/// "overspeed_limit": 1.2, "kp": ..., "start_hold": 0.5, "start_shift": 0.3, "ramp_steps": 0,
+/// "overspeed_limit": 1.2, "kp", "start_hold", "start_shift", "ramp_steps" (when given they replace the gait's own),
 /// "repeats": 1, "perturb": {"seed": 0, "heading_deg": 0, "delay": 0, "jolt": 0,
 /// "jolt_length": 0.1}}}; every key is optional. With repeats R > 1 every evaluation runs R
 /// trials, trial r with perturbation seed `seed + r` (the same R draws for every position, so

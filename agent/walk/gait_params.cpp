@@ -23,8 +23,8 @@ const GaitParams defaults{};
 // NOTE: the bounds are the optimizer's search box and also the allowed range. They contain
 // Table 2 with margin; a0 stays below the straight-leg hip height of robot type 0 (0.22 m).
 // The feedback gains stay below what turns the 2-cycle command latency into an oscillation.
-const std::array<Entry, 30>& entries() {
-  static const std::array<Entry, 30> table{{
+const std::array<Entry, 34>& entries() {
+  static const std::array<Entry, 34> table{{
       {{"a0", "m", "Eq. 1 constant term: pelvis height above the ankle-pitch axis at lift-off", defaults.a0, {0.12, 0.215}}, &GaitParams::a0},
       {{"a1", "m/s", "Eq. 1 linear coefficient", defaults.a1, {-1.0, 1.0}}, &GaitParams::a1},
       {{"a2", "m/s^2", "Eq. 1 quadratic coefficient", defaults.a2, {-30.0, 30.0}}, &GaitParams::a2},
@@ -55,6 +55,10 @@ const std::array<Entry, 30>& entries() {
       {{"k_hip_roll", "rad/rad", "stance hip roll per rad of torso roll error", defaults.k_hip_roll, {0.0, 1.5}}, &GaitParams::k_hip_roll},
       {{"k_com", "", "share of the measured CoM error fed back into the torso target", defaults.k_com, {0.0, 1.0}}, &GaitParams::k_com},
       {{"com_tracking", "", "share of the legs' own CoM motion the pelvis makes up for", defaults.com_tracking, {0.0, 1.0}}, &GaitParams::com_tracking},
+      {{"start_hold", "s", "the walk stands this long before its ZMP moves", defaults.start_hold, {0.0, 2.0}}, &GaitParams::start_hold},
+      {{"start_shift", "s", "the ZMP's shift onto the first support foot", defaults.start_shift, {0.05, 1.0}}, &GaitParams::start_shift},
+      {{"ramp_steps", "steps", "the first steps grow to the full one over this many steps (rounded)", defaults.ramp_steps, {0.0, 10.0}}, &GaitParams::ramp_steps},
+      {{"kp", "1/s", "joint controller gain (velocity per rad of error)", defaults.kp, {5.0, 50.0}}, &GaitParams::kp},
   }};
   return table;
 }

@@ -74,6 +74,11 @@ struct GaitParams {
   double k_hip_roll = 0.0;    ///< stance hip roll per rad of torso roll error, rad/rad
   double k_com = 0.0;         ///< share of the measured CoM error (against the plan) fed back into the torso target
   double com_tracking = 0.0;  ///< share of the legs' own CoM motion the pelvis makes up for (0: the pendulum CoM is pelvis + x_f)
+  // ---- how the walk starts and how hard the joints are driven (the trial may override them) ----
+  double start_hold = 0.5;    ///< the walk stands this long before its ZMP moves, s
+  double start_shift = 0.3;   ///< the ZMP's shift onto the first support foot, s
+  double ramp_steps = 0.0;    ///< the first steps grow to the full one over this many steps (rounded)
+  double kp = 20.0;           ///< joint controller gain, 1/s (see joint_control.hpp)
 
   /// The descriptors of every parameter, in a fixed order (the order of `names()`).
   [[nodiscard]] static std::span<const ParamInfo> info();
@@ -81,7 +86,7 @@ struct GaitParams {
   /// The parameter names in the order of `info()`: a0 a1 a2 a3 a4 Ds Dw Hsw S_theta Ts Td
   /// Zmp_off x_f D_lat p_xmin p_xmax, then swing_ramp torso_pitch arm_pitch arm_swing lead predict
   /// k_ankle_pitch k_ankle_pitch_rate k_hip_pitch k_ankle_roll k_ankle_roll_rate k_hip_roll k_com
-  /// com_tracking.
+  /// com_tracking start_hold start_shift ramp_steps kp.
   [[nodiscard]] static std::vector<std::string> names();
 
   /// The descriptor of parameter `name`; throws std::invalid_argument for an unknown name.

@@ -33,14 +33,14 @@ TEST_CASE("the presets carry Table 2 and the constant-height variant", "[unit][p
 
 TEST_CASE("parameters are reachable by name with their bounds", "[unit][params]") {
   const auto names = GaitParams::names();
-  REQUIRE(names.size() == 30);
+  REQUIRE(names.size() == 34);
   CHECK(names.front() == "a0");
   CHECK(std::find(names.begin(), names.end(), "Zmp_off") != names.end());
   CHECK(std::find(names.begin(), names.end(), "D_lat") != names.end());
   // the paper's 16 come first, in Table 1's order; the posture, latency and feedback ones follow
   CHECK(names[15] == "p_xmax");
   CHECK(names[16] == "swing_ramp");
-  CHECK(names.back() == "com_tracking");
+  CHECK(names.back() == "kp");
   GaitParams p;
   p.set("Ts", 0.3);
   CHECK(p.step_period == 0.3);
@@ -82,7 +82,7 @@ TEST_CASE("JSON round trip and layered JSON input", "[unit][params]") {
   p.zmp_offset = 0.0123456789;
   p.com_offset = -0.004;
   const nlohmann::json j = gs::walk::to_json(p);
-  CHECK(j.size() == 30);
+  CHECK(j.size() == 34);
   const GaitParams q = gs::walk::gait_from_json(nlohmann::json::parse(j.dump()));
   for (const auto& name : GaitParams::names()) {
     INFO(name);
