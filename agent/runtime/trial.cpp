@@ -219,6 +219,17 @@ TrialResult run_trial(AgentSession& session, Trainer* trainer, const walk::GaitP
   // place the robot at the start pose, upright: the trainer's reset where the server offers it
   // (every joint at zero, as after creation), else joints to the standing pose first and then
   // the trainer's move (any rcssserver3d) or the agent's own beam (before kick-off only)
+  // the server tells an agent its number a cycle or two after (init); the trainer's reset and
+  // move address the robot by it, so wait for it (a trial right after connecting would
+  // otherwise move nobody and start wherever the server dropped the robot)
+  if (session.options().unum == 0) {
+    const std::vector<proto::HingeCommand> none;
+    for (int c = 0; c < 25 && !session.state().unum; ++c) session.step(none);
+    if (!session.state().unum) {
+      result.error = "the server has not told this agent its uniform number after 25 cycles";
+      return result;
+    }
+  }
   const proto::Side side = session.state().side.value_or(proto::Side::left);
   const int unum = session.state().unum.value_or(session.options().unum);
   // the monitor's move and reset measure the yaw from +y; the walk's heading from +x
