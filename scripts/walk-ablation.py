@@ -29,6 +29,9 @@ ADDITIONS = [
     ("CoM feedback", {"k_com": 0.0}),
     ("arm posture (down) and swing", {"arm_pitch": 0.0, "arm_swing": 0.0}),
     ("torso lean", {"torso_pitch": 0.0}),
+    ("joint gain (kp back to 20 1/s)", {"kp": 20.0}),
+    ("short start (the default start: hold 0.5 s, shift 0.3 s, no ramp)",
+     {"start_hold": 0.5, "start_shift": 0.3, "ramp_steps": 0.0}),
 ]
 
 

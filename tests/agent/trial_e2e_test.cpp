@@ -69,6 +69,9 @@ TEST_CASE("the default gait walks forward without falling; f_dis agrees with gro
   const Eigen::Vector2d truth_start = server_torso(sim);
   CHECK((s.start - truth_start).norm() < 0.01);
   CHECK((s.end - truth_start).norm() < 0.01);
+  // the first trial after connecting is placed too (the server tells the agent its number a
+  // cycle after init; the server drops a new robot far from the trial's start)
+  CHECK((s.start - Eigen::Vector2d(still.start_x, still.start_y)).norm() < 0.05);
 
   // the walk: 10 s, as the paper; the trainer's reset puts the robot back to the same start
   gs::agent::TrialOptions options;
