@@ -1,0 +1,95 @@
+#!/usr/bin/python3
+"""Replays the best gait of a walk run round by round: when did the run's best walk reach a speed?
+
+usage: scripts/walk-run-replay.py RUN_DIR [--target 0.74] [--every N] [--port P --monitor-port M]
+                                  [--trial-args "..."] [--markdown]
+
+Reads RUN_DIR/best.json (the gait the run ended with: names of the searched parameters and every
+other parameter's value) and RUN_DIR/history.jsonl (the gBest position after every round). For
+each round where the gBest changed (and every N-th round), it builds that round's gBest gait and
+walks one unperturbed trial (`gaitswarm-agent trial`, 10 s by default) on a running
+gaitswarm-sim --sync --sense-mypos. Prints round, evaluations, the run's wall seconds, the run's F
+and the replayed speed, and at the end the first round whose replayed gait walks >= --target m/s
+without falling.
+"""
+import argparse
+import json
+import os
+import subprocess
+import sys
+import tempfile
+
+
+def replay(args, agent, gait):
+    with tempfile.NamedTemporaryFile("w", suffix=".json", delete=False) as f:
+        json.dump(gait, f)
+        path = f.name
+    try:
+        cmd = [agent, "trial", "--gait", path, "--json", "--port", str(args.port), "--monitor-port",
+               str(args.monitor_port), "--log-level", "warn"] + args.trial_args.split()
+        out = subprocess.run(cmd, capture_output=True, text=True, check=False)
+        rows = [json.loads(l) for l in out.stdout.splitlines() if l.startswith("{")]
+        if not rows:
+            sys.exit(f"walk-run-replay: the agent gave no result: {out.stderr.strip()}")
+        return rows[-1]
+    finally:
+        os.unlink(path)
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("run", help="a run folder (best.json, history.jsonl)")
+    ap.add_argument("--target", type=float, default=0.74, help="speed to report the first round of, m/s")
+    ap.add_argument("--every", type=int, default=0, help="also replay every N-th round (0: only improvements)")
+    ap.add_argument("--port", type=int, default=3100)
+    ap.add_argument("--monitor-port", type=int, default=3200)
+    ap.add_argument("--trial-args", default="", help="more gaitswarm-agent trial flags")
+    ap.add_argument("--build", default=os.environ.get("BUILD_DIR", "build"))
+    ap.add_argument("--markdown", action="store_true", help="print a Markdown table")
+    args = ap.parse_args()
+    agent = os.path.join(args.build, "agent", "gaitswarm-agent")
+    with open(os.path.join(args.run, "best.json")) as f:
+        best = json.load(f)
+    if not isinstance(best.get("gait"), dict) or not isinstance(best.get("names"), list):
+        sys.exit("walk-run-replay: best.json has no 'gait' and 'names' (not a walk run?)")
+    names = best["names"]
+    with open(os.path.join(args.run, "history.jsonl")) as f:
+        history = [json.loads(l) for l in f if l.strip()]
+    if not history:
+        sys.exit("walk-run-replay: history.jsonl is empty")
+
+    if args.markdown:
+        print("| round | evaluations | wall s | run's F | replayed speed m/s | fell |")
+        print("|---|---|---|---|---|---|")
+    first = None
+    last_position = None
+    for i, h in enumerate(history):
+        pos = h["gbest_position"]
+        changed = pos != last_position
+        last_position = pos
+        if not (changed or (args.every and i % args.every == 0) or i == len(history) - 1):
+            continue
+        if len(pos) != len(names):
+            sys.exit(f"walk-run-replay: round {h.get('round')} has {len(pos)} coordinates, best.json names {len(names)}")
+        gait = dict(best["gait"])
+        gait.update(dict(zip(names, pos)))
+        r = replay(args, agent, gait)
+        secs = h.get("seconds", float("nan"))
+        F = h.get("gbest_F", -h.get("gbest_fitness", float("nan")))
+        if args.markdown:
+            print(f"| {h.get('round', i + 1)} | {h['evaluations']} | {secs:.0f} | {F:.3f} | {r['speed']:.3f} | {r['fell']} |")
+        else:
+            print(f"round {h.get('round', i + 1):4d}  evaluations {h['evaluations']:5d}  wall {secs:6.0f} s  F {F:7.3f}  "
+                  f"replayed speed {r['speed']:.3f} m/s  fell {r['fell']}")
+        sys.stdout.flush()
+        if first is None and not r["fell"] and r["speed"] >= args.target:
+            first = (h.get("round", i + 1), h["evaluations"], secs, r["speed"])
+    if first:
+        print(f"first round at >= {args.target} m/s: round {first[0]}, {first[1]} evaluations, {first[2]:.0f} s "
+              f"into the run ({first[3]:.3f} m/s)")
+    else:
+        print(f"no round's best walks >= {args.target} m/s")
+
+
+if __name__ == "__main__":
+    main()
