@@ -42,7 +42,7 @@ trap cleanup EXIT
 echo "walk-throughput: $agents agents x $trials trials of '$gait' (${duration} s walk, ${settle} s settle); load $(cut -d' ' -f1-3 /proc/loadavg)"
 
 # ---- the headless limit: the physics alone, N robots stepped as the server steps them -------
-bench=$("$bin/sim_server/gaitswarm-sim" --bench --robots "$agents" --cycles 3000 --log-level warn | grep "one world" | tail -n1)
+bench=$("$bin/sim_server/gaitswarm-sim" --bench --robots "$agents" --cycles 3000 --log-level warn | grep -E "one world +cycles" | tail -n1)
 bench_cps=$(sed -E 's/.*cycles +[0-9]+ +([0-9.]+) cycles\/s.*/\1/' <<<"$bench")
 echo "  headless: $bench"
 
