@@ -82,7 +82,21 @@ void add_trial_options(po::options_description& opts) {
       ("shake-threshold", po::value<double>()->default_value(f.shake_threshold), "Eq. 22 threshold th, m")
       ("shake-penalty", po::value<double>()->default_value(f.shake_penalty), "Eq. 22 penalty c per shaky double support")
       ("fall-penalty", po::value<double>()->default_value(f.fall_penalty), "Eq. 23 f_falling when the robot falls")
-      ("kp", po::value<double>()->default_value(d.control.kp), "joint controller gain, 1/s")
+      ("infeasible-penalty", po::value<double>()->default_value(f.infeasible_penalty),
+       "subtracted from F when the vertical CoM plan is infeasible (g + cdd_z <= 0)")
+      ("overspeed-penalty", po::value<double>()->default_value(f.overspeed_penalty),
+       "subtracted from F per unit of planned peak joint rate / max speed above --overspeed-limit")
+      ("overspeed-limit", po::value<double>()->default_value(f.overspeed_limit), "planned peak joint rate / max speed allowed")
+      ("kp", po::value<double>(), "joint controller gain, 1/s (default: the gait's kp)")
+      ("start-hold", po::value<double>(),
+       "the walk stands this long before its ZMP starts to move, s, within --duration (default: the gait's)")
+      ("start-shift", po::value<double>(), "the ZMP's shift onto the first support foot, s (default: the gait's)")
+      ("ramp-steps", po::value<double>(), "the first N steps grow linearly to the full step (default: the gait's)")
+      ("perturb-seed", po::value<std::uint64_t>()->default_value(0),
+       "seed of the trial's perturbations (0: none; trial i of --trials uses seed + i)")
+      ("perturb-heading", po::value<double>()->default_value(3.0), "perturbed start heading: uniform in +-this, degrees")
+      ("perturb-delay", po::value<double>()->default_value(0.5), "perturbed start: extra standing uniform in [0, this], s")
+      ("perturb-jolt", po::value<double>()->default_value(0.0), "a seeded hip pulse of this amplitude during the walk, rad")
       ("no-trainer", "place the robot with beam instead of the monitor port's trainer commands");
 }
 
@@ -103,7 +117,21 @@ TrialOptions trial_options(const po::variables_map& vm) {
   o.fitness.shake_threshold = vm["shake-threshold"].as<double>();
   o.fitness.shake_penalty = vm["shake-penalty"].as<double>();
   o.fitness.fall_penalty = vm["fall-penalty"].as<double>();
-  o.control.kp = vm["kp"].as<double>();
+  o.fitness.infeasible_penalty = vm["infeasible-penalty"].as<double>();
+  o.fitness.overspeed_penalty = vm["overspeed-penalty"].as<double>();
+  o.fitness.overspeed_limit = vm["overspeed-limit"].as<double>();
+  auto optional = [&](const char* key) -> std::optional<double> {
+    if (!vm.count(key)) return std::nullopt;
+    return vm[key].as<double>();
+  };
+  o.kp = optional("kp");
+  o.start_hold = optional("start-hold");
+  o.start_shift = optional("start-shift");
+  o.ramp_steps = optional("ramp-steps");
+  o.perturb.seed = vm["perturb-seed"].as<std::uint64_t>();
+  o.perturb.heading = vm["perturb-heading"].as<double>() * deg;
+  o.perturb.delay = vm["perturb-delay"].as<double>();
+  o.perturb.jolt = vm["perturb-jolt"].as<double>();
   o.validate();
   return o;
 }
