@@ -223,7 +223,7 @@ TEST_CASE("a trial's diagnostics: the default gait's leg joints follow their tar
   CHECK(compensated.diagnostics.tracking_rms < 0.6 * d.tracking_rms);
 }
 
-TEST_CASE("an evaluation of R perturbed trials scores their mean F; the same seeds give the same F", "[e2e][trial]") {
+TEST_CASE("an evaluation of R perturbed trials scores their mean F, the same seeds give the same F", "[e2e][trial]") {
   SimFixture sim(gs::testing::training_server(), gs::testing::training_world());
   nlohmann::json oc = {{"gait", "default"},
                        {"trial", {{"duration", 1.5}, {"settle", 0.3}, {"repeats", 3},
