@@ -12,16 +12,6 @@ namespace {
 
 constexpr double kCycle = 0.02;  // s, the server's cycle
 
-std::array<std::size_t, 12> leg_indices(const model::RobotType& type) {
-  std::array<std::size_t, 12> idx{};
-  for (std::size_t k = 0; k < 12; ++k) {
-    const int i = type.joint_index(walk::leg_joint_names[k]);
-    if (i < 0) throw std::runtime_error("robot type has no joint " + std::string(walk::leg_joint_names[k]));
-    idx[k] = static_cast<std::size_t>(i);
-  }
-  return idx;
-}
-
 // x_f of Eq. 21 from the measured leg angles: the whole-body CoM ahead of the feet centre in the
 // levelled torso frame
 double measured_xf(const walk::LegGeometry& geometry, const std::array<std::size_t, 12>& idx, const RobotState& s,

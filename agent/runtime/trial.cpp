@@ -14,16 +14,6 @@ namespace {
 
 constexpr double kCycle = 0.02;  // s, the server's cycle
 
-// Maps the walk's 12 leg joints to the robot type's joint indices.
-std::array<std::size_t, 12> leg_indices(const model::RobotType& type) {
-  std::array<std::size_t, 12> idx{};
-  for (std::size_t k = 0; k < 12; ++k) {
-    const int i = type.joint_index(walk::leg_joint_names[k]);
-    if (i < 0) throw std::runtime_error("robot type has no joint " + std::string(walk::leg_joint_names[k]));
-    idx[k] = static_cast<std::size_t>(i);
-  }
-  return idx;
-}
 
 // The shoulder pitch joints (laj1, raj1), or -1 where the type has none.
 std::array<int, 2> arm_indices(const model::RobotType& type) {
@@ -115,6 +105,16 @@ Eigen::Vector2d plan_to_torso(const walk::WalkTargets& tg, const Eigen::Vector2d
 }
 
 }  // namespace
+
+std::array<std::size_t, 12> leg_indices(const model::RobotType& type) {
+  std::array<std::size_t, 12> idx{};
+  for (std::size_t k = 0; k < 12; ++k) {
+    const int i = type.joint_index(walk::leg_joint_names[k]);
+    if (i < 0) throw std::runtime_error("robot type has no joint " + std::string(walk::leg_joint_names[k]));
+    idx[k] = static_cast<std::size_t>(i);
+  }
+  return idx;
+}
 
 void TrialOptions::validate() const {
   auto bad = [](const char* name, double v, const char* range) {

@@ -20,6 +20,7 @@
 // the leg kinematics), then the joint controller turns them into velocities. A fall ends the
 // trial at once (Eq. 23's f_falling), so a falling gait costs little simulated time.
 #pragma once
+#include <array>
 
 #include <cstdint>
 #include <functional>
@@ -105,6 +106,10 @@ struct TrialResult {
   WalkDiagnostics diagnostics;     ///< what limits the walk (walk_diagnostics.hpp)
   std::vector<TraceSample> trace;  ///< every walk cycle when TrialOptions::keep_trace
 };
+
+/// Maps the walk's 12 leg joints (walk::leg_joint_names) to `type`'s joint indices. Throws
+/// std::runtime_error naming a joint the type lacks.
+[[nodiscard]] std::array<std::size_t, 12> leg_indices(const model::RobotType& type);
 
 /// Places the robot as a trial does (at `placement`'s start pose, settled), then holds the
 /// gait's standing pose for `seconds` of simulated time (0: until `each_cycle` returns false),

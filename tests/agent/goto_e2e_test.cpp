@@ -3,28 +3,12 @@
 #include <catch2/catch.hpp>
 
 #include "../support/sim_fixture.hpp"
+#include "agent_e2e_support.hpp"
 
 using namespace std::chrono_literals;
 using gs::testing::SimFixture;
-
-namespace {
-
-gs::agent::SessionOptions session_to(const SimFixture& sim) {
-  gs::agent::SessionOptions o;
-  o.port = sim.agent_port();
-  o.team = "Test";
-  return o;
-}
-
-// the torso (x, y) of the only robot, as the server knows it
-Eigen::Vector2d server_torso(SimFixture& sim) {
-  return sim.on_world([](const gs::sim::World& w) {
-    const auto id = w.robots().at(0);
-    return Eigen::Vector2d(w.body_state(id, 0).pos.head<2>());
-  });
-}
-
-}  // namespace
+using gs::testing::server_torso;
+using gs::testing::session_to;
 
 TEST_CASE("goto walks the default gait to a point 1.5 m ahead and 0.5 m to the left", "[e2e][goto]") {
   SimFixture sim(gs::testing::training_server(), gs::testing::training_world());
