@@ -47,7 +47,12 @@ endif()
 
 # ---- code --------------------------------------------------------------------------------------
 foreach(folder IN LISTS GS_FOLDERS)
-  add_subdirectory(${folder})
+  # a source tree without one of them (the container's build copies only what it ships) skips it
+  if(EXISTS ${PROJECT_SOURCE_DIR}/${folder}/CMakeLists.txt)
+    add_subdirectory(${folder})
+  else()
+    message(STATUS "GS_FOLDERS: ${folder}/ is not in this source tree; skipped")
+  endif()
 endforeach()
 
 if(GS_BUILD_TESTS)
