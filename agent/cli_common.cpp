@@ -1,8 +1,11 @@
 #include "agent/cli_common.hpp"
 
 #include <fstream>
+#include <iostream>
 #include <nlohmann/json.hpp>
 #include <numbers>
+
+#include "common/log.hpp"
 
 namespace gs::agent {
 
@@ -134,6 +137,23 @@ TrialOptions trial_options(const po::variables_map& vm) {
   o.perturb.jolt = vm["perturb-jolt"].as<double>();
   o.validate();
   return o;
+}
+
+int parse_subcommand(const char* name, const po::options_description& opts, const std::vector<std::string>& args,
+                     po::variables_map& vm) {
+  try {
+    po::store(po::command_line_parser(args).options(opts).run(), vm);
+    if (vm.count("help")) {
+      std::cout << opts << "\n";
+      return 0;
+    }
+    po::notify(vm);
+    gs::log::set_level(vm["log-level"].as<std::string>());
+  } catch (const std::exception& e) {
+    std::cerr << "gaitswarm-agent " << name << ": " << e.what() << "\n(see gaitswarm-agent " << name << " --help)\n";
+    return 1;
+  }
+  return -1;
 }
 
 }  // namespace gs::agent

@@ -1,6 +1,7 @@
 // What the gaitswarm-agent subcommands share: the gait argument and the flags of a session
 // with a server (--host --port --monitor-port --team --unum --type) and of a walk trial.
 #pragma once
+#include <vector>
 
 #include <boost/program_options.hpp>
 #include <string>
@@ -17,6 +18,11 @@ namespace gs::agent {
 
 /// Adds the session flags: --host --port --monitor-port --team --unum --type --timeout-ms.
 void add_session_options(boost::program_options::options_description& opts);
+
+/// Parses subcommand `name`'s flags into `vm` (--help printed, the log level set); returns the
+/// exit code to stop with (0 after --help, 1 on a bad flag, said on stderr), or -1 to go on.
+int parse_subcommand(const char* name, const boost::program_options::options_description& opts,
+                     const std::vector<std::string>& args, boost::program_options::variables_map& vm);
 
 /// The session options the flags give. Throws std::invalid_argument naming the flag.
 [[nodiscard]] SessionOptions session_options(const boost::program_options::variables_map& vm);

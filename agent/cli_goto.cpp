@@ -83,17 +83,9 @@ int run_goto(const std::vector<std::string>& args) {
       ("log-level", po::value<std::string>()->default_value("info"), "trace, debug, info, warn, error, off");
   add_session_options(opts);
   po::variables_map vm;
-  try {
-    po::store(po::command_line_parser(args).options(opts).run(), vm);
-    if (vm.count("help")) {
-      std::cout << opts << "\n";
-      return 0;
-    }
-    po::notify(vm);
-    gs::log::set_level(vm["log-level"].as<std::string>());
-    if (vm["target"].as<std::vector<double>>().size() != 2) throw std::invalid_argument("--target takes two numbers, X Y");
-  } catch (const std::exception& e) {
-    std::cerr << "gaitswarm-agent goto: " << e.what() << "\n(see gaitswarm-agent goto --help)\n";
+  if (int rc = parse_subcommand("goto", opts, args, vm); rc >= 0) return rc;
+  if (vm["target"].as<std::vector<double>>().size() != 2) {
+    std::cerr << "gaitswarm-agent goto: --target takes two numbers, X Y\n(see gaitswarm-agent goto --help)\n";
     return 1;
   }
   auto log = gs::log::get("agent");

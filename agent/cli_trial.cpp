@@ -18,24 +18,6 @@ namespace po = boost::program_options;
 volatile std::sig_atomic_t g_interrupted = 0;
 extern "C" void on_signal(int) { g_interrupted = 1; }
 
-// parses a subcommand's flags; returns the exit code to stop with, or -1 to go on
-int parse(const char* name, const po::options_description& opts, const std::vector<std::string>& args,
-          po::variables_map& vm) {
-  try {
-    po::store(po::command_line_parser(args).options(opts).run(), vm);
-    if (vm.count("help")) {
-      std::cout << opts << "\n";
-      return 0;
-    }
-    po::notify(vm);
-    gs::log::set_level(vm["log-level"].as<std::string>());
-  } catch (const std::exception& e) {
-    std::cerr << "gaitswarm-agent " << name << ": " << e.what() << "\n(see gaitswarm-agent " << name << " --help)\n";
-    return 1;
-  }
-  return -1;
-}
-
 nlohmann::json to_json(const TrialResult& r) {
   nlohmann::json j{{"f_dis", r.terms.f_dis},     {"f_zmp", r.terms.f_zmp},   {"f_shake", r.terms.f_shake},
                    {"f_falling", r.terms.f_falling}, {"F", r.terms.F},       {"speed", r.speed},
@@ -84,7 +66,7 @@ int run_stand(const std::vector<std::string>& args) {
       ("log-level", po::value<std::string>()->default_value("info"), "trace, debug, info, warn, error, off");
   add_session_options(opts);
   po::variables_map vm;
-  if (int rc = parse("stand", opts, args, vm); rc >= 0) return rc;
+  if (int rc = parse_subcommand("stand", opts, args, vm); rc >= 0) return rc;
   auto log = gs::log::get("agent");
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);
@@ -142,7 +124,7 @@ int run_trial_command(const std::vector<std::string>& args) {
   add_session_options(opts);
   add_trial_options(opts);
   po::variables_map vm;
-  if (int rc = parse("trial", opts, args, vm); rc >= 0) return rc;
+  if (int rc = parse_subcommand("trial", opts, args, vm); rc >= 0) return rc;
   auto log = gs::log::get("agent");
   try {
     const auto gait = load_gait(vm["gait"].as<std::string>());
