@@ -19,12 +19,16 @@ gs_executable(gs-bench-walk SOURCES bench/bench_walk.cpp DEPS gs::walk)
 gs_library(agent_runtime
   SOURCES runtime/fitness.cpp runtime/robot_state.cpp runtime/joint_control.cpp runtime/session.cpp
           runtime/walk_diagnostics.cpp
-          runtime/trainer.cpp runtime/trial.cpp runtime/walk_objective.cpp
+          runtime/trainer.cpp runtime/trial.cpp
   DEPS gs::walk gs::proto gs::net gs::robot_model Eigen3::Eigen nlohmann_json::nlohmann_json)
 
 # walking to a target point (goto): steering and the walk loop
 gs_library(agent_goto SOURCES runtime/goto_steer.cpp runtime/goto_walk.cpp DEPS gs::agent_runtime gs::walk)
 
+# the walk as an optimizer objective: straight trials or walks to target points
+gs_library(agent_objective SOURCES runtime/walk_objective.cpp DEPS gs::agent_goto gs::agent_runtime
+  nlohmann_json::nlohmann_json)
+
 gs_executable(gaitswarm-agent
   SOURCES main.cpp cli_common.cpp cli_plan.cpp cli_trial.cpp cli_client.cpp cli_goto.cpp
-  DEPS gs::agent_runtime gs::agent_goto gs::walk gs::log gs::cluster_client Boost::program_options)
+  DEPS gs::agent_runtime gs::agent_goto gs::agent_objective gs::walk gs::log gs::cluster_client Boost::program_options)

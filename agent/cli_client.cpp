@@ -88,8 +88,10 @@ int run_client(const std::vector<std::string>& args) {
         };
       }
       session.validate();
-      walk = std::make_shared<WalkObjective>(
-          session, monitor, walk_objective_config(p.dimension_names, nlohmann::json::parse(p.objective_config)));
+      WalkObjectiveConfig config = walk_objective_config(p.dimension_names, nlohmann::json::parse(p.objective_config));
+      if (p.objective == "walk_targets" && config.targets.empty())
+        throw std::runtime_error("the objective walk_targets needs objective_config.trial.targets (the target points)");
+      walk = std::make_shared<WalkObjective>(session, monitor, std::move(config));
       // one line per trial: which robot this particle drives and how it did (gaitswarm-view reads it)
       return [walk, log, trials = 0](std::span<const double> x) mutable {
         const double value = (*walk)(x);

@@ -76,7 +76,9 @@ int run_goto(const std::vector<std::string>& args) {
       ("min-forward", po::value<double>()->default_value(SteerOptions{}.min_forward), "forward step while turning, fraction of Ds")
       ("lateral-range", po::value<double>()->default_value(SteerOptions{}.lateral_range),
        "closer than this, step onto the target without turning (lateral steps), m; 0: never")
-      ("kp", po::value<double>()->default_value(JointControlOptions{}.kp), "joint controller gain, 1/s")
+      ("steps-ahead", po::value<int>()->default_value(GotoOptions{}.steps_ahead),
+       "steps of each request planned beyond the committed ones (the CoM plan's horizon)")
+      ("kp", po::value<double>(), "joint controller gain, 1/s (default: the gait's kp, as in a trial)")
       ("json", "print the path and the summary as JSON lines")
       ("out", po::value<std::string>(), "write the path as CSV to this file")
       ("no-trainer", "place the robot with beam instead of the monitor port's trainer commands")
@@ -103,7 +105,8 @@ int run_goto(const std::vector<std::string>& args) {
     o.steer.turn_gain = vm["turn-gain"].as<double>();
     o.steer.min_forward = vm["min-forward"].as<double>();
     o.steer.lateral_range = vm["lateral-range"].as<double>();
-    o.control.kp = vm["kp"].as<double>();
+    o.steps_ahead = vm["steps-ahead"].as<int>();
+    if (vm.count("kp")) o.kp = vm["kp"].as<double>();
     o.validate();
     std::ofstream csv;
     if (vm.count("out")) {

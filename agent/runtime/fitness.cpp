@@ -58,4 +58,13 @@ FitnessTerms score(const TrialRecord& record, const FitnessOptions& options) {
   return t;
 }
 
+double target_score(const TargetWalk& walk, double max_time, double fall_penalty) {
+  if (!(max_time > 0.0)) throw std::invalid_argument("target_score: max_time must be > 0, not " + std::to_string(max_time));
+  if (walk.reached && !(walk.time > 0.0))
+    throw std::invalid_argument("target_score: a reached target needs a time > 0, not " + std::to_string(walk.time));
+  const double made_good = walk.reached ? walk.start_distance / walk.time
+                                        : (walk.start_distance - walk.end_distance) / max_time;
+  return made_good - (walk.fell ? fall_penalty : 0.0);
+}
+
 }  // namespace gs::agent

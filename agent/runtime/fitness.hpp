@@ -70,4 +70,21 @@ struct FitnessTerms {
 /// differ in length (they must be sampled on the same cycles).
 [[nodiscard]] FitnessTerms score(const TrialRecord& record, const FitnessOptions& options);
 
+/// How a walk to one target point went (paper §4.3: the omnidirectional walk is trained on
+/// walks to target points; goto_walk.hpp walks them).
+struct TargetWalk {
+  double start_distance = 0.0;  ///< from the start to the target, m
+  double end_distance = 0.0;    ///< from where the walk ended to the target, m
+  bool reached = false;
+  double time = 0.0;            ///< to arrival when reached, s
+  bool fell = false;
+};
+
+/// The score of a walk to a target point, in m/s, maximised: when reached, the distance over
+/// the time it took (the speed of the paper's Table 3); when not, the distance made good over the
+/// whole time allowed, `max_time` (so the two meet at an arrival just in time); less
+/// `fall_penalty` after a fall (Eq. 23's f_falling). Throws std::invalid_argument when max_time
+/// is not positive or a reached walk has no time.
+[[nodiscard]] double target_score(const TargetWalk& walk, double max_time, double fall_penalty);
+
 }  // namespace gs::agent

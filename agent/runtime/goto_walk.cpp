@@ -2,6 +2,7 @@
 
 #include <Eigen/Geometry>
 #include <cmath>
+#include <deque>
 #include <optional>
 #include <stdexcept>
 
@@ -59,7 +60,7 @@ void GotoOptions::validate() const {
   if (!(settle >= 0.0 && settle <= 60.0)) bad("settle", settle, "in [0, 60] s");
   if (!(max_time > 0.0 && max_time <= 3600.0)) bad("max_time", max_time, "in (0, 3600] s");
   if (steps_ahead < 1 || steps_ahead > 50) bad("steps_ahead", steps_ahead, "in 1..50");
-  if (lead_cycles < 0 || lead_cycles > 5) bad("lead_cycles", lead_cycles, "in 0..5");
+  if (kp && !(*kp > 0.0 && *kp <= 50.0)) bad("kp", *kp, "in (0, 50] 1/s");
   steer.validate();
   control.validate();
 }
@@ -71,9 +72,11 @@ GotoResult walk_to(AgentSession& session, Trainer* trainer, const walk::GaitPara
   const model::RobotType& type = session.robot_type();
   const auto geometry = walk::LegGeometry::from_model(type);
   const auto idx = leg_indices(type);
+  const auto arms = arm_indices(type);
+  const walk::WalkOptions walk_options = walk_timing(options.walk, gait);
   try {
     gait.validate();
-    (void)walk::standing_pose(gait, geometry, options.walk);
+    (void)walk::standing_pose(gait, geometry, walk_options);
   } catch (const std::invalid_argument& e) {
     result.error = std::string("gait rejected: ") + e.what();
     return result;
@@ -86,6 +89,7 @@ GotoResult walk_to(AgentSession& session, Trainer* trainer, const walk::GaitPara
   placement.start_heading = options.start_heading;
   placement.settle = options.settle;
   placement.control = options.control;
+  placement.kp = options.kp;
   placement.walk = options.walk;
   if (!stand_still(session, trainer, gait, placement, kCycle)) {
     result.fell = true;
@@ -93,17 +97,20 @@ GotoResult walk_to(AgentSession& session, Trainer* trainer, const walk::GaitPara
     return result;
   }
   const double placed_at = session.state().time;
-  const walk::WalkTargets stand = walk::standing_pose(gait, geometry, options.walk);
-  JointController control(type, options.control);
+  const walk::WalkTargets stand = walk::standing_pose(gait, geometry, walk_options);
+  JointController control(type, walk_control(options.control, gait, options.kp));
   std::vector<double> targets(type.joints.size(), 0.0);
-  auto set_legs = [&](const walk::WalkTargets& tg) {
+  auto set_targets = [&](const walk::WalkTargets& tg) {
     for (std::size_t k = 0; k < 12; ++k) targets[idx[k]] = tg.joints[k];
+    for (std::size_t a = 0; a < 2; ++a)
+      if (arms[a] >= 0) targets[static_cast<std::size_t>(arms[a])] = tg.arms[a];
   };
-  set_legs(stand);
+  set_targets(stand);
   for (int c = 0; c < 6 && session.state().ground_truth_time < placed_at - 1e-9; ++c) {
     session.step(control.commands(targets, session.state().joint_angle));
     if (trainer) trainer->drain();
   }
+  session.estimator().level_from_accelerometer();  // the attitude feedback's reference, as in a trial
   auto measured = [&]() -> std::optional<walk::Pose2> {
     const auto xy = session.estimator().torso_xy();
     const auto heading = session.state().heading;
@@ -129,6 +136,8 @@ GotoResult walk_to(AgentSession& session, Trainer* trainer, const walk::GaitPara
   bool stopping = false;
   Eigen::Vector2d path_mark = Eigen::Vector2d::Zero();
   walk::SupportPhase last_phase = walk::SupportPhase::stand;
+  const double stride = 2.0 * (gait.step_period + gait.double_support);
+  std::deque<std::pair<double, double>> yaw_offsets;  // (walk time, measured minus planned heading)
   control.reset();
   while (true) {
     const RobotState& s = session.state();
@@ -149,7 +158,8 @@ GotoResult walk_to(AgentSession& session, Trainer* trainer, const walk::GaitPara
       request = c.request;
       const bool stop = c.arrived || c.passed;
       engine.emplace(gait, geometry, stop ? walk::StepRequest{} : request, stop ? 0 : options.steps_ahead,
-                     options.walk);
+                     walk_options);
+      yaw_offsets.clear();
       walk_t0 = t;
       last_step = -2;
       stopping = stop;
@@ -157,6 +167,10 @@ GotoResult walk_to(AgentSession& session, Trainer* trainer, const walk::GaitPara
     }
     const double tw = t - walk_t0;
     const walk::WalkTargets now = engine->targets_at(tw);
+    // the torso yaws to and fro within a stride (by 10 deg in a fast walk): steer from the
+    // measured heading's offset to the plan's, averaged over the last stride
+    yaw_offsets.emplace_back(tw, walk::wrap_angle(pose->theta - now.torso_yaw));
+    while (yaw_offsets.front().first < tw - stride + 1e-9) yaw_offsets.pop_front();
 
     // the sample (once per cycle: a new walk starts in the cycle the last one ended), the arrival, a fall
     GotoSample sample{t, {pose->x, pose->y}, pose->theta, (options.target - Eigen::Vector2d(pose->x, pose->y)).norm(),
@@ -189,7 +203,13 @@ GotoResult walk_to(AgentSession& session, Trainer* trainer, const walk::GaitPara
     // each new step: steer the steps not committed yet from the pose the committed ones lead to
     if (now.step != last_step && now.step >= 0 && !stopping) {
       last_step = now.step;
-      const walk::Pose2 ahead = predict_pose(*pose, plan_pose(now), plan_pose_committed(*engine, now, tw));
+      double sin_sum = 0.0, cos_sum = 0.0;
+      for (const auto& [when, offset] : yaw_offsets) {
+        sin_sum += std::sin(offset);
+        cos_sum += std::cos(offset);
+      }
+      const walk::Pose2 steady{pose->x, pose->y, walk::wrap_angle(now.torso_yaw + std::atan2(sin_sum, cos_sum))};
+      const walk::Pose2 ahead = predict_pose(steady, plan_pose(now), plan_pose_committed(*engine, now, tw));
       const SteerCommand c = steer(ahead, options.target, gait, options.steer);
       if (c.arrived || c.passed || result.reached || t >= options.max_time) {
         (void)engine->set_request(walk::StepRequest{}, 0);  // false: the walk closes already
@@ -207,8 +227,8 @@ GotoResult walk_to(AgentSession& session, Trainer* trainer, const walk::GaitPara
       continue;
     }
 
-    // command the targets one latency ahead
-    set_legs(engine->targets_at(tw + options.lead_cycles * kCycle));
+    // the targets one latency ahead with the gait's feedback, as a trial sends them
+    set_targets(walk_command(*engine, tw, gait, geometry, idx, arms, session));
     session.step(control.commands(targets, s.joint_angle));
     if (trainer) trainer->drain();
   }

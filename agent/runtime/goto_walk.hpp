@@ -10,12 +10,16 @@
 // first cycle with the torso within the arrival radius. If the walk closes before the target is
 // reached (the closing step already planned), a new walk starts from the stand.
 //
+// The walk is the trial's (trial.hpp): the targets one command latency ahead with the gait's
+// feedback, the gait's joint gain and start timing, so a gait walks here as it was optimized.
+//
 // x_f of Eq. 21 (the measured CoM ahead of the feet centre at each double-support start, in
 // the levelled torso frame) is recorded along the way, as the walk trial does (trial.hpp).
 #pragma once
 
 #include <Eigen/Core>
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -37,9 +41,11 @@ struct GotoOptions {
   double settle = 2.0;               ///< standing still at the start before walking, s
   double max_time = 120.0;           ///< give up after this much walking, s
   int steps_ahead = 4;               ///< steps of each request planned beyond the committed ones
-  int lead_cycles = 1;               ///< targets are taken this many cycles ahead (the server's latency)
   SteerOptions steer;
+  /// The joints are driven as in a walk trial (trial.hpp: walk_control, walk_timing, walk_command):
+  /// the gait's gain, prediction, command lead, start timing, arm posture and sensor feedback.
   JointControlOptions control;
+  std::optional<double> kp;          ///< replaces the gait's joint gain when set, 1/s
   walk::WalkOptions walk;
 
   /// Throws std::invalid_argument naming the field when a value is out of range.

@@ -15,11 +15,6 @@ namespace {
 constexpr double kCycle = 0.02;  // s, the server's cycle
 
 
-// The shoulder pitch joints (laj1, raj1), or -1 where the type has none.
-std::array<int, 2> arm_indices(const model::RobotType& type) {
-  return {type.joint_index("laj1"), type.joint_index("raj1")};
-}
-
 // The seeded draws of one trial's perturbation.
 struct Draws {
   double heading = 0.0;       // rad
@@ -146,6 +141,52 @@ void Perturbation::validate() const {
   if (!(jolt_length > 0.0 && jolt_length <= 1.0)) bad("jolt_length", jolt_length, "in (0, 1] s");
 }
 
+std::array<int, 2> arm_indices(const model::RobotType& type) {
+  return {type.joint_index("laj1"), type.joint_index("raj1")};
+}
+
+JointControlOptions walk_control(const JointControlOptions& base, const walk::GaitParams& gait,
+                                 std::optional<double> kp) {
+  JointControlOptions o = base;
+  o.kp = kp.value_or(gait.kp);
+  o.predict = gait.predict;
+  return o;
+}
+
+walk::WalkOptions walk_timing(const walk::WalkOptions& base, const walk::GaitParams& gait,
+                              std::optional<double> start_hold, std::optional<double> start_shift,
+                              std::optional<double> ramp_steps) {
+  walk::WalkOptions o = base;
+  o.timing.start_hold = start_hold.value_or(gait.start_hold);
+  o.timing.start_shift = start_shift.value_or(gait.start_shift);
+  o.timing.ramp_steps = static_cast<int>(std::lround(ramp_steps.value_or(gait.ramp_steps)));
+  return o;
+}
+
+walk::WalkTargets walk_command(walk::WalkEngine& engine, double t, const walk::GaitParams& gait,
+                               const walk::LegGeometry& geometry, const std::array<std::size_t, 12>& legs,
+                               const std::array<int, 2>& arms, const AgentSession& session,
+                               Eigen::Vector2d* com_error) {
+  const RobotState& s = session.state();
+  walk::WalkTargets cmd = engine.targets_at(t + gait.lead);
+  if (gait.k_com != 0.0 || com_error) {
+    const walk::WalkTargets now = engine.targets_at(t);
+    std::array<double, 12> measured{};
+    for (std::size_t k = 0; k < 12; ++k) measured[k] = s.joint_angle[legs[k]];
+    std::array<double, 2> arm_now{0.0, 0.0};
+    for (std::size_t a = 0; a < 2; ++a)
+      if (arms[a] >= 0) arm_now[a] = s.joint_angle[static_cast<std::size_t>(arms[a])];
+    const Eigen::Matrix3d lean = Eigen::AngleAxisd(now.torso_pitch, Eigen::Vector3d::UnitY()).toRotationMatrix();
+    const Eigen::Vector2d error =
+        walk::com_over_stance(geometry, measured, arm_now, session.estimator().levelling(), now) -
+        walk::com_over_stance(geometry, now.joints, now.arms, lean, now);
+    walk::apply_com_feedback(geometry, gait, error, cmd);
+    if (com_error) *com_error = error;
+  }
+  walk::apply_attitude_feedback(gait, walk::Attitude{s.pitch, s.roll, s.gyro.y(), s.gyro.x()}, cmd);
+  return cmd;
+}
+
 TrialResult run_trial(AgentSession& session, Trainer* trainer, const walk::GaitParams& gait,
                       const TrialOptions& options) {
   options.validate();
@@ -161,13 +202,9 @@ TrialResult run_trial(AgentSession& session, Trainer* trainer, const walk::GaitP
   // the walk: enough steps to fill the trial, then the closing step
   walk::StepRequest request = options.request;
   if (std::isnan(request.forward)) request.forward = gait.step_length;
-  walk::WalkOptions walk_options = options.walk;
-  walk_options.timing.start_hold = options.start_hold.value_or(gait.start_hold);
-  walk_options.timing.start_shift = options.start_shift.value_or(gait.start_shift);
-  walk_options.timing.ramp_steps = static_cast<int>(std::lround(options.ramp_steps.value_or(gait.ramp_steps)));
-  JointControlOptions control_options = options.control;
-  control_options.kp = options.kp.value_or(gait.kp);
-  control_options.predict = gait.predict;
+  const walk::WalkOptions walk_options =
+      walk_timing(options.walk, gait, options.start_hold, options.start_shift, options.ramp_steps);
+  const JointControlOptions control_options = walk_control(options.control, gait, options.kp);
   const double step_time = gait.step_period + gait.double_support;
   const int steps = static_cast<int>(std::ceil((options.duration + gait.lead) / step_time)) + 2;
   std::optional<walk::WalkEngine> engine;
@@ -362,19 +399,9 @@ TrialResult run_trial(AgentSession& session, Trainer* trainer, const walk::GaitP
     }
 
     // the targets one latency ahead, with the sensor feedback
-    walk::WalkTargets cmd = engine->targets_at(t + gait.lead);
     Eigen::Vector2d com_error = Eigen::Vector2d::Zero();
-    if (gait.k_com != 0.0 || options.keep_trace) {
-      std::array<double, 12> planned = now.joints;
-      std::array<double, 2> arm_now{0.0, 0.0};
-      for (std::size_t a = 0; a < 2; ++a)
-        if (arms[a] >= 0) arm_now[a] = s.joint_angle[static_cast<std::size_t>(arms[a])];
-      const Eigen::Matrix3d lean = Eigen::AngleAxisd(now.torso_pitch, Eigen::Vector3d::UnitY()).toRotationMatrix();
-      com_error = walk::com_over_stance(geometry, measured, arm_now, level, now) -
-                  walk::com_over_stance(geometry, planned, now.arms, lean, now);
-      walk::apply_com_feedback(geometry, gait, com_error, cmd);
-    }
-    walk::apply_attitude_feedback(gait, walk::Attitude{s.pitch, s.roll, s.gyro.y(), s.gyro.x()}, cmd);
+    walk::WalkTargets cmd =
+        walk_command(*engine, t, gait, geometry, idx, arms, session, options.keep_trace ? &com_error : nullptr);
     if (draws.jolt_start >= 0.0 && t >= draws.jolt_start && t < draws.jolt_start + options.perturb.jolt_length) {
       for (std::size_t base : {std::size_t{0}, std::size_t{6}}) {
         cmd.joints[base + 2] += draws.jolt_pitch;
@@ -437,9 +464,7 @@ bool stand_still(AgentSession& session, Trainer* trainer, const walk::GaitParams
 
   // hold the standing pose
   const model::RobotType& type = session.robot_type();
-  walk::WalkOptions walk_options = placement.walk;
-  walk_options.timing.start_hold = placement.start_hold.value_or(gait.start_hold);
-  walk_options.timing.start_shift = placement.start_shift.value_or(gait.start_shift);
+  const walk::WalkOptions walk_options = walk_timing(placement.walk, gait, placement.start_hold, placement.start_shift);
   const auto stand = walk::standing_pose(gait, walk::LegGeometry::from_model(type), walk_options);
   const auto idx = leg_indices(type);
   const auto arms = arm_indices(type);
@@ -447,10 +472,7 @@ bool stand_still(AgentSession& session, Trainer* trainer, const walk::GaitParams
   for (std::size_t k = 0; k < 12; ++k) targets[idx[k]] = stand.joints[k];
   for (std::size_t a = 0; a < 2; ++a)
     if (arms[a] >= 0) targets[static_cast<std::size_t>(arms[a])] = stand.arms[a];
-  JointControlOptions control_options = placement.control;
-  control_options.kp = placement.kp.value_or(gait.kp);
-  control_options.predict = gait.predict;
-  JointController control(type, control_options);
+  JointController control(type, walk_control(placement.control, gait, placement.kp));
   const double t0 = session.state().time;
   while (seconds <= 0.0 || session.state().time - t0 < seconds - 1e-9) {
     if (each_cycle && !each_cycle(session)) break;

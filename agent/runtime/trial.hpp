@@ -111,6 +111,30 @@ struct TrialResult {
 /// std::runtime_error naming a joint the type lacks.
 [[nodiscard]] std::array<std::size_t, 12> leg_indices(const model::RobotType& type);
 
+/// The shoulder pitch joints (laj1, raj1) of `type`, or -1 where it has none.
+[[nodiscard]] std::array<int, 2> arm_indices(const model::RobotType& type);
+
+/// How a walk with `gait` drives the joints: `base` with the gait's gain (or `kp` when set) and
+/// its prediction weight. Every walk (trial, walk to a target) uses it, so a gait walks alike in both.
+[[nodiscard]] JointControlOptions walk_control(const JointControlOptions& base, const walk::GaitParams& gait,
+                                               std::optional<double> kp = std::nullopt);
+
+/// `base` with the gait's start timing (start_hold, start_shift, ramp_steps), each replaced by
+/// the override when given.
+[[nodiscard]] walk::WalkOptions walk_timing(const walk::WalkOptions& base, const walk::GaitParams& gait,
+                                            std::optional<double> start_hold = std::nullopt,
+                                            std::optional<double> start_shift = std::nullopt,
+                                            std::optional<double> ramp_steps = std::nullopt);
+
+/// The leg and arm targets a walk sends at walk time `t`: the plan one command latency ahead
+/// (t + gait.lead) with the gait's sensor feedback from the robot's latest perception (CoM
+/// feedback when k_com != 0 or `com_error` is asked for, then torso attitude). `com_error`
+/// (when set) receives the measured minus planned CoM over the stance foot.
+[[nodiscard]] walk::WalkTargets walk_command(walk::WalkEngine& engine, double t, const walk::GaitParams& gait,
+                                             const walk::LegGeometry& geometry,
+                                             const std::array<std::size_t, 12>& legs, const std::array<int, 2>& arms,
+                                             const AgentSession& session, Eigen::Vector2d* com_error = nullptr);
+
 /// Places the robot as a trial does (at `placement`'s start pose, settled), then holds the
 /// gait's standing pose for `seconds` of simulated time (0: until `each_cycle` returns false),
 /// calling `each_cycle` (when set) after every perception. Returns whether the robot is still

@@ -60,7 +60,7 @@ WalkObjectiveConfig walk_objective_config(const std::vector<std::string>& names,
                                               "turn_deg", "gamma1", "gamma2", "gamma3", "shake_threshold",
                                               "shake_penalty", "fall_penalty", "infeasible_penalty",
                                               "overspeed_penalty", "overspeed_limit", "kp", "start_hold", "start_shift", "ramp_steps",
-                                              "repeats", "perturb"};
+                                              "repeats", "perturb", "targets", "target_time", "steer"};
   for (const auto& [key, value] : t.items())
     if (std::find(known.begin(), known.end(), key) == known.end())
       throw std::invalid_argument("objective_config.trial." + key + " is not a known trial key");
@@ -109,6 +109,39 @@ WalkObjectiveConfig walk_objective_config(const std::vector<std::string>& names,
     o.perturb.delay = number(p, "delay", 0.0);
     o.perturb.jolt = number(p, "jolt", 0.0);
     o.perturb.jolt_length = number(p, "jolt_length", o.perturb.jolt_length);
+  }
+  if (t.contains("targets")) {
+    const json& list = t["targets"];
+    if (!list.is_array() || list.empty())
+      throw std::invalid_argument("objective_config.trial.targets must be a non-empty list of {\"distance\", \"bearing_deg\"}");
+    for (std::size_t i = 0; i < list.size(); ++i) {
+      const json& e = list[i];
+      const std::string key = "objective_config.trial.targets[" + std::to_string(i) + "]";
+      if (!e.is_object()) throw std::invalid_argument(key + " must be an object");
+      for (const auto& [k, v] : e.items())
+        if (k != "distance" && k != "bearing_deg") throw std::invalid_argument(key + "." + k + " is not a known key");
+      TargetPoint p{number(e, "distance", -1.0), number(e, "bearing_deg", 0.0) * deg};
+      if (!(p.distance > 0.0 && p.distance <= 30.0))
+        throw std::invalid_argument(key + ".distance must be in (0, 30] m");
+      c.targets.push_back(p);
+    }
+    if (c.repeats != 1 || o.perturb.seed != 0)
+      throw std::invalid_argument("objective_config.trial.targets: repeats must be 1 and perturb.seed 0 (the target points are the variety)");
+  }
+  c.target_time = number(t, "target_time", c.target_time);
+  if (!(c.target_time > 0.0 && c.target_time <= 600.0))
+    throw std::invalid_argument("objective_config.trial.target_time must be in (0, 600] s");
+  if (t.contains("steer")) {
+    const json& st = t["steer"];
+    if (!st.is_object()) throw std::invalid_argument("objective_config.trial.steer must be an object");
+    for (const auto& [k, v] : st.items())
+      if (k != "turn_gain" && k != "lateral_range" && k != "arrive_radius" && k != "min_forward")
+        throw std::invalid_argument("objective_config.trial.steer." + k + " is not a known steering key");
+    c.steer.turn_gain = number(st, "turn_gain", c.steer.turn_gain);
+    c.steer.lateral_range = number(st, "lateral_range", c.steer.lateral_range);
+    c.steer.arrive_radius = number(st, "arrive_radius", c.steer.arrive_radius);
+    c.steer.min_forward = number(st, "min_forward", c.steer.min_forward);
+    c.steer.validate();
   }
   o.validate();
   return c;
@@ -162,10 +195,65 @@ walk::GaitParams WalkObjective::gait_at(std::span<const double> position) const 
   return g;
 }
 
+TrialResult WalkObjective::walk_to_targets(const walk::GaitParams& gait) {
+  const TrialOptions& t = config_.trial;
+  TrialResult total;
+  double score_sum = 0.0, made_good = 0.0;
+  for (const TargetPoint& p : config_.targets) {
+    GotoOptions g;
+    g.start_x = t.start_x;
+    g.start_y = t.start_y;
+    g.start_heading = t.start_heading;
+    g.settle = t.settle;
+    g.max_time = config_.target_time;
+    g.target = {t.start_x + p.distance * std::cos(t.start_heading + p.bearing),
+                t.start_y + p.distance * std::sin(t.start_heading + p.bearing)};
+    g.steer = config_.steer;
+    g.control = t.control;
+    g.kp = t.kp;
+    g.walk = t.walk;
+    const GotoResult r = walk_to(*session_, trainer_.get(), gait, g);
+    if (!r.error.empty() && !r.fell) {
+      // a gait the engine rejects fails every walk alike
+      total.error = r.error;
+      total.fell = true;
+      total.terms.f_falling = t.fitness.fall_penalty;
+      total.terms.F = -t.fitness.fall_penalty;
+      scores_.assign(config_.targets.size(), total.terms.F);
+      return total;
+    }
+    TargetWalk w;
+    w.start_distance = r.start_distance;
+    w.end_distance = (r.end - g.target).norm();
+    w.reached = r.reached;
+    w.time = r.time;
+    w.fell = r.fell;
+    const double score = target_score(w, config_.target_time, t.fitness.fall_penalty);
+    scores_.push_back(score);
+    score_sum += score;
+    made_good += w.start_distance - w.end_distance;
+    total.walked += r.walked;
+    total.steps += r.steps;
+    total.fell = total.fell || r.fell;
+    total.terms.f_dis += w.start_distance - w.end_distance;
+    if (r.fell) total.terms.f_falling += t.fitness.fall_penalty / static_cast<double>(config_.targets.size());
+    if (!unum_) unum_ = session_->state().unum;
+    if (!side_) side_ = session_->state().side;
+  }
+  total.terms.F = score_sum / static_cast<double>(config_.targets.size());
+  total.speed = total.walked > 0.0 ? made_good / total.walked : 0.0;
+  return total;
+}
+
 double WalkObjective::operator()(std::span<const double> position) {
   stop_idling();
   const walk::GaitParams gait = gait_at(position);
   scores_.clear();
+  if (!config_.targets.empty()) {
+    last_ = walk_to_targets(gait);
+    start_idling();
+    return -last_.terms.F;
+  }
   double sum = 0.0;
   for (int r = 0; r < config_.repeats; ++r) {
     // trial r of every evaluation draws the same perturbation

@@ -18,11 +18,18 @@
 #include <string>
 #include <vector>
 
+#include "agent/runtime/goto_walk.hpp"
 #include "agent/runtime/session.hpp"
 #include "agent/runtime/trial.hpp"
 #include "agent/walk/gait_params.hpp"
 
 namespace gs::agent {
+
+/// A target point of a walk-to-target evaluation, from the trial's start pose.
+struct TargetPoint {
+  double distance = 0.0;  ///< m
+  double bearing = 0.0;   ///< from the start heading, rad, + to the left
+};
 
 /// What a walk objective needs besides the server address.
 struct WalkObjectiveConfig {
@@ -30,6 +37,12 @@ struct WalkObjectiveConfig {
   walk::GaitParams base;           ///< values of the parameters that are not optimized
   TrialOptions trial;              ///< how each trial runs
   int repeats = 1;                 ///< trials per evaluation; F is their mean
+  /// When not empty, an evaluation walks to each of these points instead of the straight trial
+  /// (paper §4.3's target points; goto_walk.hpp), each from the trial's start pose after its
+  /// settle time, and F is the mean target_score (fitness.hpp) in m/s.
+  std::vector<TargetPoint> targets;
+  double target_time = 15.0;       ///< the time allowed per target, s
+  SteerOptions steer;              ///< how the walk to a target steers
 };
 
 /// Reads the run config's "objective_config" object: {"gait": PRESET-NAME | FILE | {gait json},
@@ -38,10 +51,14 @@ struct WalkObjectiveConfig {
 /// "shake_penalty": ..., "fall_penalty": ..., "infeasible_penalty": 0, "overspeed_penalty": 0,
 /// "overspeed_limit": 1.2, "kp", "start_hold", "start_shift", "ramp_steps" (when given they replace the gait's own),
 /// "repeats": 1, "perturb": {"seed": 0, "heading_deg": 0, "delay": 0, "jolt": 0,
-/// "jolt_length": 0.1}}}; every key is optional. With repeats R > 1 every evaluation runs R
+/// "jolt_length": 0.1}, "targets": [{"distance": m, "bearing_deg": deg}, ...], "target_time": 15,
+/// "steer": {"turn_gain", "lateral_range", "arrive_radius", "min_forward"}}}; every key is
+/// optional. With repeats R > 1 every evaluation runs R
 /// trials, trial r with perturbation seed `seed + r` (the same R draws for every position, so
-/// that positions are compared on the same perturbations), and scores their mean F. Throws
-/// std::invalid_argument naming the key when a value is bad or unknown.
+/// that positions are compared on the same perturbations), and scores their mean F. With
+/// "targets" an evaluation walks to each target point instead (repeats 1 and no perturbation:
+/// the points are the variety). Throws std::invalid_argument naming the key when a value is bad
+/// or unknown.
 [[nodiscard]] WalkObjectiveConfig walk_objective_config(const std::vector<std::string>& names,
                                                         const nlohmann::json& objective_config);
 
@@ -58,7 +75,8 @@ class WalkObjective {
   /// net::NetError when the server is lost.
   [[nodiscard]] double operator()(std::span<const double> position);
 
-  /// The last trial's full result.
+  /// The last trial's full result (of a walk to targets: F their mean score, speed the mean
+  /// distance made good per second walked, walked the total, fell when any walk fell).
   [[nodiscard]] const TrialResult& last() const { return last_; }
   /// The F of each trial of the last evaluation.
   [[nodiscard]] const std::vector<double>& last_scores() const { return scores_; }
@@ -74,6 +92,7 @@ class WalkObjective {
  private:
   void start_idling();
   void stop_idling();
+  TrialResult walk_to_targets(const walk::GaitParams& gait);
 
   WalkObjectiveConfig config_;
   std::unique_ptr<AgentSession> session_;

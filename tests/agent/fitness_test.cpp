@@ -62,3 +62,24 @@ TEST_CASE("bad fitness options and records are rejected by name", "[unit][fitnes
   r.zmp_measured.resize(2);
   CHECK_THROWS_WITH(score(r, FitnessOptions{}), Catch::Contains("3 expected"));
 }
+
+TEST_CASE("target score: a reached target scores its speed, one not reached the distance made good per second allowed", "[unit][fitness]") {
+  using gs::agent::target_score;
+  using gs::agent::TargetWalk;
+  // 15 m in 21.27 s: the paper's Table 3, 30 deg row (0.705 m/s)
+  CHECK(target_score(TargetWalk{15.0, 0.15, true, 21.27, false}, 30.0, 5.0) == Approx(15.0 / 21.27));
+  // 4 m to go of 6 after the 12 s allowed: 2 m / 12 s
+  CHECK(target_score(TargetWalk{6.0, 4.0, false, 12.0, false}, 12.0, 5.0) == Approx(2.0 / 12.0));
+  // walking away from it scores below zero; a fall costs f_falling on top
+  CHECK(target_score(TargetWalk{6.0, 7.0, false, 12.0, false}, 12.0, 5.0) == Approx(-1.0 / 12.0));
+  CHECK(target_score(TargetWalk{6.0, 4.8, false, 3.0, true}, 12.0, 5.0) == Approx(1.2 / 12.0 - 5.0));
+  // an arrival at the last moment scores (almost) what a walk that just missed it scores
+  const double just_in = target_score(TargetWalk{6.0, 0.2, true, 12.0, false}, 12.0, 5.0);
+  const double just_out = target_score(TargetWalk{6.0, 0.21, false, 12.0, false}, 12.0, 5.0);
+  CHECK(just_in == Approx(0.5));
+  CHECK(just_in - just_out == Approx(0.21 / 12.0));
+  // faster is better
+  CHECK(target_score(TargetWalk{6.0, 0.2, true, 8.0, false}, 12.0, 5.0) > just_in);
+  CHECK_THROWS_WITH(target_score(TargetWalk{6.0, 0.2, true, 0.0, false}, 12.0, 5.0), Catch::Contains("time"));
+  CHECK_THROWS_WITH(target_score(TargetWalk{6.0, 4.0, false, 1.0, false}, 0.0, 5.0), Catch::Contains("max_time"));
+}

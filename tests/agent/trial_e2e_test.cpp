@@ -2,6 +2,7 @@
 
 #include <catch2/catch.hpp>
 #include <algorithm>
+#include <numbers>
 #include <thread>
 
 #include "../support/sim_fixture.hpp"
@@ -234,4 +235,47 @@ TEST_CASE("an evaluation of R perturbed trials scores their mean F, the same see
   bad = oc;
   bad["trial"]["perturb"]["jolt"] = 2.0;
   CHECK_THROWS_WITH(gs::agent::walk_objective_config({"Ds"}, bad), Catch::Contains("jolt"));
+}
+
+TEST_CASE("a walk-to-targets evaluation walks to each point and scores their mean speed toward them", "[e2e][trial][goto]") {
+  SimFixture sim(gs::testing::training_server(), gs::testing::training_world());
+  // from (-5, 0) facing +x: a point 1 m ahead and one 1 m away 60 deg to the left
+  nlohmann::json oc = {{"gait", "default"},
+                       {"trial", {{"x", -5.0}, {"y", 0.0}, {"settle", 0.5}, {"target_time", 12.0},
+                                  {"targets", {{{"distance", 1.0}, {"bearing_deg", 0.0}},
+                                               {{"distance", 1.0}, {"bearing_deg", 60.0}}}}}}};
+  auto config = gs::agent::walk_objective_config({"Ds"}, oc);
+  REQUIRE(config.targets.size() == 2);
+  CHECK(config.targets[1].bearing == Approx(60.0 * std::numbers::pi / 180.0));
+  gs::agent::WalkObjective objective(session_to(sim), sim.monitor_port(), config);
+  const double value = objective(std::vector<double>{0.08});
+  const auto scores = objective.last_scores();
+  REQUIRE(scores.size() == 2);
+  CHECK(value == Approx(-(scores[0] + scores[1]) / 2.0));
+  CHECK_FALSE(objective.last().fell);
+  // both reached (a score above 1 m / 12 s): the straight one at most at the gait's top speed
+  // Ds / (Ts + Td) = 0.33 m/s, the one that needs a turn first more slowly
+  CHECK(scores[0] > 1.0 / 12.0);
+  CHECK(scores[0] < 0.34);
+  CHECK(scores[1] > 1.0 / 12.0);
+  CHECK(scores[1] < scores[0]);
+  // the robot ends at the second point, as the server sees it
+  const Eigen::Vector2d second(-5.0 + std::cos(std::numbers::pi / 3), std::sin(std::numbers::pi / 3));
+  CHECK((server_torso(sim) - second).norm() < 0.45);
+  // bad target lists are named
+  nlohmann::json bad = oc;
+  bad["trial"]["targets"] = nlohmann::json::array();
+  CHECK_THROWS_WITH(gs::agent::walk_objective_config({"Ds"}, bad), Catch::Contains("targets"));
+  bad = oc;
+  bad["trial"]["targets"][0]["distance"] = 0.0;
+  CHECK_THROWS_WITH(gs::agent::walk_objective_config({"Ds"}, bad), Catch::Contains("targets[0].distance"));
+  bad = oc;
+  bad["trial"]["targets"][1]["bearing"] = 10.0;
+  CHECK_THROWS_WITH(gs::agent::walk_objective_config({"Ds"}, bad), Catch::Contains("targets[1].bearing"));
+  bad = oc;
+  bad["trial"]["repeats"] = 3;
+  CHECK_THROWS_WITH(gs::agent::walk_objective_config({"Ds"}, bad), Catch::Contains("repeats must be 1"));
+  bad = oc;
+  bad["trial"]["steer"] = {{"turn_gain", 2.0}};
+  CHECK_THROWS_WITH(gs::agent::walk_objective_config({"Ds"}, bad), Catch::Contains("turn_gain"));
 }
