@@ -292,8 +292,14 @@ int Master::run() {
     h["swap_wait_seconds"] = swap_wait;
     h["swap_fitness_seconds"] = swap_fit;
     h["stop"] = stopped_ ? json(stop_reason_) : json(nullptr);
+    // the rate over the time since the last history line (wall clock, so that after a resume it
+    // also covers the master's downtime, in which the swaps finished the round they were in)
     const std::int64_t delta = evaluations_ - evaluations_before;
-    h["rate_per_minute"] = round_s > 0.0 ? 60.0 * static_cast<double>(delta) / round_s : 0.0;
+    const double now_wall = std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
+    const double period = last_line_wall_ ? now_wall - *last_line_wall_ : round_s;
+    h["rate_per_minute"] = period > 0.0 ? 60.0 * static_cast<double>(delta) / period : 0.0;
+    h["wall_time"] = now_wall;
+    last_line_wall_ = now_wall;
     write_best();
     h["master_work_seconds"] = since(work_start);
     {
@@ -417,6 +423,8 @@ void Master::load_checkpoint() {
   best_round_ = c["best"]["round"].get<std::int64_t>();
   best_iteration_ = c["best"]["iteration"].get<std::int64_t>();
   seconds_before_ = c["seconds"].get<double>();
+  if (c.contains("history_line") && c["history_line"].contains("wall_time"))
+    last_line_wall_ = c["history_line"]["wall_time"].get<double>();
   stopped_ = c.value("stopped", false);
   stop_reason_ = c.value("stop_reason", std::string());
   const auto evals = c["evaluations"].get<std::vector<std::int64_t>>();

@@ -16,7 +16,9 @@
 //                   round, >= 0 in either sense; null in round 1), lbest_fitness and
 //                   lbest_position per swarm (null for a swarm that did not report),
 //                   swarms_reporting, seconds (since the start of the run, over resumes),
-//                   round_seconds, rate_per_minute, master_wait_seconds (waiting for lBests),
+//                   round_seconds, rate_per_minute (evaluations per minute since the last
+//                   line, by the wall clock: after a resume it spans the downtime), wall_time
+//                   (unix seconds of the line), master_wait_seconds (waiting for lBests),
 //                   master_work_seconds (the exchange and the files), swap_wait_seconds and
 //                   swap_fitness_seconds per swarm (time the swap waited for pbests, and the
 //                   slowest client's objective time summed over the rounds), stop (the reason
@@ -125,6 +127,7 @@ class Master {
   std::int64_t evaluations_ = 0;
   std::int64_t out_of_range_ = 0;  // positions not evaluated, all swarms
   double seconds_before_ = 0.0;  // run time before a resume
+  std::optional<double> last_line_wall_;  ///< unix time of the last history line (from the checkpoint after a resume)
   std::chrono::steady_clock::time_point start_;
   bool stopped_ = false;
   std::string stop_reason_;

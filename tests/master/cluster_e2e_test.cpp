@@ -136,6 +136,14 @@ TEST_CASE("the master killed and resumed: no round lost or repeated, the same re
   CHECK(best["fitness"].get<double>() == ref.best.fitness);
   CHECK(best["position"].get<std::vector<double>>() == ref.best.position);
   CHECK(h.back()["evaluations"].get<std::int64_t>() == ref.evaluations);
+  // the rate of each line is its evaluations over the wall time since the line before, also for
+  // the first line after the resume (which had counted from the restart only, overstating it)
+  for (std::size_t k = 1; k < h.size(); ++k) {
+    const double dt = h[k]["wall_time"].get<double>() - h[k - 1]["wall_time"].get<double>();
+    const auto de = h[k]["evaluations"].get<std::int64_t>() - h[k - 1]["evaluations"].get<std::int64_t>();
+    REQUIRE(dt > 0.0);
+    CHECK(h[k]["rate_per_minute"].get<double>() == Approx(60.0 * static_cast<double>(de) / dt).epsilon(0.01));
+  }
 }
 
 TEST_CASE("a hung client misses its deadline, the swap goes on, and it catches up when it wakes", "[e2e][cluster]") {
