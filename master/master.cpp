@@ -109,6 +109,10 @@ void Master::on_message(const std::shared_ptr<net::FramedSession>& s, int& peer_
       s->close("stopped", true);
     } else if (params_out_) {
       peers_.send(*s, wire_);
+      peers_.send(*s, resume_of(link));
+      if (last_iteration_ >= 0)
+        log_->info("swarm {} (re)joins at round {} (after iteration {}; a restarted swap rebuilds its pool from its clients)",
+                   hello->swarm_id, last_iteration_ + 1, last_iteration_);
     }
     return;
   }
@@ -151,6 +155,10 @@ std::int64_t Master::next_report(std::int64_t after) const {
     if ((t + 1) % params_.migration_period == 0 || (params_.max_iterations > 0 && t >= params_.max_iterations)) return t;
 }
 
+proto::Resume Master::resume_of(const SwapLink& link) const {
+  return proto::Resume{static_cast<int>(last_iteration_ + 1), link.evaluations, link.out_of_range};
+}
+
 double Master::elapsed() const { return seconds_before_ + since(start_); }
 
 int Master::run() {
@@ -179,7 +187,10 @@ int Master::run() {
   }
   params_out_ = true;
   for (auto& l : swaps_)
-    if (l.session) peers_.send(*l.session, wire_);
+    if (l.session) {
+      peers_.send(*l.session, wire_);
+      peers_.send(*l.session, resume_of(l));
+    }
 
   while (!stopped_) {
     // collect every lBest of the next report round

@@ -99,6 +99,8 @@ class Master {
   void run_for(double seconds);
   [[nodiscard]] std::int64_t next_report(std::int64_t after) const;
   [[nodiscard]] double elapsed() const;
+  /// Where the run stands for the swarm of `link` (sent after params on every swap hello).
+  [[nodiscard]] proto::Resume resume_of(const SwapLink& link) const;
   void load_checkpoint();
   void write_checkpoint(const nlohmann::json& history_line) const;
   void write_best() const;

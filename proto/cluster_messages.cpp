@@ -227,6 +227,7 @@ Result<ClusterBody> read_welcome(const json& j) {
     w.pbest = std::move(pe);
   }
   if (j.contains("pool")) GS_TRY(w.pool, read_entries(j, "welcome", "pool"));
+  if (j.contains("resync")) GS_TRY(w.resync, get_bool(j, "welcome", "resync"));
   return ClusterBody{std::move(w)};
 }
 
@@ -241,6 +242,14 @@ Result<ClusterBody> read_body(const json& j, std::string_view type) {
     GS_TRY(b.fitness, get_fitness(j, type, "fitness"));
     if (j.contains("evaluated")) GS_TRY(b.evaluated, get_bool(j, type, "evaluated"));
     if (j.contains("seconds")) GS_TRY(b.seconds, get_double(j, type, "seconds"));
+    if (j.contains("held")) GS_TRY(b.held, get_bool(j, type, "held"));
+    return ClusterBody{std::move(b)};
+  }
+  if (type == "resume") {
+    Resume b;
+    GS_TRY(b.iteration, get_int32(j, type, "iteration"));
+    GS_TRY(b.evaluations, get_int(j, type, "evaluations"));
+    GS_TRY(b.out_of_range, get_int(j, type, "out_of_range"));
     return ClusterBody{std::move(b)};
   }
   if (type == "local_pool") {
@@ -420,7 +429,10 @@ std::optional<Error> check_body(const ClusterBody& body, std::size_t dim) {
       if (auto e = check_position(b->pbest->position, "welcome.pbest.position", d)) return e;
       if (auto e = check_fitness(b->pbest->fitness, "welcome.pbest.fitness")) return e;
     }
-    if (b->iteration > 0 && (!b->pbest || b->pool.size() != static_cast<std::size_t>(b->params.k_particles)))
+    if (b->resync && (b->iteration <= 0 || b->pbest || !b->pool.empty()))
+      return field_error("welcome.resync", "a resync is at an iteration > 0 and carries no pbest or pool");
+    if (b->iteration > 0 && !b->resync &&
+        (!b->pbest || b->pool.size() != static_cast<std::size_t>(b->params.k_particles)))
       return field_error("welcome.pool", "a rejoin (iteration > 0) needs the pbest and k pool entries");
     return check_entries(b->pool, "welcome.pool", d);
   }
@@ -433,6 +445,11 @@ std::optional<Error> check_body(const ClusterBody& body, std::size_t dim) {
     return check_fitness(b->fitness, "gbest.fitness");
   }
   if (const auto* b = std::get_if<LocalPool>(&body)) return check_entries(b->entries, "local_pool.entries", dim);
+  if (const auto* b = std::get_if<Resume>(&body)) {
+    if (auto e = check_at_least(b->iteration, 0, "resume.iteration")) return e;
+    if (auto e = check_at_least(b->evaluations, 0, "resume.evaluations")) return e;
+    return check_at_least(b->out_of_range, 0, "resume.out_of_range");
+  }
   return std::nullopt;
 }
 
@@ -440,7 +457,7 @@ std::optional<Error> check_body(const ClusterBody& body, std::size_t dim) {
 
 std::string_view cluster_type(const ClusterBody& body) {
   static constexpr std::string_view kNames[] = {"hello", "params", "pbest", "local_pool", "lbest",
-                                                "gbest", "stop",   "heartbeat", "error", "welcome"};
+                                                "gbest", "stop",   "heartbeat", "error", "welcome", "resume"};
   static_assert(std::size(kNames) == std::variant_size_v<ClusterBody>);
   return kNames[body.index()];
 }
@@ -506,6 +523,12 @@ std::string to_json(const ClusterMessage& message) {
       j["params"] = p;
       if (w.pbest) j["pbest"] = entry(*w.pbest);
       j["pool"] = entries(w.pool);
+      if (w.resync) j["resync"] = true;
+    }
+    void operator()(const Resume& b) const {
+      j["iteration"] = b.iteration;
+      j["evaluations"] = b.evaluations;
+      j["out_of_range"] = b.out_of_range;
     }
     void operator()(const Hello& h) const {
       j["role"] = h.role == Role::master ? "master" : h.role == Role::swap ? "swap" : "client";
@@ -520,6 +543,7 @@ std::string to_json(const ClusterMessage& message) {
       j["fitness"] = fitness_json(b.fitness);
       j["evaluated"] = b.evaluated;
       j["seconds"] = b.seconds;
+      if (b.held) j["held"] = true;
     }
     void operator()(const LocalPool& b) const {
       j["iteration"] = b.iteration;

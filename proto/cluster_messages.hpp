@@ -7,8 +7,12 @@
 //
 // Conversation (common/cluster/README of the design, kept here because the messages are it):
 //   swap -> master  hello{role swap, swarm s}; master -> swap params (after all n swaps came, or
-//                   at once on a resumed master); swap -> master lbest{round t} every P rounds
-//                   and at the last round; master -> swap gbest{round t} or stop.
+//                   at once on a resumed master) and resume{iteration, evaluations, out_of_range}
+//                   (where the run stands for swarm s: 0 at the start); swap -> master lbest{round t}
+//                   every P rounds and at the last round; master -> swap gbest{round t} or stop.
+//                   A swap that starts while the run is past round 0 (it was restarted) joins at
+//                   resume.iteration: it welcomes its clients with resync, they send the pbests
+//                   they hold (pbest{held}), and those rebuild its pool.
 //   client -> swap  hello{role client, swarm s, client j or -1: assign}; swap -> client welcome
 //                   {swarm, client, iteration, params, pbest, pool}; client -> swap pbest{t};
 //                   swap -> client local_pool{iteration t + 1} (the pool to step with) or stop.
@@ -98,6 +102,9 @@ struct PBest {
   double fitness = 0.0;    ///< +inf (null on the wire) until a first finite value
   bool evaluated = true;   ///< whether the particle was evaluated this round (out of range: no)
   double seconds = 0.0;    ///< >= 0, time spent in the objective this round, s
+  /// The pbest the client held, sent again (no evaluation) to a restarted swap that welcomed it
+  /// with resync; `iteration` is the round before the welcome's. Optional on the wire (false).
+  bool held = false;
   bool operator==(const PBest&) const = default;
 };
 
@@ -159,7 +166,10 @@ struct ErrorMessage {
 /// The swap's answer to a client's hello, swap -> client. "welcome". A client with
 /// iteration 0 starts afresh; with iteration t > 0 it rejoins a running swarm: it takes `pbest`
 /// (the pbest the swap holds for it, Particle::rejoin), steps once with `pool` (the LocalPool
-/// of round t - 1) at move t and sends its pbest of round t.
+/// of round t - 1) at move t and sends its pbest of round t. With `resync` (a swap restarted
+/// mid-run, which holds no pbests) there is no pbest or pool: the client sends the pbest it
+/// holds (pbest{held, iteration t - 1}; a client without one, its initial position) and steps
+/// with the local_pool{t} that follows.
 struct Welcome {
   int swarm_id = 0;
   int client_id = 0;        ///< the index the client is (assigned when it asked for -1)
@@ -167,10 +177,20 @@ struct Welcome {
   Params params;            ///< the run's parameters
   std::optional<PoolEntry> pbest;  ///< the held pbest (rejoin only)
   std::vector<PoolEntry> pool;     ///< the LocalPool to step with (rejoin only)
+  bool resync = false;             ///< the swap holds no pbests: send yours (optional on the wire)
   bool operator==(const Welcome&) const = default;
 };
 
-using ClusterBody = std::variant<Hello, Params, PBest, LocalPool, LBest, GBest, Stop, Heartbeat, ErrorMessage, Welcome>;
+/// Where the run stands for one swarm, master -> swap right after params. "resume".
+struct Resume {
+  int iteration = 0;              ///< the round the swarm runs next (0: the run starts)
+  std::int64_t evaluations = 0;   ///< >= 0, the swarm's evaluations so far (its last lbest's)
+  std::int64_t out_of_range = 0;  ///< >= 0, and its positions not evaluated so far
+  bool operator==(const Resume&) const = default;
+};
+
+using ClusterBody =
+    std::variant<Hello, Params, PBest, LocalPool, LBest, GBest, Stop, Heartbeat, ErrorMessage, Welcome, Resume>;
 
 /// One cluster message: the envelope fields every message carries plus its body.
 struct ClusterMessage {
@@ -181,7 +201,7 @@ struct ClusterMessage {
 };
 
 /// The "type" string of a body: "hello", "params", "pbest", "local_pool", "lbest", "gbest",
-/// "stop", "heartbeat", "error", "welcome".
+/// "stop", "heartbeat", "error", "welcome", "resume".
 [[nodiscard]] std::string_view cluster_type(const ClusterBody& body);
 
 /// Checks a message as a receiver would (see parse_cluster_message).

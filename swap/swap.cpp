@@ -83,7 +83,9 @@ void Swap::welcome(const std::shared_ptr<net::FramedSession>& s, int index) {
   w.client_id = index;
   w.params = *wire_;
   w.iteration = static_cast<int>(round_);
-  if (round_ > 0) {
+  if (resyncing_) {
+    w.resync = true;
+  } else if (round_ > 0) {
     w.pbest = cluster::to_wire(pool_[static_cast<std::size_t>(index)]);
     w.pool = cluster::to_wire(sent_pool_);
   }
@@ -130,6 +132,16 @@ void Swap::on_message(const std::shared_ptr<net::FramedSession>& s, int& peer_in
     return peers_.refuse(s, "pbest of round " + std::to_string(pb->iteration) + " while gathering round " + std::to_string(round_));
   auto& slot = slots_[static_cast<std::size_t>(index)];
   auto& held = pool_[static_cast<std::size_t>(index)];
+  if (pb->held) {
+    // a held pbest sent again after a resync welcome: no new evaluation
+    if (resyncing_ && pb->iteration == round_ - 1) {
+      held = swarm::PoolEntry{pb->position, pb->fitness};
+      slot.delivered = round_ - 1;
+    } else if (pb->fitness < held.fitness) {
+      held = swarm::PoolEntry{pb->position, pb->fitness};
+    }
+    return;
+  }
   if (pb->evaluated) ++evaluations_;
   else ++out_of_range_;
   if (pb->iteration == round_) {
@@ -199,6 +211,27 @@ void Swap::wait_for_joins() {
   }
 }
 
+void Swap::gather_held() {
+  // a restarted swap: until every connected client sent the pbest it holds, or client_s
+  const auto start = clock::now();
+  for (;;) {
+    bool all = true;
+    int got = 0;
+    for (const auto& slot : slots_) {
+      if (slot.delivered == round_ - 1) ++got;
+      else if (slot.session) all = false;
+    }
+    if ((all && got > 0) || interrupted_) break;
+    const double left = wire_->client_timeout_s - since(start);
+    if (left <= 0.0) {
+      log_->warn("swarm {}: {} of {} clients sent the pbest they hold within {} s; the others keep their initial "
+                 "positions in the pool", options_.swarm_id, got, slots_.size(), wire_->client_timeout_s);
+      break;
+    }
+    run_for(left);
+  }
+}
+
 void Swap::gather() {
   // until every connected, non-lagging client delivered round t (and at least one did), or client_s
   const auto start = clock::now();
@@ -250,6 +283,11 @@ void Swap::connect_master(double deadline_s) {
       if (p == nullptr) throw std::runtime_error("expected params from the master, got " + std::string(proto::cluster_type(m.body)));
       if (wire_ && !(*p == *wire_)) throw std::runtime_error("the master sent other params than at the start");
       if (!wire_) wire_ = *p;
+      // then where the run stands (used only before the rounds begin: by a swap restarted mid-run)
+      proto::ClusterMessage r = receive_master(std::max(1.0, deadline_s - since(start)), 0);
+      auto* resume = std::get_if<proto::Resume>(&r.body);
+      if (resume == nullptr) throw std::runtime_error("expected resume from the master, got " + std::string(proto::cluster_type(r.body)));
+      if (!started_) resume_ = *resume;
       return;
     } catch (const net::NetError& e) {
       master_.reset();
@@ -345,10 +383,36 @@ int Swap::run_rounds() {
   log_->info("swarm {}: params received ({} swarms of {} particles, {} dimensions, objective {}: {}, {}); waiting for clients",
              options_.swarm_id, params_.swarms, params_.particles, params_.dimension(), wire_->objective,
              sense_.quantity, sense_.word());
+  round_ = 0;
+  if (resume_ && resume_->iteration > 0) {
+    // restarted mid-run: join at the master's round; the clients' held pbests rebuild the pool
+    round_ = resume_->iteration;
+    evaluations_ = resume_->evaluations;
+    out_of_range_ = resume_->out_of_range;
+    resyncing_ = true;
+    log_->info("swarm {}: the run is at round {}: joining it (restarted swap); asking the clients for the pbests they hold",
+               options_.swarm_id, round_);
+  }
+  started_ = true;
   wait_for_joins();
+  if (resyncing_) {
+    gather_held();
+    resyncing_ = false;
+    if (interrupted_) {
+      finish("swap interrupted");
+      return 1;
+    }
+    sent_pool_ = pool_;
+    const std::size_t best = swarm::best_index(pool_);
+    log_->info("swarm {}: pool rebuilt at round {}: lbest {} {:.6e}", options_.swarm_id, round_, sense_.quantity,
+               sense_.report(pool_[best].fitness));
+    const proto::LocalPool msg{static_cast<int>(round_), cluster::to_wire(pool_)};
+    for (auto& slot : slots_)
+      if (slot.session) peers_.send(*slot.session, msg);
+  }
 
   // rounds
-  for (round_ = 0;; ++round_) {
+  for (;; ++round_) {
     gather();
     if (interrupted_) {
       finish("swap interrupted");

@@ -20,6 +20,12 @@
 // - The master link is used only at report rounds. When it fails, the swap reconnects with
 //   backoff for up to master_s, says hello again, takes the params (checked against its own) and
 //   sends its pending lBest again; a resumed master answers it.
+// - A swap started while the run is past round 0 (a restarted one: the master's resume says
+//   where the run stands) joins at that round with the swarm's counts so far. It welcomes its
+//   clients with resync; each sends the pbest it holds (a client that restarted too: its initial
+//   position), those rebuild the pool, and the local_pool of that round goes out. Clients that do
+//   not answer within client_s keep their initial positions in the pool. The swap stream starts
+//   again, so later migrants may take other slots than in an uninterrupted run.
 // - A peer with a wrong token, a message that does not parse, or a message of the wrong type for
 //   its state (anything but hello first, anything but its own pbest after) is logged with the
 //   peer and the reason and closed; nothing of the swarm's state changes.
@@ -88,6 +94,7 @@ class Swap {
   void welcome(const std::shared_ptr<net::FramedSession>& s, int index);
   void wait_for_joins();
   void gather();
+  void gather_held();
   proto::ClusterBody exchange(const proto::LBest& lbest);
   void connect_master(double deadline_s);
   proto::ClusterMessage receive_master(double seconds, std::size_t dimension);
@@ -106,6 +113,9 @@ class Swap {
   bool interrupted_ = false;
   std::unique_ptr<net::BlockingClient> master_;
   std::optional<proto::Params> wire_;
+  std::optional<proto::Resume> resume_;  // where the run stood when this swap first met the master
+  bool started_ = false;                 // the rounds have begun (later resumes are ignored)
+  bool resyncing_ = false;               // gathering the clients' held pbests (a restarted swap)
   swarm::Params params_;
   std::vector<Slot> slots_;
   swarm::LocalPool pool_;       // the pbests held, being updated in the current round

@@ -28,6 +28,7 @@ struct ClientState {
   Objective objective;
   ClientResult result;
   bool connected = false;  // the last link got as far as a welcome
+  std::optional<swarm::Particle> particle;  // this client's particle after its last recorded round
 };
 
 // one connection: hello, welcome, then rounds until stop or a network failure
@@ -60,7 +61,43 @@ LinkEnd serve(const ClientOptions& o, const ObjectiveFactory& make_objective, Cl
   const std::size_t dim = st.wire->lower.size();
   swarm::Particle particle(st.params, swarm::ParticleId{w->swarm_id, w->client_id});
   std::int64_t t = w->iteration;
-  if (t > 0) {
+
+  // the next LocalPool (the newest, when several wait), or stop
+  auto next_pool = [&]() -> std::optional<proto::LocalPool> {
+    proto::ClusterMessage next = receive(link, o.token, wait, dim);
+    for (;;) {
+      auto more = link.try_receive(std::chrono::milliseconds(0));
+      if (!more) break;
+      auto m = proto::parse_cluster_message(*more, dim);
+      if (!m || m.value().token != o.token) throw std::runtime_error("bad message from the swap");
+      next = std::move(m).value();
+      if (std::holds_alternative<proto::Stop>(next.body)) break;
+    }
+    if (auto* s = std::get_if<proto::Stop>(&next.body)) {
+      st.result.stop_reason = s->reason;
+      return std::nullopt;
+    }
+    auto* pool = std::get_if<proto::LocalPool>(&next.body);
+    if (pool == nullptr) throw std::runtime_error("expected a local_pool from the swap, got " + std::string(proto::cluster_type(next.body)));
+    return std::move(*pool);
+  };
+
+  if (w->resync) {
+    // a restarted swap: send the pbest this client holds, then step with the pool it rebuilt
+    const swarm::ParticleId id{w->swarm_id, w->client_id};
+    const bool own = st.particle && st.particle->id().swarm == id.swarm && st.particle->id().index == id.index;
+    if (own) particle = *st.particle;
+    const auto& pb = particle.pbest();
+    send(link, o.token, proto::PBest{w->client_id, static_cast<int>(t - 1), pb.position, pb.fitness, false, 0.0, true},
+         io_timeout);
+    log->info("client {}/{} resyncs a restarted swap at round {} with {} {} {:.6g}", w->swarm_id, w->client_id, t,
+              own ? "its pbest" : "its initial position,", sense.quantity, sense.report(pb.fitness));
+    const auto pool = next_pool();
+    if (!pool) return LinkEnd::stopped;
+    t = pool->iteration;
+    particle.step(st.params, to_swarm(pool->entries), t);
+    ++st.result.rejoins;
+  } else if (t > 0) {
     // rejoin: continue from the held pbest with the current LocalPool
     particle.rejoin(to_swarm(*w->pbest));
     particle.step(st.params, to_swarm(w->pool), t);
@@ -83,28 +120,15 @@ LinkEnd serve(const ClientOptions& o, const ObjectiveFactory& make_objective, Cl
       ++st.result.evaluations;
     }
     particle.record(st.params, value);
+    st.particle = particle;
     const auto& pb = particle.pbest();
     send(link, o.token,
          proto::PBest{w->client_id, static_cast<int>(t), pb.position, pb.fitness, value.has_value(), spent}, io_timeout);
     ++st.result.rounds;
     st.result.best_fitness = pb.fitness;
 
-    // the next LocalPool (the newest, when several wait) or stop
-    proto::ClusterMessage next = receive(link, o.token, wait, dim);
-    for (;;) {
-      auto more = link.try_receive(std::chrono::milliseconds(0));
-      if (!more) break;
-      auto m = proto::parse_cluster_message(*more, dim);
-      if (!m || m.value().token != o.token) throw std::runtime_error("bad message from the swap");
-      next = std::move(m).value();
-      if (std::holds_alternative<proto::Stop>(next.body)) break;
-    }
-    if (auto* s = std::get_if<proto::Stop>(&next.body)) {
-      st.result.stop_reason = s->reason;
-      return LinkEnd::stopped;
-    }
-    auto* pool = std::get_if<proto::LocalPool>(&next.body);
-    if (pool == nullptr) throw std::runtime_error("expected a local_pool from the swap, got " + std::string(proto::cluster_type(next.body)));
+    const auto pool = next_pool();
+    if (!pool) return LinkEnd::stopped;
     t = pool->iteration;
     particle.step(st.params, to_swarm(pool->entries), t);
   }

@@ -194,6 +194,17 @@ struct ClusterRun {
     }
   }
 
+  /// Starts swap `s` again on the port it had (its clients reconnect there); its log gets `log_suffix`.
+  void restart_swap(int s, const std::string& log_suffix) {
+    const std::string pf = dir + "/swap" + std::to_string(s) + ".port";
+    std::filesystem::remove(pf);
+    swaps[static_cast<std::size_t>(s)] =
+        spawn({GS_SWAP_EXE, "--master", "127.0.0.1:" + master_port, "--swarm", std::to_string(s), "--token", token,
+               "--listen", "127.0.0.1:" + swap_ports[static_cast<std::size_t>(s)], "--port-file", pf},
+              dir + "/swap" + std::to_string(s) + log_suffix + ".log");
+    (void)wait_port(pf);
+  }
+
   Process start_client(int s, int j, const std::string& log_suffix = "") {
     return spawn({GS_AGENT_EXE, "client", "--swap", "127.0.0.1:" + swap_ports[static_cast<std::size_t>(s)], "--client",
                   std::to_string(j), "--objective", objective, "--token", token, "--eval-delay-ms", std::to_string(delay_ms)},

@@ -146,6 +146,38 @@ TEST_CASE("the master killed and resumed: no round lost or repeated, the same re
   }
 }
 
+TEST_CASE("a swap killed and restarted mid-run joins at the master's round, its clients' pbests rebuild its pool", "[e2e][cluster]") {
+  ClusterRun c;
+  c.dir = gs::test::fresh_dir("cluster-restart-swap");
+  c.iterations = 60;
+  c.delay_ms = 10;
+  c.start_all();
+  REQUIRE(gs::test::wait_lines(c.out() + "/history.jsonl", 3, 30.0));
+  // swarm 1's swap dies (its clients live on and retry); a new one starts on the same port
+  gs::test::kill_process(c.swaps[1]);
+  const auto before = c.history();
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  c.restart_swap(1, "-restarted");
+  REQUIRE(c.wait_all(90.0) == 0);
+  CHECK(c.logged_errors().empty());
+  const auto h = c.history();
+  check_history(c, h);
+  // both swarms reported in every round, the restarted one too
+  for (const auto& line : h) CHECK(line["swarms_reporting"] == json::array({0, 1}));
+  // it joined at the round after the master's last closed one, not at round 0
+  const std::string log = gs::test::read_text(c.dir + "/swap1-restarted.log");
+  CHECK_THAT(log, Catch::Contains("joining it (restarted swap)") && Catch::Contains("pool rebuilt at round"));
+  CHECK_THAT(log, !Catch::Contains("swarm 1 round 0:"));
+  // nothing the swarm had found was lost: its clients' held pbests came back, so its lbest in the
+  // next report is no worse than its last one before the kill (a fresh pool would start at +inf)
+  const std::size_t k = before.size();
+  REQUIRE(h.size() > k);
+  CHECK(h[k]["lbest_fitness"][1].get<double>() <= before.back()["lbest_fitness"][1].get<double>());
+  for (int j = 0; j < c.particles; ++j)
+    CHECK_THAT(gs::test::read_text(c.dir + "/client1-" + std::to_string(j) + ".log"),
+               Catch::Contains("resyncs a restarted swap") && Catch::Contains("with its pbest"));
+}
+
 TEST_CASE("a hung client misses its deadline, the swap goes on, and it catches up when it wakes", "[e2e][cluster]") {
   ClusterRun c;
   c.dir = gs::test::fresh_dir("cluster-hang-client");
@@ -240,7 +272,13 @@ TEST_CASE("a walk run speaks of F, maximised, in every record and log line, also
   const std::vector<double> x{0.08, 0.2};
   FakeSwap swaps[2] = {{nullptr, token}, {nullptr, token}};
   for (int s = 0; s < 2; ++s) swaps[s].join(port, s);
-  for (auto& sw : swaps) REQUIRE(std::holds_alternative<Params>(sw.next()));
+  for (auto& sw : swaps) {
+    REQUIRE(std::holds_alternative<Params>(sw.next()));
+    // then where the run stands: at its start
+    const auto r = sw.next();
+    REQUIRE(std::holds_alternative<Resume>(r));
+    CHECK(std::get<Resume>(r) == Resume{0, 0, 0});
+  }
 
   // round 1 covers rounds 0-4 of 2 swarms x 4 particles: 40 positions, 37 evaluated. The wire
   // carries the core's values, -F
@@ -258,7 +296,13 @@ TEST_CASE("a walk run speaks of F, maximised, in every record and log line, also
   reaper.held.push_back(&resumed);
   CHECK(port2 == port);
   for (int s = 0; s < 2; ++s) swaps[s].join(port, s);
-  for (auto& sw : swaps) REQUIRE(std::holds_alternative<Params>(sw.next()));
+  for (int s = 0; s < 2; ++s) {
+    REQUIRE(std::holds_alternative<Params>(swaps[s].next()));
+    // after round 1 (iterations 0-4): the next round is 5, with each swarm's counts of round 1
+    const auto r = swaps[s].next();
+    REQUIRE(std::holds_alternative<Resume>(r));
+    CHECK(std::get<Resume>(r) == (s == 0 ? Resume{5, 18, 2} : Resume{5, 19, 1}));
+  }
   // the last round (9) is worse: gBest stays the checkpoint's F = 1.75
   swaps[0].report(LBest{0, 9, x, -1.6, 36, 0.1, 0.2, 4});
   swaps[1].report(LBest{1, 9, x, -1.5, 38, 0.1, 0.2, 2});

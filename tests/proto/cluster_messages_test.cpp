@@ -66,6 +66,10 @@ TEST_CASE("every message kind survives to_json then parse", "[unit][cluster]") {
       msg(Welcome{1, 2, 7, sample_params(), PoolEntry{{0.05, 0.02, 0.5}, -2.0},
                   std::vector<PoolEntry>(10, PoolEntry{{0.01, 0.03, 0.7}, 1.0})}),
       msg(Hello{Role::client, 1, -1}),
+      msg(Welcome{1, 2, 7, sample_params(), std::nullopt, {}, true}),
+      msg(PBest{3, 6, {0.05, 0.02, 0.5}, -1.0, false, 0.0, true}),
+      msg(Resume{0, 0, 0}),
+      msg(Resume{15, 118, 10}),
   };
   for (const auto& m : all) {
     const std::string text = to_json(m);
@@ -232,4 +236,27 @@ TEST_CASE("a rejoin welcome needs the held pbest and the whole pool", "[unit][cl
   auto range = validate(msg(Welcome{1, 10, 0, sample_params(), std::nullopt, {}}));
   REQUIRE(range);
   CHECK(range->field == "welcome.client");
+}
+
+TEST_CASE("a resync welcome (a restarted swap) carries no pbest or pool, resume and held are checked", "[unit][cluster]") {
+  CHECK_FALSE(validate(msg(Welcome{1, 2, 7, sample_params(), std::nullopt, {}, true})));
+  auto at_zero = validate(msg(Welcome{1, 2, 0, sample_params(), std::nullopt, {}, true}));
+  REQUIRE(at_zero);
+  CHECK(at_zero->field == "welcome.resync");
+  auto with_pbest = validate(msg(Welcome{1, 2, 7, sample_params(), PoolEntry{{0.05, 0.02, 0.5}, -2.0},
+                                         std::vector<PoolEntry>(10, PoolEntry{{0.01, 0.03, 0.7}, 1.0}), true}));
+  REQUIRE(with_pbest);
+  CHECK(with_pbest->field == "welcome.resync");
+  auto negative = validate(msg(Resume{-1, 0, 0}));
+  REQUIRE(negative);
+  CHECK(negative->field == "resume.iteration");
+  auto counts = parse_cluster_message(R"({"type":"resume","version":1,"token":"tok","iteration":5,"evaluations":-3,"out_of_range":0})");
+  REQUIRE_FALSE(counts.ok());
+  CHECK(counts.error().field == "resume.evaluations");
+  // "held" is optional: an older client's pbest reads as a new evaluation
+  auto plain = parse_cluster_message(
+      R"({"type":"pbest","version":1,"token":"tok","client":1,"iteration":3,"position":[0.1],"fitness":2.0})");
+  REQUIRE(plain.ok());
+  CHECK_FALSE(std::get<PBest>(plain.value().body).held);
+  CHECK(cluster_type(msg(Resume{}).body) == "resume");
 }
