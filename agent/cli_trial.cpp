@@ -27,6 +27,7 @@ nlohmann::json to_json(const TrialResult& r) {
                    {"end", {r.end.x(), r.end.y()}}};
   if (!r.infeasible_reason.empty()) j["infeasible_reason"] = r.infeasible_reason;
   if (!r.error.empty()) j["error"] = r.error;
+  j["x_f"] = r.x_f;
   j["diagnostics"] = to_json(r.diagnostics);
   return j;
 }

@@ -445,6 +445,7 @@ TrialResult run_trial(AgentSession& session, Trainer* trainer, const walk::GaitP
   record.end = session.estimator().torso_xy().value_or(record.start);
   result.end = record.end;
   result.fell = record.fell;
+  result.x_f = record.shake_xf;
   result.plan_speed = record.plan_speed;
   result.terms = score(record, options.fitness);
   result.speed = result.walked > 0.0 ? result.terms.f_dis / result.walked : 0.0;

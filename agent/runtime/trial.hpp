@@ -103,6 +103,7 @@ struct TrialResult {
   Eigen::Vector2d start = Eigen::Vector2d::Zero();  ///< ground-truth torso (x, y) at the start, m
   Eigen::Vector2d end = Eigen::Vector2d::Zero();    ///< and at the end
   std::string error;      ///< non-empty when the trial could not run (bad gait, lost server)
+  std::vector<double> x_f;  ///< Eq. 21 at each double-support start of the walk, m (f_shake counts those off th)
   WalkDiagnostics diagnostics;     ///< what limits the walk (walk_diagnostics.hpp)
   std::vector<TraceSample> trace;  ///< every walk cycle when TrialOptions::keep_trace
 };

@@ -193,6 +193,13 @@ TEST_CASE("a trial's diagnostics: the default gait's leg joints follow their tar
   const auto plain = gs::agent::run_trial(session, &trainer, gait, options);
   const auto& d = plain.diagnostics;
   CHECK(d.cycles == Approx(options.duration / 0.02).margin(2));
+  // x_f of Eq. 21 at about one double support per step; f_shake counts those off the threshold
+  CHECK(plain.x_f.size() + 3 >= static_cast<std::size_t>(plain.steps));
+  const auto off = std::count_if(plain.x_f.begin(), plain.x_f.end(), [&](double xf) {
+    return !(std::abs(xf) < options.fitness.shake_threshold);
+  });
+  CHECK(plain.terms.f_shake == Approx(static_cast<double>(off) * options.fitness.shake_penalty));
+  for (double xf : plain.x_f) CHECK(std::abs(xf) < 0.15);
   CHECK(d.speed_planned == Approx(gait.step_length / (gait.step_period + gait.double_support)));
   CHECK(d.joints[3].name == "llj4");
   CHECK(d.zmp_samples > 100);
