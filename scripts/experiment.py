@@ -89,8 +89,16 @@ def write_table(out, stem, rows, columns, title, note=""):
 # ---- the cluster: one optimisation through scripts/run.sh ---------------------------------------
 
 def walk_config(exp_cfg, cfg_path):
+    """The run config an experiment's arms build on, with the parameters named in the experiment's
+    "drop" list taken out of the search (they keep the base gait's value)."""
     path = os.path.normpath(os.path.join(os.path.dirname(cfg_path), exp_cfg["walk"]))
-    return path, read_json(path)
+    walk = read_json(path)
+    drop = set(exp_cfg.get("drop", []))
+    unknown = drop - {p["name"] for p in walk["parameters"]}
+    if unknown:
+        sys.exit(f"experiment: {cfg_path}: \"drop\" names {sorted(unknown)}, which {path} does not optimize")
+    walk["parameters"] = [p for p in walk["parameters"] if p["name"] not in drop]
+    return path, walk
 
 
 def run_optimisation(name, config, out_dir, build):
@@ -161,6 +169,8 @@ def arm_config(walk, overrides, seed, iterations):
     c.update(copy.deepcopy(overrides))
     c["seed"] = seed
     c["iterations"] = iterations
+    # equal budgets: the iterations alone end a run (the walk config's own wall-clock stop, if any, is dropped)
+    c["stop"] = {"target_fitness": None, "wall_seconds": None}
     return c
 
 
@@ -303,15 +313,16 @@ def experiment1(cfg, cfg_path, out, quick, build):
             arms.setdefault(arm, []).append(
                 run_optimisation(f"exp1 {arm} seed {seed}", c, os.path.join(out, "runs", f"{arm}-s{seed}"), build))
 
-    # replays: each run's best gait walks a trial; the best of each arm also walks 10 s straight
-    # toward a far target (x_f per double support, Fig. 5) and is planned (Figs. 6-7)
+    # replays: each run's best gait walks a trial (the best of each arm's trial gives x_f at each
+    # double support, Fig. 5) and is planned (Figs. 6-7)
     sim = Sim(build, out)
     rows, xf, plans = [], {}, {}
     try:
         for arm, runs in arms.items():
+            replays = {}
             for r in runs:
                 h = read_history(r)[-1]
-                t = sim.trial(os.path.join(r, "best.json"))
+                t = replays[r] = sim.trial(os.path.join(r, "best.json"))
                 rows.append({"arm": arm, "seed": read_json(os.path.join(r, "run_config.json"))["seed"],
                              "algorithm": read_json(os.path.join(r, "run_config.json"))["algorithm"],
                              "swarms": h.get("swarms", len(h.get("lbest_fitness", [])) or None),
@@ -321,8 +332,7 @@ def experiment1(cfg, cfg_path, out, quick, build):
                              "run": os.path.relpath(r, out)})
                 say(f"exp1 replay {arm} {os.path.basename(r)}: F {t['F']:.3f}, speed {t['speed']:.3f} m/s")
             best = best_of(runs)
-            _, s = sim.goto(os.path.join(best, "best.json"), (7.5, 0.0), (-7.5, 0.0), 0.0, 10.0)
-            xf[arm] = s["x_f"]
+            xf[arm] = replays[best]
             plans[arm] = plan_csv(build, os.path.join(best, "best.json"), os.path.join(out, f"plan-{arm}.csv"))
     finally:
         sim.close()
@@ -360,8 +370,10 @@ def experiment1(cfg, cfg_path, out, quick, build):
     convergence_figure(os.path.join(out, "fig4-convergence.png"), arms,
                        "Fig. 4: gBest F, PSO vs PCLPSO (band: min-max over seeds)")
     fig, ax = plt.subplots(figsize=(6.4, 3.6))
-    for arm, v in xf.items():
-        ax.plot(range(1, len(v) + 1), v, marker=".", label=f"{arm} best gait")
+    for arm, t in xf.items():
+        v = t.get("x_f", [])
+        fell = f", fell after {t['walked']:.1f} s" if t["fell"] else ""
+        ax.plot(range(1, len(v) + 1), v, marker=".", label=f"{arm} best gait ({t['speed']:.2f} m/s{fell})")
     ax.axhline(0.03, color="grey", ls=":", lw=1)
     ax.axhline(-0.03, color="grey", ls=":", lw=1, label="th of Eq. 22")
     ax.set_xlabel("double support")
@@ -496,7 +508,9 @@ def experiment3(cfg, cfg_path, out, quick, build, results):
     layer_runs = []
     for layer in cfg["layers"]:
         over = dict(cfg["optimizer"])
-        over["parameters"] = copy.deepcopy(cfg["parameters"])
+        over["parameters"] = copy.deepcopy(cfg["parameters"]) + copy.deepcopy(layer.get("add", []))
+        if "objective" in layer:
+            over["objective"] = layer["objective"]
         oc = copy.deepcopy(walk["objective_config"])
         oc["gait"] = gait
         oc.setdefault("trial", {}).update(layer["trial"])
@@ -576,8 +590,12 @@ clients' logs, `master.log.gz`), the tables as JSON, CSV and Markdown, and the f
 This file is rewritten by every experiment run from what the folders hold.
 
 **Walk used:** every run's walk layer (objective, optimized parameters and bounds, base gait,
-trial) comes from `%(walk)s` (main's forward walk, 10 s trials after a 2 s stand), not the fast
-walk of issue 12: switch the `"walk"` key of `configs/exp/expN.json` to rerun on it.
+trial) comes from `%(walk)s`: the fast walk of issue 12 (docs/fast-walk.md: latency-compensated
+joint targets, torso attitude feedback, kp and start timing in the search; an evaluation is the
+mean F of 3 seeded perturbed 10 s trials after a 1 s stand, a fall ends a trial). Experiments 1
+and 2 take a1 and a2 out of its search (`"drop"` in `configs/exp/expN.json`: constant CoM height
+unless the arm adds them). The walk runs use CLPSO's `code` variant (Liang et al.'s published
+code; `--variant paper` is the paper's text).
 
 **Replays:** the speeds are those of each run's `best.json` walked again in a trial of its own
 (`gaitswarm-agent trial`, one robot on a fresh `gaitswarm-sim`); a replay can fall where the run's
@@ -620,21 +638,24 @@ def write_readme(results):
            "budget of positions (8 particles per iteration: PSO 1 x 8, PCLPSO 2 x 4, migration every 5 "
            "iterations). Positions outside the search range are counted but not evaluated (as in CLPSO), "
            "so evaluations can differ a little between arms. Paper: 0.56 m/s (PSO) and 0.65 m/s "
-           "(multi-swarm), +16 %. Fig. 5 walks each arm's best gait 10 s toward a far target "
-           "(`gaitswarm-agent goto`, which records x_f of Eq. 21 at every double support); Figs. 6-7 are "
+           "(multi-swarm), +16 %. Fig. 5 is x_f of Eq. 21 at every double support of the replay trial of each "
+           "arm's best gait (`gaitswarm-agent trial --json`, a straight 10 s walk); Figs. 6-7 are "
            "the planned swing foot of each arm's best gait (`gaitswarm-agent plan`).",
         2: "Both arms start from experiment 1's best multi-swarm gait (layered learning) with the same budget; "
            "the variable arm adds a1-a4 of Eq. 1 and the ends of the Eq. 2 ZMP ramp (p_xmin, p_xmax) to "
-           "the optimized parameters. Our a1-a4 bounds (configs/exp/exp2.json) keep each term within about "
-           "1 cm over a step (with 2 cm every quick-run trial of the variable arm fell); the paper's Table 2 polynomial lies outside them (and is infeasible in the "
+           "the optimized parameters. a1 and a2 keep the fast walk's bounds (configs/walk_fast.json, where its "
+           "0.96 m/s gait was found); a3 and a4 are bounded so that each term alone moves the height by at most "
+           "about 1 cm over a step. The paper's Table 2 polynomial lies outside these bounds (and is infeasible in the "
            "pendulum model near the step ends: c_z''(0) = 2 a2 = -17.6 m/s^2, so g + c_z'' < 0 there), so our Table 2 is not "
            "expected to resemble the paper's in a1-a4. Paper: 0.74 m/s.",
         3: "Layered learning: each layer is a PCLPSO run whose base gait is the previous layer's best "
-           "(the first: experiment 2's best variable gait). The paper's two target points are stood in "
-           "for by the two layers' walk requests (a sidestepping walk, Ds forward and 0.02 m to the left per "
-           "step: with 0.04 m, the gait's largest, every quick-run trial fell; and a curving walk, Ds forward "
-           "and 5 deg per step for 6 s); the paper's fitness toward target points is not implemented. The "
-           "gait's limits stay D_lat = 0.04 m and S_theta = 15 deg, which goto steers within. Each walk's "
+           "(the first: experiment 2's best gait). Layers: a sidestepping walk (Ds forward and 0.02 m to the "
+           "left per step), a curving walk (Ds forward and 5 deg per step for 6 s), then the paper's two target "
+           "points (objective `walk_targets`: each evaluation walks with goto's steering to a point 4 m away "
+           "45 deg to the left and to one 4 m away 60 deg to the right, and scores the mean speed toward them, "
+           "distance / time when reached within 12 s, else distance made good / 12 s, less 5 after a fall); "
+           "the last layer adds the gait's limits D_lat (up to the paper's 0.04 m) and S_theta (up to 15 deg) "
+           "to the search, which goto steers within. Each walk's "
            "path is in `turning-<angle>.csv`. The turning test walks the final "
            "gait with `gaitswarm-agent goto` to a target 15 m away from (-7.5, 0), the robot turned "
            "away from it by the initial angle; speed = 15 m / time as in the paper.",
