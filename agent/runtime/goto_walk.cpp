@@ -110,7 +110,9 @@ GotoResult walk_to(AgentSession& session, Trainer* trainer, const walk::GaitPara
     session.step(control.commands(targets, session.state().joint_angle));
     if (trainer) trainer->drain();
   }
-  session.estimator().level_from_accelerometer();  // the attitude feedback's reference, as in a trial
+  // NOTE: the attitude was levelled from the accelerometer at the end of the settle (stand_still's
+  // trial) and is carried by the gyro since; levelling again here, with the joints just handed to
+  // another controller, read a disturbed accelerometer (23 deg of roll) and made the feedback throw the robot
   auto measured = [&]() -> std::optional<walk::Pose2> {
     const auto xy = session.estimator().torso_xy();
     const auto heading = session.state().heading;

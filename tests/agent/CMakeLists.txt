@@ -14,7 +14,8 @@ gs_add_test(robot_state_test SOURCES robot_state_test.cpp DEPS gs::agent_runtime
 gs_add_test(goto_steer_test SOURCES goto_steer_test.cpp DEPS gs::agent_goto LABELS unit)
 if(TARGET gs::sim_net)
   gs_add_test(trial_e2e_test SOURCES trial_e2e_test.cpp DEPS gs::agent_objective gs::sim_net LABELS e2e)
-  gs_add_test(goto_e2e_test SOURCES goto_e2e_test.cpp DEPS gs::agent_goto gs::sim_net LABELS e2e)
+  gs_add_test(goto_e2e_test SOURCES goto_e2e_test.cpp DEPS gs::agent_goto gs::sim_net nlohmann_json::nlohmann_json LABELS e2e)
+  target_compile_definitions(goto_e2e_test PRIVATE GS_GAITS_DIR="${PROJECT_SOURCE_DIR}/configs/gaits")
   gs_add_test(attitude_e2e_test SOURCES attitude_e2e_test.cpp DEPS gs::agent_runtime gs::sim_net LABELS e2e)
 endif()
 

@@ -1,6 +1,10 @@
 #include "agent/runtime/goto_walk.hpp"
 
 #include <catch2/catch.hpp>
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+#include "agent/runtime/trial.hpp"
 
 #include "../support/sim_fixture.hpp"
 #include "agent_e2e_support.hpp"
@@ -69,4 +73,33 @@ TEST_CASE("goto reports a target it cannot reach in time and rejects a target of
   o.target = {20.0, 0.0};
   CHECK_THROWS_WITH(gs::agent::walk_to(session, &trainer, gs::walk::gait_preset("default"), o),
                     Catch::Contains("off the 30 m x 20 m field"));
+}
+
+TEST_CASE("goto walks a fast gait as its trial does: the 0.96 m/s gait 14.5 m ahead, at the trial's speed", "[e2e][goto]") {
+  std::ifstream in(std::string(GS_GAITS_DIR) + "/forward_fast.json");
+  REQUIRE(in);
+  const auto gait = gs::walk::gait_from_json(nlohmann::json::parse(in)["gait"]);
+  SimFixture sim(gs::testing::training_server(), gs::testing::training_world());
+  gs::agent::AgentSession session(session_to(sim));
+  gs::agent::Trainer trainer("127.0.0.1", sim.monitor_port(), 2s);
+  // goto to a point 14.5 m ahead: steered every step, it must not fall (the walk is the trial's:
+  // the gait's kp, lead, prediction, arm posture and feedback)
+  gs::agent::GotoOptions o;
+  o.start_x = -7.5;
+  o.target = {7.0, 0.0};
+  o.max_time = 30.0;
+  const auto r = gs::agent::walk_to(session, &trainer, gait, o);
+  REQUIRE(r.error.empty());
+  CHECK_FALSE(r.fell);
+  REQUIRE(r.reached);
+  // and keeps most of the speed of the same gait's 10 s trial (the start phase and the stop
+  // before the target cost time a trial does not have)
+  gs::agent::TrialOptions t;
+  t.start_x = -7.5;
+  const auto trial = gs::agent::run_trial(session, &trainer, gait, t);
+  REQUIRE_FALSE(trial.fell);
+  REQUIRE(trial.speed > 0.9);
+  CHECK(r.speed() > 0.85 * trial.speed);
+  CHECK(r.speed() < 1.05 * trial.speed);
+  CHECK(r.path_length < 1.05 * r.start_distance);
 }
