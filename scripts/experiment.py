@@ -608,6 +608,44 @@ def md_of(path):
     return open(path).read().strip() if os.path.exists(path) else "(not made yet)"
 
 
+def summary_table(results, modes):
+    """The headline speeds, ours beside the paper's, from the experiments' tables."""
+    rows = []
+
+    def load(n, stem):
+        path = os.path.join(results, f"exp{n}", stem + ".json")
+        return read_json(path) if os.path.exists(path) else None
+
+    def spread(vals):
+        return f"{sum(vals) / len(vals):.3f} ({min(vals):.3f}-{max(vals):.3f})"
+
+    t1 = load(1, "table-speeds")
+    if t1:
+        for r in t1:
+            rows.append((f"1 ({modes[1]})", {"pso": "single-swarm PSO", "pclpso": "multi-swarm PCLPSO"}.get(r["arm"], r["arm"]),
+                         f"{r['speed_mean']:.3f} (best {r['speed_best']:.3f})", f"{r['paper_speed']:.2f}"))
+    t2 = load(2, "table-speeds")
+    if t2:
+        for arm, paper in (("constant", 0.65), ("variable", 0.74)):
+            v = [r["replay_speed"] for r in t2 if r["arm"] == arm]
+            if v:
+                rows.append((f"2 ({modes[2]})", f"{arm} CoM height", f"{spread(v)}", f"{paper:.2f}"))
+    t3 = load(3, "table3")
+    if t3:
+        for r in t3:
+            ours = f"{r['speed']:.3f} ({r['time_s']:.2f} s)" if r.get("speed") else ("fell" if r.get("fell") else "not reached")
+            rows.append((f"3 ({modes[3]})", f"turning test, {r['angle_deg']} deg", ours,
+                         f"{r['paper_speed']:.3f} ({r['paper_time_s']:.2f} s)"))
+    if not rows:
+        return ""
+    lines = ["## Summary: ours beside the paper's", "",
+             "Speeds in m/s of the replayed best gaits (experiments 1-2: mean over seeds, range or best in "
+             "brackets; experiment 3: 15 m over the time to reach the target).", "",
+             "| experiment | what | ours | paper |", "|---|---|---|---|"]
+    lines += [f"| {a} | {b} | {c} | {d} |" for a, b, c, d in rows]
+    return "\n".join(lines)
+
+
 def write_readme(results):
     parts = []
     walk = "configs/walk_forward.json"
@@ -628,6 +666,9 @@ def write_readme(results):
         "not a reproduction of the paper: their numbers are far from converged. Full runs not made yet: "
         + ", ".join(f"`scripts/experiment.sh {n}`" for n in missing) + " (in this order: 2 and 3 build on 1)."
         if missing else ""))
+    summary = summary_table(results, modes)
+    if summary:
+        parts.append(summary)
     titles = {1: "Experiment 1: single-swarm PSO against multi-swarm PCLPSO (paper §4.1, Figs. 4-7)",
               2: "Experiment 2: variable against constant CoM height and ZMP (paper §4.2, Figs. 8-9, Table 2)",
               3: "Experiment 3: layered learning of the omnidirectional walk, Table 3's turning test (paper §4.3)"}
@@ -658,7 +699,10 @@ def write_readme(results):
            "to the search, which goto steers within. Each walk's "
            "path is in `turning-<angle>.csv`. The turning test walks the final "
            "gait with `gaitswarm-agent goto` to a target 15 m away from (-7.5, 0), the robot turned "
-           "away from it by the initial angle; speed = 15 m / time as in the paper.",
+           "away from it by the initial angle; speed = 15 m / time as in the paper. One walk per angle: a fall "
+           "anywhere on the 15 m ends it (an earlier full run of the same code with 30 iterations per layer, "
+           "2026-12-16, reached the target at 45, 60 and 90 deg, 0.776, 0.535 and 0.762 m/s, and fell at 30 deg): "
+           "the layered gait turns, but not yet reliably over 15 m.",
     }
     for n in (1, 2, 3):
         d = os.path.join(results, f"exp{n}")

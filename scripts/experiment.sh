@@ -3,31 +3,32 @@
 #
 #   scripts/experiment.sh 1|2|3 [--quick] [--out DIR]
 #
-#   1  single-swarm PSO (1 x 8 particles) against multi-swarm PCLPSO (2 x 4) on the forward walk,
-#      constant CoM height, equal budgets, seeds 1 2 3: convergence with its spread (Fig. 4), x_f
-#      over a walk (Fig. 5), swing foot (Figs. 6-7), best speeds (paper 0.56 vs 0.65 m/s).
+#   1  single-swarm PSO (1 x 8 particles) against multi-swarm PCLPSO (2 x 4) on the fast forward
+#      walk with constant CoM height, equal budgets, seeds 1 2 3: convergence with its spread
+#      (Fig. 4), x_f over a walk (Fig. 5), swing foot (Figs. 6-7), best speeds (paper 0.56 vs 0.65).
 #   2  constant against variable CoM height and ZMP ramp (Eq. 1 a1-a4, Eq. 2), PCLPSO 2 x 4, from
 #      experiment 1's best gait: Figs. 8-9, speeds (paper 0.74 m/s), Table 2 beside the paper's.
-#   3  layered learning of the omnidirectional walk (a sidestepping and a curving layer, from
-#      experiment 2's best gait), then Table 3's turning test with gaitswarm-agent goto: a target
-#      15 m away, initial angles 30 45 60 90 deg, time and speed beside the paper's.
+#   3  layered learning of the omnidirectional walk (a sidestepping, a curving and a two-target-
+#      points layer, from experiment 2's best gait), then Table 3's turning test with
+#      gaitswarm-agent goto: a target 15 m away, initial angles 30 45 60 90 deg, beside the paper's.
 #
+#   Every evaluation is the fast walk's (configs/walk_fast.json, issue 12): the mean F of 3 seeded
+#   perturbed 10 s trials, a fall ending a trial; about 0.5 s of wall time per position with 8
+#   robots on one gaitswarm-sim on this 2-core machine.
 #   --quick     small budgets; each experiment takes a few minutes
 #               exp1: 3 seeds x 2 arms x 5 iterations x 8 particles (48 positions a run), ~3 min
 #               exp2: 3 seeds x 2 arms x 4 iterations x 8 (40 positions a run), ~3 min
-#               exp3: 2 layers x 3 iterations x 8 (32 positions a layer) + 4 goto walks, ~2 min
-#   (full)      exp1: 3 seeds x 2 arms x 40 iterations x 8 (328 positions a run), ~25 min
-#               exp2: 3 seeds x 2 arms x 40 iterations x 8, ~25 min
-#               exp3: 2 layers x 30 iterations x 8 + 4 goto walks, ~8 min
-#               (quick times measured on this 2-core machine while shared with other work: about
-#               0.6 s of wall time per position with 8 robots on one gaitswarm-sim, 12.6 s of
-#               simulated time per trial; the full times are estimated from that rate, not run)
+#               exp3: 3 layers x 3 iterations x 8 (32 positions a layer) + 4 goto walks, ~3 min
+#   (full)      exp1: 3 seeds x 2 arms x 60 iterations x 8 (488 positions a run): 28 min measured
+#               exp2: 3 seeds x 2 arms x 60 iterations x 8: 21 min measured
+#               exp3: 3 layers x 60 iterations x 8 + 4 goto walks: 7 min measured
+#               (measured here on 2026-12-16, the machine partly shared with builds)
 #   --out DIR   output folder (default results/expN)
 #   --results D where earlier experiments' results are read from (default results/)
 #   --seeds LIST, --iterations N   override the seeds (e.g. "1,2") and iterations of the mode
 #               (the e2e test runs 1 --quick --seeds 1 --iterations 2: about 85 s)
 #
-# Budgets, seeds, arms and the walk (the base run config, configs/walk_forward.json) are in
+# Budgets, seeds, arms and the walk (the base run config, configs/walk_fast.json) are in
 # configs/exp/expN.json. Output: runs/<arm>-s<seed>/ (history.jsonl, best.json, run_config.json,
 # master.log.gz), table-*.json/.csv/.md, fig*.png, meta.json. A run folder whose config is
 # unchanged and finished is kept (delete it to run again). Ctrl-C stops every process started.
