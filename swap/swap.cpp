@@ -211,16 +211,23 @@ void Swap::wait_for_joins() {
   }
 }
 
+int Swap::delivered(std::int64_t round, bool wait_for_lagging, bool& all) const {
+  // the slots that delivered `round`; `all`: no connected slot (lagging ones too, if asked) is missing
+  all = true;
+  int got = 0;
+  for (const auto& slot : slots_) {
+    if (slot.delivered == round) ++got;
+    else if (slot.session && (wait_for_lagging || !slot.lagging)) all = false;
+  }
+  return got;
+}
+
 void Swap::gather_held() {
   // a restarted swap: until every connected client sent the pbest it holds, or client_s
   const auto start = clock::now();
   for (;;) {
     bool all = true;
-    int got = 0;
-    for (const auto& slot : slots_) {
-      if (slot.delivered == round_ - 1) ++got;
-      else if (slot.session) all = false;
-    }
+    const int got = delivered(round_ - 1, true, all);
     if ((all && got > 0) || interrupted_) break;
     const double left = wire_->client_timeout_s - since(start);
     if (left <= 0.0) {
@@ -237,11 +244,7 @@ void Swap::gather() {
   const auto start = clock::now();
   for (;;) {
     bool all = true;
-    int got = 0;
-    for (const auto& slot : slots_) {
-      if (slot.delivered == round_) ++got;
-      else if (slot.session && !slot.lagging) all = false;
-    }
+    const int got = delivered(round_, false, all);
     if ((all && got > 0) || interrupted_) break;
     const double left = wire_->client_timeout_s - since(start);
     if (left <= 0.0) {

@@ -95,6 +95,7 @@ class Swap {
   void wait_for_joins();
   void gather();
   void gather_held();
+  [[nodiscard]] int delivered(std::int64_t round, bool wait_for_lagging, bool& all) const;
   proto::ClusterBody exchange(const proto::LBest& lbest);
   void connect_master(double deadline_s);
   proto::ClusterMessage receive_master(double seconds, std::size_t dimension);
