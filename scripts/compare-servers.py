@@ -13,7 +13,6 @@ ground truth (rcssserver3d: SenseMyPos and SenseMyOrien on in its vision percept
 gait found on gaitswarm-sim does not rely on the simulator (issue 12): the walk must transfer.
 """
 import argparse
-import json
 import os
 import statistics as st
 import subprocess
@@ -21,21 +20,14 @@ import sys
 import tempfile
 import time
 
+from gs_agent import trial_rows
+
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 
 
 def trials(agent, gait, host, port, mport, n, duration):
-    cmd = [agent, "trial", "--gait", gait, "--trials", str(n), "--duration", str(duration), "--json",
-           "--host", host, "--port", str(port), "--monitor-port", str(mport), "--log-level", "warn"]
-    out = subprocess.run(cmd, capture_output=True, text=True, check=False, timeout=60 + n * (duration + 10) * 5)
-    results = []
-    for line in out.stdout.splitlines():
-        line = line.strip()
-        if line.startswith("{"):
-            results.append(json.loads(line))
-    if len(results) != n:
-        sys.exit(f"compare-servers: {host}:{port}: {len(results)} of {n} trials ran:\n{out.stderr[-2000:]}")
-    return results
+    return trial_rows(agent, gait, port, mport, f"compare-servers: {host}:{port}", host=host, trials=n,
+                      extra=["--duration", str(duration)], expect=n, timeout=60 + n * (duration + 10) * 5)
 
 
 def summary(rs):

@@ -14,9 +14,9 @@ import argparse
 import json
 import os
 import statistics
-import subprocess
 import sys
-import tempfile
+
+from gs_agent import trial_rows
 
 # each addition and the values that turn it off (the walk without it)
 ADDITIONS = [
@@ -36,20 +36,8 @@ ADDITIONS = [
 
 
 def run(agent, gait, args):
-    with tempfile.NamedTemporaryFile("w", suffix=".json", delete=False) as f:
-        json.dump(gait, f)
-        path = f.name
-    try:
-        cmd = [agent, "trial", "--gait", path, "--json", "--trials", str(args.trials), "--perturb-seed", str(args.seed),
-               "--port", str(args.port), "--monitor-port", str(args.monitor_port), "--log-level", "warn"]
-        cmd += args.trial_args.split()
-        out = subprocess.run(cmd, check=False, capture_output=True, text=True)
-        rows = [json.loads(l) for l in out.stdout.splitlines() if l.startswith("{")]
-        if not rows:
-            sys.exit(f"walk-ablation: the agent gave no result: {out.stderr.strip()}")
-        return rows
-    finally:
-        os.unlink(path)
+    return trial_rows(agent, gait, args.port, args.monitor_port, "walk-ablation", trials=args.trials, seed=args.seed,
+                      extra=args.trial_args.split())
 
 
 def summary(rows):

@@ -17,11 +17,11 @@ Needs a running gaitswarm-sim --sync --sense-mypos. Runs `gaitswarm-agent trial 
     neither foot on the ground (flight).
 """
 import argparse
-import json
 import os
 import statistics as st
-import subprocess
 import sys
+
+from gs_agent import trial_rows
 
 
 def main():
@@ -36,15 +36,8 @@ def main():
     args = ap.parse_args()
     if args.trials < 1:
         sys.exit("walk-limits: --trials must be >= 1")
-    cmd = [os.path.join(args.build, "agent", "gaitswarm-agent"), "trial", "--gait", args.gait, "--json", "--trials",
-           str(args.trials), "--port", str(args.port), "--monitor-port", str(args.monitor_port), "--log-level", "warn"]
-    if args.seed:
-        cmd += ["--perturb-seed", str(args.seed)]
-    cmd += args.trial_args.split()
-    out = subprocess.run(cmd, capture_output=True, text=True, check=False)
-    rows = [json.loads(l) for l in out.stdout.splitlines() if l.startswith("{")]
-    if not rows:
-        sys.exit(f"walk-limits: the agent gave no result: {out.stderr.strip()}")
+    rows = trial_rows(os.path.join(args.build, "agent", "gaitswarm-agent"), args.gait, args.port, args.monitor_port,
+                      "walk-limits", trials=args.trials, seed=args.seed, extra=args.trial_args.split())
     d = [r["diagnostics"] for r in rows]
 
     def m(f):

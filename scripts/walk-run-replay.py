@@ -15,25 +15,13 @@ without falling.
 import argparse
 import json
 import os
-import subprocess
 import sys
-import tempfile
+
+from gs_agent import trial_rows
 
 
 def replay(args, agent, gait):
-    with tempfile.NamedTemporaryFile("w", suffix=".json", delete=False) as f:
-        json.dump(gait, f)
-        path = f.name
-    try:
-        cmd = [agent, "trial", "--gait", path, "--json", "--port", str(args.port), "--monitor-port",
-               str(args.monitor_port), "--log-level", "warn"] + args.trial_args.split()
-        out = subprocess.run(cmd, capture_output=True, text=True, check=False)
-        rows = [json.loads(l) for l in out.stdout.splitlines() if l.startswith("{")]
-        if not rows:
-            sys.exit(f"walk-run-replay: the agent gave no result: {out.stderr.strip()}")
-        return rows[-1]
-    finally:
-        os.unlink(path)
+    return trial_rows(agent, gait, args.port, args.monitor_port, "walk-run-replay", extra=args.trial_args.split())[-1]
 
 
 def main():

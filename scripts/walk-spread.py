@@ -12,23 +12,16 @@ Needs a running gaitswarm-sim --sync --sense-mypos. Prints three lines:
 Each line gives the mean, the standard deviation and the range of F, the mean speed and the falls.
 """
 import argparse
-import json
 import os
 import statistics as st
-import subprocess
 import sys
+
+from gs_agent import trial_rows
 
 
 def trials(args, agent, n, seed):
-    cmd = [agent, "trial", "--gait", args.gait, "--json", "--trials", str(n), "--port", str(args.port),
-           "--monitor-port", str(args.monitor_port), "--log-level", "warn"] + args.trial_args.split()
-    if seed:
-        cmd += ["--perturb-seed", str(seed)]
-    out = subprocess.run(cmd, capture_output=True, text=True, check=False)
-    rows = [json.loads(l) for l in out.stdout.splitlines() if l.startswith("{")]
-    if len(rows) != n:
-        sys.exit(f"walk-spread: expected {n} results, got {len(rows)}: {out.stderr.strip()}")
-    return rows
+    return trial_rows(agent, args.gait, args.port, args.monitor_port, "walk-spread", trials=n, seed=seed,
+                      extra=args.trial_args.split(), expect=n)
 
 
 def line(name, F, v, falls, n):

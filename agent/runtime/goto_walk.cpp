@@ -230,7 +230,7 @@ GotoResult walk_to(AgentSession& session, Trainer* trainer, const walk::GaitPara
     }
 
     // the targets one latency ahead with the gait's feedback, as a trial sends them
-    set_targets(walk_command(*engine, tw, gait, geometry, idx, arms, session));
+    set_targets(walk_command(*engine, now, tw, gait, geometry, idx, arms, session));
     session.step(control.commands(targets, s.joint_angle));
     if (trainer) trainer->drain();
   }

@@ -163,14 +163,14 @@ walk::WalkOptions walk_timing(const walk::WalkOptions& base, const walk::GaitPar
   return o;
 }
 
-walk::WalkTargets walk_command(walk::WalkEngine& engine, double t, const walk::GaitParams& gait,
+walk::WalkTargets walk_command(walk::WalkEngine& engine, const walk::WalkTargets& now, double t,
+                               const walk::GaitParams& gait,
                                const walk::LegGeometry& geometry, const std::array<std::size_t, 12>& legs,
                                const std::array<int, 2>& arms, const AgentSession& session,
                                Eigen::Vector2d* com_error) {
   const RobotState& s = session.state();
   walk::WalkTargets cmd = engine.targets_at(t + gait.lead);
   if (gait.k_com != 0.0 || com_error) {
-    const walk::WalkTargets now = engine.targets_at(t);
     std::array<double, 12> measured{};
     for (std::size_t k = 0; k < 12; ++k) measured[k] = s.joint_angle[legs[k]];
     std::array<double, 2> arm_now{0.0, 0.0};
@@ -401,7 +401,7 @@ TrialResult run_trial(AgentSession& session, Trainer* trainer, const walk::GaitP
     // the targets one latency ahead, with the sensor feedback
     Eigen::Vector2d com_error = Eigen::Vector2d::Zero();
     walk::WalkTargets cmd =
-        walk_command(*engine, t, gait, geometry, idx, arms, session, options.keep_trace ? &com_error : nullptr);
+        walk_command(*engine, now, t, gait, geometry, idx, arms, session, options.keep_trace ? &com_error : nullptr);
     if (draws.jolt_start >= 0.0 && t >= draws.jolt_start && t < draws.jolt_start + options.perturb.jolt_length) {
       for (std::size_t base : {std::size_t{0}, std::size_t{6}}) {
         cmd.joints[base + 2] += draws.jolt_pitch;

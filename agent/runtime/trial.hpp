@@ -129,9 +129,11 @@ struct TrialResult {
 
 /// The leg and arm targets a walk sends at walk time `t`: the plan one command latency ahead
 /// (t + gait.lead) with the gait's sensor feedback from the robot's latest perception (CoM
-/// feedback when k_com != 0 or `com_error` is asked for, then torso attitude). `com_error`
-/// (when set) receives the measured minus planned CoM over the stance foot.
-[[nodiscard]] walk::WalkTargets walk_command(walk::WalkEngine& engine, double t, const walk::GaitParams& gait,
+/// feedback when k_com != 0 or `com_error` is asked for, then torso attitude). `now` is the
+/// plan at t (engine.targets_at(t), which the caller has already). `com_error` (when set)
+/// receives the measured minus planned CoM over the stance foot.
+[[nodiscard]] walk::WalkTargets walk_command(walk::WalkEngine& engine, const walk::WalkTargets& now, double t,
+                                             const walk::GaitParams& gait,
                                              const walk::LegGeometry& geometry,
                                              const std::array<std::size_t, 12>& legs, const std::array<int, 2>& arms,
                                              const AgentSession& session, Eigen::Vector2d* com_error = nullptr);

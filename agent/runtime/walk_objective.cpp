@@ -3,8 +3,10 @@
 #include <algorithm>
 #include <cmath>
 #include <fstream>
+#include <initializer_list>
 #include <numbers>
 #include <stdexcept>
+#include <string_view>
 #include <utility>
 
 namespace gs::agent {
@@ -18,6 +20,14 @@ double number(const json& j, const char* key, double fallback) {
   if (!j[key].is_number())
     throw std::invalid_argument(std::string("objective_config.trial.") + key + " is not a number: " + j[key].dump());
   return j[key].get<double>();
+}
+
+// Throws naming the first key of `obj` that is not in `known` ("<where>.<key> is not a known <what>").
+void reject_unknown(const json& obj, std::initializer_list<std::string_view> known, const std::string& where,
+                    const char* what) {
+  for (const auto& [key, value] : obj.items())
+    if (std::find(known.begin(), known.end(), key) == known.end())
+      throw std::invalid_argument(where + "." + key + " is not a known " + what);
 }
 
 walk::GaitParams base_gait(const json& g) {
@@ -56,14 +66,12 @@ WalkObjectiveConfig walk_objective_config(const std::vector<std::string>& names,
 
   const json& t = oc.contains("trial") ? oc["trial"] : none;
   if (!t.is_object()) throw std::invalid_argument("objective_config.trial must be an object");
-  static const std::vector<std::string> known{"duration", "settle", "x", "y", "heading_deg", "forward", "lateral",
-                                              "turn_deg", "gamma1", "gamma2", "gamma3", "shake_threshold",
-                                              "shake_penalty", "fall_penalty", "infeasible_penalty",
-                                              "overspeed_penalty", "overspeed_limit", "kp", "start_hold", "start_shift", "ramp_steps",
-                                              "repeats", "perturb", "targets", "target_time", "steer"};
-  for (const auto& [key, value] : t.items())
-    if (std::find(known.begin(), known.end(), key) == known.end())
-      throw std::invalid_argument("objective_config.trial." + key + " is not a known trial key");
+  reject_unknown(t,
+                 {"duration", "settle", "x", "y", "heading_deg", "forward", "lateral", "turn_deg", "gamma1", "gamma2",
+                  "gamma3", "shake_threshold", "shake_penalty", "fall_penalty", "infeasible_penalty",
+                  "overspeed_penalty", "overspeed_limit", "kp", "start_hold", "start_shift", "ramp_steps", "repeats",
+                  "perturb", "targets", "target_time", "steer"},
+                 "objective_config.trial", "trial key");
   TrialOptions& o = c.trial;
   o.duration = number(t, "duration", o.duration);
   o.settle = number(t, "settle", o.settle);
@@ -98,9 +106,8 @@ WalkObjectiveConfig walk_objective_config(const std::vector<std::string>& names,
   if (t.contains("perturb")) {
     const json& p = t["perturb"];
     if (!p.is_object()) throw std::invalid_argument("objective_config.trial.perturb must be an object");
-    for (const auto& [key, value] : p.items())
-      if (key != "seed" && key != "heading_deg" && key != "delay" && key != "jolt" && key != "jolt_length")
-        throw std::invalid_argument("objective_config.trial.perturb." + key + " is not a known perturbation key");
+    reject_unknown(p, {"seed", "heading_deg", "delay", "jolt", "jolt_length"}, "objective_config.trial.perturb",
+                   "perturbation key");
     const double seed = number(p, "seed", 0.0);
     if (!(seed >= 0.0 && seed < 1e15 && seed == std::floor(seed)))
       throw std::invalid_argument("objective_config.trial.perturb.seed must be a whole number >= 0");
@@ -118,8 +125,7 @@ WalkObjectiveConfig walk_objective_config(const std::vector<std::string>& names,
       const json& e = list[i];
       const std::string key = "objective_config.trial.targets[" + std::to_string(i) + "]";
       if (!e.is_object()) throw std::invalid_argument(key + " must be an object");
-      for (const auto& [k, v] : e.items())
-        if (k != "distance" && k != "bearing_deg") throw std::invalid_argument(key + "." + k + " is not a known key");
+      reject_unknown(e, {"distance", "bearing_deg"}, key, "key");
       TargetPoint p{number(e, "distance", -1.0), number(e, "bearing_deg", 0.0) * deg};
       if (!(p.distance > 0.0 && p.distance <= 30.0))
         throw std::invalid_argument(key + ".distance must be in (0, 30] m");
@@ -134,9 +140,8 @@ WalkObjectiveConfig walk_objective_config(const std::vector<std::string>& names,
   if (t.contains("steer")) {
     const json& st = t["steer"];
     if (!st.is_object()) throw std::invalid_argument("objective_config.trial.steer must be an object");
-    for (const auto& [k, v] : st.items())
-      if (k != "turn_gain" && k != "lateral_range" && k != "arrive_radius" && k != "min_forward")
-        throw std::invalid_argument("objective_config.trial.steer." + k + " is not a known steering key");
+    reject_unknown(st, {"turn_gain", "lateral_range", "arrive_radius", "min_forward"}, "objective_config.trial.steer",
+                   "steering key");
     c.steer.turn_gain = number(st, "turn_gain", c.steer.turn_gain);
     c.steer.lateral_range = number(st, "lateral_range", c.steer.lateral_range);
     c.steer.arrive_radius = number(st, "arrive_radius", c.steer.arrive_radius);
@@ -198,7 +203,7 @@ walk::GaitParams WalkObjective::gait_at(std::span<const double> position) const 
 TrialResult WalkObjective::walk_to_targets(const walk::GaitParams& gait) {
   const TrialOptions& t = config_.trial;
   TrialResult total;
-  double score_sum = 0.0, made_good = 0.0;
+  double score_sum = 0.0;
   for (const TargetPoint& p : config_.targets) {
     GotoOptions g;
     g.start_x = t.start_x;
@@ -231,17 +236,14 @@ TrialResult WalkObjective::walk_to_targets(const walk::GaitParams& gait) {
     const double score = target_score(w, config_.target_time, t.fitness.fall_penalty);
     scores_.push_back(score);
     score_sum += score;
-    made_good += w.start_distance - w.end_distance;
     total.walked += r.walked;
     total.steps += r.steps;
     total.fell = total.fell || r.fell;
     total.terms.f_dis += w.start_distance - w.end_distance;
     if (r.fell) total.terms.f_falling += t.fitness.fall_penalty / static_cast<double>(config_.targets.size());
-    if (!unum_) unum_ = session_->state().unum;
-    if (!side_) side_ = session_->state().side;
   }
   total.terms.F = score_sum / static_cast<double>(config_.targets.size());
-  total.speed = total.walked > 0.0 ? made_good / total.walked : 0.0;
+  total.speed = total.walked > 0.0 ? total.terms.f_dis / total.walked : 0.0;
   return total;
 }
 
@@ -249,30 +251,27 @@ double WalkObjective::operator()(std::span<const double> position) {
   stop_idling();
   const walk::GaitParams gait = gait_at(position);
   scores_.clear();
-  if (!config_.targets.empty()) {
-    last_ = walk_to_targets(gait);
-    start_idling();
-    return -last_.terms.F;
-  }
+  const double F = config_.targets.empty() ? run_trials(gait) : (last_ = walk_to_targets(gait)).terms.F;
+  // a sync-mode server names the robot a cycle or two after the init
+  if (!unum_) unum_ = session_->state().unum;
+  if (!side_) side_ = session_->state().side;
+  start_idling();
+  return -F;
+}
+
+double WalkObjective::run_trials(const walk::GaitParams& gait) {
   double sum = 0.0;
   for (int r = 0; r < config_.repeats; ++r) {
     // trial r of every evaluation draws the same perturbation
     TrialOptions options = config_.trial;
     if (options.perturb.seed != 0) options.perturb.seed += static_cast<std::uint64_t>(r);
     last_ = run_trial(*session_, trainer_.get(), gait, options);
-    // a sync-mode server names the robot a cycle or two after the init
-    if (!unum_) unum_ = session_->state().unum;
-    if (!side_) side_ = session_->state().side;
     scores_.push_back(last_.terms.F);
     sum += last_.terms.F;
     // a gait the engine rejects fails every trial alike
-    if (!last_.error.empty()) {
-      sum = last_.terms.F * config_.repeats;
-      break;
-    }
+    if (!last_.error.empty()) return last_.terms.F;
   }
-  start_idling();
-  return -sum / config_.repeats;
+  return sum / config_.repeats;
 }
 
 }  // namespace gs::agent

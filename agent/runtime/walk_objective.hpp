@@ -92,6 +92,7 @@ class WalkObjective {
  private:
   void start_idling();
   void stop_idling();
+  double run_trials(const walk::GaitParams& gait);  // the mean F of the evaluation's trials
   TrialResult walk_to_targets(const walk::GaitParams& gait);
 
   WalkObjectiveConfig config_;
