@@ -4,7 +4,9 @@
 #include <boost/program_options.hpp>
 #include <exception>
 #include <algorithm>
+#include <cmath>
 #include <iostream>
+#include <random>
 #include <thread>
 #include <vector>
 
@@ -19,6 +21,24 @@ namespace {
 int cores() {
   const unsigned n = std::thread::hardware_concurrency();
   return n == 0 ? 1 : static_cast<int>(std::min(n, 16u));
+}
+// --clock-origin: seconds, or 'random' (200..3000 s from the seed, on a stream of its own so that
+// the noise models draw as without it)
+double parse_clock_origin(const std::string& text, std::uint64_t seed) {
+  if (text == "random") {
+    std::mt19937_64 rng(seed ^ 0x636c6f636b6f7267ULL);
+    return std::round(std::uniform_real_distribution<double>(200.0, 3000.0)(rng) * 100.0) / 100.0;
+  }
+  std::size_t used = 0;
+  double v = 0.0;
+  try {
+    v = std::stod(text, &used);
+  } catch (const std::exception&) {
+    used = 0;
+  }
+  if (used != text.size() || !(v >= 0.0 && v <= 1e6))
+    throw std::invalid_argument("--clock-origin '" + text + "' is neither 'random' nor a time in 0..1e6 s");
+  return v;
 }
 }  // namespace
 
@@ -49,7 +69,14 @@ int main(int argc, char** argv) {
         ("ode-threads", po::value<int>()->default_value(1),
          "ODE's own threaded island stepping of the one shared world (robot collisions on); faster with many "
          "robots, but not bit-reproducible")
-        ("seed", po::value<std::uint64_t>()->default_value(1), "seed of the noise models")
+        ("seed", po::value<std::uint64_t>()->default_value(1), "seed of the noise models (and of --clock-origin random)")
+        ("clock", po::value<std::string>()->default_value("exact"),
+         "the perceptions' clock (time (now T)): 'exact' (cycles x 0.02 s) or 'float32', rcssserver3d's: a float "
+         "to which 0.02f is added each cycle, so that far from 0 one step in about 500 reads 0.03 or 0.01 s "
+         "(the physics steps 0.02 s either way; docs/transfer.md)")
+        ("clock-origin", po::value<std::string>()->default_value("0"),
+         "the clock's reading at the start, s, or 'random': drawn with --seed from 200..3000 s, where a "
+         "free-running rcssserver3d's clock stands when its first agent connects (it spins idle until then)")
         ("bench", "step the world headless and print cycles/s, real-time factor and ODE share")
         ("robots", po::value<std::vector<int>>()->multitoken(), "--bench: robot counts (default: 1 11 22)")
         ("cycles", po::value<int>()->default_value(2000), "--bench: cycles per run")
@@ -96,6 +123,10 @@ int main(int argc, char** argv) {
     world.threads = threads;
     world.ode_threads = vm["ode-threads"].as<int>();
     world.seed = vm["seed"].as<std::uint64_t>();
+    const std::string clock = vm["clock"].as<std::string>();
+    if (clock == "float32") world.clock = gs::sim::ClockMode::float32;
+    else if (clock != "exact") throw std::invalid_argument("--clock '" + clock + "' is not one of exact, float32");
+    world.clock_origin = parse_clock_origin(vm["clock-origin"].as<std::string>(), world.seed);
     gs::simnet::ServerOptions server;
     server.bind = vm["bind"].as<std::string>();
     server.agent_port = vm["agent-port"].as<unsigned short>();

@@ -64,7 +64,7 @@ void sense_after_physics(WorldImpl& w, Partition& part) {
   for (RobotId id : part.robots) {
     Robot& r = w.robot(id);
     Perception& p = r.perception;
-    p.time = static_cast<double>(w.cycle) * w.model->world.step;
+    p.time = w.clock_reading();
     p.game = w.game;
     // HJ
     for (std::size_t j = 0; j < r.joints.size(); ++j) p.joint_angles[j] = dJointGetHingeAngle(r.joints[j]);

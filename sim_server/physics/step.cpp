@@ -139,6 +139,8 @@ void World::step() {
   detail::place_ball(w);
   detail::realize_commands(w);
   ++w.cycle;
+  // SimulationServer::Step: mSimTime += finalStep, both floats (one 0.02f step per cycle)
+  if (w.options.clock == ClockMode::float32) w.clock32 += static_cast<float>(w.model->world.step);
   if (w.game.play_mode != PlayMode::before_kick_off && w.game.play_mode != PlayMode::game_over)
     w.game.game_time += w.model->world.step;
 

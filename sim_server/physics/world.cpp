@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <mutex>
 #include <numbers>
+#include <cmath>
 #include <stdexcept>
 
 namespace gs::sim {
@@ -83,12 +84,23 @@ World::World(const SimModel& model, const WorldOptions& options) : impl_(std::ma
     throw std::invalid_argument("sim world: vision interval " + std::to_string(model.vision.interval_cycles) + " must be >= 1");
   if (model.world.action_delay_cycles < 0 || model.world.action_delay_cycles > 10)
     throw std::invalid_argument("sim world: action_delay_cycles = " + std::to_string(model.world.action_delay_cycles) + ", allowed 0..10");
+  if (!(options.clock_origin >= 0.0 && options.clock_origin <= 1e6))
+    throw std::invalid_argument("sim world: clock_origin = " + std::to_string(options.clock_origin) +
+                                " s, allowed 0..1e6");
   init_ode_once();
   detail::WorldImpl& w = *impl_;
   w.model = &model;
   w.options = options;
   w.separate = !options.robot_collisions;
   w.rng.seed(options.seed);
+  // rcssserver3d's clock is the float sum of the cycles it ran before: run them until it reads
+  // the origin (a free-running sync-mode server spins idle until its first agent comes; it reads
+  // 1366.57 after 68293 additions of 0.02f, at 1366.5708, where a float 1366.57 is 1366.5699 and
+  // would step differently)
+  if (options.clock == ClockMode::float32) {
+    const float step = static_cast<float>(model.world.step);
+    while (static_cast<double>(w.clock32) < options.clock_origin - 0.005) w.clock32 += step;
+  }
   w.ground_tag = {detail::GeomTag::ground, 0, -1, &model.field.ground};
   w.obstacle_tag = {detail::GeomTag::obstacle, 0, -1, &model.field.obstacle};
   w.ball_tag = {detail::GeomTag::ball, 0, -1, &model.ball.surface};
@@ -140,7 +152,7 @@ RobotId World::add_robot(int type, Team team, int unum) {
   std::uniform_real_distribution<double> u(-w.model->vision.calibration_error, w.model->vision.calibration_error);
   r.calibration_error = Eigen::Vector3d(u(w.rng), u(w.rng), u(w.rng));
   for (std::size_t j = 0; j < r.joints.size(); ++j) r.perception.joint_angles[j] = 0.0;
-  r.perception.time = time();
+  r.perception.time = w.clock_reading();
   r.perception.game = w.game;
   return id;
 }
@@ -235,6 +247,7 @@ const Perception& World::perception(RobotId id) const { return impl_->robot(id).
 GameState& World::game_state() { return impl_->game; }
 const GameState& World::game_state() const { return impl_->game; }
 double World::time() const { return static_cast<double>(impl_->cycle) * impl_->model->world.step; }
+double World::clock() const { return impl_->clock_reading(); }
 const WorldStats& World::stats() const { return impl_->stats; }
 const std::vector<RobotId>& World::last_fault_resets() const { return impl_->last_faults; }
 

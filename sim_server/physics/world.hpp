@@ -22,6 +22,19 @@ namespace gs::sim {
 using RobotId = std::uint32_t;
 
 /// Options of one World: what the trainer or the experiment chooses, not the physics itself.
+/// How the perceptions' clock `(time (now T))` runs (the physics always steps WorldParams::step).
+enum class ClockMode {
+  /// origin + cycles x step, in double: every step reads exactly 0.02 s (the default).
+  exact,
+  /// rcssserver3d's clock: SimulationServer keeps its time in a float and adds the float step
+  /// (0.02f) to it each cycle. Far from zero the sum is rounded to the float grid at every
+  /// addition, so the printed `now` drifts against the 20 ms grid: from 512 s to 4096 s each
+  /// cycle adds 0.0200195 s and one step in 512 reads 0.03; from 256 s to 512 s, 0.0199890 s and
+  /// one in 910 reads 0.01. A free-running sync-mode server spins idle until its first agent
+  /// connects, so its clock starts hundreds to thousands of seconds in (docs/transfer.md).
+  float32,
+};
+
 struct WorldOptions {
   bool robot_collisions = true;   ///< false: each robot touches only the field and the ball
   bool vision_noise = false;      ///< the seeded noise model of RestrictedVisionPerceptor
@@ -41,6 +54,11 @@ struct WorldOptions {
   /// over its threads, and the rounding then depends on the scheduling.
   int ode_threads = 1;
   std::uint64_t seed = 1;         ///< seeds vision and beam noise
+  ClockMode clock = ClockMode::exact;  ///< the perceptions' clock (the physics is the same)
+  /// The clock's reading before the first step, s (0..1e6). ClockMode::float32: the float sum of
+  /// as many cycles of 0.02f as it takes to read the origin (to two decimals), as the real
+  /// server's clock after that many idle cycles.
+  double clock_origin = 0.0;
 };
 
 /// Counters a caller may log: the library does not log itself.
@@ -152,6 +170,8 @@ class World {
   [[nodiscard]] const GameState& game_state() const;
   /// Simulation time, s (cycles x step).
   [[nodiscard]] double time() const;
+  /// What the perceptions' clock reads now, s (WorldOptions::clock and clock_origin).
+  [[nodiscard]] double clock() const;
   /// Counters and timings.
   [[nodiscard]] const WorldStats& stats() const;
   /// The robots the last step reset after a NaN or exploding state (for the caller's warning).

@@ -336,3 +336,47 @@ TEST_CASE("ODE's threaded island stepping runs the shared world (not bit-reprodu
   o.robot_collisions = false;
   CHECK_THROWS_WITH(World(model, o), Catch::Contains("ode_threads"));
 }
+
+TEST_CASE("the float32 clock reads as rcssserver3d's: the real server's `now` sequence, 0.03 step included",
+          "[unit][step][clock]") {
+  // the `now` that rcssserver3d 0.7.3 sent in its first 637 perceptions of a free-running
+  // sync-mode session (tests/data/gaitswarm_fast_walk_rcss073.jsonl): 1366.57, then 0.02 a
+  // step but one 0.03, from s2a message 214 to 215
+  const auto model = make_sim_model();
+  WorldOptions o;
+  o.clock = ClockMode::float32;
+  o.clock_origin = 1366.57;
+  World w(model, o);
+  const RobotId id = w.add_robot(0, Team::left, 1);
+  auto printed = [](double t) {
+    char s[32];
+    std::snprintf(s, sizeof s, "%.2f", t);
+    return std::string(s);
+  };
+  CHECK(printed(w.perception(id).time) == "1366.57");
+  std::vector<std::string> now{printed(w.perception(id).time)};
+  for (int i = 0; i < 636; ++i) {
+    w.step();
+    now.push_back(printed(w.perception(id).time));
+    CHECK(w.time() == Approx(0.02 * (i + 1)).margin(1e-12));  // the physics' own time is exact
+  }
+  std::vector<std::size_t> odd;
+  for (std::size_t i = 1; i < now.size(); ++i)
+    if (std::abs(std::stod(now[i]) - std::stod(now[i - 1]) - 0.02) > 0.005) odd.push_back(i);
+  REQUIRE(odd.size() == 1);
+  CHECK(odd[0] == 215);
+  CHECK(now[214] == "1370.85");  // as recorded
+  CHECK(now[215] == "1370.88");
+  CHECK(now.back() == "1379.30");
+
+  // the exact clock from an origin: every step prints 0.02
+  WorldOptions e;
+  e.clock_origin = 1366.57;
+  World x(model, e);
+  const RobotId xid = x.add_robot(0, Team::left, 1);
+  for (int i = 0; i < 636; ++i) x.step();
+  CHECK(printed(x.perception(xid).time) == "1379.29");
+  WorldOptions bad;
+  bad.clock_origin = -1.0;
+  CHECK_THROWS_WITH(World(model, bad), Catch::Contains("clock_origin"));
+}

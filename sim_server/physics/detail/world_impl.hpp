@@ -142,12 +142,18 @@ struct WorldImpl {
   /// RequestInitPosition: a column along y at the own goal line, 3 AgentRadius apart)
   std::array<Eigen::Vector3d, 2> init_pos{Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()};
   std::uint64_t cycle = 0;
+  float clock32 = 0.0f;                 ///< ClockMode::float32: the clock as rcssserver3d keeps it
   std::mt19937_64 rng;
   std::unique_ptr<StepPool> pool;        ///< steps the partitions (threads - 1 helpers)
   std::vector<Partition*> busy;          ///< this step's partitions with something awake
 
   [[nodiscard]] Robot& robot(RobotId id);
   [[nodiscard]] const Robot& robot(RobotId id) const;
+  /// What the perceptions' clock reads after `cycle` steps (WorldOptions::clock).
+  [[nodiscard]] double clock_reading() const {
+    return options.clock == ClockMode::float32 ? static_cast<double>(clock32)
+                                               : options.clock_origin + static_cast<double>(cycle) * model->world.step;
+  }
   WorldImpl();
   ~WorldImpl();
 };
