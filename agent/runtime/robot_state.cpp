@@ -14,9 +14,27 @@ StateEstimator::StateEstimator(const model::RobotType& type) : type_(type) {
   state_.joint_seen.assign(type.joints.size(), false);
 }
 
+void StateEstimator::advance_clock(const std::optional<double>& now) {
+  RobotState& s = state_;
+  long cycles = first_ ? 0 : 1;
+  first_ = false;
+  if (now && std::isfinite(*now)) {
+    if (last_now_) {
+      const double step = *now - *last_now_;
+      if (step >= 0.035) cycles = std::lround(step / cycle_seconds);
+      if (std::abs(step - static_cast<double>(cycles) * cycle_seconds) > 0.002) ++s.clock_irregular;
+    }
+    last_now_ = *now;
+    s.server_time = *now;
+  }
+  s.cycle += cycles;
+  s.time = static_cast<double>(s.cycle) * cycle_seconds;
+}
+
 void StateEstimator::update(const proto::Perception& p) {
   RobotState& s = state_;
-  if (p.time) s.time = *p.time;
+  const double previous_time = s.time;
+  advance_clock(p.time);
   if (p.game) {
     s.play_mode = p.game->play_mode;
     s.game_time = p.game->game_time;
@@ -67,8 +85,7 @@ void StateEstimator::update(const proto::Perception& p) {
 
   // tilt: the gyro turns the up vector, the accelerometer (which reads -g rotated into the
   // torso frame, plus the body's acceleration) pulls it back slowly
-  const double dt = last_time_ >= 0.0 ? std::clamp(s.time - last_time_, 0.0, 0.1) : 0.0;
-  last_time_ = s.time;
+  const double dt = s.cycle > 0 ? std::clamp(s.time - previous_time, 0.0, 0.1) : 0.0;
   const double norm = s.accel.norm();
   if (!have_attitude_) {
     if (norm > 1.0) {

@@ -21,7 +21,12 @@ struct FootForce {
 
 /// The robot's state after the latest perception.
 struct RobotState {
-  double time = 0.0;                 ///< server time, s
+  /// The agent's clock, s: server cycles since the first perception, times the cycle (0.02 s),
+  /// so exactly the same numbers whatever the server's clock reads (see StateEstimator).
+  double time = 0.0;
+  long cycle = 0;                    ///< server cycles since the first perception
+  double server_time = 0.0;          ///< `(time (now T))` as the server sent it last, s
+  long clock_irregular = 0;          ///< steps of `now` that were not a whole number of cycles
   std::string play_mode;
   double game_time = 0.0;            ///< s
   std::optional<int> unum;           ///< as the server assigned it
@@ -50,6 +55,16 @@ struct RobotState {
 
 /// Folds perceptions into a RobotState for one robot type.
 ///
+/// Time: the agent counts cycles instead of reading the server's clock. rcssserver3d keeps its
+/// clock in a float and adds 0.02f each cycle; a free-running sync-mode server starts its first
+/// agent hundreds or thousands of seconds in, where the sum is rounded at every addition, and
+/// the printed `now` steps 0.03 (or 0.01) about once in 500 cycles although the physics stepped
+/// 0.02 s. A walk driven by differences of `now` would then jump 10 ms within its plan, and the
+/// origin of `now` would reach the last digits of every command. So each perception counts as
+/// one cycle unless `now` moved by 0.035 s or more (a real-time server that skipped cycles),
+/// when it counts round(step / 0.02) cycles; steps of `now` off the 20 ms grid by more than
+/// 2 ms are counted in RobotState::clock_irregular.
+///
 /// Attitude: a complementary filter. Each cycle the world's up vector seen in the torso frame
 /// turns against the measured rotation, up <- up - dt (omega x up), and is then pulled towards
 /// the accelerometer's direction by dt / attitude_time_constant. Readings far from g (impacts,
@@ -66,6 +81,8 @@ class StateEstimator {
 
   /// Time constant of the pull of `up` towards the accelerometer while moving, s.
   static constexpr double attitude_time_constant = 5.0;
+  /// The server's cycle, s (rcssserver3d and gaitswarm-sim: 0.02).
+  static constexpr double cycle_seconds = 0.02;
 
   /// Updates the state with one cycle's perception.
   void update(const proto::Perception& p);
@@ -102,7 +119,9 @@ class StateEstimator {
   RobotState state_;
   bool have_attitude_ = false;
   void derive_attitude();
-  double last_time_ = -1.0;
+  std::optional<double> last_now_;  // the previous perception's `now`
+  bool first_ = true;
+  void advance_clock(const std::optional<double>& now);
 };
 
 /// The centre of pressure of both feet in the frame the foot poses are given in: each foot's
