@@ -100,12 +100,17 @@ void add_trial_options(po::options_description& opts) {
       ("perturb-heading", po::value<double>()->default_value(3.0), "perturbed start heading: uniform in +-this, degrees")
       ("perturb-delay", po::value<double>()->default_value(0.5), "perturbed start: extra standing uniform in [0, this], s")
       ("perturb-jolt", po::value<double>()->default_value(0.0), "a seeded hip pulse of this amplitude during the walk, rad")
+      ("nudge", po::value<std::string>(),
+       "one small difference in one cycle, to see whether the walk forgets it: command:REL@T (every hinge velocity "
+       "of the cycle at walk time T s times 1 + REL) or gyro:RATE@T (rad/s, or e.g. 0.01deg for deg/s, added to the "
+       "roll and pitch rates the feedback reads); scripts/walk-divergence.py compares the traces")
       ("no-trainer", "place the robot with beam instead of the monitor port's trainer commands");
 }
 
 TrialOptions trial_options(const po::variables_map& vm) {
   constexpr double deg = std::numbers::pi / 180.0;
   TrialOptions o;
+  if (vm.count("nudge")) o.nudge = Nudge::parse(vm["nudge"].as<std::string>());
   o.duration = vm["duration"].as<double>();
   o.settle = vm["settle"].as<double>();
   o.start_x = vm["x"].as<double>();

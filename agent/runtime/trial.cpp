@@ -131,6 +131,39 @@ void TrialOptions::validate() const {
   if (kp && !(*kp > 0.0 && *kp <= 50.0)) bad("kp", *kp, "in (0, 50] 1/s");
 }
 
+Nudge Nudge::parse(const std::string& text) {
+  const auto colon = text.find(':'), at = text.find('@');
+  if (colon == std::string::npos || at == std::string::npos || at < colon)
+    throw std::invalid_argument("nudge '" + text + "' is not KIND:SIZE@TIME (e.g. command:1e-12@1.5, gyro:0.01deg@2)");
+  Nudge n;
+  const std::string kind = text.substr(0, colon);
+  if (kind == "command") n.kind = Kind::command;
+  else if (kind == "gyro") n.kind = Kind::gyro;
+  else throw std::invalid_argument("nudge kind '" + kind + "' is not one of command, gyro");
+  std::string size = text.substr(colon + 1, at - colon - 1);
+  double scale = 1.0;
+  if (size.size() > 3 && size.ends_with("deg")) {
+    size.resize(size.size() - 3);
+    scale = std::numbers::pi / 180.0;
+  }
+  auto number = [&](const std::string& s, const char* what) {
+    std::size_t used = 0;
+    double v = std::numeric_limits<double>::quiet_NaN();
+    try {
+      v = std::stod(s, &used);
+    } catch (const std::exception&) {
+      used = 0;
+    }
+    if (used != s.size() || !std::isfinite(v))
+      throw std::invalid_argument("nudge '" + text + "': " + what + " '" + s + "' is not a number");
+    return v;
+  };
+  n.size = number(size, "size") * scale;
+  n.at = number(text.substr(at + 1), "time");
+  if (!(n.at >= 0.0)) throw std::invalid_argument("nudge '" + text + "': the time must be >= 0 s");
+  return n;
+}
+
 void Perturbation::validate() const {
   auto bad = [](const char* name, double v, const char* range) {
     throw std::invalid_argument(std::string("trial perturbation ") + name + " = " + std::to_string(v) + " must be " + range);
@@ -167,7 +200,7 @@ walk::WalkTargets walk_command(walk::WalkEngine& engine, const walk::WalkTargets
                                const walk::GaitParams& gait,
                                const walk::LegGeometry& geometry, const std::array<std::size_t, 12>& legs,
                                const std::array<int, 2>& arms, const AgentSession& session,
-                               Eigen::Vector2d* com_error) {
+                               Eigen::Vector2d* com_error, double gyro_nudge) {
   const RobotState& s = session.state();
   walk::WalkTargets cmd = engine.targets_at(t + gait.lead);
   if (gait.k_com != 0.0 || com_error) {
@@ -183,7 +216,8 @@ walk::WalkTargets walk_command(walk::WalkEngine& engine, const walk::WalkTargets
     walk::apply_com_feedback(geometry, gait, error, cmd);
     if (com_error) *com_error = error;
   }
-  walk::apply_attitude_feedback(gait, walk::Attitude{s.pitch, s.roll, s.gyro.y(), s.gyro.x()}, cmd);
+  walk::apply_attitude_feedback(gait, walk::Attitude{s.pitch, s.roll, s.gyro.y() + gyro_nudge, s.gyro.x() + gyro_nudge},
+                                cmd);
   return cmd;
 }
 
@@ -192,6 +226,7 @@ TrialResult run_trial(AgentSession& session, Trainer* trainer, const walk::GaitP
   options.validate();
   TrialResult result;
   const long first_cycle = session.cycles();
+  const long irregular0 = session.state().clock_irregular;
   const model::RobotType& type = session.robot_type();
   const auto geometry = walk::LegGeometry::from_model(type);
   const auto idx = leg_indices(type);
@@ -325,6 +360,7 @@ TrialResult run_trial(AgentSession& session, Trainer* trainer, const walk::GaitP
   const auto ds_starts = engine->double_support_starts();
   std::size_t next_ds = 0;
   const double t0 = session.state().time;
+  result.server_clock = session.state().server_time;
   double t = 0.0;
   control.reset();
   std::array<std::string, 12> names;
@@ -332,7 +368,7 @@ TrialResult run_trial(AgentSession& session, Trainer* trainer, const walk::GaitP
   DiagnosticsRecorder diag(names);
   std::deque<std::pair<double, std::array<double, 12>>> sent;  // (time meant for, clamped targets)
   std::array<double, 12> last_sent{}, plan_q{};
-  bool have_sent = false, have_plan = false;
+  bool have_sent = false, have_plan = false, nudged = false;
   double plan_t = 0.0;
   record.feasible = result.feasible;
   while (t < options.duration - 1e-9) {
@@ -398,10 +434,13 @@ TrialResult run_trial(AgentSession& session, Trainer* trainer, const walk::GaitP
       break;
     }
 
-    // the targets one latency ahead, with the sensor feedback
+    // the targets one latency ahead, with the sensor feedback (and the nudge, in its cycle)
+    const bool nudge_now = options.nudge.kind != Nudge::Kind::none && !nudged && t >= options.nudge.at - 1e-9;
+    nudged = nudged || nudge_now;
     Eigen::Vector2d com_error = Eigen::Vector2d::Zero();
-    walk::WalkTargets cmd =
-        walk_command(*engine, now, t, gait, geometry, idx, arms, session, options.keep_trace ? &com_error : nullptr);
+    const double gyro_nudge = nudge_now && options.nudge.kind == Nudge::Kind::gyro ? options.nudge.size : 0.0;
+    walk::WalkTargets cmd = walk_command(*engine, now, t, gait, geometry, idx, arms, session,
+                                         options.keep_trace ? &com_error : nullptr, gyro_nudge);
     if (draws.jolt_start >= 0.0 && t >= draws.jolt_start && t < draws.jolt_start + options.perturb.jolt_length) {
       for (std::size_t base : {std::size_t{0}, std::size_t{6}}) {
         cmd.joints[base + 2] += draws.jolt_pitch;
@@ -410,7 +449,10 @@ TrialResult run_trial(AgentSession& session, Trainer* trainer, const walk::GaitP
     }
     diag.reach(cmd.reachable, cmd.within_limits);
     set_targets(cmd);
-    session.step(control.commands(targets, s.joint_angle));
+    auto hinges = control.commands(targets, s.joint_angle);
+    if (nudge_now && options.nudge.kind == Nudge::Kind::command)
+      for (auto& h : hinges) h.velocity *= 1.0 + options.nudge.size;
+    session.step(hinges);
     if (trainer) trainer->drain();
 
     // what was sent, for the tracking error when its time comes, and its rate
@@ -451,6 +493,7 @@ TrialResult run_trial(AgentSession& session, Trainer* trainer, const walk::GaitP
   result.speed = result.walked > 0.0 ? result.terms.f_dis / result.walked : 0.0;
   result.diagnostics = diag.finish(std::abs(request.forward) / step_time);
   result.cycles = session.cycles() - first_cycle;
+  result.clock_irregular = session.state().clock_irregular - irregular0;
   return result;
 }
 

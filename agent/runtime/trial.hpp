@@ -53,6 +53,23 @@ struct Perturbation {
   void validate() const;
 };
 
+/// One small difference put into one cycle of the walk, to measure whether the closed loop
+/// forgets it or grows it into another walk (scripts/walk-divergence.py runs a trial with and
+/// without it and compares the traces). None by default.
+struct Nudge {
+  enum class Kind {
+    none,
+    command,  ///< every hinge velocity sent in that cycle times (1 + size): a last-digit difference
+    gyro,     ///< size rad/s added to the roll and pitch rates the feedback reads in that cycle
+  };
+  Kind kind = Kind::none;
+  double size = 0.0;
+  double at = 1.0;  ///< walk time of the cycle, s
+  /// Parses "command:1e-12@1.5" or "gyro:0.01deg@2" (deg: deg/s, as the GYR perceptor prints);
+  /// throws std::invalid_argument naming what is wrong.
+  static Nudge parse(const std::string& text);
+};
+
 /// One cycle of a trial's trace (TrialOptions::keep_trace), SI units.
 struct TraceSample {
   double t = 0.0;                    ///< walk time, s
@@ -79,6 +96,7 @@ struct TrialOptions {
   /// When set, these replace the gait's own start_hold, start_shift, ramp_steps and kp.
   std::optional<double> start_hold, start_shift, ramp_steps, kp;
   Perturbation perturb;         ///< seeded perturbations (none by default)
+  Nudge nudge;                  ///< one small difference in one cycle (none by default)
   bool keep_trace = false;      ///< keep every walk cycle in TrialResult::trace
   /// Called with the session after every perception of the walk (before the reply), when set.
   std::function<void(const AgentSession&, double walk_time)> observer;
@@ -103,6 +121,8 @@ struct TrialResult {
   Eigen::Vector2d start = Eigen::Vector2d::Zero();  ///< ground-truth torso (x, y) at the start, m
   Eigen::Vector2d end = Eigen::Vector2d::Zero();    ///< and at the end
   std::string error;      ///< non-empty when the trial could not run (bad gait, lost server)
+  double server_clock = 0.0;   ///< the server's `now` when the walk began, s (its origin shows here)
+  long clock_irregular = 0;    ///< steps of the server's `now` off the 20 ms grid during the trial (counted, not used)
   std::vector<double> x_f;  ///< Eq. 21 at each double-support start of the walk, m (f_shake counts those off th)
   WalkDiagnostics diagnostics;     ///< what limits the walk (walk_diagnostics.hpp)
   std::vector<TraceSample> trace;  ///< every walk cycle when TrialOptions::keep_trace
@@ -131,12 +151,14 @@ struct TrialResult {
 /// (t + gait.lead) with the gait's sensor feedback from the robot's latest perception (CoM
 /// feedback when k_com != 0 or `com_error` is asked for, then torso attitude). `now` is the
 /// plan at t (engine.targets_at(t), which the caller has already). `com_error` (when set)
-/// receives the measured minus planned CoM over the stance foot.
+/// receives the measured minus planned CoM over the stance foot. `gyro_nudge` (rad/s) is added to
+/// the roll and pitch rates the attitude feedback reads (Nudge::Kind::gyro).
 [[nodiscard]] walk::WalkTargets walk_command(walk::WalkEngine& engine, const walk::WalkTargets& now, double t,
                                              const walk::GaitParams& gait,
                                              const walk::LegGeometry& geometry,
                                              const std::array<std::size_t, 12>& legs, const std::array<int, 2>& arms,
-                                             const AgentSession& session, Eigen::Vector2d* com_error = nullptr);
+                                             const AgentSession& session, Eigen::Vector2d* com_error = nullptr,
+                                             double gyro_nudge = 0.0);
 
 /// Places the robot as a trial does (at `placement`'s start pose, settled), then holds the
 /// gait's standing pose for `seconds` of simulated time (0: until `each_cycle` returns false),
