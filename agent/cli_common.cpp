@@ -100,10 +100,15 @@ void add_trial_options(po::options_description& opts) {
       ("perturb-heading", po::value<double>()->default_value(3.0), "perturbed start heading: uniform in +-this, degrees")
       ("perturb-delay", po::value<double>()->default_value(0.5), "perturbed start: extra standing uniform in [0, this], s")
       ("perturb-jolt", po::value<double>()->default_value(0.0), "a seeded hip pulse of this amplitude during the walk, rad")
+      ("perturb-gyro-jitter", po::value<double>()->default_value(0.0),
+       "seeded noise on the GYR read each walk cycle, uniform in +-this, deg/s (0.01: the perceptor's last digit)")
+      ("perturb-clock-step", po::value<double>()->default_value(0.0),
+       "one seeded jump of the walk's clock by +-this at a drawn time, s (0.01: an odd step of rcssserver3d's clock)")
       ("nudge", po::value<std::string>(),
        "one small difference in one cycle, to see whether the walk forgets it: command:REL@T (every hinge velocity "
-       "of the cycle at walk time T s times 1 + REL) or gyro:RATE@T (rad/s, or e.g. 0.01deg for deg/s, added to the "
-       "roll and pitch rates the feedback reads); scripts/walk-divergence.py compares the traces")
+       "of the cycle at walk time T s times 1 + REL), gyro:RATE@T (rad/s, or e.g. 0.01deg for deg/s, added to the "
+       "roll and pitch rates of the next GYR) or clock:S@T (the walk's clock S s ahead from T on); "
+       "scripts/walk-divergence.py compares the traces")
       ("no-trainer", "place the robot with beam instead of the monitor port's trainer commands");
 }
 
@@ -140,6 +145,8 @@ TrialOptions trial_options(const po::variables_map& vm) {
   o.perturb.heading = vm["perturb-heading"].as<double>() * deg;
   o.perturb.delay = vm["perturb-delay"].as<double>();
   o.perturb.jolt = vm["perturb-jolt"].as<double>();
+  o.perturb.gyro_jitter = vm["perturb-gyro-jitter"].as<double>() * deg;
+  o.perturb.clock_step = vm["perturb-clock-step"].as<double>();
   o.validate();
   return o;
 }

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <numbers>
+#include <utility>
 #include <Eigen/Geometry>
 
 namespace gs::agent {
@@ -54,6 +55,7 @@ void StateEstimator::update(const proto::Perception& p) {
   // IMU, turned from the model's axes into the torso frame
   if (!p.gyros.empty())
     s.gyro = from_model_axes(Eigen::Vector3d(p.gyros[0].rate[0], p.gyros[0].rate[1], p.gyros[0].rate[2]));
+  s.gyro += std::exchange(gyro_nudge_, Eigen::Vector3d::Zero());
   if (!p.accels.empty())
     s.accel = from_model_axes(Eigen::Vector3d(p.accels[0].accel[0], p.accels[0].accel[1], p.accels[0].accel[2]));
 

@@ -87,6 +87,10 @@ class StateEstimator {
   /// Updates the state with one cycle's perception.
   void update(const proto::Perception& p);
 
+  /// Adds `rate` (rad/s, torso frame as RobotState::gyro) to the next perception's gyro reading,
+  /// once: a measurement hook (the trial's Nudge) for a difference in what the server sent.
+  void nudge_next_gyro(const Eigen::Vector3d& rate) { gyro_nudge_ = rate; }
+
   /// Sets the attitude from the latest accelerometer reading alone (call it when the robot stands
   /// still, e.g. after a placement: a teleport turns the torso without the gyro seeing it).
   void level_from_accelerometer();
@@ -120,6 +124,7 @@ class StateEstimator {
   bool have_attitude_ = false;
   void derive_attitude();
   std::optional<double> last_now_;  // the previous perception's `now`
+  Eigen::Vector3d gyro_nudge_ = Eigen::Vector3d::Zero();
   bool first_ = true;
   void advance_clock(const std::optional<double>& now);
 };

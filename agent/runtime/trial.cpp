@@ -22,6 +22,9 @@ struct Draws {
   double jolt_start = -1.0;   // walk time, s (-1: none)
   double jolt_pitch = 0.0;    // rad
   double jolt_roll = 0.0;     // rad
+  double clock_at = -1.0;     // walk time of the clock step, s (-1: none)
+  double clock_step = 0.0;    // s
+  std::uint64_t jitter_seed = 0;  // the GYR noise's own stream
 };
 
 Draws draw(const Perturbation& p, double duration) {
@@ -38,6 +41,12 @@ Draws draw(const Perturbation& p, double duration) {
     d.jolt_pitch = sign_pitch * p.jolt;
     d.jolt_roll = sign_roll * 0.5 * p.jolt;
   }
+  // drawn after the draws above, so that a configuration without them draws as before
+  if (p.clock_step > 0.0 && duration > 2.0) {
+    d.clock_at = 1.0 + 0.5 * (1.0 + u(rng)) * (duration - 2.0);
+    d.clock_step = (u(rng) < 0.0 ? -1.0 : 1.0) * p.clock_step;
+  }
+  if (p.gyro_jitter > 0.0) d.jitter_seed = rng();
   return d;
 }
 
@@ -139,7 +148,8 @@ Nudge Nudge::parse(const std::string& text) {
   const std::string kind = text.substr(0, colon);
   if (kind == "command") n.kind = Kind::command;
   else if (kind == "gyro") n.kind = Kind::gyro;
-  else throw std::invalid_argument("nudge kind '" + kind + "' is not one of command, gyro");
+  else if (kind == "clock") n.kind = Kind::clock;
+  else throw std::invalid_argument("nudge kind '" + kind + "' is not one of command, gyro, clock");
   std::string size = text.substr(colon + 1, at - colon - 1);
   double scale = 1.0;
   if (size.size() > 3 && size.ends_with("deg")) {
@@ -172,6 +182,8 @@ void Perturbation::validate() const {
   if (!(delay >= 0.0 && delay <= 5.0)) bad("delay", delay, "in [0, 5] s");
   if (!(jolt >= 0.0 && jolt <= 0.5)) bad("jolt", jolt, "in [0, 0.5] rad");
   if (!(jolt_length > 0.0 && jolt_length <= 1.0)) bad("jolt_length", jolt_length, "in (0, 1] s");
+  if (!(gyro_jitter >= 0.0 && gyro_jitter <= 0.2)) bad("gyro_jitter", gyro_jitter, "in [0, 0.2] rad/s");
+  if (!(clock_step >= 0.0 && clock_step <= 0.1)) bad("clock_step", clock_step, "in [0, 0.1] s");
 }
 
 std::array<int, 2> arm_indices(const model::RobotType& type) {
@@ -200,7 +212,7 @@ walk::WalkTargets walk_command(walk::WalkEngine& engine, const walk::WalkTargets
                                const walk::GaitParams& gait,
                                const walk::LegGeometry& geometry, const std::array<std::size_t, 12>& legs,
                                const std::array<int, 2>& arms, const AgentSession& session,
-                               Eigen::Vector2d* com_error, double gyro_nudge) {
+                               Eigen::Vector2d* com_error) {
   const RobotState& s = session.state();
   walk::WalkTargets cmd = engine.targets_at(t + gait.lead);
   if (gait.k_com != 0.0 || com_error) {
@@ -216,8 +228,7 @@ walk::WalkTargets walk_command(walk::WalkEngine& engine, const walk::WalkTargets
     walk::apply_com_feedback(geometry, gait, error, cmd);
     if (com_error) *com_error = error;
   }
-  walk::apply_attitude_feedback(gait, walk::Attitude{s.pitch, s.roll, s.gyro.y() + gyro_nudge, s.gyro.x() + gyro_nudge},
-                                cmd);
+  walk::apply_attitude_feedback(gait, walk::Attitude{s.pitch, s.roll, s.gyro.y(), s.gyro.x()}, cmd);
   return cmd;
 }
 
@@ -369,11 +380,15 @@ TrialResult run_trial(AgentSession& session, Trainer* trainer, const walk::GaitP
   std::deque<std::pair<double, std::array<double, 12>>> sent;  // (time meant for, clamped targets)
   std::array<double, 12> last_sent{}, plan_q{};
   bool have_sent = false, have_plan = false, nudged = false;
+  double clock_nudge = 0.0;  // Nudge::Kind::clock and Perturbation::clock_step, s
+  bool clock_stepped = false;
+  std::mt19937_64 jitter_rng(draws.jitter_seed);
+  std::uniform_real_distribution<double> jitter(-1.0, 1.0);
   double plan_t = 0.0;
   record.feasible = result.feasible;
   while (t < options.duration - 1e-9) {
     const RobotState& s = session.state();
-    t = s.time - t0;
+    t = s.time - t0 + clock_nudge;
     if (options.observer) options.observer(session, t);
 
     // what the plan expects now (and how fast it moves the legs), and what the robot measures
@@ -437,10 +452,14 @@ TrialResult run_trial(AgentSession& session, Trainer* trainer, const walk::GaitP
     // the targets one latency ahead, with the sensor feedback (and the nudge, in its cycle)
     const bool nudge_now = options.nudge.kind != Nudge::Kind::none && !nudged && t >= options.nudge.at - 1e-9;
     nudged = nudged || nudge_now;
+    if (nudge_now && options.nudge.kind == Nudge::Kind::clock) clock_nudge += options.nudge.size;  // from the next cycle on
+    if (draws.clock_at >= 0.0 && !clock_stepped && t >= draws.clock_at) {
+      clock_nudge += draws.clock_step;
+      clock_stepped = true;
+    }
     Eigen::Vector2d com_error = Eigen::Vector2d::Zero();
-    const double gyro_nudge = nudge_now && options.nudge.kind == Nudge::Kind::gyro ? options.nudge.size : 0.0;
-    walk::WalkTargets cmd = walk_command(*engine, now, t, gait, geometry, idx, arms, session,
-                                         options.keep_trace ? &com_error : nullptr, gyro_nudge);
+    walk::WalkTargets cmd =
+        walk_command(*engine, now, t, gait, geometry, idx, arms, session, options.keep_trace ? &com_error : nullptr);
     if (draws.jolt_start >= 0.0 && t >= draws.jolt_start && t < draws.jolt_start + options.perturb.jolt_length) {
       for (std::size_t base : {std::size_t{0}, std::size_t{6}}) {
         cmd.joints[base + 2] += draws.jolt_pitch;
@@ -452,6 +471,11 @@ TrialResult run_trial(AgentSession& session, Trainer* trainer, const walk::GaitP
     auto hinges = control.commands(targets, s.joint_angle);
     if (nudge_now && options.nudge.kind == Nudge::Kind::command)
       for (auto& h : hinges) h.velocity *= 1.0 + options.nudge.size;
+    Eigen::Vector3d gyro_nudge = Eigen::Vector3d::Zero();
+    if (nudge_now && options.nudge.kind == Nudge::Kind::gyro) gyro_nudge += Eigen::Vector3d(options.nudge.size, options.nudge.size, 0.0);
+    if (options.perturb.gyro_jitter > 0.0)
+      for (int k = 0; k < 3; ++k) gyro_nudge[k] += options.perturb.gyro_jitter * jitter(jitter_rng);
+    if (!gyro_nudge.isZero()) session.estimator().nudge_next_gyro(gyro_nudge);
     session.step(hinges);
     if (trainer) trainer->drain();
 

@@ -49,6 +49,13 @@ struct Perturbation {
   double delay = 0.0;         ///< extra standing before the walk drawn uniformly in [0, delay], s
   double jolt = 0.0;          ///< amplitude of the hip pulse, rad (signs drawn), 0: none
   double jolt_length = 0.1;   ///< how long the pulse lasts, s
+  /// Noise on the GYR the agent reads, uniform in +-this on each axis every walk cycle, rad/s:
+  /// one unit of the perceptor's last printed digit (0.01 deg/s) is what the real server's float
+  /// arithmetic changes, and the fast gait of issue 12 grew one such unit into another walk.
+  double gyro_jitter = 0.0;
+  /// One jump of the walk's clock by this (sign drawn) at a drawn time, s, 0: none: what an odd
+  /// step of rcssserver3d's clock did to a walk timed by it, and a phase error of that size.
+  double clock_step = 0.0;
   /// Throws std::invalid_argument naming the field when a value is out of range.
   void validate() const;
 };
@@ -60,12 +67,15 @@ struct Nudge {
   enum class Kind {
     none,
     command,  ///< every hinge velocity sent in that cycle times (1 + size): a last-digit difference
-    gyro,     ///< size rad/s added to the roll and pitch rates the feedback reads in that cycle
+    gyro,     ///< size rad/s added to the roll and pitch rates of the next perception's GYR
+    clock,    ///< from that cycle on the walk's clock reads size s ahead (what an odd 0.03 s step of
+              ///< the server's `now` did to a walk timed by it)
   };
   Kind kind = Kind::none;
   double size = 0.0;
   double at = 1.0;  ///< walk time of the cycle, s
-  /// Parses "command:1e-12@1.5" or "gyro:0.01deg@2" (deg: deg/s, as the GYR perceptor prints);
+  /// Parses "command:1e-12@1.5", "gyro:0.01deg@2" (deg: deg/s, as the GYR perceptor prints) or
+  /// "clock:0.01@2";
   /// throws std::invalid_argument naming what is wrong.
   static Nudge parse(const std::string& text);
 };
@@ -151,14 +161,12 @@ struct TrialResult {
 /// (t + gait.lead) with the gait's sensor feedback from the robot's latest perception (CoM
 /// feedback when k_com != 0 or `com_error` is asked for, then torso attitude). `now` is the
 /// plan at t (engine.targets_at(t), which the caller has already). `com_error` (when set)
-/// receives the measured minus planned CoM over the stance foot. `gyro_nudge` (rad/s) is added to
-/// the roll and pitch rates the attitude feedback reads (Nudge::Kind::gyro).
+/// receives the measured minus planned CoM over the stance foot.
 [[nodiscard]] walk::WalkTargets walk_command(walk::WalkEngine& engine, const walk::WalkTargets& now, double t,
                                              const walk::GaitParams& gait,
                                              const walk::LegGeometry& geometry,
                                              const std::array<std::size_t, 12>& legs, const std::array<int, 2>& arms,
-                                             const AgentSession& session, Eigen::Vector2d* com_error = nullptr,
-                                             double gyro_nudge = 0.0);
+                                             const AgentSession& session, Eigen::Vector2d* com_error = nullptr);
 
 /// Places the robot as a trial does (at `placement`'s start pose, settled), then holds the
 /// gait's standing pose for `seconds` of simulated time (0: until `each_cycle` returns false),

@@ -106,8 +106,8 @@ WalkObjectiveConfig walk_objective_config(const std::vector<std::string>& names,
   if (t.contains("perturb")) {
     const json& p = t["perturb"];
     if (!p.is_object()) throw std::invalid_argument("objective_config.trial.perturb must be an object");
-    reject_unknown(p, {"seed", "heading_deg", "delay", "jolt", "jolt_length"}, "objective_config.trial.perturb",
-                   "perturbation key");
+    reject_unknown(p, {"seed", "heading_deg", "delay", "jolt", "jolt_length", "gyro_jitter_deg", "clock_step"},
+                   "objective_config.trial.perturb", "perturbation key");
     const double seed = number(p, "seed", 0.0);
     if (!(seed >= 0.0 && seed < 1e15 && seed == std::floor(seed)))
       throw std::invalid_argument("objective_config.trial.perturb.seed must be a whole number >= 0");
@@ -116,6 +116,8 @@ WalkObjectiveConfig walk_objective_config(const std::vector<std::string>& names,
     o.perturb.delay = number(p, "delay", 0.0);
     o.perturb.jolt = number(p, "jolt", 0.0);
     o.perturb.jolt_length = number(p, "jolt_length", o.perturb.jolt_length);
+    o.perturb.gyro_jitter = number(p, "gyro_jitter_deg", 0.0) * deg;
+    o.perturb.clock_step = number(p, "clock_step", 0.0);
   }
   if (t.contains("targets")) {
     const json& list = t["targets"];
