@@ -90,6 +90,11 @@ void add_trial_options(po::options_description& opts) {
       ("overspeed-penalty", po::value<double>()->default_value(f.overspeed_penalty),
        "subtracted from F per unit of planned peak joint rate / max speed above --overspeed-limit")
       ("overspeed-limit", po::value<double>()->default_value(f.overspeed_limit), "planned peak joint rate / max speed allowed")
+      ("limit-penalty", po::value<double>()->default_value(f.limit_penalty),
+       "subtracted from F per unit of the fraction of walk cycles whose planned leg targets are out of reach or limits")
+      ("zmp-miss-penalty", po::value<double>()->default_value(f.zmp_miss_penalty),
+       "subtracted from F per m by which the plan's CoM misses its ZMP reference (at worst) beyond --zmp-miss-allowed")
+      ("zmp-miss-allowed", po::value<double>()->default_value(f.zmp_miss_allowed), "planned ZMP miss allowed, m")
       ("kp", po::value<double>(), "joint controller gain, 1/s (default: the gait's kp)")
       ("start-hold", po::value<double>(),
        "the walk stands this long before its ZMP starts to move, s, within --duration (default: the gait's)")
@@ -133,6 +138,9 @@ TrialOptions trial_options(const po::variables_map& vm) {
   o.fitness.infeasible_penalty = vm["infeasible-penalty"].as<double>();
   o.fitness.overspeed_penalty = vm["overspeed-penalty"].as<double>();
   o.fitness.overspeed_limit = vm["overspeed-limit"].as<double>();
+  o.fitness.limit_penalty = vm["limit-penalty"].as<double>();
+  o.fitness.zmp_miss_penalty = vm["zmp-miss-penalty"].as<double>();
+  o.fitness.zmp_miss_allowed = vm["zmp-miss-allowed"].as<double>();
   auto optional = [&](const char* key) -> std::optional<double> {
     if (!vm.count(key)) return std::nullopt;
     return vm[key].as<double>();

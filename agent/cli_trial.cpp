@@ -23,7 +23,8 @@ nlohmann::json to_json(const TrialResult& r) {
                    {"f_falling", r.terms.f_falling}, {"F", r.terms.F},       {"speed", r.speed},
                    {"steps", r.steps},           {"fell", r.fell},           {"walked", r.walked},
                    {"feasible", r.feasible},     {"cycles", r.cycles},       {"plan_speed", r.plan_speed},
-                   {"f_infeasible", r.terms.f_infeasible}, {"f_overspeed", r.terms.f_overspeed},       {"start", {r.start.x(), r.start.y()}},
+                   {"f_infeasible", r.terms.f_infeasible}, {"f_overspeed", r.terms.f_overspeed},
+                   {"f_model", r.terms.f_model}, {"plan_outside", r.plan_outside}, {"plan_zmp_miss", r.plan_zmp_miss},       {"start", {r.start.x(), r.start.y()}},
                    {"end", {r.end.x(), r.end.y()}}};
   if (!r.infeasible_reason.empty()) j["infeasible_reason"] = r.infeasible_reason;
   if (!r.error.empty()) j["error"] = r.error;

@@ -26,6 +26,9 @@ void FitnessOptions::validate() const {
   require_nonnegative(infeasible_penalty, "infeasible_penalty");
   require_nonnegative(overspeed_penalty, "overspeed_penalty");
   require_nonnegative(overspeed_limit, "overspeed_limit");
+  require_nonnegative(limit_penalty, "limit_penalty");
+  require_nonnegative(zmp_miss_penalty, "zmp_miss_penalty");
+  require_nonnegative(zmp_miss_allowed, "zmp_miss_allowed");
   if (direction && std::abs(direction->norm() - 1.0) > 1e-9)
     throw std::invalid_argument("fitness option direction must be a unit vector");
 }
@@ -53,8 +56,10 @@ FitnessTerms score(const TrialRecord& record, const FitnessOptions& options) {
   t.f_falling = record.fell ? options.fall_penalty : 0.0;
   t.f_infeasible = record.feasible ? 0.0 : options.infeasible_penalty;
   t.f_overspeed = options.overspeed_penalty * std::max(0.0, record.plan_speed - options.overspeed_limit);
+  t.f_model = options.limit_penalty * record.plan_outside +
+              options.zmp_miss_penalty * std::max(0.0, record.plan_zmp_miss - options.zmp_miss_allowed);
   t.F = options.gamma1 * t.f_dis - options.gamma2 * t.f_zmp - options.gamma3 * t.f_shake - t.f_falling - t.f_infeasible -
-        t.f_overspeed;
+        t.f_overspeed - t.f_model;
   return t;
 }
 

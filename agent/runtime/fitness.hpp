@@ -11,7 +11,11 @@
 // leg joint rates above overspeed_limit times the motors' max speed — loses infeasible_penalty,
 // resp. overspeed_penalty per unit of (peak rate / max speed - overspeed_limit), so that an
 // optimizer cannot score with a plan that only the simulator's clamps turn into a walk:
-//   F = gamma1 f_dis - gamma2 f_zmp - gamma3 f_shake - f_falling - f_infeasible - f_overspeed
+//   F = gamma1 f_dis - gamma2 f_zmp - gamma3 f_shake - f_falling - f_infeasible - f_overspeed - f_model
+// and (issue 20) f_model for a plan outside the walk's own model: limit_penalty per unit of the
+// fraction of walk cycles whose planned leg targets are out of reach or out of the joint limits,
+// plus zmp_miss_penalty per metre by which the solved CoM's ZMP misses its reference (at worst)
+// beyond zmp_miss_allowed.
 // NOTE: Eq. 19 is the distance of the end point from the start in the plane (x, y); the optional
 // `direction` of FitnessOptions projects it onto the commanded direction instead (so walking
 // backwards or sideways does not count as progress for a forward walk).
@@ -35,6 +39,9 @@ struct FitnessOptions {
   double infeasible_penalty = 0.0;  ///< f_infeasible when the vertical CoM plan is infeasible
   double overspeed_penalty = 0.0;   ///< f_overspeed per unit of planned peak rate / max speed above the limit
   double overspeed_limit = 1.2;     ///< planned peak joint rate / max speed allowed without penalty
+  double limit_penalty = 0.0;       ///< per unit of the fraction of cycles with leg targets out of reach or limits
+  double zmp_miss_penalty = 0.0;    ///< per m of the plan's worst ZMP miss beyond zmp_miss_allowed
+  double zmp_miss_allowed = 0.01;   ///< m
   /// When set (a unit vector in the ground plane), f_dis is the signed progress along it
   /// instead of the plain distance of Eq. 19.
   std::optional<Eigen::Vector2d> direction;
@@ -53,6 +60,8 @@ struct TrialRecord {
   bool fell = false;
   bool feasible = true;       ///< the vertical CoM plan keeps g + cdd_z > 0
   double plan_speed = 0.0;    ///< largest planned leg joint rate over the walk / that joint's max speed
+  double plan_outside = 0.0;  ///< fraction of walk cycles whose planned leg targets are out of reach or limits
+  double plan_zmp_miss = 0.0; ///< largest |ZMP of the solved CoM - ZMP reference| over the walk, m
 };
 
 /// The terms of Eq. 19-23 and F.
@@ -63,6 +72,7 @@ struct FitnessTerms {
   double f_falling = 0.0;
   double f_infeasible = 0.0;
   double f_overspeed = 0.0;
+  double f_model = 0.0;
   double F = 0.0;
 };
 

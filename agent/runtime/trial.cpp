@@ -268,6 +268,17 @@ TrialResult run_trial(AgentSession& session, Trainer* trainer, const walk::GaitP
   }
   result.feasible = engine->feasibility().feasible;
   result.infeasible_reason = engine->feasibility().reason;
+  // the plan against its own model, over the walk (no feedback): targets the legs can take, and
+  // a CoM whose ZMP is the reference
+  {
+    int cycles = 0, outside = 0;
+    for (double tp = 0.0; tp < options.duration - 1e-9; tp += kCycle, ++cycles) {
+      const walk::WalkTargets tg = engine->targets_at(tp);
+      if (!tg.reachable || !tg.within_limits) ++outside;
+      result.plan_zmp_miss = std::max(result.plan_zmp_miss, (tg.zmp - tg.zmp_ref).norm());
+    }
+    result.plan_outside = cycles > 0 ? static_cast<double>(outside) / cycles : 0.0;
+  }
 
   JointController control(type, control_options);
   std::vector<double> targets(type.joints.size(), 0.0);
@@ -386,6 +397,8 @@ TrialResult run_trial(AgentSession& session, Trainer* trainer, const walk::GaitP
   std::uniform_real_distribution<double> jitter(-1.0, 1.0);
   double plan_t = 0.0;
   record.feasible = result.feasible;
+  record.plan_outside = result.plan_outside;
+  record.plan_zmp_miss = result.plan_zmp_miss;
   while (t < options.duration - 1e-9) {
     const RobotState& s = session.state();
     t = s.time - t0 + clock_nudge;

@@ -127,6 +127,8 @@ struct TrialResult {
   bool fell = false;
   bool feasible = true;   ///< the gait's vertical CoM keeps g + cdd_z > 0 (see walk_engine.hpp)
   double plan_speed = 0.0;  ///< largest planned leg joint rate / max speed (above 1: the motors cannot follow)
+  double plan_outside = 0.0;   ///< fraction of walk cycles whose planned leg targets are out of reach or limits
+  double plan_zmp_miss = 0.0;  ///< the plan's worst |ZMP of the solved CoM - reference| over the walk, m
   std::string infeasible_reason;
   Eigen::Vector2d start = Eigen::Vector2d::Zero();  ///< ground-truth torso (x, y) at the start, m
   Eigen::Vector2d end = Eigen::Vector2d::Zero();    ///< and at the end

@@ -69,7 +69,7 @@ WalkObjectiveConfig walk_objective_config(const std::vector<std::string>& names,
   reject_unknown(t,
                  {"duration", "settle", "x", "y", "heading_deg", "forward", "lateral", "turn_deg", "gamma1", "gamma2",
                   "gamma3", "shake_threshold", "shake_penalty", "fall_penalty", "infeasible_penalty",
-                  "overspeed_penalty", "overspeed_limit", "kp", "start_hold", "start_shift", "ramp_steps", "repeats",
+                  "overspeed_penalty", "overspeed_limit", "limit_penalty", "zmp_miss_penalty", "zmp_miss_allowed", "kp", "start_hold", "start_shift", "ramp_steps", "repeats",
                   "perturb", "targets", "target_time", "steer"},
                  "objective_config.trial", "trial key");
   TrialOptions& o = c.trial;
@@ -90,6 +90,9 @@ WalkObjectiveConfig walk_objective_config(const std::vector<std::string>& names,
   o.fitness.infeasible_penalty = number(t, "infeasible_penalty", o.fitness.infeasible_penalty);
   o.fitness.overspeed_penalty = number(t, "overspeed_penalty", o.fitness.overspeed_penalty);
   o.fitness.overspeed_limit = number(t, "overspeed_limit", o.fitness.overspeed_limit);
+  o.fitness.limit_penalty = number(t, "limit_penalty", o.fitness.limit_penalty);
+  o.fitness.zmp_miss_penalty = number(t, "zmp_miss_penalty", o.fitness.zmp_miss_penalty);
+  o.fitness.zmp_miss_allowed = number(t, "zmp_miss_allowed", o.fitness.zmp_miss_allowed);
   // these replace the gait's own values when given
   auto optional = [&](const char* key) -> std::optional<double> {
     if (!t.contains(key) || t[key].is_null()) return std::nullopt;
