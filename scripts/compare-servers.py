@@ -84,7 +84,7 @@ def main():
     ap.add_argument("--idle", default="2-20",
                     help="seconds a fresh real server runs before the agent connects, or MIN-MAX drawn per trial "
                          "(seeded); a free-running one spins idle meanwhile and its float clock reaches "
-                         "about 146 s per idle second, as when a user starts the server and then the agent")
+                         "100-600 s per idle second here, as when a user starts the server and then the agent")
     ap.add_argument("--jsonl", help="append every trial's result as a JSON line to this file")
     ap.add_argument("--markdown", action="store_true")
     a = ap.parse_args()

@@ -286,3 +286,70 @@ TEST_CASE("a walk-to-targets evaluation walks to each point and scores their mea
   bad["trial"]["steer"] = {{"turn_gain", 2.0}};
   CHECK_THROWS_WITH(gs::agent::walk_objective_config({"Ds"}, bad), Catch::Contains("turn_gain"));
 }
+
+TEST_CASE("a trial on gaitswarm-sim with rcssserver3d's float clock from 1366.57 s scores as on the exact clock, bit for bit",
+          "[e2e][trial][clock]") {
+  // the clock of a free-running rcssserver3d (docs/transfer.md): it stepped 0.03 s once in the
+  // recording; the old agent, timed by it, walked another walk there
+  auto trial = [](gs::sim::WorldOptions world) {
+    SimFixture sim(gs::testing::training_server(), world);
+    gs::agent::AgentSession session(session_to(sim));
+    gs::agent::Trainer trainer("127.0.0.1", sim.monitor_port(), 2s);
+    gs::agent::TrialOptions o;
+    o.duration = 10.0;  // with placing and settling over 600 cycles: at least one odd step in 512
+    const auto r = gs::agent::run_trial(session, &trainer, gs::walk::gait_preset("default"), o);
+    REQUIRE(r.error.empty());
+    return r;
+  };
+  auto world = gs::testing::training_world();
+  const auto exact = trial(world);
+  world.clock = gs::sim::ClockMode::float32;
+  world.clock_origin = 1366.57;
+  const auto real = trial(world);
+  CHECK(real.server_clock > 1366.57);
+  CHECK(exact.server_clock < 100.0);
+  CHECK(real.clock_irregular >= 1);   // it did step off the 20 ms grid during the trial
+  CHECK(exact.clock_irregular == 0);
+  CHECK(real.terms.F == exact.terms.F);
+  CHECK(real.terms.f_dis == exact.terms.f_dis);
+  CHECK(real.cycles == exact.cycles);
+}
+
+TEST_CASE("disturbed trials (GYR jitter, one clock step) repeat for a seed and change the walk; nudges parse or are named",
+          "[e2e][trial]") {
+  nlohmann::json oc = {{"gait", "default"},
+                       {"trial", {{"duration", 3.0}, {"settle", 0.3}, {"repeats", 1},
+                                  {"perturb", {{"seed", 11}, {"gyro_jitter_deg", 0.01}, {"clock_step", 0.01}}}}}};
+  auto config = gs::agent::walk_objective_config({"Ds"}, oc);
+  CHECK(config.trial.perturb.gyro_jitter == Approx(0.01 * std::numbers::pi / 180.0));
+  CHECK(config.trial.perturb.clock_step == 0.01);
+  // each evaluation on a fresh server: the first trial of a connection is deterministic
+  auto evaluate = [](const gs::agent::WalkObjectiveConfig& c) {
+    SimFixture sim(gs::testing::training_server(), gs::testing::training_world());
+    gs::agent::WalkObjective objective(session_to(sim), sim.monitor_port(), c);
+    return objective(std::vector<double>{0.07});
+  };
+  const double a = evaluate(config);
+  CHECK(evaluate(config) == a);  // the same draws, the same walk, bit for bit
+  nlohmann::json plain_oc = oc;
+  plain_oc["trial"]["perturb"] = {{"seed", 11}};
+  CHECK(evaluate(gs::agent::walk_objective_config({"Ds"}, plain_oc)) != a);  // the disturbances reach the walk
+
+  nlohmann::json bad = oc;
+  bad["trial"]["perturb"]["clock_step"] = 0.5;
+  CHECK_THROWS_WITH(gs::agent::walk_objective_config({"Ds"}, bad), Catch::Contains("clock_step"));
+  bad = oc;
+  bad["trial"]["perturb"]["gyro_jitter_deg"] = -1.0;
+  CHECK_THROWS_WITH(gs::agent::walk_objective_config({"Ds"}, bad), Catch::Contains("gyro_jitter"));
+
+  using gs::agent::Nudge;
+  const Nudge g = Nudge::parse("gyro:0.01deg@2.5");
+  CHECK(g.kind == Nudge::Kind::gyro);
+  CHECK(g.size == Approx(0.01 * std::numbers::pi / 180.0));
+  CHECK(g.at == 2.5);
+  CHECK(Nudge::parse("command:1e-12@1").size == 1e-12);
+  CHECK(Nudge::parse("clock:-0.01@3").kind == Nudge::Kind::clock);
+  CHECK_THROWS_WITH(Nudge::parse("gyro:0.01"), Catch::Contains("KIND:SIZE@TIME"));
+  CHECK_THROWS_WITH(Nudge::parse("push:1@2"), Catch::Contains("'push'"));
+  CHECK_THROWS_WITH(Nudge::parse("gyro:abc@2"), Catch::Contains("'abc'"));
+}
