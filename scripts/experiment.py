@@ -684,7 +684,7 @@ def write_readme(results):
            "the planned swing foot of each arm's best gait (`gaitswarm-agent plan`).",
         2: "Both arms start from experiment 1's best multi-swarm gait (layered learning) with the same budget; "
            "the variable arm adds a1-a4 of Eq. 1 and the ends of the Eq. 2 ZMP ramp (p_xmin, p_xmax) to "
-           "the optimized parameters. a1 and a2 keep the fast walk's bounds (configs/walk_fast.json, where its "
+           "the optimized parameters. a1 and a2 keep the fast walk's bounds (configs/transfer/walk_fast_issue12.json, where its "
            "0.96 m/s gait was found); a3 and a4 are bounded so that each term alone moves the height by at most "
            "about 1 cm over a step. The paper's Table 2 polynomial lies outside these bounds (and is infeasible in the "
            "pendulum model near the step ends: c_z''(0) = 2 a2 = -17.6 m/s^2, so g + c_z'' < 0 there), so our Table 2 is not "

@@ -12,7 +12,7 @@
 #      points layer, from experiment 2's best gait), then Table 3's turning test with
 #      gaitswarm-agent goto: a target 15 m away, initial angles 30 45 60 90 deg, beside the paper's.
 #
-#   Every evaluation is the fast walk's (configs/walk_fast.json, issue 12): the mean F of 3 seeded
+#   Every evaluation is the fast walk's (configs/transfer/walk_fast_issue12.json, issue 12): the mean F of 3 seeded
 #   perturbed 10 s trials, a fall ending a trial; about 0.5 s of wall time per position with 8
 #   robots on one gaitswarm-sim on this 2-core machine.
 #   --quick     small budgets; each experiment takes a few minutes
@@ -28,7 +28,7 @@
 #   --seeds LIST, --iterations N   override the seeds (e.g. "1,2") and iterations of the mode
 #               (the e2e test runs 1 --quick --seeds 1 --iterations 2: about 85 s)
 #
-# Budgets, seeds, arms and the walk (the base run config, configs/walk_fast.json) are in
+# Budgets, seeds, arms and the walk (the base run config, configs/transfer/walk_fast_issue12.json) are in
 # configs/exp/expN.json. Output: runs/<arm>-s<seed>/ (history.jsonl, best.json, run_config.json,
 # master.log.gz), table-*.json/.csv/.md, fig*.png, meta.json. A run folder whose config is
 # unchanged and finished is kept (delete it to run again). Ctrl-C stops every process started.

@@ -269,10 +269,11 @@ TrialResult run_trial(AgentSession& session, Trainer* trainer, const walk::GaitP
   result.feasible = engine->feasibility().feasible;
   result.infeasible_reason = engine->feasibility().reason;
   // the plan against its own model, over the walk (no feedback): targets the legs can take, and
-  // a CoM whose ZMP is the reference
+  // a CoM whose ZMP is the reference. NOTE: from the first cycle after 0: the ZMP of the plan's
+  // first grid sample takes the start's velocity for an acceleration (Eq. 6 at the boundary)
   {
     int cycles = 0, outside = 0;
-    for (double tp = 0.0; tp < options.duration - 1e-9; tp += kCycle, ++cycles) {
+    for (double tp = kCycle; tp < options.duration - 1e-9; tp += kCycle, ++cycles) {
       const walk::WalkTargets tg = engine->targets_at(tp);
       if (!tg.reachable || !tg.within_limits) ++outside;
       result.plan_zmp_miss = std::max(result.plan_zmp_miss, (tg.zmp - tg.zmp_ref).norm());
