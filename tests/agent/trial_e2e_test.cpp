@@ -315,7 +315,7 @@ TEST_CASE("a trial on gaitswarm-sim with rcssserver3d's float clock from 1366.57
   CHECK(real.cycles == exact.cycles);
 }
 
-TEST_CASE("disturbed trials (GYR jitter, one clock step) repeat for a seed and change the walk; nudges parse or are named",
+TEST_CASE("disturbed trials (GYR jitter, one clock step) repeat for a seed and change the walk, and nudges parse or are named",
           "[e2e][trial]") {
   nlohmann::json oc = {{"gait", "default"},
                        {"trial", {{"duration", 3.0}, {"settle", 0.3}, {"repeats", 1},
