@@ -118,8 +118,7 @@ std::optional<Error> parse_named_vec3(SexpNode root, std::string_view vec_key, s
   return std::nullopt;
 }
 
-std::optional<Error> parse_hinge(SexpNode root, Perception& out) {
-  auto& j = out.joints.emplace_back();
+std::optional<Error> parse_hinge(SexpNode root, HingeJointState& j) {
   bool have_name = false;
   bool have_angle = false;
   for (auto it = ++root.begin(); it != root.end(); ++it) {
@@ -141,8 +140,7 @@ std::optional<Error> parse_hinge(SexpNode root, Perception& out) {
   return std::nullopt;
 }
 
-std::optional<Error> parse_frp(SexpNode root, Perception& out) {
-  auto& f = out.frps.emplace_back();
+std::optional<Error> parse_frp(SexpNode root, ForceResistance& f) {
   bool have[3] = {false, false, false};
   for (auto it = ++root.begin(); it != root.end(); ++it) {
     std::string_view h = (*it).head();
@@ -165,6 +163,30 @@ std::optional<Error> parse_frp(SexpNode root, Perception& out) {
   return std::nullopt;
 }
 
+// Parses one item into a new element at the back of `items`; an unusable item is taken out
+// again, so that only whole items are kept.
+template <class T, class Parse>
+std::optional<Error> parse_back(std::vector<T>& items, Parse parse) {
+  auto e = parse(items.emplace_back());
+  if (e) items.pop_back();
+  return e;
+}
+
+// Sets `target` to the value read, or leaves it as it was and returns the Error.
+template <class T>
+std::optional<Error> read_into(std::optional<T>& target, Result<T> r) {
+  if (!r) return r.error();
+  target = r.value();
+  return std::nullopt;
+}
+
+// Keeps the Error of a dropped item in `skipped` (nothing when `e` is empty).
+// NOTE: taken straight from the parser's return, not assigned to an optional first: an
+// optional<Error> assignment is a call of its own, and there are some 50 items per message.
+void note(std::vector<Error>& skipped, std::optional<Error> e) {
+  if (e) [[unlikely]] skipped.push_back(std::move(*e));
+}
+
 // (pol DIST THETA PHI), degrees on the wire
 Result<Polar> parse_polar(SexpNode pol, std::string_view field) {
   if (pol.head() != "pol") return error_at(pol, field, "expected (pol DIST THETA PHI)");
@@ -177,8 +199,23 @@ Result<Polar> parse_polar(SexpNode pol, std::string_view field) {
 // (NAME (pol ...)): a flag, goal post, ball or body part
 bool is_seen_object(SexpNode item) { return item.size() == 2 && item[1].head() == "pol"; }
 
-std::optional<Error> parse_player(SexpNode item, Vision& v) {
-  auto& p = v.players.emplace_back();
+std::optional<Error> parse_object(std::string_view name, SexpNode pol, std::string_view field, SeenObject& o) {
+  o.name.assign(name);
+  GS_TRY_ASSIGN(o.pol, parse_polar(pol, field));
+  return std::nullopt;
+}
+
+// (L (pol ...) (pol ...))
+std::optional<Error> parse_line(SexpNode item, SeenLine& line) {
+  if (item.size() != 3) return error_at(item, "See.L", "expected two (pol ...) points");
+  GS_TRY_ASSIGN(line.begin, parse_polar(item[1], "See.L.pol"));
+  GS_TRY_ASSIGN(line.end, parse_polar(item[2], "See.L.pol"));
+  return std::nullopt;
+}
+
+// (P (team T) (id N) (PART (pol ...))...): an unusable part is dropped and noted in `skipped`;
+// an unusable team or id is the player's own Error (it drops the whole player)
+std::optional<Error> parse_player(SexpNode item, SeenPlayer& p, std::vector<Error>& skipped) {
   for (auto it = ++item.begin(); it != item.end(); ++it) {
     SexpNode part = *it;
     std::string_view h = part.head();
@@ -191,56 +228,53 @@ std::optional<Error> parse_player(SexpNode item, Vision& v) {
       GS_TRY_ASSIGN(id, read_integer(part, "See.P.id"));
       p.id = id;
     } else if (!h.empty() && is_seen_object(part)) {
-      auto& o = p.parts.emplace_back();
-      o.name.assign(h);
-      GS_TRY_ASSIGN(o.pol, parse_polar(part[1], "See.P.pol"));
+      note(skipped, parse_back(p.parts, [&](SeenObject& o) { return parse_object(h, part[1], "See.P.pol", o); }));
     } else {
-      return error_at(part, "See.P", "expected (team T), (id N) or (PART (pol ...))");
+      note(skipped, error_at(part, "See.P", "expected (team T), (id N) or (PART (pol ...))"));
     }
   }
   return std::nullopt;
 }
 
-std::optional<Error> parse_see(SexpNode root, Perception& out) {
-  // reuse the vectors of the previous vision, if any
-  if (!out.vision) out.vision.emplace();
-  Vision& v = *out.vision;
+// Reads a whole See; each unusable item (or player part) is dropped and noted in `skipped`.
+void parse_see(SexpNode root, Vision& v, std::vector<Error>& skipped) {
   for (auto it = ++root.begin(); it != root.end(); ++it) {
     SexpNode item = *it;
     std::string_view h = item.head();
     if (h == "P") {
-      if (auto e = parse_player(item, v)) return e;
+      // a dropped player takes the notes of its parts with it: one note per dropped object
+      const std::size_t mark = skipped.size();
+      if (auto e = parse_back(v.players, [&](SeenPlayer& p) { return parse_player(item, p, skipped); })) {
+        skipped.erase(skipped.begin() + static_cast<std::ptrdiff_t>(mark), skipped.end());
+        note(skipped, std::move(e));
+      }
     } else if (h == "L") {
-      if (item.size() != 3) return error_at(item, "See.L", "expected two (pol ...) points");
-      auto& line = v.lines.emplace_back();
-      GS_TRY_ASSIGN(line.begin, parse_polar(item[1], "See.L.pol"));
-      GS_TRY_ASSIGN(line.end, parse_polar(item[2], "See.L.pol"));
+      note(skipped, parse_back(v.lines, [&](SeenLine& line) { return parse_line(item, line); }));
     } else if (h == "mypos") {
-      GS_TRY_ASSIGN(v.mypos, read_vec3(item, "See.mypos"));
+      note(skipped, read_into(v.mypos, read_vec3(item, "See.mypos")));
     } else if (h == "myorien") {
-      double deg = 0.0;
-      GS_TRY_ASSIGN(deg, read_number(item, "See.myorien"));
-      v.myorien = deg_to_rad(deg);
+      auto deg = read_number(item, "See.myorien");
+      if (deg) {
+        v.myorien = deg_to_rad(deg.value());
+      } else {
+        note(skipped, deg.error());
+      }
     } else if (h == "ballpos") {
-      GS_TRY_ASSIGN(v.ballpos, read_vec3(item, "See.ballpos"));
+      note(skipped, read_into(v.ballpos, read_vec3(item, "See.ballpos")));
     } else if (!h.empty() && is_seen_object(item)) {
-      auto& o = v.objects.emplace_back();
-      o.name.assign(h);
-      GS_TRY_ASSIGN(o.pol, parse_polar(item[1], "See.pol"));
+      note(skipped, parse_back(v.objects, [&](SeenObject& o) { return parse_object(h, item[1], "See.pol", o); }));
     } else if (item.is_list()) {
       v.unknown.push_back(SexpTree::copy_of(item));
     } else {
-      return error_at(item, "See", "expected a list, got the atom '" + std::string(item.text()) + "'");
+      note(skipped, error_at(item, "See", "expected a list, got the atom '" + std::string(item.text()) + "'"));
     }
   }
-  return std::nullopt;
 }
 
 // (hear TIME self|DIR MESSAGE), or with the team name first: (hear TEAM TIME self|DIR MESSAGE)
-std::optional<Error> parse_hear(SexpNode root, Perception& out) {
+std::optional<Error> parse_hear(SexpNode root, Hear& h) {
   const std::size_t n = root.size();
   if (n != 4 && n != 5) return error_at(root, "hear", "expected (hear [TEAM] TIME self|DIRECTION MESSAGE)");
-  Hear h;
   std::size_t i = 1;
   if (n == 5) {
     if (!root[1].is_atom()) return error_at(root[1], "hear.team", "expected a name, got a list");
@@ -259,7 +293,13 @@ std::optional<Error> parse_hear(SexpNode root, Perception& out) {
   SexpNode msg = root[i + 2];
   if (!msg.is_atom()) return error_at(msg, "hear.message", "expected an atom, got a list");
   h.message.assign(msg.text());
-  out.hears.push_back(std::move(h));
+  return std::nullopt;
+}
+
+// (GYR (n NAME) (rt X Y Z)), deg/s on the wire
+std::optional<Error> parse_gyro(SexpNode root, GyroRate& g) {
+  if (auto e = parse_named_vec3(root, "rt", "GYR.n", "GYR.rt", g.name, g.rate)) return e;
+  g.rate = vec3_deg_to_rad(g.rate);
   return std::nullopt;
 }
 
@@ -281,6 +321,7 @@ void clear_keep_memory(Perception& p) {
     p.vision->ballpos.reset();
   }
   p.unknown.clear();
+  p.skipped.clear();
 }
 
 }  // namespace
@@ -292,31 +333,31 @@ std::optional<Error> parse_perception_into(std::string_view text, Perception& ou
   bool saw_see = false;
   for (SexpNode root : scratch.roots()) {
     std::string_view h = root.head();
-    std::optional<Error> e;
+    // each perceptor item is kept whole or dropped with its Error noted in out.skipped
     if (h == "HJ") {
-      e = parse_hinge(root, out);
+      note(out.skipped, parse_back(out.joints, [&](HingeJointState& j) { return parse_hinge(root, j); }));
     } else if (h == "time") {
-      e = parse_time(root, out);
+      note(out.skipped, parse_time(root, out));
     } else if (h == "GS") {
-      e = parse_game_state(root, out);
+      note(out.skipped, parse_game_state(root, out));
     } else if (h == "GYR") {
-      auto& g = out.gyros.emplace_back();
-      e = parse_named_vec3(root, "rt", "GYR.n", "GYR.rt", g.name, g.rate);
-      g.rate = vec3_deg_to_rad(g.rate);
+      note(out.skipped, parse_back(out.gyros, [&](GyroRate& g) { return parse_gyro(root, g); }));
     } else if (h == "ACC") {
-      auto& a = out.accels.emplace_back();
-      e = parse_named_vec3(root, "a", "ACC.n", "ACC.a", a.name, a.accel);
+      note(out.skipped, parse_back(out.accels, [&](Accelerometer& a) {
+             return parse_named_vec3(root, "a", "ACC.n", "ACC.a", a.name, a.accel);
+           }));
     } else if (h == "FRP") {
-      e = parse_frp(root, out);
+      note(out.skipped, parse_back(out.frps, [&](ForceResistance& f) { return parse_frp(root, f); }));
     } else if (h == "See") {
+      // reuse the vectors of the previous vision, if any; a second See adds to the first
       saw_see = true;
-      e = parse_see(root, out);
+      if (!out.vision) out.vision.emplace();
+      parse_see(root, *out.vision, out.skipped);
     } else if (h == "hear") {
-      e = parse_hear(root, out);
+      note(out.skipped, parse_back(out.hears, [&](Hear& hear) { return parse_hear(root, hear); }));
     } else {
       out.unknown.push_back(SexpTree::copy_of(root));
     }
-    if (e) return e;
   }
   if (!saw_see) out.vision.reset();
   return std::nullopt;

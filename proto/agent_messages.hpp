@@ -3,8 +3,20 @@
 // Agent -> server: a list of Commands (scene, init, beam, hinge effectors, syn, say, pass).
 //
 // Values are SI: angles in rad, rates in rad/s, distances in m, forces in N. The wire's degrees
-// are converted in one place, proto/units.hpp. Unknown predicates are kept as trees and skipped;
-// a known predicate with a bad field is an Error naming the field and the offset.
+// are converted in one place, proto/units.hpp. Unknown predicates are kept as trees and skipped.
+//
+// Unusable values in a perception (the rule of parse_perception_into): a number that is nan,
+// inf (any spelling: nan, -nan, NaN, inf, -inf, infinity...) or out of range, text that is not a
+// number where one belongs, a list where an atom belongs, a missing or extra value, a missing
+// field or a name outside its set (GS team) drops the smallest thing that holds it and nothing
+// else:
+//   - in a See, that one item: a flag, goal post or ball, a line, mypos, myorien, ballpos, a
+//     player (when its team or id is unusable), or one body part of a player;
+//   - elsewhere, that one perceptor item: a time, GS, GYR, ACC, HJ, FRP or hear.
+// Each drop is noted in Perception::skipped as an Error naming the field and the offset. Only a
+// malformed S-expression (unbalanced parentheses, a control byte, too deep, too long) fails the
+// whole message. NOTE: the real rcssserver3d has been seen to write `nan` into one line of a See
+// in about one trial of 25; the rest of that message is good.
 #pragma once
 
 #include <array>
@@ -85,7 +97,7 @@ struct SeenObject {
 
 /// `(P (team T) (id N) (head (pol ...)) (rlowerarm (pol ...)) ...)`.
 struct SeenPlayer {
-  std::string team;
+  std::string team;  ///< empty when the P had no (team T) item (the server always writes one)
   std::optional<int> id;
   std::vector<SeenObject> parts;
   bool operator==(const SeenPlayer&) const = default;
@@ -133,6 +145,9 @@ struct Perception {
   std::vector<ForceResistance> frps;    ///< feet in contact only
   std::optional<Vision> vision;
   std::vector<SexpTree> unknown;  ///< top-level predicates not understood, each as its own tree
+  /// What parsing dropped because a value was unusable (see the rule at the top of this file),
+  /// one Error per dropped item, in message order; empty for a good message. Not formatted.
+  std::vector<Error> skipped;
   bool operator==(const Perception&) const = default;
 
   /// The joint named `name` (e.g. "llj3"), or nullptr.
@@ -141,11 +156,16 @@ struct Perception {
   [[nodiscard]] const ForceResistance* frp(std::string_view name) const;
 };
 
-/// Parses a server -> agent message into `out`, reusing its memory (for the per-cycle loop).
+/// Parses a server -> agent message into `out`, reusing its memory (for the per-cycle loop: a
+/// message like the last one allocates nothing; noting a dropped item may).
+/// An item holding an unusable value (nan, inf, not a number, missing) is dropped and noted in
+/// out.skipped, e.g. {offset 404, "See.L.pol", "expected a finite number, got 'nan'"}; the rest
+/// of the message is kept (the rule at the top of this file).
 /// @param text the message without its length prefix.
 /// @param scratch a tree reused between calls to avoid allocation.
-/// @returns nothing on success, else the Error (sexp syntax, or a known predicate with a missing
-///          or non-numeric field, named like "HJ.ax"). `out` is unspecified after an error.
+/// @returns nothing on success (out.skipped may hold drops), else the Error of a malformed
+///          S-expression (unbalanced parenthesis, control byte, too deep, too long). `out` is
+///          unspecified after an error.
 [[nodiscard]] std::optional<Error> parse_perception_into(std::string_view text, Perception& out,
                                                          SexpTree& scratch, const SexpLimits& limits = {});
 
@@ -156,7 +176,8 @@ struct Perception {
 /// the value's order with See after hj2 and each FRP before the ankle-roll joint of its foot
 /// (lf before llj6, rf before rlj6, lf1/rf1 before llj7/rlj7), numbers as %.2f, then unknown items.
 /// An FRP or See with no such joint goes after the last joint. A non-finite value is written as
-/// nan or inf, which parse_perception refuses: the caller keeps its values finite.
+/// nan or inf, which parse_perception drops (into skipped): the caller keeps its values finite.
+/// `skipped` is not written.
 [[nodiscard]] std::string format_perception(const Perception& p);
 /// Appends the formatted perception to `out` (no allocation when `out` has the capacity).
 void format_perception(const Perception& p, std::string& out);

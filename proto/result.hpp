@@ -15,6 +15,7 @@ struct Error {
   std::size_t offset = 0;
   std::string field;
   std::string reason;
+  bool operator==(const Error&) const = default;
 
   /// One line for logs: "offset 12, field HJ.ax: expected a number, got 'abc'".
   [[nodiscard]] std::string message() const {

@@ -319,7 +319,7 @@ TEST_CASE("unknown predicates are kept and skipped", "[unit][agent]") {
   CHECK(format_perception(p) == "(time (now 1.00))(See (B (pol 1.00 2.00 3.00)) (X weird))(AgentState (temp 48) (battery 75))");
 }
 
-TEST_CASE("bad perceptor fields name the field and the offset", "[unit][agent]") {
+TEST_CASE("bad perceptor fields drop their item, noted with the field and the offset", "[unit][agent]") {
   struct Case {
     const char* text;
     const char* field;
@@ -350,11 +350,22 @@ TEST_CASE("bad perceptor fields name the field and the offset", "[unit][agent]")
   for (const auto& c : cases) {
     CAPTURE(c.text);
     auto p = parse_perception(c.text);
-    REQUIRE_FALSE(p.ok());
-    CHECK(p.error().field == c.field);
-    CHECK(p.error().offset == c.offset);
+    REQUIRE(p.ok());
+    REQUIRE(p.value().skipped.size() == 1);
+    CHECK(p.value().skipped[0].field == c.field);
+    CHECK(p.value().skipped[0].offset == c.offset);
+    // nothing of the bad item is kept (a good time before the GS, the good B after "stray" are)
+    const Perception& v = p.value();
+    const std::string text = c.text;
+    CHECK((v.joints.empty() && v.gyros.empty() && v.accels.empty() && v.frps.empty() && v.hears.empty()));
+    CHECK_FALSE(v.game);
+    CHECK(v.time.has_value() == (text.find("(now 1.0)") != std::string::npos));
+    if (v.vision) {
+      CHECK((v.vision->lines.empty() && v.vision->players.empty() && !v.vision->mypos && v.vision->unknown.empty()));
+      CHECK(v.vision->objects.size() == (text.find("(B (pol 1 2 3))") != std::string::npos ? 1u : 0u));
+    }
   }
-  // syntax errors come from the S-expression layer, with the offset
+  // syntax errors are still errors, from the S-expression layer, with the offset
   auto trunc = parse_perception("(time (now 354.30))(GS (sl 0");
   REQUIRE_FALSE(trunc.ok());
   CHECK(trunc.error().offset == 28);
