@@ -175,7 +175,8 @@ struct Perception {
 /// Writes a perception exactly as rcssserver3d does: time, GS, hear, GYR, ACC, then the joints in
 /// the value's order with See after hj2 and each FRP before the ankle-roll joint of its foot
 /// (lf before llj6, rf before rlj6, lf1/rf1 before llj7/rlj7), numbers as %.2f, then unknown items.
-/// An FRP or See with no such joint goes after the last joint. A non-finite value is written as
+/// An FRP or See with no such joint goes after the last joint; a player's (team T) is left out
+/// when its team is empty (as parsed from a P without one). A non-finite value is written as
 /// nan or inf, which parse_perception drops (into skipped): the caller keeps its values finite.
 /// `skipped` is not written.
 [[nodiscard]] std::string format_perception(const Perception& p);

@@ -123,9 +123,13 @@ void append_see(Writer& out, const Vision& v) {
     append_object(out, o);
   }
   for (const auto& p : v.players) {
-    out.lit(" (P (team ");
-    out.text(p.team);
-    out.ch(')');
+    // NOTE: a P without (team T) parses with an empty team; `(team )` would not parse again
+    out.lit(" (P");
+    if (!p.team.empty()) {
+      out.lit(" (team ");
+      out.text(p.team);
+      out.ch(')');
+    }
     if (p.id) {
       out.lit(" (id ");
       out.integer(*p.id);

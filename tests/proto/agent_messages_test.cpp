@@ -15,6 +15,7 @@
 #include "transcript.hpp"
 
 using namespace gs::proto;
+using gs::test::read_file;
 using gs::test::read_transcript;
 using gs::test::recorded;
 
@@ -294,6 +295,23 @@ TEST_CASE("a huge, infinite or nan value in mid-message leaves the rest of the m
   std::string out(5000, 'x');  // a long string is appended to, not overwritten
   format_perception(p, out);
   CHECK(out == std::string(5000, 'x') + expected);
+}
+
+TEST_CASE("fuzzer finds: a parsed perception formats to text that parses back to it", "[unit][agent]") {
+  // NOTE: tests/data/fuzz/README.md says where each input comes from
+  for (const char* name : {"fuzz/perception-reformat-refused.txt"}) {
+    CAPTURE(name);
+    auto p = parse_perception(read_file(name));
+    REQUIRE(p.ok());
+    auto back = parse_perception(format_perception(p.value()));
+    REQUIRE(back.ok());
+    CHECK(back.value() == p.value());
+  }
+  // the first: a (P ...) with no (team T) has an empty team, which is left out, not written as (team )
+  const Perception p = parse_perception(read_file("fuzz/perception-reformat-refused.txt")).value();
+  REQUIRE(p.vision->players.size() == 2);
+  CHECK(p.vision->players[1].team.empty());
+  CHECK_THAT(format_perception(p), Catch::Contains(" (P (tellowerarm (pol 0.19 18.19 -23.14))) (mypos"));
 }
 
 TEST_CASE("hear, self or from a direction, with or without a team", "[unit][agent]") {
