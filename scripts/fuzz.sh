@@ -2,6 +2,9 @@
 # Builds the proto fuzz targets with clang, libFuzzer, ASan and UBSan in build-fuzz/ and runs them.
 #   scripts/fuzz.sh SECONDS     total fuzzing time, split evenly between the two targets
 #                               (gs-sexp_fuzz: every proto parser; gs-frame_fuzz: the frame decoder)
+#   FUZZ_RUNS=N scripts/fuzz.sh SECONDS
+#                               also stop each target after N executions (libFuzzer's -runs),
+#                               whichever of the two limits comes first
 # The corpora start from the recorded messages in tests/data/ and live in build-fuzz/corpus/.
 # Prints each target's executions and result; exits non-zero when a target finds a crash
 # (the input is left in build-fuzz/artifacts/).
@@ -14,6 +17,11 @@ if [[ -z "$seconds" || ! "$seconds" =~ ^[0-9]+$ || "$seconds" -lt 2 ]]; then
   exit 2
 fi
 per_target=$((seconds / 2))
+runs_limit=${FUZZ_RUNS:-}
+if [[ -n "$runs_limit" && ! "$runs_limit" =~ ^[0-9]+$ ]]; then
+  echo "FUZZ_RUNS must be a number of executions, got '$runs_limit'" >&2
+  exit 2
+fi
 
 scripts/setup-deps.sh --fuzz
 build=build-fuzz
@@ -58,10 +66,10 @@ run() {
   local target=$1 dir=$2
   shift 2
   local log=$build/$target.log
-  echo "== $target: ${per_target}s"
+  echo "== $target: ${per_target}s${runs_limit:+ or $runs_limit executions}"
   set +e
-  "$build/proto/fuzz/$target" "$dir" -max_total_time="$per_target" -max_len=16384 -timeout=10 \
-    -rss_limit_mb=2048 -print_final_stats=1 -artifact_prefix="$build/artifacts/$target-" "$@" >"$log" 2>&1
+  "$build/proto/fuzz/$target" "$dir" -max_total_time="$per_target" ${runs_limit:+-runs="$runs_limit"} -max_len=16384 \
+    -timeout=10 -rss_limit_mb=2048 -print_final_stats=1 -artifact_prefix="$build/artifacts/$target-" "$@" >"$log" 2>&1
   local rc=$?
   set -e
   local runs
