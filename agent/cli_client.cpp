@@ -4,6 +4,7 @@
 // function (then no simulator is needed). The objective comes from the run's parameters, which
 // the swap sends; --objective only tells this client before it joins that it needs no simulator.
 #include "agent/cli.hpp"
+#include "agent/cli_common.hpp"
 #include "agent/runtime/walk_objective.hpp"
 #include "common/cluster/client.hpp"
 #include "common/cluster/sense.hpp"
@@ -93,8 +94,9 @@ int run_client(const std::vector<std::string>& args) {
         throw std::runtime_error("the objective walk_targets needs objective_config.trial.targets (the target points)");
       walk = std::make_shared<WalkObjective>(session, monitor, std::move(config));
       // one line per trial: which robot this particle drives and how it did (gaitswarm-view reads it)
-      return [walk, log, trials = 0](std::span<const double> x) mutable {
+      return [walk, log, trials = 0, notes = SessionNotes{}](std::span<const double> x) mutable {
         const double value = (*walk)(x);
+        notes.log(*log, walk->notes());
         const TrialResult& t = walk->last();
         log->info("trial {} as robot {} {}: F {:.9g}, speed {:.4f} m/s, walked {:.2f} s{}", ++trials,
                   walk->side() == proto::Side::right ? "right" : "left", walk->unum().value_or(0), t.terms.F, t.speed,

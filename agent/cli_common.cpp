@@ -176,4 +176,19 @@ int parse_subcommand(const char* name, const po::options_description& opts, cons
   return -1;
 }
 
+void SessionNotes::log(spdlog::logger& log, const ServerNotes& n) {
+  if (!said_skipped_ && n.skipped_items > 0) {
+    log.warn("the server sent an unusable value ({}); its item was skipped and the rest of the perception kept "
+             "({} such items so far; said once per session)",
+             n.first_skipped, n.skipped_items);
+    said_skipped_ = true;
+  }
+  if (!said_clock_ && n.clock_irregular > 0) {
+    log.info("the server's clock stepped off the 20 ms grid ({} times so far, now {:.2f} s: rcssserver3d keeps it in a "
+             "float); the agent counts cycles and is not affected (said once per session)",
+             n.clock_irregular, n.server_time);
+    said_clock_ = true;
+  }
+}
+
 }  // namespace gs::agent

@@ -4,6 +4,7 @@
 #include <vector>
 
 #include <boost/program_options.hpp>
+#include <spdlog/spdlog.h>
 #include <string>
 
 #include "agent/runtime/session.hpp"
@@ -36,5 +37,15 @@ void add_trial_options(boost::program_options::options_description& opts);
 
 /// The trial options the flags give (validated). Throws std::invalid_argument naming the flag.
 [[nodiscard]] TrialOptions trial_options(const boost::program_options::variables_map& vm);
+
+/// Says, once per session each, what the agent did about a server that sent unusable values or
+/// whose clock stepped off the 20 ms grid (call it after each trial or evaluation).
+class SessionNotes {
+ public:
+  void log(spdlog::logger& log, const ServerNotes& notes);
+
+ private:
+  bool said_skipped_ = false, said_clock_ = false;
+};
 
 }  // namespace gs::agent

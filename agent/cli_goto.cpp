@@ -133,6 +133,7 @@ int run_goto(const std::vector<std::string>& args) {
         next_line += 1.0;
       }
     });
+    SessionNotes().log(*log, session.notes());
     if (!r.error.empty()) {
       log->error("goto: {}", r.error);
       if (json) std::cout << summary_json(r, o).dump() << std::endl;

@@ -138,12 +138,14 @@ int run_trial_command(const std::vector<std::string>& args) {
     std::optional<Trainer> trainer;
     if (monitor_port(vm)) trainer.emplace(vm["host"].as<std::string>(), monitor_port(vm), std::chrono::seconds(3));
     int failed = 0;
+    SessionNotes notes;
     auto run_options = options;
     run_options.keep_trace = vm.count("trace") > 0;
     for (int i = 0; i < trials; ++i) {
       // trial i of a perturbed series draws from seed + i
       if (options.perturb.seed != 0) run_options.perturb.seed = options.perturb.seed + static_cast<std::uint64_t>(i);
       const TrialResult r = run_trial(session, trainer ? &*trainer : nullptr, gait, run_options);
+      notes.log(*log, session.notes());
       if (vm.count("trace") && i + 1 == trials) write_trace(vm["trace"].as<std::string>(), r.trace);
       if (!r.error.empty()) {
         log->error("trial {}: {}", i + 1, r.error);

@@ -2,7 +2,8 @@
 """Does the walk forget a small difference? A trial with and without one nudge, compared cycle by cycle.
 
 usage: scripts/walk-divergence.py [--gait FILE] [--nudge KIND:SIZE@T ...] [--duration S]
-                                  [--clock exact|float32] [--build DIR] [--agent EXE] [--plot PNG] [--json]
+                                  [--times T1,T2,...] [--clock exact|float32] [--build DIR] [--agent EXE]
+                                  [--plot PNG] [--json]
 
 For each --nudge (default: command:1e-12@2, gyro:0.01deg@2, command:1e-6@2) it runs the gait's
 trial twice on a fresh gaitswarm-sim (--sync, ground truth on; the server is deterministic, so the
@@ -72,13 +73,18 @@ def main():
     ap.add_argument("--agent")
     ap.add_argument("--plot", help="draw the difference against time to this PNG")
     ap.add_argument("--json", action="store_true", help="one JSON line per nudge instead of the table")
+    ap.add_argument("--times", help="comma-separated walk times: each --nudge KIND:SIZE (no @T) at each of them, "
+                                    "and a summary per nudge: in how many the walk parted into another one")
     a = ap.parse_args()
     agent = a.agent or os.path.join(a.build, "agent", "gaitswarm-agent")
     nudges = a.nudge or ["command:1e-12@2", "gyro:0.01deg@2", "command:1e-6@2"]
+    if a.times:
+        times = [float(t) for t in a.times.split(",") if t]
+        nudges = [f"{n.split('@')[0]}@{t:g}" for n in nudges for t in times]
     deg = 180.0 / math.pi
     with tempfile.TemporaryDirectory() as tmp:
         base_r, base_tr = run(agent, a.build, a.gait, a.duration, a.clock, None, os.path.join(tmp, "base.csv"))
-        curves = []
+        curves, rows_out = [], []
         for k, nd in enumerate(nudges):
             at = float(nd.split("@")[1])
             r, tr = run(agent, a.build, a.gait, a.duration, a.clock, nd, os.path.join(tmp, f"n{k}.csv"))
@@ -97,6 +103,11 @@ def main():
                    "identical_again_after_s": rejoin, "speed": [base_r["speed"], r["speed"]],
                    "fell": [base_r["fell"], r["fell"]], "F": [base_r["F"], r["F"]]}
             curves.append((nd, d))
+            # another walk: it fell where the plain one did not, its speed moved by more than 1 %, or
+            # its legs ended more than 1 deg away from the plain walk's
+            row["parted"] = bool((r["fell"] and not base_r["fell"]) or abs(r["speed"] - base_r["speed"]) > 0.01 * base_r["speed"]
+                                 or (row["end_measured_deg"] or 0.0) > 1.0)
+            rows_out.append(row)
             if a.json:
                 print(json.dumps(row))
             else:
@@ -105,6 +116,14 @@ def main():
                       f"identical again after {'never' if rejoin is None else f'{rejoin:.2f} s'}; "
                       f"speed {base_r['speed']:.4f} vs {r['speed']:.4f} m/s, F {base_r['F']:.4f} vs {r['F']:.4f}"
                       + ("  (nudged walk FELL)" if r["fell"] and not base_r["fell"] else ""))
+    if a.times:
+        print()
+        for kind in dict.fromkeys(r["nudge"].split("@")[0] for r in rows_out):
+            rs = [r for r in rows_out if r["nudge"].split("@")[0] == kind]
+            falls = sum(1 for r in rs if r["fell"][1] and not r["fell"][0])
+            dv = [abs(r["speed"][1] - r["speed"][0]) for r in rs]
+            print(f"{kind}: parted into another walk in {sum(r['parted'] for r in rs)} of {len(rs)} "
+                  f"(fell {falls}); speed change mean {sum(dv) / len(dv):.4f}, worst {max(dv):.4f} m/s")
     if a.plot:
         import matplotlib
         matplotlib.use("Agg")

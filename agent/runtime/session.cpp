@@ -56,6 +56,10 @@ void AgentSession::receive(std::chrono::milliseconds timeout) {
   const std::string text = client_.receive(timeout);
   if (auto err = proto::parse_perception_into(text, perception_, scratch_))
     throw std::runtime_error("perception from " + client_.address() + " does not parse: " + err->message());
+  if (!perception_.skipped.empty()) {
+    if (skipped_ == 0) first_skipped_ = perception_.skipped.front().message();
+    skipped_ += static_cast<long>(perception_.skipped.size());
+  }
   estimator_.update(perception_);
   ++cycles_;
 }

@@ -31,6 +31,14 @@ struct SessionOptions {
   void validate() const;
 };
 
+/// What a server sent that the agent worked around, for a log line (AgentSession::notes).
+struct ServerNotes {
+  long skipped_items = 0;     ///< perceptor items dropped for an unusable value (proto::Perception::skipped)
+  std::string first_skipped;  ///< the first one's reason
+  long clock_irregular = 0;   ///< steps of `now` off the 20 ms grid (RobotState::clock_irregular)
+  double server_time = 0.0;   ///< the latest `now`, s
+};
+
 /// The session of one robot.
 class AgentSession {
  public:
@@ -56,6 +64,11 @@ class AgentSession {
   [[nodiscard]] StateEstimator& estimator() { return estimator_; }
   /// Number of perceptions received.
   [[nodiscard]] long cycles() const { return cycles_; }
+  /// Perceptor items dropped so far because a value was unusable (a `nan` in a See line, ...:
+  /// proto::Perception::skipped) with the first one's reason, and the clock's odd steps.
+  [[nodiscard]] ServerNotes notes() const {
+    return {skipped_, first_skipped_, estimator_.state().clock_irregular, estimator_.state().server_time};
+  }
 
   /// Closes the connection.
   void close() { client_.close(); }
@@ -72,6 +85,8 @@ class AgentSession {
   StateEstimator estimator_;
   std::string out_;
   long cycles_ = 0;
+  long skipped_ = 0;
+  std::string first_skipped_;
 };
 
 }  // namespace gs::agent

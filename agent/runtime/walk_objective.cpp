@@ -260,6 +260,7 @@ double WalkObjective::operator()(std::span<const double> position) {
   // a sync-mode server names the robot a cycle or two after the init
   if (!unum_) unum_ = session_->state().unum;
   if (!side_) side_ = session_->state().side;
+  notes_ = session_->notes();  // before the idle thread steps the session again
   start_idling();
   return -F;
 }

@@ -88,6 +88,8 @@ class WalkObjective {
   /// connected, and after each trial until known); empty until the server has said.
   [[nodiscard]] std::optional<int> unum() const { return unum_; }
   [[nodiscard]] std::optional<proto::Side> side() const { return side_; }
+  /// What the server sent that the agent worked around, as of the end of the last evaluation.
+  [[nodiscard]] const ServerNotes& notes() const { return notes_; }
 
  private:
   void start_idling();
@@ -105,6 +107,7 @@ class WalkObjective {
   std::exception_ptr idle_error_;
   std::optional<int> unum_;
   std::optional<proto::Side> side_;
+  ServerNotes notes_;
 };
 
 }  // namespace gs::agent
