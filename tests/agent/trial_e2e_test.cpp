@@ -323,17 +323,25 @@ TEST_CASE("disturbed trials (GYR jitter, one clock step) repeat for a seed and c
   auto config = gs::agent::walk_objective_config({"Ds"}, oc);
   CHECK(config.trial.perturb.gyro_jitter == Approx(0.01 * std::numbers::pi / 180.0));
   CHECK(config.trial.perturb.clock_step == 0.01);
-  // each evaluation on a fresh server: the first trial of a connection is deterministic
-  auto evaluate = [](const gs::agent::WalkObjectiveConfig& c) {
+  // one trial on a fresh server and connection is deterministic (an objective's idle thread
+  // between evaluations is not: it steps the world as long as the thread runs)
+  auto trial = [](const gs::agent::TrialOptions& options) {
     SimFixture sim(gs::testing::training_server(), gs::testing::training_world());
-    gs::agent::WalkObjective objective(session_to(sim), sim.monitor_port(), c);
-    return objective(std::vector<double>{0.07});
+    gs::agent::AgentSession session(session_to(sim));
+    gs::agent::Trainer trainer("127.0.0.1", sim.monitor_port(), 2s);
+    const auto r = gs::agent::run_trial(session, &trainer, gs::walk::gait_preset("default"), options);
+    REQUIRE(r.error.empty());
+    return r;
   };
-  const double a = evaluate(config);
-  CHECK(evaluate(config) == a);  // the same draws, the same walk, bit for bit
+  const auto a = trial(config.trial);
+  const auto again = trial(config.trial);
+  CHECK(again.terms.F == a.terms.F);  // the same draws, the same walk, bit for bit
+  CHECK(again.end == a.end);
   nlohmann::json plain_oc = oc;
   plain_oc["trial"]["perturb"] = {{"seed", 11}};
-  CHECK(evaluate(gs::agent::walk_objective_config({"Ds"}, plain_oc)) != a);  // the disturbances reach the walk
+  const auto plain = trial(gs::agent::walk_objective_config({"Ds"}, plain_oc).trial);
+  CHECK(plain.terms.F != a.terms.F);  // the disturbances reach the walk
+  CHECK(plain.end != a.end);
 
   nlohmann::json bad = oc;
   bad["trial"]["perturb"]["clock_step"] = 0.5;
