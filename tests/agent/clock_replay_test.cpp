@@ -115,7 +115,7 @@ std::vector<std::string> replay(const Recording& rec, const std::function<double
 // recording's end
 std::vector<std::string> agent_commands(const Recording& rec, const std::function<double(std::size_t)>& clock,
                                         gs::agent::TrialResult* out = nullptr) {
-  std::ifstream g(std::string(GS_GAITS_DIR) + "/forward_fast.json");
+  std::ifstream g(std::string(GS_GAITS_DIR) + "/issue12_forward_fast.json");
   REQUIRE(g.good());
   nlohmann::json j;
   g >> j;

@@ -75,7 +75,7 @@ TEST_CASE("goto reports a target it cannot reach in time and rejects a target of
                     Catch::Contains("off the 30 m x 20 m field"));
 }
 
-TEST_CASE("goto walks a fast gait as its trial does: the 0.96 m/s gait 14.5 m ahead, at the trial's speed", "[e2e][goto]") {
+TEST_CASE("goto walks a fast gait as its trial does: the shipped fast gait 14.5 m ahead, at the trial's speed", "[e2e][goto]") {
   std::ifstream in(std::string(GS_GAITS_DIR) + "/forward_fast.json");
   REQUIRE(in);
   const auto gait = gs::walk::gait_from_json(nlohmann::json::parse(in)["gait"]);
