@@ -63,27 +63,31 @@ FieldModel make_field() {
                  {"G2L", {-hl, -gw, f.goal_height}}, {"G1L", {-hl, gw, f.goal_height}},
                  {"F1L", {-hl, hw, 0.0}},  {"F2L", {-hl, -hw, 0.0}}, {"F1R", {hl, hw, 0.0}}, {"F2R", {hl, -hw, 0.0}}};
 
-  // lines: border, halfway line, centre circle (10 segments, radius 2) and penalty areas
+  // lines, each from its begin to its end point, in the order soccer.rsg imports them (the real
+  // server lists a See's lines in this scene order, and begins each line at its begin point):
+  // halfway line, goal lines, side lines, right then left penalty area, then the centre circle
+  // as 10 segments counterclockwise from (2, 0) (fieldring.rsg)
+  // NOTE: soccer.rsg widens the penalty area by the goal: PenaltyWidth + GoalWidth = 3.9 + 2.1 m
   const double penalty_length = 1.8;
-  const double penalty_half_width = 3.9 / 2.0;
+  const double px = hl - penalty_length;
+  const double pw = (3.9 + f.goal_width) / 2.0;
   auto line = [&f](double x0, double y0, double x1, double y1) { f.lines.push_back({{x0, y0, 0.0}, {x1, y1, 0.0}}); };
-  line(-hl, hw, hl, hw);
-  line(-hl, -hw, hl, -hw);
-  line(-hl, -hw, -hl, hw);
-  line(hl, -hw, hl, hw);
   line(0.0, -hw, 0.0, hw);
+  line(hl, -hw, hl, hw);
+  line(-hl, -hw, -hl, hw);
+  line(hl, hw, -hl, hw);
+  line(hl, -hw, -hl, -hw);
+  line(px, pw, px, -pw);
+  line(px, pw, hl, pw);
+  line(px, -pw, hl, -pw);
+  line(-px, pw, -px, -pw);
+  line(-px, pw, -hl, pw);
+  line(-px, -pw, -hl, -pw);
   const double r = 2.0;
   for (int k = 0; k < 10; ++k) {
     const double a0 = 2.0 * std::numbers::pi * k / 10.0;
     const double a1 = 2.0 * std::numbers::pi * (k + 1) / 10.0;
     line(r * std::cos(a0), r * std::sin(a0), r * std::cos(a1), r * std::sin(a1));
-  }
-  for (double s : {-1.0, 1.0}) {
-    const double xg = s * hl;
-    const double xp = s * (hl - penalty_length);
-    line(xp, -penalty_half_width, xp, penalty_half_width);
-    line(xg, penalty_half_width, xp, penalty_half_width);
-    line(xg, -penalty_half_width, xp, -penalty_half_width);
   }
   return f;
 }

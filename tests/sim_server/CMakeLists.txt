@@ -15,3 +15,5 @@ gs_add_test(sim_walk_replay_test SOURCES walk_replay_test.cpp DEPS gs::sim_net n
 gs_add_test(sim_load_client_test SOURCES load_client_test.cpp DEPS gs::proto nlohmann_json::nlohmann_json LABELS e2e)
 target_compile_definitions(sim_load_client_test PRIVATE GS_SIM_LOAD_EXE="$<TARGET_FILE:gaitswarm-sim-load>")
 add_dependencies(sim_load_client_test gaitswarm-sim-load)
+# the real server's See around UT Austin Villa's kick beam, replayed: lines in its order and orientation
+gs_add_test(sim_see_replay_test SOURCES see_replay_test.cpp DEPS gs::sim_net nlohmann_json::nlohmann_json LABELS e2e)

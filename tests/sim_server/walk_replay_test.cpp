@@ -5,114 +5,33 @@
 // what the server sent back is compared with what the real one sent.
 #include "sim_server/net/server.hpp"
 
-#include <atomic>
 #include <catch2/catch.hpp>
 #include <cmath>
-#include <fstream>
-#include <future>
-#include <nlohmann/json.hpp>
 #include <numbers>
-#include <spdlog/sinks/null_sink.h>
-#include <thread>
 
-#include "common/net/blocking_client.hpp"
 #include "proto/agent_messages.hpp"
+#include "../support/proxy_replay.hpp"
 
-using namespace std::chrono_literals;
 namespace proto = gs::proto;
 
 namespace {
 
 constexpr double deg = 180.0 / std::numbers::pi;
 
-struct Row {
-  int cycle = 0;
-  std::string dir;
-  std::string text;
-};
+using gs::testing::Recording;
+using gs::testing::RecordedRow;
 
-struct Recording {
-  nlohmann::json meta;
-  std::vector<Row> rows;
-};
+Recording load() { return gs::testing::load_recording("walk_forward_rcss073.jsonl"); }
 
-Recording load() {
-  std::ifstream in(std::string(GS_TEST_DATA_DIR) + "/walk_forward_rcss073.jsonl");
-  REQUIRE(in.good());
-  Recording rec;
-  std::string line;
-  std::getline(in, line);
-  rec.meta = nlohmann::json::parse(line)["meta"];
-  while (std::getline(in, line)) {
-    const auto j = nlohmann::json::parse(line);
-    rec.rows.push_back({j["cycle"].get<int>(), j["dir"].get<std::string>(), j.value("text", std::string())});
-  }
-  return rec;
+std::map<int, std::string> perceptions(const std::vector<RecordedRow>& rows) {
+  return gs::testing::recorded_perceptions(rows);
 }
 
-// the perceptions (cycle -> text) of a stream of rows
-std::map<int, std::string> perceptions(const std::vector<Row>& rows) {
-  std::map<int, std::string> out;
-  for (const Row& r : rows)
-    if (r.dir == "s2a") out[r.cycle] = r.text;
-  return out;
-}
-
-// a gaitswarm-sim in sync mode with ground truth (the recording's profile), on its own thread
-struct Sim {
-  gs::net::asio::io_context io;
-  std::unique_ptr<gs::simnet::Server> server;
-  std::thread thread;
-  explicit Sim(const gs::sim::SimModel& model) {
-    gs::simnet::ServerOptions o;
-    o.sync = true;
-    o.bind = "127.0.0.1";
-    o.agent_port = 0;
-    o.monitor_port = 0;
-    gs::sim::WorldOptions w;
-    w.ground_truth = true;
-    server = std::make_unique<gs::simnet::Server>(io, model, w, o,
-                                                  std::make_shared<spdlog::logger>("replay", std::make_shared<spdlog::sinks::null_sink_mt>()));
-    server->start();
-    thread = std::thread([this] { io.run(); });
-  }
-  ~Sim() {
-    gs::net::asio::post(io, [this] { server->stop(); });
-    thread.join();
-  }
-};
-
-// replays the agent's and the trainer's messages at their cycles; returns what the server sent
+// a gaitswarm-sim in sync mode with ground truth (the recording's profile)
 std::map<int, std::string> replay(const gs::sim::SimModel& model, const Recording& rec) {
-  Sim sim(model);
-  gs::net::BlockingClient monitor("127.0.0.1", sim.server->monitor_port(), 2s);
-  std::atomic<bool> done{false};
-  // the monitor stream is read and dropped, so that the server never waits on it
-  std::thread drain([&] {
-    while (!done) {
-      try {
-        (void)monitor.try_receive(50ms);
-      } catch (const gs::net::NetError&) {
-        return;
-      }
-    }
-  });
-  gs::net::BlockingClient agent("127.0.0.1", sim.server->agent_port(), 2s);
-  int last = 0;
-  for (const Row& r : rec.rows)
-    if (r.dir == "s2a") last = std::max(last, r.cycle);
-  std::map<int, std::string> got;
-  int received = 0;
-  for (const Row& r : rec.rows) {
-    if (r.dir != "a2s" && r.dir != "m2s") continue;
-    while (received < r.cycle) got[++received] = agent.receive(5s);
-    if (r.dir == "m2s") monitor.send(r.text, 1s);
-    else agent.send(r.text, 1s);
-  }
-  while (received < last) got[++received] = agent.receive(5s);
-  done = true;
-  drain.join();
-  return got;
+  gs::sim::WorldOptions w;
+  w.ground_truth = true;
+  return gs::testing::replay_recording(model, rec, w);
 }
 
 struct Rms {
@@ -141,7 +60,7 @@ double frp_sum(const proto::Perception& p) {
 Figures compare(const Recording& rec, const std::map<int, std::string>& got) {
   const auto ref = perceptions(rec.rows);
   int playon = 0;
-  for (const Row& r : rec.rows)
+  for (const RecordedRow& r : rec.rows)
     if (r.dir == "m2s" && r.text.find("PlayOn") != std::string::npos) playon = r.cycle;
   const int end = rec.meta["run_end_cycle"].get<int>();
   Figures f;

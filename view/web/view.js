@@ -109,7 +109,8 @@
     fieldGroup.add(surround);
     const grass = new THREE.Mesh(new THREE.PlaneBufferGeometry(L, W), new THREE.MeshLambertMaterial({ color: 0x3f9a47 }));
     fieldGroup.add(grass);
-    // border, halfway line, centre circle and penalty areas (RoboCup 3D: circle radius 2 m, areas 1.8 m x 3.9 m)
+    // border, halfway line, centre circle and penalty areas (rcssserver3d 0.7.3: circle radius 2 m, areas 1.8 m x
+    // 6 m: soccer.rsg adds the goal width 2.1 m to PenaltyWidth 3.9 m)
     strip(fieldGroup, -L / 2, -W / 2, L / 2, -W / 2, lw);
     strip(fieldGroup, -L / 2, W / 2, L / 2, W / 2, lw);
     strip(fieldGroup, -L / 2, -W / 2, -L / 2, W / 2, lw);
@@ -119,7 +120,7 @@
     ring.position.z = 0.003;
     fieldGroup.add(ring);
     for (const s of [-1, 1]) {
-      const x = s * L / 2, xi = s * (L / 2 - 1.8), hy = 3.9 / 2;
+      const x = s * L / 2, xi = s * (L / 2 - 1.8), hy = (3.9 + 2.1) / 2;
       strip(fieldGroup, x, -hy, xi, -hy, lw);
       strip(fieldGroup, x, hy, xi, hy, lw);
       strip(fieldGroup, xi, -hy, xi, hy, lw);
