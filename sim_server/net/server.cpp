@@ -1,5 +1,6 @@
 #include "sim_server/net/server.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <spdlog/fmt/fmt.h>
 #include <numbers>
@@ -338,6 +339,17 @@ void Server::maybe_step() {
   });
 }
 
+// NOTE: the real server's SoccerRuleAspect::UpdateBeforeKickOff, after each physics step: while
+// the play mode is BeforeKickOff and an agent is connected, the ball is put back on the centre
+// spot at rest (so a (playMode BeforeKickOff) from a trainer also brings the ball back, which UT
+// Austin Villa's kick task relies on). Here it runs before the step, which is the same place in
+// the loop of cycles.
+void Server::hold_ball_before_kick_off() {
+  if (world_.game_state().play_mode != sim::PlayMode::before_kick_off) return;
+  const bool agents = std::any_of(agents_.begin(), agents_.end(), [](const auto& a) { return a.second->robot.has_value(); });
+  if (agents) world_.set_ball_position(Eigen::Vector3d(0.0, 0.0, model_.ball.radius));
+}
+
 void Server::run_cycle() {
   // trainer commands of the cycle before last, then those of the last cycle wait a cycle: a
   // command sent after perception k shows in perception k + 2 whichever socket is read first,
@@ -345,6 +357,7 @@ void Server::run_cycle() {
   for (const auto& order : trainer_due_) apply_trainer(order.monitor, order.command);
   trainer_due_.swap(trainer_incoming_);
   trainer_incoming_.clear();
+  hold_ball_before_kick_off();
 
   const auto t0 = std::chrono::steady_clock::now();
   world_.step();

@@ -105,6 +105,7 @@ class Server {
   void warn_agent(std::uint64_t id, Agent& agent, const std::string& what);
   void maybe_step();
   void run_cycle();
+  void hold_ball_before_kick_off();
   void arm_sync_timer();
   void schedule_sync_check(std::chrono::steady_clock::time_point at);
   void on_sync_timeout();

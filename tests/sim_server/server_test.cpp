@@ -209,8 +209,10 @@ TEST_CASE("trainer commands move a robot and the ball, the state stream shows it
   REQUIRE(first.value().scene);
   CHECK(first.value().header.setting("FieldLength") == 30.0);
 
+  // (in PlayOn: in BeforeKickOff the ball is held at the centre spot)
   monitor.send(proto::format_trainer_commands(
-                   {proto::AgentCommand{1, proto::Side::left, proto::AgentMove{{-3.0, 2.0, 0.45}, 0.0}, std::nullopt, std::nullopt},
+                   {proto::PlayModeCommand{"PlayOn"},
+                    proto::AgentCommand{1, proto::Side::left, proto::AgentMove{{-3.0, 2.0, 0.45}, 0.0}, std::nullopt, std::nullopt},
                     proto::BallCommand{proto::Vec3{1.0, -1.0, 0.042}, std::nullopt}}),
                1s);
   // a few cycles; keep the latest full state and apply updates to it
@@ -243,6 +245,36 @@ TEST_CASE("trainer commands move a robot and the ball, the state stream shows it
   }
   CHECK(saw_ball);
   CHECK(saw_torso);
+}
+
+TEST_CASE("in BeforeKickOff the ball goes back to the centre spot, as the real server's rules put it", "[e2e][net]") {
+  gs::sim::WorldOptions world;
+  world.ground_truth_ball = true;
+  TestServer server(sync_options(), world);
+  TestAgent agent(server.server->agent_port(), "T");
+  join_all({&agent});
+  BlockingClient monitor("127.0.0.1", server.server->monitor_port(), 2s);
+  // kicked away in PlayOn, then BeforeKickOff again (UT Austin Villa's kick task resets so)
+  monitor.send(proto::format_trainer_commands({proto::PlayModeCommand{"PlayOn"},
+                                               proto::BallCommand{proto::Vec3{2.0, 1.0, 0.042}, proto::Vec3{1.0, 0.0, 0.0}}}),
+               1s);
+  // the ball in the next See (ground truth)
+  auto ball = [&] {
+    for (int c = 0; c < 6; ++c) {
+      agent.reply();
+      agent.read();
+      while (monitor.try_receive(10ms)) {
+      }
+      if (c >= 2 && agent.last.vision && agent.last.vision->ballpos) return *agent.last.vision->ballpos;
+    }
+    FAIL("no See with the ball in 6 cycles");
+    return proto::Vec3{};
+  };
+  CHECK(ball()[0] > 2.0);
+  monitor.send(proto::format_trainer_commands({proto::PlayModeCommand{"BeforeKickOff"}}), 1s);
+  const proto::Vec3 at = ball();
+  CHECK(at[0] == Approx(0.0).margin(1e-3));
+  CHECK(at[1] == Approx(0.0).margin(1e-3));
 }
 
 TEST_CASE("bad input costs only its own session, a good agent misses no cycle", "[e2e][net]") {
