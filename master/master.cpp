@@ -55,7 +55,7 @@ Master::Master(MasterOptions options)
     wire_ = options_.config->wire;
     params_ = options_.config->params;
     walk_ = options_.config->walk;
-    sense_ = cluster::sense_of(wire_.objective);
+    sense_ = cluster::sense_of(wire_);
     // a new run starts a new history
     std::ofstream(std::filesystem::path(options_.out_dir) / "history.jsonl", std::ios::trunc);
   }
@@ -156,7 +156,7 @@ std::int64_t Master::next_report(std::int64_t after) const {
 }
 
 proto::Resume Master::resume_of(const SwapLink& link) const {
-  return proto::Resume{static_cast<int>(last_iteration_ + 1), link.evaluations, link.out_of_range};
+  return proto::Resume{static_cast<int>(last_iteration_ + 1), link.evaluations, link.out_of_range, link.failed};
 }
 
 double Master::elapsed() const { return seconds_before_ + since(start_); }
@@ -238,6 +238,7 @@ int Master::run() {
         reporting.push_back(static_cast<int>(s));
         l.evaluations = l.pending->evaluations;
         l.out_of_range = l.pending->out_of_range;
+        l.failed = l.pending->failed;
         lbest_fitness.push_back(reported(l.pending->fitness, sense_));
         lbest_position.push_back(l.pending->position);
         swap_wait.push_back(l.pending->wait_seconds);
@@ -265,9 +266,12 @@ int Master::run() {
     const std::int64_t evaluations_before = evaluations_;
     evaluations_ = 0;
     out_of_range_ = 0;
+    const std::int64_t failed_before = failed_;
+    failed_ = 0;
     for (const auto& l : swaps_) {
       evaluations_ += l.evaluations;
       out_of_range_ += l.out_of_range;
+      failed_ += l.failed;
     }
     const swarm::StopReason reason = swarm::stop_reason(params_, collecting_, evaluations_, best_.fitness);
     if (reason != swarm::StopReason::none) {
@@ -290,6 +294,8 @@ int Master::run() {
     h["evaluations"] = evaluations_;
     h["out_of_range"] = out_of_range_;
     h["positions"] = evaluations_ + out_of_range_;
+    h["failed"] = failed_ - failed_before;
+    h["failed_total"] = failed_;
     h["gbest_fitness"] = reported(best_.fitness, sense_);
     if (walk_) h["gbest_F"] = h["gbest_fitness"];
     h["gbest_position"] = best_.position;
@@ -325,9 +331,11 @@ int Master::run() {
       if (!lbests.empty()) lbests += ' ';
       lbests += f.is_number() ? fmt::format("{:.6g}", f.get<double>()) : std::string(1, '-');
     }
+    std::string evaluations = evaluations_text(evaluations_, out_of_range_);
+    if (failed_ > 0) evaluations += fmt::format(" ({} failed, {} in this round)", failed_, failed_ - failed_before);
     log_->info("round {} ({}): {}, lbest {} [{}], gbest {} {:.6g} ({}), {:.0f} evaluations/min", round_,
                iterations_text(first_iteration, collecting_, params_.max_iterations),
-               evaluations_text(evaluations_, out_of_range_), sense_.quantity, lbests, sense_.quantity,
+               evaluations, sense_.quantity, lbests, sense_.quantity,
                sense_.report(best_.fitness), change_text(previous, best_.fitness), h["rate_per_minute"].get<double>());
 
     // answers: gBest, or stop
@@ -372,6 +380,7 @@ void Master::write_best() const {
   name_sense(b, sense_);
   b["fitness"] = reported(best_.fitness, sense_);
   b["out_of_range"] = out_of_range_;
+  b["failed"] = failed_;
   if (walk_) {
     try {
       b["gait"] = gait_json_at(wire_, best_.position);
@@ -394,13 +403,15 @@ void Master::write_checkpoint(const json& history_line) const {
                 {"fitness", reported(last_gbest_->fitness, sense_)}};
   c["best"] = {{"position", best_.position}, {"fitness", reported(best_.fitness, sense_)}, {"round", best_round_},
                {"iteration", best_iteration_}};
-  json evals = json::array(), skipped = json::array();
+  json evals = json::array(), skipped = json::array(), failed = json::array();
   for (const auto& l : swaps_) {
     evals.push_back(l.evaluations);
     skipped.push_back(l.out_of_range);
+    failed.push_back(l.failed);
   }
   c["evaluations"] = evals;
   c["out_of_range"] = skipped;
+  c["failed"] = failed;
   c["seconds"] = elapsed();
   c["stopped"] = stopped_;
   c["stop_reason"] = stop_reason_;
@@ -422,7 +433,7 @@ void Master::load_checkpoint() {
   wire_ = std::get<proto::Params>(params.value().body);
   params_ = cluster::to_swarm(wire_);
   walk_ = c.value("walk", false);
-  sense_ = cluster::sense_of(wire_.objective);
+  sense_ = cluster::sense_of(wire_);
   // version 1 held the core's minimised values, version 2 holds them in the objective's sense
   const cluster::Sense stored = version == 1 ? cluster::Sense{} : sense_;
   auto fitness_of = [&stored](const json& j) { return core_of(j, stored); };
@@ -440,6 +451,7 @@ void Master::load_checkpoint() {
   stop_reason_ = c.value("stop_reason", std::string());
   const auto evals = c["evaluations"].get<std::vector<std::int64_t>>();
   const auto skipped = c.value("out_of_range", std::vector<std::int64_t>{});
+  const auto failed = c.value("failed", std::vector<std::int64_t>{});
   swaps_.resize(static_cast<std::size_t>(params_.swarms));
   for (std::size_t s = 0; s < swaps_.size() && s < evals.size(); ++s) {
     swaps_[s].evaluations = evals[s];
@@ -447,6 +459,10 @@ void Master::load_checkpoint() {
     if (s < skipped.size()) {
       swaps_[s].out_of_range = skipped[s];
       out_of_range_ += skipped[s];
+    }
+    if (s < failed.size()) {
+      swaps_[s].failed = failed[s];
+      failed_ += failed[s];
     }
   }
 

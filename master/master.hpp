@@ -12,6 +12,9 @@
 //                   round t), quantity, sense, evaluations, out_of_range (positions not
 //                   evaluated because they lay outside the search range, as CLPSO does),
 //                   positions (evaluations + out_of_range: the pbests the swaps received),
+//                   failed (evaluations of the round that failed: a command objective's exit
+//                   status, time limit, missing fitness, dead server; counted in evaluations;
+//                   the reasons are in the clients' logs), failed_total (so far),
 //                   gbest_fitness, gbest_position, gbest_change (how much gBest improved in the
 //                   round, >= 0 in either sense; null in round 1), lbest_fitness and
 //                   lbest_position per swarm (null for a swarm that did not report),
@@ -25,7 +28,7 @@
 //                   or null); for a walk run also gbest_F, the same F as gbest_fitness (the key
 //                   of the first runs' history).
 //   best.json       the best found so far: objective, names, position, quantity, sense,
-//                   fitness, round, iteration, evaluations, out_of_range, seed, and for a walk
+//                   fitness, round, iteration, evaluations, out_of_range, failed, seed, and for a walk
 //                   the full "gait".
 //   checkpoint.json everything a resumed master needs (--resume DIR); version 2, its fitness
 //                   values in the same sense (a version 1 checkpoint, minimised, still reads).
@@ -90,6 +93,7 @@ class Master {
     std::optional<proto::LBest> last;  // the last lBest it reported
     std::int64_t evaluations = 0;
     std::int64_t out_of_range = 0;  // positions it did not evaluate (outside the search range)
+    std::int64_t failed = 0;        // its evaluations that failed (counted in evaluations too)
     bool lost = false;
   };
 
@@ -128,6 +132,7 @@ class Master {
   std::int64_t best_iteration_ = 0;
   std::int64_t evaluations_ = 0;
   std::int64_t out_of_range_ = 0;  // positions not evaluated, all swarms
+  std::int64_t failed_ = 0;        // failed evaluations, all swarms
   double seconds_before_ = 0.0;  // run time before a resume
   std::optional<double> last_line_wall_;  ///< unix time of the last history line (from the checkpoint after a resume)
   std::chrono::steady_clock::time_point start_;

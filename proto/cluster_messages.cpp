@@ -243,6 +243,7 @@ Result<ClusterBody> read_body(const json& j, std::string_view type) {
     if (j.contains("evaluated")) GS_TRY(b.evaluated, get_bool(j, type, "evaluated"));
     if (j.contains("seconds")) GS_TRY(b.seconds, get_double(j, type, "seconds"));
     if (j.contains("held")) GS_TRY(b.held, get_bool(j, type, "held"));
+    if (j.contains("failure")) GS_TRY(b.failure, get_string(j, type, "failure"));
     return ClusterBody{std::move(b)};
   }
   if (type == "resume") {
@@ -250,6 +251,7 @@ Result<ClusterBody> read_body(const json& j, std::string_view type) {
     GS_TRY(b.iteration, get_int32(j, type, "iteration"));
     GS_TRY(b.evaluations, get_int(j, type, "evaluations"));
     GS_TRY(b.out_of_range, get_int(j, type, "out_of_range"));
+    if (j.contains("failed")) GS_TRY(b.failed, get_int(j, type, "failed"));
     return ClusterBody{std::move(b)};
   }
   if (type == "local_pool") {
@@ -268,6 +270,7 @@ Result<ClusterBody> read_body(const json& j, std::string_view type) {
     if (j.contains("wait_seconds")) GS_TRY(b.wait_seconds, get_double(j, type, "wait_seconds"));
     if (j.contains("fitness_seconds")) GS_TRY(b.fitness_seconds, get_double(j, type, "fitness_seconds"));
     if (j.contains("out_of_range")) GS_TRY(b.out_of_range, get_int(j, type, "out_of_range"));
+    if (j.contains("failed")) GS_TRY(b.failed, get_int(j, type, "failed"));
     return ClusterBody{std::move(b)};
   }
   if (type == "welcome") return read_welcome(j);
@@ -409,12 +412,14 @@ std::optional<Error> check_body(const ClusterBody& body, std::size_t dim) {
   if (const auto* b = std::get_if<PBest>(&body)) {
     if (auto e = check_position(b->position, "pbest.position", dim)) return e;
     if (auto e = check_seconds(b->seconds, "pbest.seconds")) return e;
+    if (b->failure.size() > 64) return field_error("pbest.failure", "longer than 64 characters");
     return check_fitness(b->fitness, "pbest.fitness");
   }
   if (const auto* b = std::get_if<LBest>(&body)) {
     if (auto e = check_position(b->position, "lbest.position", dim)) return e;
     if (auto e = check_at_least(b->evaluations, 0, "lbest.evaluations")) return e;
     if (auto e = check_at_least(b->out_of_range, 0, "lbest.out_of_range")) return e;
+    if (auto e = check_at_least(b->failed, 0, "lbest.failed")) return e;
     if (auto e = check_seconds(b->wait_seconds, "lbest.wait_seconds")) return e;
     if (auto e = check_seconds(b->fitness_seconds, "lbest.fitness_seconds")) return e;
     return check_fitness(b->fitness, "lbest.fitness");
@@ -448,6 +453,7 @@ std::optional<Error> check_body(const ClusterBody& body, std::size_t dim) {
   if (const auto* b = std::get_if<Resume>(&body)) {
     if (auto e = check_at_least(b->iteration, 0, "resume.iteration")) return e;
     if (auto e = check_at_least(b->evaluations, 0, "resume.evaluations")) return e;
+    if (auto e = check_at_least(b->failed, 0, "resume.failed")) return e;
     return check_at_least(b->out_of_range, 0, "resume.out_of_range");
   }
   return std::nullopt;
@@ -529,6 +535,7 @@ std::string to_json(const ClusterMessage& message) {
       j["iteration"] = b.iteration;
       j["evaluations"] = b.evaluations;
       j["out_of_range"] = b.out_of_range;
+      if (b.failed != 0) j["failed"] = b.failed;
     }
     void operator()(const Hello& h) const {
       j["role"] = h.role == Role::master ? "master" : h.role == Role::swap ? "swap" : "client";
@@ -544,6 +551,7 @@ std::string to_json(const ClusterMessage& message) {
       j["evaluated"] = b.evaluated;
       j["seconds"] = b.seconds;
       if (b.held) j["held"] = true;
+      if (!b.failure.empty()) j["failure"] = b.failure;
     }
     void operator()(const LocalPool& b) const {
       j["iteration"] = b.iteration;
@@ -558,6 +566,7 @@ std::string to_json(const ClusterMessage& message) {
       j["wait_seconds"] = b.wait_seconds;
       j["fitness_seconds"] = b.fitness_seconds;
       j["out_of_range"] = b.out_of_range;
+      if (b.failed != 0) j["failed"] = b.failed;
     }
     void operator()(const GBest& b) const {
       j["round"] = b.round;

@@ -105,6 +105,11 @@ struct PBest {
   /// The pbest the client held, sent again (no evaluation) to a restarted swap that welcomed it
   /// with resync; `iteration` is the round before the welcome's. Optional on the wire (false).
   bool held = false;
+  /// Why this round's evaluation failed (a command objective's exit status, time limit, missing
+  /// or garbled fitness, dead server: "exit", "timeout", "no_fitness", "server", ...); empty when
+  /// it did not. A failed evaluation counts as evaluated and leaves the pbest as it was.
+  /// Optional on the wire (empty).
+  std::string failure = {};
   bool operator==(const PBest&) const = default;
 };
 
@@ -135,6 +140,9 @@ struct LBest {
   /// search range (CLPSO does not evaluate them); evaluations + out_of_range = pbests delivered.
   /// Optional on the wire (default 0).
   std::int64_t out_of_range = 0;
+  /// >= 0, evaluations of this swarm so far that failed (PBest::failure); they are counted in
+  /// `evaluations` too. Optional on the wire (default 0).
+  std::int64_t failed = 0;
   bool operator==(const LBest&) const = default;
 };
 
@@ -186,6 +194,7 @@ struct Resume {
   int iteration = 0;              ///< the round the swarm runs next (0: the run starts)
   std::int64_t evaluations = 0;   ///< >= 0, the swarm's evaluations so far (its last lbest's)
   std::int64_t out_of_range = 0;  ///< >= 0, and its positions not evaluated so far
+  std::int64_t failed = 0;        ///< >= 0, and its failed evaluations so far (optional on the wire)
   bool operator==(const Resume&) const = default;
 };
 

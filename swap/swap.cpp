@@ -144,6 +144,11 @@ void Swap::on_message(const std::shared_ptr<net::FramedSession>& s, int& peer_in
   }
   if (pb->evaluated) ++evaluations_;
   else ++out_of_range_;
+  if (!pb->failure.empty()) {
+    ++failed_;
+    log_->info("swarm {}: client {}'s evaluation of round {} failed ({}); its pbest stays", options_.swarm_id, index,
+               pb->iteration, pb->failure);
+  }
   if (pb->iteration == round_) {
     held = swarm::PoolEntry{pb->position, pb->fitness};
     slot.delivered = round_;
@@ -370,7 +375,7 @@ int Swap::run_rounds() {
     return 0;
   }
   params_ = cluster::to_swarm(*wire_);
-  sense_ = cluster::sense_of(wire_->objective);
+  sense_ = cluster::sense_of(*wire_);
   if (options_.swarm_id >= params_.swarms)
     throw std::runtime_error("swarm " + std::to_string(options_.swarm_id) + " is not below n = " + std::to_string(params_.swarms));
 
@@ -392,6 +397,7 @@ int Swap::run_rounds() {
     round_ = resume_->iteration;
     evaluations_ = resume_->evaluations;
     out_of_range_ = resume_->out_of_range;
+    failed_ = resume_->failed;
     resyncing_ = true;
     log_->info("swarm {}: the run is at round {}: joining it (restarted swap); asking the clients for the pbests they hold",
                options_.swarm_id, round_);
@@ -433,7 +439,8 @@ int Swap::run_rounds() {
     if (report) {
       // lBest to the master, gBest (or stop) back; inject it on migration rounds
       proto::LBest lb{options_.swarm_id, static_cast<int>(round_), pool[best].position, pool[best].fitness,
-                      evaluations_,      period_wait_s_,           period_fitness_s_,  out_of_range_};
+                      evaluations_,      period_wait_s_,           period_fitness_s_,  out_of_range_,
+                      failed_};
       period_wait_s_ = period_fitness_s_ = 0.0;
       proto::ClusterBody reply = exchange(lb);
       if (auto* s = std::get_if<proto::Stop>(&reply)) {

@@ -124,6 +124,7 @@ class Swap {
   std::int64_t round_ = 0;
   std::int64_t evaluations_ = 0;
   std::int64_t out_of_range_ = 0;  // pbests of positions outside the search range (not evaluated)
+  std::int64_t failed_ = 0;        // evaluations that failed (PBest::failure), counted in evaluations_ too
   cluster::Sense sense_;           // how the logs speak of the objective (F or f)
   double round_fitness_s_ = 0.0;  // the slowest client's objective time this round
   double period_wait_s_ = 0.0;

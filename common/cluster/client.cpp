@@ -54,7 +54,8 @@ LinkEnd serve(const ClientOptions& o, const ObjectiveFactory& make_objective, Cl
     st.objective = make_objective(w->params);
     st.result.objective = w->params.objective;
   }
-  const Sense sense = sense_of(st.wire->objective);
+  const Sense sense = sense_of(*st.wire);
+  st.result.sense = sense;
   st.connected = true;
   st.result.swarm_id = w->swarm_id;
   st.result.client_id = w->client_id;
@@ -111,19 +112,31 @@ LinkEnd serve(const ClientOptions& o, const ObjectiveFactory& make_objective, Cl
 
   for (;;) {
     // evaluate (inside the search range only) and record
+    // (a failed evaluation is a result: no value, the pbest stays, the swap hears why)
     std::optional<double> value;
     double spent = 0.0;
+    bool evaluated = false;
+    std::string failure;
     if (particle.in_range(st.params)) {
       const auto start = clock::now();
-      value = st.objective(particle.position());
+      try {
+        value = st.objective(particle.position());
+      } catch (const EvaluationFailed& e) {
+        failure = e.kind();
+        ++st.result.failed;
+        log->warn("client {}/{} round {}: the evaluation failed ({}): {}", w->swarm_id, w->client_id, t, e.kind(),
+                  e.what());
+      }
       spent = std::chrono::duration<double>(clock::now() - start).count();
+      evaluated = true;
       ++st.result.evaluations;
     }
     particle.record(st.params, value);
     st.particle = particle;
     const auto& pb = particle.pbest();
     send(link, o.token,
-         proto::PBest{w->client_id, static_cast<int>(t), pb.position, pb.fitness, value.has_value(), spent}, io_timeout);
+         proto::PBest{w->client_id, static_cast<int>(t), pb.position, pb.fitness, evaluated, spent, false, failure},
+         io_timeout);
     ++st.result.rounds;
     st.result.best_fitness = pb.fitness;
 

@@ -12,6 +12,8 @@
 // the newest only, so it catches up in one move.
 #pragma once
 
+#include "common/cluster/evaluation_failed.hpp"
+#include "common/cluster/sense.hpp"
 #include "common/swarm/params.hpp"
 #include "proto/cluster_messages.hpp"
 
@@ -23,7 +25,9 @@
 
 namespace gs::cluster {
 
-/// The fitness of one position, minimised (for a walk: -F; see sense.hpp).
+/// The fitness of one position, minimised (for a walk: -F; see sense.hpp). An objective whose
+/// evaluation can fail without a bug (an external command: exit status, time limit, no number)
+/// throws EvaluationFailed; anything else it throws ends the client.
 using Objective = std::function<double(std::span<const double>)>;
 
 /// Builds the objective of a run from its parameters (objective name, dimension names,
@@ -48,7 +52,9 @@ struct ClientResult {
   std::int64_t evaluations = 0;  ///< objective calls made by this process
   std::int64_t rounds = 0;       ///< pbests sent
   double best_fitness = 0.0;     ///< the particle's pbest at the end (minimised, the core's value)
-  std::string objective;         ///< the run's objective (sense_of(objective) reports best_fitness)
+  std::string objective;         ///< the run's objective
+  Sense sense;                   ///< the run's sense (sense.report(best_fitness) is in it)
+  std::int64_t failed = 0;       ///< evaluations that failed (EvaluationFailed)
   std::string stop_reason;       ///< the swap's stop reason
   int rejoins = 0;               ///< times it rejoined after losing the swap
 };

@@ -1,5 +1,7 @@
 // The sense in which a run speaks of its objective, one per objective: a walk reports the walk
-// fitness F of the gait paper (Eq. 23), maximised; a benchmark function reports f, minimised.
+// fitness F of the gait paper (Eq. 23), maximised; a benchmark function reports f, minimised; a
+// command objective (an external program's fitness) reports "fitness" in the sense its
+// objective_config names.
 // The swarm core always minimises, so a walk hands it -F (the client's objective, the pool
 // entries, the wire messages); every record a person reads (history.jsonl, best.json, the
 // checkpoint, log lines) converts back with report() and names the quantity and its sense.
@@ -7,6 +9,8 @@
 
 #include <string>
 #include <string_view>
+
+#include "proto/cluster_messages.hpp"
 
 namespace gs::cluster {
 
@@ -30,5 +34,11 @@ struct Sense {
 [[nodiscard]] inline Sense sense_of(std::string_view objective) {
   return is_walk_objective(objective) ? Sense{"F", true} : Sense{"f", false};
 }
+
+/// The sense of a run: for the objective "command" the one its objective_config names
+/// ("sense": "maximised" | "minimised", default maximised; quantity "fitness"), else
+/// sense_of(objective). Throws std::invalid_argument naming objective_config.sense when it is
+/// neither.
+[[nodiscard]] Sense sense_of(const proto::Params& params);
 
 }  // namespace gs::cluster

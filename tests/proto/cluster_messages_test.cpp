@@ -68,6 +68,9 @@ TEST_CASE("every message kind survives to_json then parse", "[unit][cluster]") {
       msg(Hello{Role::client, 1, -1}),
       msg(Welcome{1, 2, 7, sample_params(), std::nullopt, {}, true}),
       msg(PBest{3, 6, {0.05, 0.02, 0.5}, -1.0, false, 0.0, true}),
+      msg(PBest{3, 7, {0.05, 0.02, 0.5}, -1.0, true, 1.5, false, "timeout"}),
+      msg(LBest{1, 9, {0.05, 0.02, 0.5}, -3.5, 297, 1.5, 1.25, 23, 4}),
+      msg(Resume{10, 297, 23, 4}),
       msg(Resume{0, 0, 0}),
       msg(Resume{15, 118, 10}),
   };
