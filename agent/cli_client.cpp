@@ -1,18 +1,21 @@
 // `gaitswarm-agent client`: one particle of the distributed PCLPSO run (Algorithm 3 of the gait
 // paper). The client loop is gs::cluster::run_client; this file only picks the objective: a
-// walk trial on the simulator (objective names starting with "walk"), or a CLPSO benchmark
-// function (then no simulator is needed). The objective comes from the run's parameters, which
+// walk trial on the simulator (objective names starting with "walk"), an external command
+// ("command": common/command/command_objective.hpp, any agent's skill, with the simulator of
+// --sim or one of its own), or a CLPSO benchmark function (then no simulator is needed). The objective comes from the run's parameters, which
 // the swap sends; --objective only tells this client before it joins that it needs no simulator.
 #include "agent/cli.hpp"
 #include "agent/runtime/walk_objective.hpp"
 #include "common/cluster/client.hpp"
 #include "common/cluster/sense.hpp"
 #include "common/cluster/wire.hpp"
+#include "common/command/command_objective.hpp"
 #include "common/log.hpp"
 #include "common/net/framed_session.hpp"
 
 #include <boost/program_options.hpp>
 #include <chrono>
+#include <filesystem>
 #include <iostream>
 #include <thread>
 #include <memory>
@@ -21,6 +24,31 @@
 namespace gs::agent {
 
 namespace po = boost::program_options;
+
+namespace {
+
+// an external command per evaluation; one log line each (its fitness, or why it failed: the
+// client loop logs that)
+cluster::Objective command_objective(const proto::Params& p, const SessionOptions& session, unsigned short monitor,
+                                     const std::shared_ptr<spdlog::logger>& log) {
+  command::CommandConfig config = command::parse_command_config(p.dimension_names, nlohmann::json::parse(p.objective_config));
+  command::CommandContext context;
+  context.host = session.host;
+  context.port = session.port;
+  context.mport = monitor;
+  context.run_seed = p.seed;
+  std::error_code ec;
+  context.sim_program = command::sibling_sim_program(std::filesystem::read_symlink("/proc/self/exe", ec).string());
+  const bool maximised = config.maximised;
+  auto objective = std::make_shared<command::CommandObjective>(std::move(config), std::move(context));
+  return [objective, log, maximised, evaluations = 0](std::span<const double> x) mutable {
+    const command::CommandRun r = objective->run(x);
+    log->info("evaluation {}: fitness {:.9g} ({:.1f} s)", ++evaluations, r.fitness, r.seconds);
+    return maximised ? -r.fitness : r.fitness;
+  };
+}
+
+}  // namespace
 
 int run_client(const std::vector<std::string>& args) {
   po::options_description opts(
@@ -79,6 +107,7 @@ int run_client(const std::vector<std::string>& args) {
     cluster::ObjectiveFactory factory = [&](const proto::Params& p) -> cluster::Objective {
       if (!expected.empty() && expected != p.objective)
         throw std::runtime_error("the run's objective is " + p.objective + ", not --objective " + expected);
+      if (p.objective == "command") return command_objective(p, session, vm["monitor-port"].as<unsigned short>(), log);
       if (p.objective.rfind("walk", 0) != 0) {
         auto f = benchmarks(p);
         if (delay_ms <= 0) return f;
@@ -103,9 +132,8 @@ int run_client(const std::vector<std::string>& args) {
       };
     };
     const cluster::ClientResult r = cluster::run_client(o, factory);
-    const cluster::Sense sense = cluster::sense_of(r.objective);
-    log->info("client {}/{} done ({}): {} evaluations, pbest {} {:.9e} ({})", r.swarm_id, r.client_id, r.stop_reason,
-              r.evaluations, sense.quantity, sense.report(r.best_fitness), sense.word());
+    log->info("client {}/{} done ({}): {} evaluations ({} failed), pbest {} {:.9e} ({})", r.swarm_id, r.client_id,
+              r.stop_reason, r.evaluations, r.failed, r.sense.quantity, r.sense.report(r.best_fitness), r.sense.word());
     return 0;
   } catch (const std::exception& e) {
     log->error("{}", e.what());

@@ -1,6 +1,7 @@
 #include "master/run_config.hpp"
 
 #include "agent/walk/gait_params.hpp"
+#include "common/command/command_config.hpp"
 #include "common/cluster/fixed_cost.hpp"
 #include "common/cluster/sense.hpp"
 #include "common/cluster/wire.hpp"
@@ -9,6 +10,8 @@
 #include <algorithm>
 #include <filesystem>
 #include <fstream>
+#include <functional>
+#include <optional>
 #include <set>
 #include <stdexcept>
 
@@ -58,6 +61,32 @@ json resolve_gait(const json& gait, const std::string& config_dir) {
   }
 }
 
+// the run's "parameters": each entry's name, lower and upper; `defaults` gives a name's bounds
+// when the entry leaves them out (nothing: both must be given). `what` says why none is refused.
+void read_parameters(const json& f, swarm::Params& p, const std::string& what,
+                     const std::function<std::optional<walk::Bounds>(const std::string& name, const std::string& key)>& defaults) {
+  const json params = f.value("parameters", json::array());
+  if (!params.is_array() || params.empty()) bad("parameters", what);
+  p.lower.clear();
+  p.upper.clear();
+  p.names.clear();
+  for (std::size_t i = 0; i < params.size(); ++i) {
+    const std::string key = "parameters[" + std::to_string(i) + "]";
+    const json& e = params[i];
+    if (!e.is_object()) bad(key, "expected {\"name\", \"lower\", \"upper\"}");
+    const auto name = get<std::string>(e, "name");
+    if (!name || name->empty()) bad(key + ".name", "missing (every parameter is named)");
+    const std::optional<walk::Bounds> b = defaults(*name, key);
+    const auto lower = get<double>(e, "lower");
+    const auto upper = get<double>(e, "upper");
+    if (!lower && !b) bad(key + ".lower", "missing");
+    if (!upper && !b) bad(key + ".upper", "missing");
+    p.names.push_back(*name);
+    p.lower.push_back(lower ? *lower : b->min);
+    p.upper.push_back(upper ? *upper : b->max);
+  }
+}
+
 walk::GaitParams base_gait(const json& gait) {
   if (gait.is_string()) return walk::gait_preset(gait.get<std::string>());
   if (gait.is_object()) return walk::gait_from_json(gait);
@@ -103,39 +132,44 @@ RunConfig make_run_config(const json& file, const ConfigOverrides& o, const std:
   p.max_evaluations = get<std::int64_t>(stop, "max_evaluations").value_or(0);
   if (auto t = get<double>(stop, "target_fitness")) p.target_fitness = *t;
 
-  // the objective: a benchmark's ranges, or the walk's chosen gait parameters
+  // the objective: a benchmark's ranges, the walk's chosen gait parameters, or a command's named ones
   RunConfig rc;
   const std::string objective = o.objective.value_or(get<std::string>(f, "objective").value_or("rastrigin"));
   json objective_config = f.value("objective_config", json::object());
   if (!objective_config.is_object()) bad("objective_config", "expected an object");
   rc.walk = is_walk_objective(objective);
   if (rc.walk) {
-    const json params = f.value("parameters", json::array());
-    if (!params.is_array() || params.empty()) bad("parameters", "a walk objective needs a non-empty list of gait parameters");
-    p.lower.clear();
-    p.upper.clear();
-    p.names.clear();
-    for (std::size_t i = 0; i < params.size(); ++i) {
-      const std::string key = "parameters[" + std::to_string(i) + "]";
-      const json& e = params[i];
-      const auto name = get<std::string>(e, "name");
-      if (!name) bad(key + ".name", "missing");
-      walk::Bounds b;
-      try {
-        b = walk::GaitParams::bounds(*name);
-      } catch (const std::exception& ex) {
-        bad(key + ".name", ex.what());
-      }
-      p.names.push_back(*name);
-      p.lower.push_back(get<double>(e, "lower").value_or(b.min));
-      p.upper.push_back(get<double>(e, "upper").value_or(b.max));
-    }
+    read_parameters(f, p, "a walk objective needs a non-empty list of gait parameters",
+                    [](const std::string& name, const std::string& key) -> std::optional<walk::Bounds> {
+                      try {
+                        return walk::GaitParams::bounds(name);
+                      } catch (const std::exception& ex) {
+                        bad(key + ".name", ex.what());
+                      }
+                    });
     if (objective_config.contains("gait"))
       objective_config["gait"] = resolve_gait(objective_config["gait"], config_dir);
     try {
       (void)base_gait(objective_config.value("gait", json("default")));
     } catch (const std::exception& e) {
       bad("objective_config.gait", e.what());
+    }
+  } else if (objective == "command") {
+    // an external program: every parameter named, with its bounds
+    read_parameters(f, p, "a command objective needs a non-empty list of {\"name\", \"lower\", \"upper\"}",
+                    [](const std::string&, const std::string&) { return std::optional<walk::Bounds>(); });
+    // a relative base params file is tried as given, then beside the config file
+    if (objective_config.contains("params") && objective_config["params"].is_object() &&
+        objective_config["params"].contains("base") && objective_config["params"]["base"].is_string()) {
+      const std::string base = objective_config["params"]["base"].get<std::string>();
+      if (!base.empty() && base[0] != '/' && base[0] != '$' && !std::filesystem::exists(base) &&
+          std::filesystem::exists(std::filesystem::path(config_dir) / base))
+        objective_config["params"]["base"] = std::filesystem::absolute(std::filesystem::path(config_dir) / base).string();
+    }
+    try {
+      (void)command::parse_command_config(p.names, objective_config);
+    } catch (const std::invalid_argument& e) {
+      throw std::invalid_argument(std::string("run config: ") + e.what());
     }
   } else {
     const int dim = o.dim.value_or(get<int>(f, "dim").value_or(30));

@@ -6,12 +6,16 @@
 //    "algorithm": "clpso" | "pso", "variant": "code" | "paper",
 //    "c1": 1.49445, "c2": 0.0, "w0": 0.9, "w1": 0.2, "refresh_gap": 5, "vmax_fraction": 0.2,
 //    "adopt_migrant": true,
-//    "objective": "walk_forward" | "rastrigin" | any name of gs::swarm::benchmark_names(),
+//    "objective": "walk_forward" | "rastrigin" | any name of gs::swarm::benchmark_names() | "command",
 //    "dim": 30, "rotation_seed": 2006                        (benchmarks only),
 //    "parameters": [{"name": "Ds", "lower": 0.04, "upper": 0.12}, ...]
 //                  (walk objectives only: names of gs::walk::GaitParams; lower and upper default
 //                   to GaitParams::bounds(name)),
-//    "objective_config": {"gait": "default" | "runs/prev/best.json" | {gait json}, "trial": {...}},
+//                  (command: every parameter with its name, lower and upper; the names go into
+//                   the params file),
+//    "objective_config": {"gait": "default" | "runs/prev/best.json" | {gait json}, "trial": {...}}
+//                  (walks), or the command objective's (common/command/command_config.hpp:
+//                   command, workdir, env, time_limit_s, params, fitness, sense, server),
 //    "stop": {"target_fitness": null, "wall_seconds": null, "max_evaluations": 0},
 //    "timeouts": {"client_s": 120, "swap_s": 300, "master_s": 600}}
 //

@@ -1,6 +1,7 @@
 #include "master/run_config.hpp"
 
 #include <catch2/catch.hpp>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 
@@ -89,4 +90,42 @@ TEST_CASE("a fixed-cost objective has its benchmark's ranges and keeps its name 
   CHECK(make_run_config(json::object(), o).params.upper[0] == 5.12);
   o.objective = "sleep:5";
   CHECK_THROWS_WITH(make_run_config(json::object(), o), Catch::Matchers::Contains("no unit"));
+}
+
+TEST_CASE("a command config names and bounds every parameter, and the shipped ones read", "[unit][cluster]") {
+  const json ok = json::parse(R"({"objective": "command", "parameters": [{"name": "step", "lower": 0, "upper": 2}],
+    "objective_config": {"command": "agent --params {params} --out {out}", "sense": "minimised"}})");
+  const auto rc = make_run_config(ok, {});
+  CHECK(rc.params.names == std::vector<std::string>{"step"});
+  CHECK(rc.params.upper == std::vector<double>{2.0});
+  CHECK_FALSE(rc.walk);
+  auto refused = [](const std::string& text) {
+    try {
+      (void)make_run_config(json::parse(text), {});
+    } catch (const std::invalid_argument& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  CHECK_THAT(refused(R"({"objective": "command", "parameters": [{"lower": 0, "upper": 1}], "objective_config": {"command": "a"}})"),
+             Catch::Contains("parameters[0].name: missing"));
+  CHECK_THAT(refused(R"({"objective": "command", "parameters": [{"name": "a", "upper": 1}], "objective_config": {"command": "a"}})"),
+             Catch::Contains("parameters[0].lower: missing"));
+  CHECK_THAT(refused(R"({"objective": "command", "objective_config": {"command": "a"}})"), Catch::Contains("parameters"));
+  CHECK_THAT(refused(R"({"objective": "command", "parameters": [{"name": "a", "lower": 0, "upper": 1}], "objective_config": {}})"),
+             Catch::Contains("objective_config.command: missing"));
+  CHECK_THAT(refused(R"({"objective": "command", "parameters": [{"name": "a", "lower": 0, "upper": 1}],
+                         "objective_config": {"command": "a {param}"}})"),
+             Catch::Contains("objective_config.command: unknown placeholder {param}"));
+
+  // the shipped examples (UT Austin Villa's need its folder in UTAV_DIR, here any folder)
+  ::setenv("GAITSWARM_BIN", "/tmp", 0);
+  ::setenv("UTAV_DIR", "/tmp", 0);
+  for (const char* name : {"walk.json", "utav_walk.json", "utav_kick.json"}) {
+    INFO(name);
+    const auto c = make_run_config(gs::master::read_config_file(std::string(GS_CONFIGS_DIR "/command/") + name), {});
+    CHECK(c.params.swarms == 2);
+    CHECK(c.params.particles == 4);
+    CHECK(c.params.dimension() >= 6);
+  }
 }
