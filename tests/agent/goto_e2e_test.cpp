@@ -84,9 +84,11 @@ TEST_CASE("goto walks a fast gait as its trial does: the 0.96 m/s gait 14.5 m ah
   gs::agent::Trainer trainer("127.0.0.1", sim.monitor_port(), 2s);
   // goto to a point 14.5 m ahead: steered every step, it must not fall (the walk is the trial's:
   // the gait's kp, lead, prediction, arm posture and feedback)
+  // NOTE: 1 m beside the centre spot, where the ball stays in BeforeKickOff (as on rcssserver3d)
   gs::agent::GotoOptions o;
   o.start_x = -7.5;
-  o.target = {7.0, 0.0};
+  o.start_y = 1.0;
+  o.target = {7.0, 1.0};
   o.max_time = 30.0;
   const auto r = gs::agent::walk_to(session, &trainer, gait, o);
   REQUIRE(r.error.empty());
@@ -96,6 +98,7 @@ TEST_CASE("goto walks a fast gait as its trial does: the 0.96 m/s gait 14.5 m ah
   // before the target cost time a trial does not have)
   gs::agent::TrialOptions t;
   t.start_x = -7.5;
+  t.start_y = 1.0;
   const auto trial = gs::agent::run_trial(session, &trainer, gait, t);
   REQUIRE_FALSE(trial.fell);
   REQUIRE(trial.speed > 0.9);
