@@ -142,6 +142,7 @@ struct ClusterRun {
   std::string objective = "rastrigin";
   std::string token = "test-token";
   std::vector<std::string> extra_master;  // more master flags
+  std::vector<std::string> extra_client;  // more client flags
   Process master;
   std::string master_port;
   std::vector<Process> swaps;
@@ -206,9 +207,11 @@ struct ClusterRun {
   }
 
   Process start_client(int s, int j, const std::string& log_suffix = "") {
-    return spawn({GS_AGENT_EXE, "client", "--swap", "127.0.0.1:" + swap_ports[static_cast<std::size_t>(s)], "--client",
-                  std::to_string(j), "--objective", objective, "--token", token, "--eval-delay-ms", std::to_string(delay_ms)},
-                 dir + "/client" + std::to_string(s) + "-" + std::to_string(j) + log_suffix + ".log");
+    std::vector<std::string> a = {GS_AGENT_EXE, "client", "--swap", "127.0.0.1:" + swap_ports[static_cast<std::size_t>(s)],
+                                  "--client", std::to_string(j), "--objective", objective, "--token", token,
+                                  "--eval-delay-ms", std::to_string(delay_ms)};
+    a.insert(a.end(), extra_client.begin(), extra_client.end());
+    return spawn(a, dir + "/client" + std::to_string(s) + "-" + std::to_string(j) + log_suffix + ".log");
   }
 
   void start_clients() {

@@ -19,8 +19,16 @@ EnvLookup fake_env() {
   };
 }
 
+// files of this test program, in a folder removed when it ends
+struct TempDir {
+  std::filesystem::path path = std::filesystem::temp_directory_path() / ("gs-cmdcfg-" + std::to_string(::getpid()));
+  TempDir() { std::filesystem::create_directories(path); }
+  ~TempDir() { std::filesystem::remove_all(path); }
+};
+
 std::string temp_file(const std::string& name, const std::string& text) {
-  const auto path = std::filesystem::temp_directory_path() / ("gs-cmdcfg-" + std::to_string(::getpid()) + "-" + name);
+  static const TempDir dir;
+  const auto path = dir.path / name;
   std::ofstream(path) << text;
   return path.string();
 }

@@ -95,6 +95,7 @@ TEST_CASE("the fitness from a key of the command's last JSON line, with its envi
   // the placeholders of the params and out files are the evaluation's own
   auto p = objective(config("test -f {params} && test ! -e {out} && echo 1 > {out}"));
   CHECK(p.run(std::vector<double>{0, 0, 0}).fitness == 1.0);
+  std::filesystem::remove_all(dir);
 }
 
 TEST_CASE("failed evaluations are results: exit status, no number, garbage, NaN", "[unit][command]") {
@@ -127,6 +128,7 @@ TEST_CASE("a hung command is killed with its whole process group at the time lim
   REQUIRE(child > 0);
   CHECK_FALSE(alive(shell));
   CHECK_FALSE(alive(child));
+  std::filesystem::remove(pids);
 }
 
 TEST_CASE("a command that keeps running after writing its fitness is stopped once the result is in",
@@ -137,6 +139,7 @@ TEST_CASE("a command that keeps running after writing its fitness is stopped onc
   CHECK(o.run(std::vector<double>{0, 0, 0}).fitness == 6.02);
   CHECK(std::chrono::steady_clock::now() - start < std::chrono::seconds(5));
   CHECK_FALSE(alive(read_pid(pid)));
+  std::filesystem::remove(pid);
 }
 
 TEST_CASE("a client killed mid-evaluation leaves nothing running, not even its command's children", "[unit][command]") {
@@ -145,8 +148,12 @@ TEST_CASE("a client killed mid-evaluation leaves nothing running, not even its c
   // a child process stands for the client: it starts an evaluation that would hang, and is killed
   const pid_t client = ::fork();
   REQUIRE(client >= 0);
+  // (its evaluation folder is left behind by the kill: it goes with the test's scratch folder)
+  CommandContext context;
+  context.scratch = temp_path("scratch");
+  std::filesystem::create_directories(context.scratch);
   if (client == 0) {
-    auto o = objective(config("sleep 30 & echo $$! > " + pids + "; wait", R"("time_limit_s": 60)"));
+    auto o = objective(config("sleep 30 & echo $$! > " + pids + "; wait", R"("time_limit_s": 60)"), context);
     try {
       o.run(std::vector<double>{0, 0, 0});
     } catch (...) {
@@ -161,6 +168,8 @@ TEST_CASE("a client killed mid-evaluation leaves nothing running, not even its c
   int status = 0;
   ::waitpid(client, &status, 0);
   CHECK_FALSE(alive(sleeper));
+  std::filesystem::remove_all(context.scratch);
+  std::filesystem::remove(pids);
 }
 
 TEST_CASE("a gaitswarm-sim of its own per evaluation, on ports the system picks", "[e2e][command]") {

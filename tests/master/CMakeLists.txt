@@ -34,3 +34,11 @@ target_compile_definitions(netns_cluster_e2e_test PRIVATE GS_BUILD_DIR="${PROJEC
 gs_warnings(netns_cluster_e2e_test)
 add_dependencies(netns_cluster_e2e_test gaitswarm-master gaitswarm-swap gaitswarm-agent gaitswarm-sim)
 catch_discover_tests(netns_cluster_e2e_test PROPERTIES LABELS e2e SKIP_RETURN_CODE 77 TIMEOUT 120)
+# the command objective in a distributed run: fake agents as shell commands (no external agent)
+gs_add_test(command_run_e2e_test SOURCES command_run_e2e_test.cpp
+  DEPS gs::master gs::swarm nlohmann_json::nlohmann_json LABELS e2e)
+target_compile_definitions(command_run_e2e_test PRIVATE
+  GS_MASTER_EXE="$<TARGET_FILE:gaitswarm-master>" GS_SWAP_EXE="$<TARGET_FILE:gaitswarm-swap>"
+  GS_AGENT_EXE="$<TARGET_FILE:gaitswarm-agent>" GS_SIM_EXE="$<TARGET_FILE:gaitswarm-sim>"
+  GS_BUILD_DIR="${PROJECT_BINARY_DIR}" GS_CONFIGS_DIR="${PROJECT_SOURCE_DIR}/configs")
+add_dependencies(command_run_e2e_test gaitswarm-master gaitswarm-swap gaitswarm-agent gaitswarm-sim)
