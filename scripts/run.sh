@@ -6,7 +6,8 @@
 #
 #   scripts/run.sh [--config FILE] [--iterations N] [--out DIR] [--swarms N --particles K] [--view]
 #
-#   --config FILE     run config (default configs/walk_forward.json)
+#   --config FILE     run config (default configs/walk_forward.json; configs/command/*.json: any agent's
+#                     skill through the command objective, docs/command-objective.md)
 #   --iterations N    override the config's iterations
 #   --swarms N        number of swarms (one swap each; default from the config)
 #   --particles K     particles (clients) per swarm (default from the config)
@@ -33,12 +34,24 @@ while [[ $# -gt 0 ]]; do
     --particles) particles=$2; overrides+=(--particles "$2"); shift 2 ;;
     --out) out=$2; shift 2 ;;
     --view) view=1; shift ;;
-    -h|--help) sed -n '2,19p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
+    -h|--help) sed -n '2,20p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
     *) echo "run.sh: unknown option '$1' (see --help)" >&2; exit 2 ;;
   esac
 done
 [[ -f $config ]] || { echo "run.sh: no config file '$config'" >&2; exit 2; }
 read_key() { /usr/bin/python3 -c "import json,sys; print(json.load(open(sys.argv[1]))[sys.argv[2]])" "$config" "$1"; }
+# a command objective with a server of its own per client or evaluation needs no shared simulator
+own_server=$(/usr/bin/python3 -c "import json,sys; c=json.load(open(sys.argv[1])); \
+print(1 if c.get('objective') == 'command' and 'server' in c.get('objective_config', {}) else 0)" "$config")
+# UT Austin Villa's agent is not ours: its folder comes from the environment
+if grep -q 'UTAV_DIR' "$config"; then
+  if [[ -z ${UTAV_DIR:-} ]]; then
+    echo "run.sh: $config runs UT Austin Villa's agent: set UTAV_DIR to the folder of their built agentspark" >&2
+    echo "  (docs/command-objective.md says how to build it, e.g. ../shared/tools/build-rcssserver3d.sh)" >&2
+    exit 2
+  fi
+  [[ -x $UTAV_DIR/agentspark ]] || { echo "run.sh: UTAV_DIR=$UTAV_DIR holds no executable agentspark" >&2; exit 2; }
+fi
 
 # ---- build ---------------------------------------------------------------------------------
 scripts/setup-deps.sh
@@ -72,6 +85,9 @@ for ((i = 0; i < ${#programs[@]}; ++i)); do
   fi
 done
 bin=$build
+# the command objective's examples run our own programs from here
+GAITSWARM_BIN=$(cd "$build" && pwd)
+export GAITSWARM_BIN
 
 swarms=${swarms:-$(read_key swarms)}
 particles=${particles:-$(read_key particles)}
@@ -99,11 +115,15 @@ port_of() {
   exit 1
 }
 
-"$bin/sim_server/gaitswarm-sim" --sync --no-robot-collisions --sense-mypos --agent-port 0 --monitor-port 0 \
-  --sync-timeout-ms 10000 --port-file "$out/logs/sim.port" --log-level warn ${SIM_ARGS:-} >"$out/logs/sim.log" 2>&1 &
-pids+=($!)
-sim_port=$(port_of "$out/logs/sim.port" gaitswarm-sim)
-monitor_port=$(cut -d' ' -f2 "$out/logs/sim.port")
+if [[ $own_server -eq 0 ]]; then
+  "$bin/sim_server/gaitswarm-sim" --sync --no-robot-collisions --sense-mypos --agent-port 0 --monitor-port 0 \
+    --sync-timeout-ms 10000 --port-file "$out/logs/sim.port" --log-level warn ${SIM_ARGS:-} >"$out/logs/sim.log" 2>&1 &
+  pids+=($!)
+  sim_port=$(port_of "$out/logs/sim.port" gaitswarm-sim)
+  monitor_port=$(cut -d' ' -f2 "$out/logs/sim.port")
+else
+  sim_port=3100 monitor_port=3200  # unused: every client starts its own servers
+fi
 
 if [[ $view -eq 1 ]]; then
   view_http=${VIEW_HTTP:-127.0.0.1:8080}
@@ -133,7 +153,11 @@ for ((s = 0; s < swarms; ++s)); do
     pids+=($!)
   done
 done
-echo "run.sh: $swarms swarms x $particles particles on one gaitswarm-sim (127.0.0.1:$sim_port); output in $out"
+if [[ $own_server -eq 0 ]]; then
+  echo "run.sh: $swarms swarms x $particles particles on one gaitswarm-sim (127.0.0.1:$sim_port); output in $out"
+else
+  echo "run.sh: $swarms swarms x $particles particles, each evaluation with a server of its own; output in $out"
+fi
 
 # ---- progress: the master's round lines, until it stops ----------------------------------
 tail -n +1 -f "$out/logs/master.log" --pid "$master_pid" | grep --line-buffered -E "round|stop|error|warn" || true
