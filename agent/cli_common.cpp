@@ -6,6 +6,7 @@
 #include <numbers>
 
 #include "common/log.hpp"
+#include "common/units.hpp"
 
 namespace gs::agent {
 
@@ -118,7 +119,7 @@ void add_trial_options(po::options_description& opts) {
 }
 
 TrialOptions trial_options(const po::variables_map& vm) {
-  constexpr double deg = std::numbers::pi / 180.0;
+  using units::deg;
   TrialOptions o;
   if (vm.count("nudge")) o.nudge = Nudge::parse(vm["nudge"].as<std::string>());
   o.duration = vm["duration"].as<double>();

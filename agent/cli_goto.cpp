@@ -11,13 +11,16 @@
 #include "agent/cli.hpp"
 #include "agent/cli_common.hpp"
 #include "agent/runtime/goto_walk.hpp"
+#include "agent/runtime/session.hpp"
+#include "agent/runtime/trainer.hpp"
 #include "common/log.hpp"
+#include "common/units.hpp"
 
 namespace gs::agent {
 namespace {
 
 namespace po = boost::program_options;
-constexpr double kDeg = std::numbers::pi / 180.0;
+constexpr double kDeg = units::deg;
 
 nlohmann::json sample_json(const GotoSample& s) {
   return {{"t", s.t},

@@ -12,13 +12,14 @@
 #include "agent/walk/walk_engine.hpp"
 #include "common/log.hpp"
 #include "common/robot_model.hpp"
+#include "common/units.hpp"
 
 namespace gs::agent {
 namespace {
 
 namespace po = boost::program_options;
 
-constexpr double deg = std::numbers::pi / 180.0;
+using units::deg;
 
 void write_row(std::ostream& out, const walk::WalkTargets& w) {
   out << w.t << ',' << w.com.x() << ',' << w.com.y() << ',' << w.com.z() << ',' << w.zmp_ref.x() << ','

@@ -8,6 +8,8 @@
 
 #include "agent/cli.hpp"
 #include "agent/cli_common.hpp"
+#include "agent/runtime/session.hpp"
+#include "agent/runtime/trainer.hpp"
 #include "common/log.hpp"
 
 namespace gs::agent {
@@ -87,7 +89,7 @@ int run_stand(const std::vector<std::string>& args) {
     place.start_y = vm["y"].as<double>();
     double t0 = -1.0, next_status = 0.0;
     const bool standing = stand_still(session, trainer ? &*trainer : nullptr, gait, place, duration,
-                                      [&](const AgentSession& a) {
+                                      [&](const RobotLink& a) {
       const auto& s = a.state();
       if (t0 < 0.0) t0 = next_status = s.time;
       if (s.time >= next_status - 1e-9) {

@@ -6,27 +6,10 @@
 #include <optional>
 #include <stdexcept>
 
-#include "agent/runtime/trial.hpp"
+#include "agent/runtime/walk_driver.hpp"
 
 namespace gs::agent {
 namespace {
-
-constexpr double kCycle = 0.02;  // s, the server's cycle
-
-// x_f of Eq. 21 from the measured leg angles: the whole-body CoM ahead of the feet centre in the
-// levelled torso frame
-double measured_xf(const walk::LegGeometry& geometry, const std::array<std::size_t, 12>& idx, const RobotState& s,
-                   const Eigen::Matrix3d& level) {
-  walk::LegAngles left{}, right{};
-  for (std::size_t k = 0; k < 6; ++k) {
-    left[k] = s.joint_angle[idx[k]];
-    right[k] = s.joint_angle[idx[k + 6]];
-  }
-  const Eigen::Vector3d com = level * geometry.com(left, right);
-  const Eigen::Vector3d lf = level * walk::leg_fk(geometry, walk::Side::left, left).translation();
-  const Eigen::Vector3d rf = level * walk::leg_fk(geometry, walk::Side::right, right).translation();
-  return com.x() - 0.5 * (lf.x() + rf.x());
-}
 
 // the plan's body pose now: the torso's position and heading
 walk::Pose2 plan_pose(const walk::WalkTargets& tg) { return {tg.torso.x(), tg.torso.y(), tg.torso_yaw}; }
@@ -53,69 +36,47 @@ void GotoOptions::validate() const {
   if (!target.allFinite() || std::abs(target.x()) > 15.0 || std::abs(target.y()) > 10.0)
     throw std::invalid_argument("goto target (" + std::to_string(target.x()) + ", " + std::to_string(target.y()) +
                                 ") is off the 30 m x 20 m field");
-  if (!(std::abs(start_x) <= 15.0 && std::abs(start_y) <= 10.0))
-    throw std::invalid_argument("goto start (" + std::to_string(start_x) + ", " + std::to_string(start_y) +
-                                ") is off the 30 m x 20 m field");
-  if (!std::isfinite(start_heading)) bad("start_heading", start_heading, "finite");
-  if (!(settle >= 0.0 && settle <= 60.0)) bad("settle", settle, "in [0, 60] s");
+  WalkSetup::validate("goto");
   if (!(max_time > 0.0 && max_time <= 3600.0)) bad("max_time", max_time, "in (0, 3600] s");
   if (steps_ahead < 1 || steps_ahead > 50) bad("steps_ahead", steps_ahead, "in 1..50");
-  if (kp && !(*kp > 0.0 && *kp <= 50.0)) bad("kp", *kp, "in (0, 50] 1/s");
   steer.validate();
-  control.validate();
 }
 
-GotoResult walk_to(AgentSession& session, Trainer* trainer, const walk::GaitParams& gait, const GotoOptions& options,
+GotoResult walk_to(RobotLink& robot, TrainerLink* trainer, const walk::GaitParams& gait, const GotoOptions& options,
                    const std::function<void(const GotoSample&)>& each_sample) {
   options.validate();
   GotoResult result;
-  const model::RobotType& type = session.robot_type();
-  const auto geometry = walk::LegGeometry::from_model(type);
-  const auto idx = leg_indices(type);
-  const auto arms = arm_indices(type);
-  const walk::WalkOptions walk_options = walk_timing(options.walk, gait);
+  std::optional<WalkDriver> driver;
   try {
     gait.validate();
-    (void)walk::standing_pose(gait, geometry, walk_options);
+    driver.emplace(robot, trainer, gait, options);
   } catch (const std::invalid_argument& e) {
     result.error = std::string("gait rejected: ") + e.what();
     return result;
   }
+  const walk::LegGeometry& geometry = driver->geometry();
+  const walk::WalkOptions& walk_options = driver->timing();
 
-  // place and settle as a trial does, then wait for fresh ground truth of the pose
-  TrialOptions placement;
-  placement.start_x = options.start_x;
-  placement.start_y = options.start_y;
-  placement.start_heading = options.start_heading;
-  placement.settle = options.settle;
-  placement.control = options.control;
-  placement.kp = options.kp;
-  placement.walk = options.walk;
-  if (!stand_still(session, trainer, gait, placement, kCycle)) {
+  // place and settle as a trial does, then wait for ground truth of this cycle
+  const Placed placed = place_robot(*driver, options, options.start_heading, options.settle);
+  if (!placed.error.empty()) {
+    result.error = placed.error;
+    return result;
+  }
+  if (robot.estimator().fallen()) {
     result.fell = true;
     result.error = "the robot fell while standing at the start";
     return result;
   }
-  const double placed_at = session.state().time;
-  const walk::WalkTargets stand = walk::standing_pose(gait, geometry, walk_options);
-  JointController control(type, walk_control(options.control, gait, options.kp));
-  std::vector<double> targets(type.joints.size(), 0.0);
-  auto set_targets = [&](const walk::WalkTargets& tg) {
-    for (std::size_t k = 0; k < 12; ++k) targets[idx[k]] = tg.joints[k];
-    for (std::size_t a = 0; a < 2; ++a)
-      if (arms[a] >= 0) targets[static_cast<std::size_t>(arms[a])] = tg.arms[a];
-  };
-  set_targets(stand);
-  for (int c = 0; c < 6 && session.state().ground_truth_time < placed_at - 1e-9; ++c) {
-    session.step(control.commands(targets, session.state().joint_angle));
-    if (trainer) trainer->drain();
-  }
-  // NOTE: the attitude was levelled from the accelerometer at the end of the settle (stand_still's
-  // trial) and is carried by the gyro since; levelling again here, with the joints just handed to
-  // another controller, read a disturbed accelerometer (23 deg of roll) and made the feedback throw the robot
+  const double placed_at = robot.state().time;
+  driver->aim(driver->stand());
+  for (int c = 0; c < 6 && robot.state().ground_truth_time < placed_at - 1e-9; ++c) driver->step();
+  // NOTE: the attitude was levelled from the accelerometer at the end of the settle (place_robot)
+  // and is carried by the gyro since; levelling again here, with the joints just handed to the
+  // walk, read a disturbed accelerometer (23 deg of roll) and made the feedback throw the robot
   auto measured = [&]() -> std::optional<walk::Pose2> {
-    const auto xy = session.estimator().torso_xy();
-    const auto heading = session.state().heading;
+    const auto xy = robot.estimator().torso_xy();
+    const auto heading = robot.state().heading;
     if (!xy || !heading) return std::nullopt;
     return walk::Pose2{xy->x(), xy->y(), *heading};
   };
@@ -130,7 +91,7 @@ GotoResult walk_to(AgentSession& session, Trainer* trainer, const walk::GaitPara
   result.start_bearing = first.bearing_error;
 
   // walk: one engine per walk from a stand; each step re-steers the steps not committed yet
-  const double t0 = session.state().time;
+  const double t0 = robot.state().time;
   double t = 0.0, walk_t0 = 0.0;
   std::optional<walk::WalkEngine> engine;
   walk::StepRequest request;
@@ -140,9 +101,9 @@ GotoResult walk_to(AgentSession& session, Trainer* trainer, const walk::GaitPara
   walk::SupportPhase last_phase = walk::SupportPhase::stand;
   const double stride = 2.0 * (gait.step_period + gait.double_support);
   std::deque<std::pair<double, double>> yaw_offsets;  // (walk time, measured minus planned heading)
-  control.reset();
+  driver->control().reset();
   while (true) {
-    const RobotState& s = session.state();
+    const RobotState& s = robot.state();
     t = s.time - t0;
     const auto pose = measured();
     if (!pose) throw std::runtime_error("goto: ground truth of the pose stopped");
@@ -192,14 +153,14 @@ GotoResult walk_to(AgentSession& session, Trainer* trainer, const walk::GaitPara
       result.reached = true;
       result.time = t;
     }
-    if (session.estimator().fallen()) {
+    if (robot.estimator().fallen()) {
       result.fell = true;
       break;
     }
 
     // x_f at each double-support start
     if (now.phase == walk::SupportPhase::double_support && last_phase != walk::SupportPhase::double_support)
-      result.x_f.push_back(measured_xf(geometry, idx, s, session.estimator().levelling()));
+      result.x_f.push_back(measured_xf(geometry, measure_legs(geometry, driver->legs(), s), robot.estimator().levelling()));
     last_phase = now.phase;
 
     // each new step: steer the steps not committed yet from the pose the committed ones lead to
@@ -230,9 +191,8 @@ GotoResult walk_to(AgentSession& session, Trainer* trainer, const walk::GaitPara
     }
 
     // the targets one latency ahead with the gait's feedback, as a trial sends them
-    set_targets(walk_command(*engine, now, tw, gait, geometry, idx, arms, session));
-    session.step(control.commands(targets, s.joint_angle));
-    if (trainer) trainer->drain();
+    driver->aim(driver->command(*engine, now, tw));
+    driver->step();
   }
   result.walked = t;
   if (engine)

@@ -10,8 +10,9 @@
 // first cycle with the torso within the arrival radius. If the walk closes before the target is
 // reached (the closing step already planned), a new walk starts from the stand.
 //
-// The walk is the trial's (trial.hpp): the targets one command latency ahead with the gait's
-// feedback, the gait's joint gain and start timing, so a gait walks here as it was optimized.
+// The walk is the trial's (walk_driver.hpp): the same placement, the targets one command latency
+// ahead with the gait's feedback, the gait's joint gain and start timing, so a gait walks here as
+// it was optimized.
 //
 // x_f of Eq. 21 (the measured CoM ahead of the feet centre at each double-support start, in
 // the levelled torso frame) is recorded along the way, as the walk trial does (trial.hpp).
@@ -24,29 +25,21 @@
 #include <vector>
 
 #include "agent/runtime/goto_steer.hpp"
-#include "agent/runtime/joint_control.hpp"
-#include "agent/runtime/session.hpp"
-#include "agent/runtime/trainer.hpp"
+#include "agent/runtime/robot_link.hpp"
+#include "agent/runtime/walk_driver.hpp"
 #include "agent/walk/gait_params.hpp"
 #include "agent/walk/walk_engine.hpp"
 
 namespace gs::agent {
 
-/// How a walk to a target runs.
-struct GotoOptions {
+/// How a walk to a target runs: where it starts and how its joints are driven (WalkSetup, as in
+/// a walk trial), the target and the steering.
+struct GotoOptions : WalkSetup {
+  GotoOptions() { start_x = -7.5; }
   Eigen::Vector2d target{7.5, 0.0};  ///< world (x, y), m
-  double start_x = -7.5;             ///< start pose, world, m
-  double start_y = 0.0;
-  double start_heading = 0.0;        ///< rad; 0 faces +x
-  double settle = 2.0;               ///< standing still at the start before walking, s
   double max_time = 120.0;           ///< give up after this much walking, s
   int steps_ahead = 4;               ///< steps of each request planned beyond the committed ones
   SteerOptions steer;
-  /// The joints are driven as in a walk trial (trial.hpp: walk_control, walk_timing, walk_command):
-  /// the gait's gain, prediction, command lead, start timing, arm posture and sensor feedback.
-  JointControlOptions control;
-  std::optional<double> kp;          ///< replaces the gait's joint gain when set, 1/s
-  walk::WalkOptions walk;
 
   /// Throws std::invalid_argument naming the field when a value is out of range.
   void validate() const;
@@ -86,7 +79,7 @@ struct GotoResult {
 /// and walks it to the target. `each_sample` (when set) sees every cycle's sample as it comes.
 /// A gait the walk engine rejects gives a result with `error` set; a lost or silent server
 /// throws net::NetError.
-[[nodiscard]] GotoResult walk_to(AgentSession& session, Trainer* trainer, const walk::GaitParams& gait,
+[[nodiscard]] GotoResult walk_to(RobotLink& robot, TrainerLink* trainer, const walk::GaitParams& gait,
                                  const GotoOptions& options,
                                  const std::function<void(const GotoSample&)>& each_sample = {});
 

@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "agent/runtime/robot_link.hpp"
 #include "agent/runtime/robot_state.hpp"
 #include "common/net/blocking_client.hpp"
 #include "common/robot_model.hpp"
@@ -40,7 +41,7 @@ struct ServerNotes {
 };
 
 /// The session of one robot.
-class AgentSession {
+class AgentSession final : public RobotLink {
  public:
   /// Connects, creates the robot and joins the team: sends scene, waits for the first
   /// perception, sends init (and syn), waits for the next one. Throws NetError or
@@ -49,21 +50,22 @@ class AgentSession {
 
   /// Sends `commands` (and (syn) in sync mode) as this cycle's reply, then waits for the next
   /// perception and folds it into the state. Throws NetError when the server is gone or silent.
-  void step(const std::vector<proto::Command>& commands);
+  void step(const std::vector<proto::Command>& commands) override;
 
   /// Like step with hinge commands only.
-  void step(const std::vector<proto::HingeCommand>& hinges);
+  void step(const std::vector<proto::HingeCommand>& hinges) override;
 
   /// The latest perception and the state built from all of them.
   [[nodiscard]] const proto::Perception& perception() const { return perception_; }
-  [[nodiscard]] const RobotState& state() const { return estimator_.state(); }
-  [[nodiscard]] const StateEstimator& estimator() const { return estimator_; }
-  [[nodiscard]] const model::RobotType& robot_type() const { return type_; }
+  [[nodiscard]] const RobotState& state() const override { return estimator_.state(); }
+  [[nodiscard]] const StateEstimator& estimator() const override { return estimator_; }
+  [[nodiscard]] const model::RobotType& robot_type() const override { return type_; }
+  [[nodiscard]] int requested_unum() const override { return options_.unum; }
   [[nodiscard]] const SessionOptions& options() const { return options_; }
   /// The state estimator, to re-level its attitude after a placement (see StateEstimator).
-  [[nodiscard]] StateEstimator& estimator() { return estimator_; }
+  [[nodiscard]] StateEstimator& estimator() override { return estimator_; }
   /// Number of perceptions received.
-  [[nodiscard]] long cycles() const { return cycles_; }
+  [[nodiscard]] long cycles() const override { return cycles_; }
   /// Perceptor items dropped so far because a value was unusable (a `nan` in a See line, ...:
   /// proto::Perception::skipped) with the first one's reason, and the clock's odd steps.
   [[nodiscard]] ServerNotes notes() const {

@@ -6,13 +6,14 @@
 #include <string>
 #include <vector>
 
+#include "agent/runtime/robot_link.hpp"
 #include "common/net/blocking_client.hpp"
 #include "proto/monitor_messages.hpp"
 
 namespace gs::agent {
 
 /// A connection to a server's monitor port.
-class Trainer {
+class Trainer final : public TrainerLink {
  public:
   /// Connects within `timeout` and reads the server's first monitor message (its environment
   /// header says whether it offers the reset command). Throws net::NetError naming the address.
@@ -20,14 +21,14 @@ class Trainer {
 
   /// Whether the server takes gaitswarm-sim's `(agent ... (reset X Y ROT))`, which puts a robot
   /// back standing with every joint at zero (its monitor header lists TrainerReset 1).
-  [[nodiscard]] bool supports_reset() const { return supports_reset_; }
+  [[nodiscard]] bool supports_reset() const override { return supports_reset_; }
 
   /// Sends trainer commands in one message. Throws net::NetError.
-  void send(const std::vector<proto::TrainerCommand>& commands);
+  void send(const std::vector<proto::TrainerCommand>& commands) override;
 
   /// Reads and discards every monitor message already waiting (the server streams one per
   /// cycle; a monitor that never reads would fill its queue). Returns how many it read.
-  int drain();
+  int drain() override;
 
  private:
   net::BlockingClient client_;

@@ -2,23 +2,12 @@
 // still for a settle time, walk with the given gait for the trial time, and score the walk
 // with the fitness of Eq. 19-23.
 //
-// Placement: with a trainer connection (the monitor port) the robot's joints are first driven
-// to the standing pose, then the trainer's `move` puts the torso upright at the start pose: this
-// works on gaitswarm-sim and on a real rcssserver3d, in any play mode, after a fall too.
-// Without a trainer the agent's own `beam` is used, which servers accept before kick-off only.
-//
-// Measured ZMP (Eq. 20): the FRP centres of both feet, mapped into the torso frame by the leg
-// forward kinematics of the measured joint angles, weighted by their vertical forces; the
-// expected ZMP is the walk's reference mapped into the same frame through the planned torso
-// pose. Both are levelled by the torso tilt estimated from the accelerometer. x_f of Eq. 21 is the
-// measured whole-body CoM's forward distance from the feet centre, in that levelled frame, at
-// the start of each double support. f_dis needs ground truth: the server must send `mypos`
-// (gaitswarm-sim --sense-mypos; rcssserver3d with its vision perceptor's SenseMyPos on).
-//
-// Each cycle the walk's targets for t + lead (GaitParams::lead: the command latency) get the
-// gait's sensor feedback (agent/walk/feedback.hpp: torso attitude from the IMU, CoM through
-// the leg kinematics), then the joint controller turns them into velocities. A fall ends the
-// trial at once (Eq. 23's f_falling), so a falling gait costs little simulated time.
+// A trial is a composition of the walk driver (walk_driver.hpp: the placement, the joint side,
+// the command lead and the commands in flight) and the walk's measurements as observers of its
+// cycles (walk_measures.hpp: the ZMP of Eq. 20, x_f of Eq. 21, the plan's rate and model check;
+// walk_diagnostics.hpp; the trace). f_dis needs ground truth: the server must send `mypos`
+// (gaitswarm-sim --sense-mypos; rcssserver3d with its vision perceptor's SenseMyPos on). A fall
+// ends the trial at once (Eq. 23's f_falling), so a falling gait costs little simulated time.
 #pragma once
 #include <array>
 
@@ -30,9 +19,9 @@
 
 #include "agent/runtime/fitness.hpp"
 #include "agent/runtime/joint_control.hpp"
-#include "agent/runtime/session.hpp"
-#include "agent/runtime/trainer.hpp"
+#include "agent/runtime/robot_link.hpp"
 #include "agent/runtime/walk_diagnostics.hpp"
+#include "agent/runtime/walk_driver.hpp"
 #include "agent/walk/gait_params.hpp"
 #include "agent/walk/walk_engine.hpp"
 
@@ -92,25 +81,16 @@ struct TraceSample {
   int phase = 0;                     ///< 0 stand, 1 double support, 2 single support
 };
 
-/// How a trial runs.
-struct TrialOptions {
+/// How a trial runs: where it starts and how its joints are driven (WalkSetup), and the walk.
+struct TrialOptions : WalkSetup {
   double duration = 10.0;  ///< walking time, s (the paper's 10 s)
-  double settle = 2.0;     ///< standing still at the start pose before walking, s
-  double prepare = 0.6;    ///< driving the joints to the standing pose before placing, s
-  double start_x = -10.0;  ///< start pose on the field, world frame, m
-  double start_y = 0.0;
-  double start_heading = 0.0;  ///< rad; 0 faces +x (the opponent's goal)
   /// The walk per step; a forward of NaN means "the gait's own step length Ds".
   walk::StepRequest request{std::numeric_limits<double>::quiet_NaN(), 0.0, 0.0};
-  JointControlOptions control;  ///< gains; `kp` and `predict` are taken from the gait (unless kp is set below)
-  /// When set, these replace the gait's own start_hold, start_shift, ramp_steps and kp.
-  std::optional<double> start_hold, start_shift, ramp_steps, kp;
   Perturbation perturb;         ///< seeded perturbations (none by default)
   Nudge nudge;                  ///< one small difference in one cycle (none by default)
   bool keep_trace = false;      ///< keep every walk cycle in TrialResult::trace
-  /// Called with the session after every perception of the walk (before the reply), when set.
-  std::function<void(const AgentSession&, double walk_time)> observer;
-  walk::WalkOptions walk;
+  /// Called with the robot after every perception of the walk (before the reply), when set.
+  std::function<void(const RobotLink&, double walk_time)> observer;
   FitnessOptions fitness;
 
   /// Throws std::invalid_argument naming the field when a value is out of range.
@@ -140,47 +120,18 @@ struct TrialResult {
   std::vector<TraceSample> trace;  ///< every walk cycle when TrialOptions::keep_trace
 };
 
-/// Maps the walk's 12 leg joints (walk::leg_joint_names) to `type`'s joint indices. Throws
-/// std::runtime_error naming a joint the type lacks.
-[[nodiscard]] std::array<std::size_t, 12> leg_indices(const model::RobotType& type);
-
-/// The shoulder pitch joints (laj1, raj1) of `type`, or -1 where it has none.
-[[nodiscard]] std::array<int, 2> arm_indices(const model::RobotType& type);
-
-/// How a walk with `gait` drives the joints: `base` with the gait's gain (or `kp` when set) and
-/// its prediction weight. Every walk (trial, walk to a target) uses it, so a gait walks alike in both.
-[[nodiscard]] JointControlOptions walk_control(const JointControlOptions& base, const walk::GaitParams& gait,
-                                               std::optional<double> kp = std::nullopt);
-
-/// `base` with the gait's start timing (start_hold, start_shift, ramp_steps), each replaced by
-/// the override when given.
-[[nodiscard]] walk::WalkOptions walk_timing(const walk::WalkOptions& base, const walk::GaitParams& gait,
-                                            std::optional<double> start_hold = std::nullopt,
-                                            std::optional<double> start_shift = std::nullopt,
-                                            std::optional<double> ramp_steps = std::nullopt);
-
-/// The leg and arm targets a walk sends at walk time `t`: the plan one command latency ahead
-/// (t + gait.lead) with the gait's sensor feedback from the robot's latest perception (CoM
-/// feedback when k_com != 0 or `com_error` is asked for, then torso attitude). `now` is the
-/// plan at t (engine.targets_at(t), which the caller has already). `com_error` (when set)
-/// receives the measured minus planned CoM over the stance foot.
-[[nodiscard]] walk::WalkTargets walk_command(walk::WalkEngine& engine, const walk::WalkTargets& now, double t,
-                                             const walk::GaitParams& gait,
-                                             const walk::LegGeometry& geometry,
-                                             const std::array<std::size_t, 12>& legs, const std::array<int, 2>& arms,
-                                             const AgentSession& session, Eigen::Vector2d* com_error = nullptr);
-
-/// Places the robot as a trial does (at `placement`'s start pose, settled), then holds the
-/// gait's standing pose for `seconds` of simulated time (0: until `each_cycle` returns false),
-/// calling `each_cycle` (when set) after every perception. Returns whether the robot is still
-/// standing at the end. Throws like run_trial.
-bool stand_still(AgentSession& session, Trainer* trainer, const walk::GaitParams& gait, const TrialOptions& placement,
-                 double seconds, const std::function<bool(const AgentSession&)>& each_cycle = {});
+/// Places the robot as a trial does (place_robot: at `placement`'s start pose, settled), then
+/// holds the gait's standing pose for `seconds` of simulated time (0: until `each_cycle` returns
+/// false), calling `each_cycle` (when set) after every perception. Returns whether the robot is
+/// still standing at the end. Throws std::runtime_error when the gait is rejected or the robot
+/// cannot be placed, net::NetError when the server is lost.
+bool stand_still(RobotLink& robot, TrainerLink* trainer, const walk::GaitParams& gait, const WalkSetup& placement,
+                 double seconds, const std::function<bool(const RobotLink&)>& each_cycle = {});
 
 /// Runs one trial on an open session. `trainer` may be null (then `beam` places the robot).
 /// A gait the walk engine rejects gives a result with `error` set and the fall penalty as F; a
 /// server that is lost or silent throws net::NetError (the session is unusable afterwards).
-[[nodiscard]] TrialResult run_trial(AgentSession& session, Trainer* trainer, const walk::GaitParams& gait,
+[[nodiscard]] TrialResult run_trial(RobotLink& robot, TrainerLink* trainer, const walk::GaitParams& gait,
                                     const TrialOptions& options);
 
 }  // namespace gs::agent

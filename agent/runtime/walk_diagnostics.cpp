@@ -1,4 +1,5 @@
 #include "agent/runtime/walk_diagnostics.hpp"
+#include "common/units.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -10,7 +11,7 @@ namespace {
 
 double rms(double sum_sq, int n) { return n > 0 ? std::sqrt(sum_sq / n) : 0.0; }
 double share(int count, int n) { return n > 0 ? static_cast<double>(count) / n : 0.0; }
-constexpr double to_deg = 180.0 / std::numbers::pi;
+constexpr double to_deg = units::per_rad;
 
 }  // namespace
 

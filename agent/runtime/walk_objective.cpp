@@ -1,4 +1,5 @@
 #include "agent/runtime/walk_objective.hpp"
+#include "common/units.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -13,7 +14,7 @@ namespace gs::agent {
 namespace {
 
 using nlohmann::json;
-constexpr double deg = std::numbers::pi / 180.0;
+using units::deg;
 
 double number(const json& j, const char* key, double fallback) {
   if (!j.contains(key) || j[key].is_null()) return fallback;
@@ -211,17 +212,11 @@ TrialResult WalkObjective::walk_to_targets(const walk::GaitParams& gait) {
   double score_sum = 0.0;
   for (const TargetPoint& p : config_.targets) {
     GotoOptions g;
-    g.start_x = t.start_x;
-    g.start_y = t.start_y;
-    g.start_heading = t.start_heading;
-    g.settle = t.settle;
+    static_cast<WalkSetup&>(g) = t;  // the trial's start, settle, joint control and walk timing
     g.max_time = config_.target_time;
     g.target = {t.start_x + p.distance * std::cos(t.start_heading + p.bearing),
                 t.start_y + p.distance * std::sin(t.start_heading + p.bearing)};
     g.steer = config_.steer;
-    g.control = t.control;
-    g.kp = t.kp;
-    g.walk = t.walk;
     const GotoResult r = walk_to(*session_, trainer_.get(), gait, g);
     if (!r.error.empty() && !r.fell) {
       // a gait the engine rejects fails every walk alike

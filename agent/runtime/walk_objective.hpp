@@ -20,6 +20,10 @@
 
 #include "agent/runtime/goto_walk.hpp"
 #include "agent/runtime/session.hpp"
+#include "agent/runtime/trainer.hpp"
+#include "agent/runtime/session.hpp"
+#include "agent/runtime/trainer.hpp"
+#include "agent/runtime/trainer.hpp"
 #include "agent/runtime/trial.hpp"
 #include "agent/walk/gait_params.hpp"
 

@@ -1,4 +1,5 @@
 #include "agent/walk/gait_params.hpp"
+#include "common/units.hpp"
 
 #include <array>
 #include <cmath>
@@ -10,7 +11,7 @@
 namespace gs::walk {
 namespace {
 
-constexpr double deg = std::numbers::pi / 180.0;
+using units::deg;
 
 // one row per parameter: the descriptor and where it lives in the struct
 struct Entry {

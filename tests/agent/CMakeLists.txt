@@ -12,6 +12,8 @@ gs_add_test(feedback_test SOURCES feedback_test.cpp DEPS gs::walk LABELS unit)
 gs_add_test(joint_control_test SOURCES joint_control_test.cpp DEPS gs::agent_runtime LABELS unit)
 gs_add_test(robot_state_test SOURCES robot_state_test.cpp DEPS gs::agent_runtime nlohmann_json::nlohmann_json LABELS unit)
 gs_add_test(goto_steer_test SOURCES goto_steer_test.cpp DEPS gs::agent_goto LABELS unit)
+# the placement and the command flow of the walk driver against a scripted robot (no server)
+gs_add_test(walk_driver_test SOURCES walk_driver_test.cpp DEPS gs::agent_runtime LABELS unit)
 # a replay server on loopback, no simulator: the agent's commands whatever the server's clock reads
 gs_add_test(clock_replay_test SOURCES clock_replay_test.cpp DEPS gs::agent_runtime nlohmann_json::nlohmann_json LABELS e2e)
 target_compile_definitions(clock_replay_test PRIVATE GS_GAITS_DIR="${PROJECT_SOURCE_DIR}/configs/gaits")

@@ -77,7 +77,7 @@ TEST_CASE("the estimated torso pitch and roll follow the simulator's torso while
   walk.duration = 4.0;
   sq = 0.0;
   n = 0;
-  walk.observer = [&](const gs::agent::AgentSession& a, double) {
+  walk.observer = [&](const gs::agent::RobotLink& a, double) {
     const auto [pitch, roll] = true_attitude(sim);
     const auto& s = a.state();
     sq += (s.pitch - pitch) * (s.pitch - pitch) + (s.roll - roll) * (s.roll - roll);

@@ -1,4 +1,6 @@
 #include "agent/runtime/goto_walk.hpp"
+#include "agent/runtime/session.hpp"
+#include "agent/runtime/trainer.hpp"
 
 #include <catch2/catch.hpp>
 #include <fstream>

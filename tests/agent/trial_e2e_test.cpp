@@ -1,4 +1,6 @@
 #include "agent/runtime/trial.hpp"
+#include "agent/runtime/session.hpp"
+#include "agent/runtime/trainer.hpp"
 
 #include <catch2/catch.hpp>
 #include <algorithm>
@@ -24,7 +26,7 @@ TEST_CASE("a robot holding the standing pose stands for 10 simulated seconds", "
   // carry the weight (4.607 kg * 9.81)
   std::vector<double> heights, forces;
   const bool standing = gs::agent::stand_still(session, &trainer, gs::walk::gait_preset("default"),
-                                               gs::agent::TrialOptions{}, 10.0, [&](const gs::agent::AgentSession& a) {
+                                               gs::agent::TrialOptions{}, 10.0, [&](const gs::agent::RobotLink& a) {
     const auto& s = a.state();
     if (a.estimator().torso_height()) heights.push_back(*a.estimator().torso_height());
     if (s.left_foot && s.right_foot) forces.push_back(s.left_foot->force.z() + s.right_foot->force.z());

@@ -1,0 +1,160 @@
+// The walk driver that every walk of the agent is made of (trial.hpp, goto_walk.hpp, stand):
+//
+//  - WalkSetup: where the robot starts, how long it settles, how its joints are driven and the
+//    walk's start timing: the part that a walk trial and a walk to a target share.
+//  - WalkDriver: the joint side of a walk, stepped once per cycle: the joint controller, the
+//    targets it drives to (the 12 leg joints and the 2 shoulder pitches from the walk, every
+//    other joint held at 0), the command lead (the plan one GaitParams::lead ahead, with the
+//    gait's sensor feedback) and the commands in flight (sent for a time still to come).
+//  - place_robot: the placement (the uniform number, the trainer's reset or move, or the
+//    agent's own beam), the settle, fresh ground truth and the attitude levelled.
+//
+// The driver is written against RobotLink and TrainerLink (robot_link.hpp), so that the
+// placement and the command flow are tested with a scripted robot, without a server.
+#pragma once
+
+#include <array>
+#include <cstddef>
+#include <deque>
+#include <functional>
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "agent/runtime/joint_control.hpp"
+#include "agent/runtime/robot_link.hpp"
+#include "agent/walk/gait_params.hpp"
+#include "agent/walk/leg_kinematics.hpp"
+#include "agent/walk/walk_engine.hpp"
+
+namespace gs::agent {
+
+/// The server's cycle, s.
+inline constexpr double kCycle = 0.02;
+
+/// Where a walk starts and how its joints are driven: shared by TrialOptions and GotoOptions.
+struct WalkSetup {
+  double start_x = -10.0;      ///< start pose on the field, world frame, m
+  double start_y = 0.0;
+  double start_heading = 0.0;  ///< rad; 0 faces +x (the opponent's goal)
+  double settle = 2.0;         ///< standing still at the start pose before walking, s
+  double prepare = 0.6;        ///< driving the joints to the standing pose before placing, s
+  JointControlOptions control; ///< gains; `kp` and `predict` are taken from the gait (unless kp is set below)
+  /// When set, these replace the gait's own start_hold, start_shift, ramp_steps and kp.
+  std::optional<double> start_hold, start_shift, ramp_steps, kp;
+  walk::WalkOptions walk;
+
+  /// Throws std::invalid_argument naming the field (as "`what` option NAME") when a value is out of range.
+  void validate(const std::string& what) const;
+  /// How a walk with `gait` drives the joints (walk_control with this setup's kp).
+  [[nodiscard]] JointControlOptions control_for(const walk::GaitParams& gait) const;
+  /// The walk's options with `gait`'s start timing and this setup's overrides (walk_timing).
+  [[nodiscard]] walk::WalkOptions timing_for(const walk::GaitParams& gait) const;
+};
+
+/// Maps the walk's 12 leg joints (walk::leg_joint_names) to `type`'s joint indices. Throws
+/// std::runtime_error naming a joint the type lacks.
+[[nodiscard]] std::array<std::size_t, 12> leg_indices(const model::RobotType& type);
+
+/// The shoulder pitch joints (laj1, raj1) of `type`, or -1 where it has none.
+[[nodiscard]] std::array<int, 2> arm_indices(const model::RobotType& type);
+
+/// How a walk with `gait` drives the joints: `base` with the gait's gain (or `kp` when set) and
+/// its prediction weight. Every walk (trial, walk to a target) uses it, so a gait walks alike in both.
+[[nodiscard]] JointControlOptions walk_control(const JointControlOptions& base, const walk::GaitParams& gait,
+                                               std::optional<double> kp = std::nullopt);
+
+/// `base` with the gait's start timing (start_hold, start_shift, ramp_steps), each replaced by
+/// the override when given.
+[[nodiscard]] walk::WalkOptions walk_timing(const walk::WalkOptions& base, const walk::GaitParams& gait,
+                                            std::optional<double> start_hold = std::nullopt,
+                                            std::optional<double> start_shift = std::nullopt,
+                                            std::optional<double> ramp_steps = std::nullopt);
+
+/// The leg angles a robot measures and the sole frames they give (torso frame).
+struct MeasuredLegs {
+  walk::LegAngles left{}, right{};
+  Eigen::Isometry3d left_sole, right_sole;
+};
+
+/// The measured legs of state `s` (joint indices `legs`), through the leg forward kinematics.
+[[nodiscard]] MeasuredLegs measure_legs(const walk::LegGeometry& geometry, const std::array<std::size_t, 12>& legs,
+                                        const RobotState& s);
+
+/// x_f of Eq. 21: the measured whole-body CoM ahead of the feet centre, in the levelled torso frame, m.
+[[nodiscard]] double measured_xf(const walk::LegGeometry& geometry, const MeasuredLegs& legs,
+                                 const Eigen::Matrix3d& level);
+
+/// The joint side of a walk on one robot (see the file comment). Throws std::invalid_argument
+/// when the engine rejects `gait` (its standing pose cannot be built), std::runtime_error when
+/// the robot type lacks a walk joint.
+class WalkDriver {
+ public:
+  WalkDriver(RobotLink& robot, TrainerLink* trainer, const walk::GaitParams& gait, const WalkSetup& setup);
+
+  [[nodiscard]] RobotLink& robot() { return robot_; }
+  [[nodiscard]] TrainerLink* trainer() { return trainer_; }
+  [[nodiscard]] const walk::GaitParams& gait() const { return gait_; }
+  [[nodiscard]] const walk::LegGeometry& geometry() const { return geometry_; }
+  [[nodiscard]] const std::array<std::size_t, 12>& legs() const { return legs_; }
+  [[nodiscard]] const std::array<int, 2>& arms() const { return arms_; }
+  [[nodiscard]] const walk::WalkOptions& timing() const { return timing_; }
+  /// The gait's standing pose (where every walk starts and ends).
+  [[nodiscard]] const walk::WalkTargets& stand() const { return stand_; }
+  [[nodiscard]] JointController& control() { return control_; }
+  /// The joint targets of every joint of the robot type, rad.
+  [[nodiscard]] std::vector<double>& targets() { return targets_; }
+
+  /// The walk's 12 leg joints and 2 shoulder pitches of `tg` become the targets.
+  void aim(const walk::WalkTargets& tg);
+  /// One cycle: the controller's commands for the targets (and `extra` before them), the trainer drained.
+  void step(const std::vector<proto::Command>& extra = {});
+  /// Holds the standing pose for `seconds` (rounded to cycles).
+  void hold_stand(double seconds);
+  /// From wherever the joints are to the standing pose in `seconds`, every joint arriving at the
+  /// same time (a smoothstep), so that the body stays balanced on the way.
+  void blend_to_stand(double seconds);
+
+  /// The targets a walk sends at walk time `t`: the plan one command latency ahead with the
+  /// gait's sensor feedback (walk_command). `com_error` (when set) receives the CoM's error.
+  [[nodiscard]] walk::WalkTargets command(walk::WalkEngine& engine, const walk::WalkTargets& now, double t,
+                                          Eigen::Vector2d* com_error = nullptr) const;
+  /// Sends `cmd` as this cycle's walk command at walk time `t` (after `tweak` has seen the hinge
+  /// commands, when set) and keeps its clamped leg targets in flight for t + lead. Returns them.
+  std::array<double, 12> send(const walk::WalkTargets& cmd, double t,
+                              const std::function<void(std::vector<proto::HingeCommand>&)>& tweak = {});
+  /// The leg targets sent for walk time `t` (within half a cycle), dropping those meant for earlier.
+  [[nodiscard]] std::optional<std::array<double, 12>> arriving(double t);
+
+ private:
+  RobotLink& robot_;
+  TrainerLink* trainer_;
+  walk::GaitParams gait_;
+  walk::LegGeometry geometry_;
+  std::array<std::size_t, 12> legs_;
+  std::array<int, 2> arms_;
+  walk::WalkOptions timing_;
+  walk::WalkTargets stand_;
+  JointController control_;
+  std::vector<double> targets_;
+  std::deque<std::pair<double, std::array<double, 12>>> in_flight_;  // (walk time meant for, clamped targets)
+};
+
+/// Where place_robot put the robot.
+struct Placed {
+  Eigen::Vector2d start = Eigen::Vector2d::Zero();  ///< ground-truth torso (x, y) after the settle, m
+  std::string error;  ///< non-empty when the robot could not be placed (no number, no ground truth)
+};
+
+/// Places the robot at (setup.start_x, setup.start_y) facing `heading`, upright: the trainer's
+/// reset where the server offers it (every joint at zero, as after creation), else the joints to
+/// the standing pose first and then the trainer's move (any rcssserver3d) or the agent's own beam
+/// (before kick-off only). Waits first for the server to tell the agent its number (the trainer
+/// addresses the robot by it). Then holds the standing pose for `settle` s, waits for fresh
+/// ground truth and levels the attitude from the accelerometer of the still robot.
+[[nodiscard]] Placed place_robot(WalkDriver& driver, const WalkSetup& setup, double heading, double settle);
+
+}  // namespace gs::agent
