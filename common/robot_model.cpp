@@ -1,4 +1,5 @@
 #include "common/robot_model.hpp"
+#include "common/units.hpp"
 
 #include <cmath>
 #include <nlohmann/json.hpp>
@@ -14,7 +15,7 @@ namespace {
 
 using nlohmann::json;
 
-constexpr double deg = std::numbers::pi / 180.0;
+using units::deg;
 
 // every read names the key that failed, with the path of objects it sits in
 const json& at(const json& j, const char* key, const std::string& where) {
