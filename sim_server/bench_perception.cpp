@@ -2,29 +2,33 @@
 // and cycle, as Server::send_perception does it. The scene: 11 robots (6 left, 5 right) on a
 // circle of 3 m around the ball, each facing the centre, heads panning a little, so that every
 // See holds most of the other robots (~8 of 10: with a 120 degree cone no placement lets all 11
-// see all others; each robot misses its two neighbours); a See every third cycle, ground truth on. Perceptions of 60 cycles are recorded
-// first, then each path turns all of them into text, over and over, for CPU_SECONDS:
-//   legacy  the code before the reuse path, copied here: a fresh proto::Perception per message
-//           and std::to_chars for every number;
-//   fresh   today's library through the old call shape (a fresh proto::Perception per message);
-//   reused  today's library reusing one proto::Perception per agent;
+// see all others; each robot misses its two neighbours); a See every third cycle, ground truth
+// on, the game in PlayOn. Perceptions of 60 cycles are recorded first, then each path turns all
+// of them into text, over and over, for CPU_SECONDS:
+//   fresh   the library through the old call shape (a fresh proto::Perception per message);
+//   reused  the library reusing one proto::Perception per agent;
 //   reused+spare  the same with a PerceptionSpare per agent too (a See's memory kept between Sees).
-// Every path writes into one reused string per agent, as the server does. The four texts are
+// Every path writes into one reused string per agent, as the server does. The three texts are
 // compared byte for byte first; the program fails (exit 1) when they differ. Times are CPU time
 // of this thread, in µs per message (one agent, one cycle).
 //   gs-bench-perception [CPU_SECONDS_PER_PATH]   (default 1)
-#include <charconv>
+//
+// The baseline, kept as recorded figures (no copy of old library code): until e30ef8b this
+// program also timed `legacy`, a verbatim copy of to_wire and format_perception as they were
+// at 41229fb (before feef6ef, the reuse path: a fresh proto::Perception per message and
+// std::to_chars for every number). Its figures, us per message, in one run with the others:
+//   feef6ef's run (its commit message):        legacy 8.4                      reused+spare 1.8
+//   e30ef8b, 2 s a path, load average 13.6:    legacy 10.29, fresh 3.64, reused 4.10, reused+spare 3.03
+// To time the old code again, build gs-bench-perception at e30ef8b (git worktree add DIR e30ef8b).
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <ctime>
 #include <numbers>
-#include <stdexcept>
 #include <string>
 #include <vector>
 
 #include "proto/agent_messages.hpp"
-#include "proto/units.hpp"
 #include "sim_server/net/perception_wire.hpp"
 #include "sim_server/physics/sim_model.hpp"
 #include "sim_server/physics/world.hpp"
@@ -32,239 +36,6 @@
 namespace {
 
 using namespace gs;
-
-// ---- the code before the reuse path (to_wire and format_perception, verbatim but for names) ----
-namespace legacy {
-
-proto::Vec3 vec(const Eigen::Vector3d& v) { return {v.x(), v.y(), v.z()}; }
-proto::Polar polar(const sim::Polar& p) { return {p.dist, p.theta, p.phi}; }
-
-proto::Perception to_wire(const sim::Perception& p, const model::RobotType& type,
-                          const std::optional<simnet::Identity>& announce, const std::array<std::string, 2>& team_names) {
-  proto::Perception out;
-  out.time = p.time;
-  proto::GameState gs;
-  gs.score_left = p.game.score_left;
-  gs.score_right = p.game.score_right;
-  gs.game_time = p.game.game_time;
-  gs.play_mode = std::string(sim::play_mode_name(p.game.play_mode));
-  if (announce) {
-    gs.unum = announce->unum;
-    gs.team = simnet::to_wire(announce->team);
-  }
-  out.game = std::move(gs);
-  out.gyros.push_back({"torso", vec(p.gyro)});
-  out.accels.push_back({"torso", vec(p.acc)});
-  out.joints.reserve(type.joints.size());
-  for (std::size_t i = 0; i < type.joints.size() && i < p.joint_angles.size(); ++i)
-    out.joints.push_back({type.joints[i].perceptor, p.joint_angles[i]});
-  for (const auto& f : p.frp) out.frps.push_back({f.name, vec(f.centre), vec(f.force)});
-  if (p.vision) {
-    proto::Vision v;
-    for (const auto& o : p.vision->objects) v.objects.push_back({o.name, polar(o.pos)});
-    for (const auto& pl : p.vision->players) {
-      proto::SeenPlayer sp;
-      sp.team = team_names[pl.team == sim::Team::left ? 0 : 1];
-      sp.id = pl.unum;
-      for (const auto& part : pl.parts) sp.parts.push_back({part.name, polar(part.pos)});
-      v.players.push_back(std::move(sp));
-    }
-    for (const auto& l : p.vision->lines) v.lines.push_back({polar(l.begin), polar(l.end)});
-    if (p.vision->my_pos) v.mypos = vec(*p.vision->my_pos);
-    if (p.vision->my_orien) v.myorien = *p.vision->my_orien;
-    if (p.vision->ball_pos) v.ballpos = vec(*p.vision->ball_pos);
-    out.vision = std::move(v);
-  }
-  return out;
-}
-
-template <class... Args>
-void append_chars(std::string& out, Args... args) {
-  char buf[512];
-  const auto r = std::to_chars(buf, buf + sizeof buf, args...);
-  if (r.ec != std::errc()) throw std::logic_error("append_chars: number buffer too small");
-  out.append(buf, r.ptr);
-}
-void append_fixed2(std::string& out, double v) { append_chars(out, v, std::chars_format::fixed, 2); }
-void append_int(std::string& out, long long v) { append_chars(out, v); }
-
-void append_vec3_fixed2(std::string& out, const proto::Vec3& v) {
-  append_fixed2(out, v[0]);
-  out.push_back(' ');
-  append_fixed2(out, v[1]);
-  out.push_back(' ');
-  append_fixed2(out, v[2]);
-}
-
-void append_polar(std::string& out, const proto::Polar& p) {
-  out += "(pol ";
-  append_fixed2(out, p.distance);
-  out.push_back(' ');
-  append_fixed2(out, proto::rad_to_deg(p.theta));
-  out.push_back(' ');
-  append_fixed2(out, proto::rad_to_deg(p.phi));
-  out.push_back(')');
-}
-
-void append_object(std::string& out, const proto::SeenObject& o) {
-  out.push_back('(');
-  out += o.name;
-  out.push_back(' ');
-  append_polar(out, o.pol);
-  out.push_back(')');
-}
-
-void append_see(std::string& out, const proto::Vision& v) {
-  out += "(See";
-  for (const auto& o : v.objects) {
-    out.push_back(' ');
-    append_object(out, o);
-  }
-  for (const auto& p : v.players) {
-    out += " (P (team ";
-    out += p.team;
-    out.push_back(')');
-    if (p.id) {
-      out += " (id ";
-      append_int(out, *p.id);
-      out.push_back(')');
-    }
-    for (const auto& part : p.parts) {
-      out.push_back(' ');
-      append_object(out, part);
-    }
-    out.push_back(')');
-  }
-  if (v.mypos) {
-    out += " (mypos ";
-    append_vec3_fixed2(out, *v.mypos);
-    out.push_back(')');
-  }
-  if (v.myorien) {
-    out += " (myorien ";
-    append_fixed2(out, proto::rad_to_deg(*v.myorien));
-    out.push_back(')');
-  }
-  if (v.ballpos) {
-    out += " (ballpos ";
-    append_vec3_fixed2(out, *v.ballpos);
-    out.push_back(')');
-  }
-  for (const auto& l : v.lines) {
-    out += " (L ";
-    append_polar(out, l.begin);
-    out.push_back(' ');
-    append_polar(out, l.end);
-    out.push_back(')');
-  }
-  for (const auto& u : v.unknown) {
-    out.push_back(' ');
-    proto::print_sexp(u, out);
-  }
-  out.push_back(')');
-}
-
-void append_frp(std::string& out, const proto::ForceResistance& f) {
-  out += "(FRP (n ";
-  out += f.name;
-  out += ") (c ";
-  append_vec3_fixed2(out, f.centre);
-  out += ") (f ";
-  append_vec3_fixed2(out, f.force);
-  out += "))";
-}
-
-std::string_view frp_anchor_joint(std::string_view frp) {
-  if (frp == "lf") return "llj6";
-  if (frp == "rf") return "rlj6";
-  if (frp == "lf1") return "llj7";
-  if (frp == "rf1") return "rlj7";
-  return {};
-}
-
-void format_perception(const proto::Perception& p, std::string& out) {
-  if (p.time) {
-    out += "(time (now ";
-    append_fixed2(out, *p.time);
-    out += "))";
-  }
-  if (p.game) {
-    const proto::GameState& g = *p.game;
-    out += "(GS ";
-    if (g.unum) {
-      out += "(unum ";
-      append_int(out, *g.unum);
-      out += ") ";
-    }
-    if (g.team) out += *g.team == proto::Side::left ? "(team left) " : "(team right) ";
-    out += "(sl ";
-    append_int(out, g.score_left);
-    out += ") (sr ";
-    append_int(out, g.score_right);
-    out += ") (t ";
-    append_fixed2(out, g.game_time);
-    out += ") (pm ";
-    out += g.play_mode;
-    out += "))";
-  }
-  for (const auto& h : p.hears) {
-    out += "(hear ";
-    if (h.team) {
-      out += *h.team;
-      out.push_back(' ');
-    }
-    append_fixed2(out, h.time);
-    out.push_back(' ');
-    if (h.self) {
-      out += "self";
-    } else {
-      append_fixed2(out, proto::rad_to_deg(h.direction));
-    }
-    out.push_back(' ');
-    out += h.message;
-    out.push_back(')');
-  }
-  for (const auto& g : p.gyros) {
-    out += "(GYR (n ";
-    out += g.name;
-    out += ") (rt ";
-    append_vec3_fixed2(out, {proto::rad_to_deg(g.rate[0]), proto::rad_to_deg(g.rate[1]), proto::rad_to_deg(g.rate[2])});
-    out += "))";
-  }
-  for (const auto& a : p.accels) {
-    out += "(ACC (n ";
-    out += a.name;
-    out += ") (a ";
-    append_vec3_fixed2(out, a.accel);
-    out += "))";
-  }
-  std::size_t frp_done = 0;
-  bool see_done = !p.vision.has_value();
-  for (const auto& j : p.joints) {
-    for (std::size_t i = 0; i < p.frps.size() && i < 64; ++i) {
-      if (!(frp_done & (std::size_t{1} << i)) && frp_anchor_joint(p.frps[i].name) == j.name) {
-        append_frp(out, p.frps[i]);
-        frp_done |= std::size_t{1} << i;
-      }
-    }
-    out += "(HJ (n ";
-    out += j.name;
-    out += ") (ax ";
-    append_fixed2(out, proto::rad_to_deg(j.angle));
-    out += "))";
-    if (!see_done && j.name == "hj2") {
-      append_see(out, *p.vision);
-      see_done = true;
-    }
-  }
-  for (std::size_t i = 0; i < p.frps.size(); ++i) {
-    if (i >= 64 || !(frp_done & (std::size_t{1} << i))) append_frp(out, p.frps[i]);
-  }
-  if (!see_done) append_see(out, *p.vision);
-  for (const auto& u : p.unknown) proto::print_sexp(u, out);
-}
-
-}  // namespace legacy
 
 // ---- the scene ------------------------------------------------------------------------------------
 
@@ -282,6 +53,7 @@ struct Scene {
   std::vector<sim::Perception> perceptions;  // cycle-major: all robots of cycle 0, then cycle 1, ...
   std::vector<Message> messages;
   std::array<std::string, 2> team_names{"Probe", "Opponent"};
+  sim::game::GameState game;  // PlayOn
   std::size_t sees = 0;
   std::size_t players_seen = 0;
 };
@@ -298,7 +70,7 @@ Scene record_scene(const sim::SimModel& model, sim::World& world) {
     const double a = 2.0 * std::numbers::pi * i / kRobots;
     world.reset_robot(ids.back(), 3.0 * std::cos(a), 3.0 * std::sin(a), a + std::numbers::pi);
   }
-  world.game_state().play_mode = sim::PlayMode::play_on;
+  s.game.play_mode = sim::game::PlayMode::play_on;
   const int he1 = model.robots.type(0).joint_index("he1");
   s.perceptions.reserve(static_cast<std::size_t>(kRobots * kCycles));
   for (int c = 0; c < kCycles; ++c) {
@@ -320,7 +92,7 @@ Scene record_scene(const sim::SimModel& model, sim::World& world) {
   return s;
 }
 
-// ---- the three paths ----------------------------------------------------------------------------
+// ---- the paths ----------------------------------------------------------------------------------
 
 struct Agents {
   std::vector<std::string> out = std::vector<std::string>(kRobots);
@@ -328,16 +100,8 @@ struct Agents {
   std::vector<simnet::PerceptionSpare> spare = std::vector<simnet::PerceptionSpare>(kRobots);
 };
 
-const std::string& send_legacy(const Scene& s, const Message& m, Agents& a) {
-  proto::Perception p = legacy::to_wire(*m.perception, *m.type, m.announce, s.team_names);
-  std::string& out = a.out[m.agent];
-  out.clear();
-  legacy::format_perception(p, out);
-  return out;
-}
-
 const std::string& send_fresh(const Scene& s, const Message& m, Agents& a) {
-  proto::Perception p = simnet::to_wire(*m.perception, *m.type, m.announce, s.team_names);
+  proto::Perception p = simnet::to_wire(*m.perception, s.game, *m.type, m.announce, s.team_names);
   std::string& out = a.out[m.agent];
   out.clear();
   proto::format_perception(p, out);
@@ -347,7 +111,7 @@ const std::string& send_fresh(const Scene& s, const Message& m, Agents& a) {
 // NOTE: what Server::send_perception does with the Agent's `wire`, `wire_spare` and `out`
 const std::string& send_reuse(const Scene& s, const Message& m, Agents& a) {
   proto::Perception& p = a.wire[m.agent];
-  simnet::to_wire(*m.perception, *m.type, m.announce, s.team_names, p, &a.spare[m.agent]);
+  simnet::to_wire(*m.perception, s.game, *m.type, m.announce, s.team_names, p, &a.spare[m.agent]);
   std::string& out = a.out[m.agent];
   out.clear();
   proto::format_perception(p, out);
@@ -357,7 +121,7 @@ const std::string& send_reuse(const Scene& s, const Message& m, Agents& a) {
 // the same without a PerceptionSpare: a See's vectors are allocated anew every third cycle
 const std::string& send_reuse_no_spare(const Scene& s, const Message& m, Agents& a) {
   proto::Perception& p = a.wire[m.agent];
-  simnet::to_wire(*m.perception, *m.type, m.announce, s.team_names, p);
+  simnet::to_wire(*m.perception, s.game, *m.type, m.announce, s.team_names, p);
   std::string& out = a.out[m.agent];
   out.clear();
   proto::format_perception(p, out);
@@ -400,17 +164,16 @@ int main(int argc, char** argv) {
 
   // the same bytes from every path, each message in turn (the reuse path sees every change of
   // content: with and without See, FRP, the announcing first GS)
-  Agents legacy_agents, fresh_agents, reuse_agents, no_spare_agents;
+  Agents fresh_agents, reuse_agents, no_spare_agents;
   std::size_t bytes = 0;
   for (std::size_t k = 0; k < scene.messages.size(); ++k) {
     const Message& m = scene.messages[k];
-    const std::string& a = send_legacy(scene, m, legacy_agents);
-    const std::string& b = send_fresh(scene, m, fresh_agents);
-    const std::string& c = send_reuse(scene, m, reuse_agents);
-    const std::string& d = send_reuse_no_spare(scene, m, no_spare_agents);
-    if (a != b || a != c || a != d) {
-      std::fprintf(stderr, "message %zu (agent %zu): the paths' bytes differ\nlegacy: %s\nfresh:  %s\nreuse:  %s\nno spare: %s\n",
-                   k, m.agent, a.c_str(), b.c_str(), c.c_str(), d.c_str());
+    const std::string& a = send_fresh(scene, m, fresh_agents);
+    const std::string& b = send_reuse(scene, m, reuse_agents);
+    const std::string& c = send_reuse_no_spare(scene, m, no_spare_agents);
+    if (a != b || a != c) {
+      std::fprintf(stderr, "message %zu (agent %zu): the paths' bytes differ\nfresh:  %s\nreuse:  %s\nno spare: %s\n",
+                   k, m.agent, a.c_str(), b.c_str(), c.c_str());
       return 1;
     }
     bytes += a.size();
@@ -422,16 +185,12 @@ int main(int argc, char** argv) {
               scene.sees > 0 ? static_cast<double>(scene.players_seen) / static_cast<double>(scene.sees) : 0.0,
               static_cast<double>(bytes) / msgs);
 
-  const double t_legacy = time_path(scene, seconds, send_legacy);
   const double t_fresh = time_path(scene, seconds, send_fresh);
   const double t_no_spare = time_path(scene, seconds, send_reuse_no_spare);
   const double t_reuse = time_path(scene, seconds, send_reuse);
-  std::printf("legacy  (before: fresh Perception, to_chars)     %7.3f us/msg\n", t_legacy);
-  std::printf("fresh   (now, a fresh Perception per message)    %7.3f us/msg  %5.2fx faster than legacy\n", t_fresh,
-              t_legacy / t_fresh);
-  std::printf("reused  (now, one Perception per agent)          %7.3f us/msg  %5.2fx faster than legacy\n", t_no_spare,
-              t_legacy / t_no_spare);
-  std::printf("reused+spare (as Server::send_perception should) %7.3f us/msg  %5.2fx faster than legacy\n", t_reuse,
-              t_legacy / t_reuse);
+  std::printf("fresh   (a fresh Perception per message)         %7.3f us/msg\n", t_fresh);
+  std::printf("reused  (one Perception per agent)               %7.3f us/msg\n", t_no_spare);
+  std::printf("reused+spare (as Server::send_perception does)   %7.3f us/msg\n", t_reuse);
+  std::printf("(the code before the reuse path: recorded figures at the head of sim_server/bench_perception.cpp)\n");
   return 0;
 }

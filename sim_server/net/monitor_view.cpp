@@ -29,10 +29,8 @@ std::vector<std::pair<std::string, double>> settings(const sim::SimModel& model)
 }
 
 std::vector<std::string> play_mode_names() {
-  std::vector<std::string> names;
-  for (int m = 0; m <= static_cast<int>(sim::PlayMode::pass_right); ++m)
-    names.emplace_back(sim::play_mode_name(static_cast<sim::PlayMode>(m)));
-  return names;
+  const auto& names = sim::game::play_mode_names();
+  return {names.begin(), names.end()};
 }
 
 proto::Transform transform(const sim::BodyState& b) {
@@ -113,10 +111,9 @@ proto::SceneNode strip(const proto::SceneNode& n) {
   return out;
 }
 
-proto::EnvironmentHeader header(const sim::World& world, const std::array<std::string, 2>& team_names, bool full,
+proto::EnvironmentHeader header(const sim::game::GameState& gs, const std::array<std::string, 2>& team_names, bool full,
                                 const sim::SimModel& model) {
   proto::EnvironmentHeader h;
-  const auto& gs = world.game_state();
   if (full) {
     h.settings = settings(model);
     h.play_modes = play_mode_names();
@@ -134,17 +131,17 @@ proto::EnvironmentHeader header(const sim::World& world, const std::array<std::s
 }  // namespace
 
 proto::MonitorMessage monitor_full_state(const sim::World& world, const sim::SimModel& model,
-                                         const std::array<std::string, 2>& team_names) {
+                                         const sim::game::GameState& game, const std::array<std::string, 2>& team_names) {
   proto::MonitorMessage m;
-  m.header = header(world, team_names, true, model);
+  m.header = header(game, team_names, true, model);
   m.scene = scene(world, model);
   return m;
 }
 
 proto::MonitorMessage monitor_update(const sim::World& world, const sim::SimModel& model,
-                                     const std::array<std::string, 2>& team_names) {
+                                     const sim::game::GameState& game, const std::array<std::string, 2>& team_names) {
   proto::MonitorMessage m;
-  m.header = header(world, team_names, false, model);
+  m.header = header(game, team_names, false, model);
   const proto::SceneGraph full = scene(world, model);
   proto::SceneGraph update;
   update.full = false;

@@ -49,16 +49,17 @@ void assign_vision(const sim::VisionSense& v, const std::array<std::string, 2>& 
 
 proto::Side to_wire(sim::Team team) { return team == sim::Team::left ? proto::Side::left : proto::Side::right; }
 
-void to_wire(const sim::Perception& p, const model::RobotType& type, const std::optional<Identity>& announce,
-             const std::array<std::string, 2>& team_names, proto::Perception& out, PerceptionSpare* spare) {
+void to_wire(const sim::Perception& p, const sim::game::GameState& game, const model::RobotType& type,
+             const std::optional<Identity>& announce, const std::array<std::string, 2>& team_names,
+             proto::Perception& out, PerceptionSpare* spare) {
   out.time = p.time;
 
   // game state; unum and side only when the server announces them
   proto::GameState& gs = out.game ? *out.game : out.game.emplace();
-  gs.score_left = p.game.score_left;
-  gs.score_right = p.game.score_right;
-  gs.game_time = p.game.game_time;
-  set(gs.play_mode, sim::play_mode_name(p.game.play_mode));
+  gs.score_left = game.score_left;
+  gs.score_right = game.score_right;
+  gs.game_time = game.game_time;
+  set(gs.play_mode, sim::game::play_mode_name(game.play_mode));
   gs.unum.reset();
   gs.team.reset();
   if (announce) {
@@ -111,10 +112,10 @@ void to_wire(const sim::Perception& p, const model::RobotType& type, const std::
   out.unknown.clear();
 }
 
-proto::Perception to_wire(const sim::Perception& p, const model::RobotType& type,
+proto::Perception to_wire(const sim::Perception& p, const sim::game::GameState& game, const model::RobotType& type,
                           const std::optional<Identity>& announce, const std::array<std::string, 2>& team_names) {
   proto::Perception out;
-  to_wire(p, type, announce, team_names, out);
+  to_wire(p, game, type, announce, team_names, out);
   return out;
 }
 

@@ -8,16 +8,15 @@
 #include <string>
 
 #include "proto/agent_messages.hpp"
+#include "sim_server/game/play_mode.hpp"
+#include "sim_server/game/teams.hpp"
 #include "sim_server/physics/sensors.hpp"
 #include "sim_server/physics/world.hpp"
 
 namespace gs::simnet {
 
 /// Who a robot is, for the GS perceptor's first message after init.
-struct Identity {
-  int unum = 0;
-  sim::Team team = sim::Team::left;
-};
+using Identity = sim::game::Identity;
 
 /// Memory of a See kept between two cycles with one (a See comes every third cycle), so that
 /// to_wire into a reused Perception allocates nothing once the sizes have settled.
@@ -25,12 +24,13 @@ struct PerceptionSpare {
   std::optional<proto::Vision> vision;
 };
 
-/// The perception of one robot as the agent protocol carries it: time, GS (with unum and team
-/// when `announce` is set), GYR, ACC, every hinge by perceptor name in the model's order (the
+/// The perception of one robot as the agent protocol carries it: time, GS (the game state
+/// `game`, with unum and team when `announce` is set), GYR, ACC, every hinge by perceptor name in the model's order (the
 /// real server's), FRP of the feet in contact and See when the physics produced one; no hears
 /// (the caller adds them). `type` names the joints; `team_names` gives the names of the left
 /// and right teams, which See uses for other players (as the real server does).
-[[nodiscard]] proto::Perception to_wire(const sim::Perception& p, const model::RobotType& type,
+[[nodiscard]] proto::Perception to_wire(const sim::Perception& p, const sim::game::GameState& game,
+                                        const model::RobotType& type,
                                         const std::optional<Identity>& announce,
                                         const std::array<std::string, 2>& team_names);
 
@@ -38,8 +38,8 @@ struct PerceptionSpare {
 /// unknown items are cleared), but its vectors and strings keep their memory. With `spare`, a
 /// See's memory is also kept over the cycles without one (keep one spare per `out`). The result
 /// equals the returned value of the overload above, whatever `out` held before.
-void to_wire(const sim::Perception& p, const model::RobotType& type, const std::optional<Identity>& announce,
-             const std::array<std::string, 2>& team_names, proto::Perception& out, PerceptionSpare* spare = nullptr);
+void to_wire(const sim::Perception& p, const sim::game::GameState& game, const model::RobotType& type,
+             const std::optional<Identity>& announce, const std::array<std::string, 2>& team_names, proto::Perception& out, PerceptionSpare* spare = nullptr);
 
 /// The wire's side of a team.
 [[nodiscard]] proto::Side to_wire(sim::Team team);

@@ -1,9 +1,7 @@
 #include "sim_server/net/server.hpp"
 
 #include <algorithm>
-#include <cmath>
 #include <spdlog/fmt/fmt.h>
-#include <numbers>
 #include <stdexcept>
 
 #include "proto/agent_messages.hpp"
@@ -28,7 +26,7 @@ struct Server::Agent {
   std::shared_ptr<net::FramedSession> session;
   std::optional<sim::RobotId> robot;
   int type = 0;
-  std::optional<Identity> identity;  // after init
+  std::optional<Identity> identity;  // after init (the game's Teams hold it too)
   bool synced = false;               // sent (syn) for this cycle
   int joining = 0;                   // cycles until the new robot's first perception (not waited for)
   int missed = 0;                    // sync deadlines missed in a row
@@ -83,12 +81,6 @@ std::optional<int> scene_type(const proto::SceneCommand& scene) {
   return std::nullopt;
 }
 
-// horizontal direction from `from` to `to` relative to `heading`, rad in (-pi, pi]
-double direction(const Eigen::Vector3d& from, const Eigen::Vector3d& to, double heading) {
-  const double a = std::atan2(to.y() - from.y(), to.x() - from.x()) - heading;
-  return std::remainder(a, 2.0 * std::numbers::pi);
-}
-
 }  // namespace
 
 Server::Server(asio::io_context& io, const sim::SimModel& model, const sim::WorldOptions& world_options,
@@ -98,6 +90,7 @@ Server::Server(asio::io_context& io, const sim::SimModel& model, const sim::Worl
       options_(validated(options)),
       log_(std::move(log)),
       world_(model, world_options),
+      game_(model),
       agent_acceptor_(net::listen_on(io, options_.bind, options_.agent_port)),
       monitor_acceptor_(net::listen_on(io, options_.bind, options_.monitor_port)),
       sync_timer_(io),
@@ -156,6 +149,7 @@ void Server::accept_agent() {
       if (it == agents_.end()) return;
       log_->info("agent {} ({}) left: {}", id, it->second->session->peer(), reason);
       if (it->second->robot) {
+        game_.leave(*it->second->robot);
         world_.remove_robot(*it->second->robot);
         ++robots_version_;
       }
@@ -189,37 +183,6 @@ void Server::drop_agent(std::uint64_t id, const std::string& reason) {
   log_->warn("dropping agent {} ({}): {}", id, it->second->session->peer(), reason);
   ++stats_.agents_dropped;
   it->second->session->close(reason);  // the close handler removes it
-}
-
-bool Server::assign_identity(Agent& agent, int unum, const std::string& team) {
-  // the first team name plays left, the second right
-  int side = -1;
-  for (int s = 0; s < 2; ++s)
-    if (team_names_[static_cast<std::size_t>(s)] == team) side = s;
-  for (int s = 0; s < 2 && side < 0; ++s)
-    if (team_names_[static_cast<std::size_t>(s)].empty()) {
-      team_names_[static_cast<std::size_t>(s)] = team;
-      side = s;
-    }
-  if (side < 0) return false;
-  const sim::Team t = side == 0 ? sim::Team::left : sim::Team::right;
-
-  // numbers 1..11 per team (more when more robots train side by side); 0 takes the next free one
-  auto taken = [&](int n) {
-    for (const auto& [id, a] : agents_)
-      if (a.get() != &agent && a->identity && a->identity->team == t && a->identity->unum == n) return true;
-    return false;
-  };
-  if (unum == 0) {
-    unum = 1;
-    while (taken(unum)) ++unum;
-  } else if (taken(unum)) {
-    return false;
-  }
-  agent.identity = Identity{unum, t};
-  world_.set_robot_identity(*agent.robot, t, unum);
-  world_.init(*agent.robot);  // placed, and announced in GS, when the world realizes it
-  return true;
 }
 
 void Server::on_agent_message(std::uint64_t id, std::string_view text) {
@@ -271,7 +234,8 @@ void Server::on_agent_message(std::uint64_t id, std::string_view text) {
         warn_agent(id, agent, agent.robot ? "init after init is ignored" : "init before scene is ignored");
         continue;
       }
-      if (!assign_identity(agent, init->unum, init->team_name)) {
+      agent.identity = game_.init(world_, *agent.robot, init->team_name, init->unum);
+      if (!agent.identity) {
         drop_agent(id, "cannot join team '" + init->team_name + "' with unum " + std::to_string(init->unum) +
                            " (two teams playing, or the number is taken)");
         return;
@@ -291,10 +255,7 @@ void Server::on_agent_message(std::uint64_t id, std::string_view text) {
     } else if (std::holds_alternative<proto::SynCommand>(command)) {
       synced = true;
     } else if (const auto* say = std::get_if<proto::SayCommand>(&command)) {
-      if (agent.robot) {
-        const std::size_t side = agent.identity && agent.identity->team == sim::Team::right ? 1 : 0;
-        said_.push_back({*agent.robot, team_names_[side], say->message});
-      }
+      if (agent.robot) game_.say(*agent.robot, say->message);
     } else if (const auto* unknown = std::get_if<proto::UnknownCommand>(&command)) {
       ++stats_.bad_messages;
       warn_agent(id, agent, fmt::format("unknown command skipped: {}", gs::proto::print_sexp(unknown->tree)));
@@ -339,17 +300,6 @@ void Server::maybe_step() {
   });
 }
 
-// NOTE: the real server's SoccerRuleAspect::UpdateBeforeKickOff, after each physics step: while
-// the play mode is BeforeKickOff and an agent is connected, the ball is put back on the centre
-// spot at rest (so a (playMode BeforeKickOff) from a trainer also brings the ball back, which UT
-// Austin Villa's kick task relies on). Here it runs before the step, which is the same place in
-// the loop of cycles.
-void Server::hold_ball_before_kick_off() {
-  if (world_.game_state().play_mode != sim::PlayMode::before_kick_off) return;
-  const bool agents = std::any_of(agents_.begin(), agents_.end(), [](const auto& a) { return a.second->robot.has_value(); });
-  if (agents) world_.set_ball_position(Eigen::Vector3d(0.0, 0.0, model_.ball.radius));
-}
-
 void Server::run_cycle() {
   // trainer commands of the cycle before last, then those of the last cycle wait a cycle: a
   // command sent after perception k shows in perception k + 2 whichever socket is read first,
@@ -357,12 +307,15 @@ void Server::run_cycle() {
   for (const auto& order : trainer_due_) apply_trainer(order.monitor, order.command);
   trainer_due_.swap(trainer_incoming_);
   trainer_incoming_.clear();
-  hold_ball_before_kick_off();
+  // the game's rules before the step (the ball before kick-off, beams, the clock)
+  const bool robots = std::any_of(agents_.begin(), agents_.end(), [](const auto& a) { return a.second->robot.has_value(); });
+  game_.before_step(world_, robots);
 
   const auto t0 = std::chrono::steady_clock::now();
   world_.step();
   const auto t1 = std::chrono::steady_clock::now();
   ++stats_.cycles;
+  game_.after_step();
   send_hears();
   for (auto& [id, a] : agents_) {
     a->messages_this_cycle = 0;
@@ -435,7 +388,7 @@ void Server::send_perception(Agent& agent) {
   const sim::Perception& p = world_.perception(*agent.robot);
   std::optional<Identity> announce;
   if (p.initialized && agent.identity) announce = agent.identity;
-  to_wire(p, type, announce, team_names_, agent.wire, &agent.wire_spare);
+  to_wire(p, game_.state(), type, announce, game_.teams().names(), agent.wire, &agent.wire_spare);
   agent.wire.hears.swap(agent.hears);  // to_wire left wire.hears empty; both keep their memory
   agent.hears.clear();
   agent.out.clear();
@@ -444,33 +397,9 @@ void Server::send_perception(Agent& agent) {
 }
 
 void Server::send_hears() {
-  // what was said in reply to perception k is heard in perception k + 2, as on the real server:
-  // (hear TEAM TIME self|DIRECTION MESSAGE), TEAM the speaker's, TIME the game time
-  std::vector<Said> due = std::exchange(said_due_, std::move(said_));
-  said_.clear();
-  if (due.empty()) return;
-  const double time = world_.game_state().game_time;
-  for (auto& [id, a] : agents_) {
-    if (!a->robot) continue;
-    const Eigen::Vector3d here = world_.camera_position(*a->robot);
-    const sim::BodyState torso = world_.body_state(*a->robot, 0);
-    const Eigen::Vector3d forward = torso.rot * Eigen::Vector3d::UnitY();  // model forward is +y
-    const double heading = std::atan2(forward.y(), forward.x());
-    for (const auto& s : due) {
-      proto::Hear h;
-      h.team = s.team;
-      h.time = time;
-      h.message = s.message;
-      if (s.speaker == *a->robot) {
-        h.self = true;
-      } else if (world_.has_robot(s.speaker)) {
-        h.direction = direction(here, world_.camera_position(s.speaker), heading);
-      } else {
-        continue;
-      }
-      a->hears.push_back(std::move(h));
-    }
-  }
+  // what each robot hears now goes with its next perception (see game::Radio)
+  for (auto& [id, a] : agents_)
+    if (a->robot) game_.hears(world_, *a->robot, a->hears);
 }
 
 // ---- monitors ---------------------------------------------------------------------------------
@@ -497,7 +426,7 @@ void Server::accept_monitor() {
     stats_.monitors = monitors_.size();
     session->start();
     // a new monitor gets the whole state at once
-    session->send(proto::format_monitor_message(monitor_full_state(world_, model_, team_names_)));
+    session->send(proto::format_monitor_message(monitor_full_state(world_, model_, game_.state(), game_.teams().names())));
     m.robots_version = robots_version_;
     m.full_next = false;
     accept_monitor();
@@ -509,12 +438,12 @@ void Server::send_monitors() {
   std::optional<std::string> full, update;
   for (auto& [id, m] : monitors_) {
     if (m->full_next || m->robots_version != robots_version_) {
-      if (!full) full = proto::format_monitor_message(monitor_full_state(world_, model_, team_names_));
+      if (!full) full = proto::format_monitor_message(monitor_full_state(world_, model_, game_.state(), game_.teams().names()));
       m->session->send(*full);
       m->robots_version = robots_version_;
       m->full_next = false;
     } else {
-      if (!update) update = proto::format_monitor_message(monitor_update(world_, model_, team_names_));
+      if (!update) update = proto::format_monitor_message(monitor_update(world_, model_, game_.state(), game_.teams().names()));
       m->session->send(*update);
     }
   }
@@ -556,47 +485,7 @@ void Server::on_monitor_message(std::uint64_t id, std::string_view text) {
 }
 
 void Server::apply_trainer(std::uint64_t id, const proto::TrainerCommand& command) {
-  // a robot by team and number
-  auto find_robot = [&](proto::Side team, int unum) -> std::optional<sim::RobotId> {
-    const sim::Team t = team == proto::Side::left ? sim::Team::left : sim::Team::right;
-    for (const auto& [aid, a] : agents_)
-      if (a->robot && a->identity && a->identity->team == t && a->identity->unum == unum) return a->robot;
-    return std::nullopt;
-  };
-  if (const auto* agent = std::get_if<proto::AgentCommand>(&command)) {
-    const auto robot = find_robot(agent->team, agent->unum);
-    if (!robot) {
-      log_->warn("monitor {}: no robot number {} on the {} team", id, agent->unum,
-                 agent->team == proto::Side::left ? "Left" : "Right");
-      return;
-    }
-    if (agent->reset)
-      world_.reset_robot(*robot, agent->reset->x, agent->reset->y, agent->reset->yaw + std::numbers::pi / 2);
-    if (agent->move)
-      world_.move_robot(*robot, Eigen::Vector3d(agent->move->pos[0], agent->move->pos[1], agent->move->pos[2]),
-                        agent->move->yaw);
-    if (agent->pos)
-      world_.set_robot_position(*robot, Eigen::Vector3d((*agent->pos)[0], (*agent->pos)[1], (*agent->pos)[2]));
-  } else if (const auto* ball = std::get_if<proto::BallCommand>(&command)) {
-    if (ball->pos) world_.set_ball_position(Eigen::Vector3d((*ball->pos)[0], (*ball->pos)[1], (*ball->pos)[2]));
-    if (ball->vel) world_.set_ball_velocity(Eigen::Vector3d((*ball->vel)[0], (*ball->vel)[1], (*ball->vel)[2]));
-  } else if (const auto* mode = std::get_if<proto::PlayModeCommand>(&command)) {
-    if (const auto m = sim::play_mode_from_name(mode->mode))
-      world_.game_state().play_mode = *m;
-    else
-      log_->warn("monitor {}: unknown play mode '{}'", id, mode->mode);
-  } else if (const auto* kick = std::get_if<proto::KickOffCommand>(&command)) {
-    world_.game_state().play_mode =
-        kick->team == proto::Side::left ? sim::PlayMode::kick_off_left : sim::PlayMode::kick_off_right;
-  } else if (std::holds_alternative<proto::DropBallCommand>(command)) {
-    world_.set_ball_velocity(Eigen::Vector3d::Zero());
-    world_.game_state().play_mode = sim::PlayMode::play_on;
-  } else if (const auto* time = std::get_if<proto::SetTimeCommand>(&command)) {
-    world_.game_state().game_time = time->time;
-  } else if (const auto* score = std::get_if<proto::ScoreCommand>(&command)) {
-    world_.game_state().score_left = score->left;
-    world_.game_state().score_right = score->right;
-  }
+  if (const auto warning = game_.trainer(world_, command)) log_->warn("monitor {}: {}", id, *warning);
 }
 
 }  // namespace gs::simnet

@@ -1,5 +1,6 @@
 // The network half of gaitswarm-sim: the rcssserver3d agent port (3100) and monitor/trainer
-// port (3200) over Asio, on one thread with the physics.
+// port (3200) over Asio, on one thread with the physics and the game (sim_server/game/): the
+// sessions, their input and abuse limits, and the cycle scheduler.
 //
 // Agent port: length-prefixed S-expressions. `(scene ...)` creates the robot and is answered
 // with a first perception; `(init (unum N)(teamname X))` places it in a team (the first team
@@ -35,6 +36,7 @@
 #include "common/net/asio.hpp"
 #include "common/net/framed_session.hpp"
 #include "proto/monitor_messages.hpp"
+#include "sim_server/game/game.hpp"
 #include "sim_server/physics/world.hpp"
 
 namespace gs::simnet {
@@ -105,7 +107,6 @@ class Server {
   void warn_agent(std::uint64_t id, Agent& agent, const std::string& what);
   void maybe_step();
   void run_cycle();
-  void hold_ball_before_kick_off();
   void arm_sync_timer();
   void schedule_sync_check(std::chrono::steady_clock::time_point at);
   void on_sync_timeout();
@@ -113,7 +114,6 @@ class Server {
   void send_perception(Agent& agent);
   void send_monitors();
   void send_hears();
-  bool assign_identity(Agent& agent, int unum, const std::string& team);
 
   net::asio::io_context& io_;
   bool cycle_posted_ = false;  // a sync-mode cycle is queued (see maybe_step)
@@ -122,20 +122,13 @@ class Server {
   ServerOptions options_;
   std::shared_ptr<spdlog::logger> log_;
   sim::World world_;
+  sim::game::Game game_;
   net::tcp::acceptor agent_acceptor_;
   net::tcp::acceptor monitor_acceptor_;
   net::asio::steady_timer sync_timer_;
   net::asio::steady_timer realtime_timer_;
   std::map<std::uint64_t, std::unique_ptr<Agent>> agents_;
   std::map<std::uint64_t, std::unique_ptr<Monitor>> monitors_;
-  std::array<std::string, 2> team_names_;
-  struct Said {
-    sim::RobotId speaker;
-    std::string team;  // the speaker's team name
-    std::string message;
-  };
-  std::vector<Said> said_;        // said since the last cycle
-  std::vector<Said> said_due_;    // heard with the next cycle's perceptions
   struct TrainerOrder {
     std::uint64_t monitor;
     proto::TrainerCommand command;

@@ -32,12 +32,8 @@ void realize_hinge(const model::Joint& j, dJointID h, double command) {
   }
 }
 
-bool beam_allowed(PlayMode m) {
-  return m == PlayMode::before_kick_off || m == PlayMode::goal_left || m == PlayMode::goal_right;
-}
-
 void realize_beam(WorldImpl& w, Robot& r, BeamCommand b) {
-  if (!beam_allowed(w.game.play_mode) || !std::isfinite(b.x) || !std::isfinite(b.y) || !std::isfinite(b.angle)) return;
+  if (!w.beams_enabled || !std::isfinite(b.x) || !std::isfinite(b.y) || !std::isfinite(b.angle)) return;
   // optional beam noise (uniform, as the real server's 0.05 m and 10 degrees)
   if (w.options.beam_noise) {
     std::uniform_real_distribution<double> u(-1.0, 1.0);

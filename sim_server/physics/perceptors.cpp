@@ -1,6 +1,6 @@
 // The proprioceptive perceptors as rcssserver3d computes them: HingePerceptor (HJ),
 // GyroRatePerceptor (GYR), Accelerometer (ACC, sampled before the physics step), the
-// ForceResistancePerceptor (FRP) of each foot, time and game state; vision every third cycle.
+// ForceResistancePerceptor (FRP) of each foot and the time; vision every third cycle.
 #include "sim_server/physics/detail/world_impl.hpp"
 
 #include <cmath>
@@ -65,7 +65,6 @@ void sense_after_physics(WorldImpl& w, Partition& part) {
     Robot& r = w.robot(id);
     Perception& p = r.perception;
     p.time = w.clock_reading();
-    p.game = w.game;
     // HJ
     for (std::size_t j = 0; j < r.joints.size(); ++j) p.joint_angles[j] = dJointGetHingeAngle(r.joints[j]);
     // GYR and ACC, torso frame

@@ -5,36 +5,12 @@
 #include <Eigen/Core>
 #include <optional>
 #include <string>
-#include <string_view>
 #include <vector>
 
 namespace gs::sim {
 
 /// Which side a robot plays on.
 enum class Team { left, right };
-
-/// The rcssserver3d play modes, in the order of the monitor's play_modes list.
-enum class PlayMode {
-  before_kick_off, kick_off_left, kick_off_right, play_on, kick_in_left, kick_in_right,
-  corner_kick_left, corner_kick_right, goal_kick_left, goal_kick_right, offside_left,
-  offside_right, game_over, goal_left, goal_right, free_kick_left, free_kick_right,
-  direct_free_kick_left, direct_free_kick_right, pass_left, pass_right
-};
-
-/// The server's name of a play mode ("BeforeKickOff", "PlayOn", ...).
-[[nodiscard]] std::string_view play_mode_name(PlayMode mode);
-
-/// The play mode called `name` (as the server spells it); std::nullopt when there is none.
-[[nodiscard]] std::optional<PlayMode> play_mode_from_name(std::string_view name);
-
-/// The game state: set by the game/network layer, read by the GS perceptor. The game clock
-/// advances by one step per cycle in every mode except BeforeKickOff and GameOver.
-struct GameState {
-  PlayMode play_mode = PlayMode::before_kick_off;
-  double game_time = 0.0;  ///< s
-  int score_left = 0;
-  int score_right = 0;
-};
 
 /// A point seen by the camera: distance (m), horizontal angle theta (rad, positive to the
 /// left, 0 straight ahead) and vertical angle phi (rad, positive up), in the head's frame.
@@ -85,13 +61,12 @@ struct ForceSense {
 /// Everything one robot perceives after a cycle.
 struct Perception {
   double time = 0.0;                                  ///< simulation time, s
-  GameState game;
   Eigen::Vector3d gyro = Eigen::Vector3d::Zero();     ///< torso angular velocity, torso frame, rad/s
   Eigen::Vector3d acc = Eigen::Vector3d::Zero();      ///< R^T((v - v_prev)/dt - g), torso frame, m/s^2
   std::vector<double> joint_angles;                   ///< rad, in RobotType::joints order
   std::vector<ForceSense> frp;                        ///< only the feet in contact this cycle
   std::optional<VisionSense> vision;                  ///< every VisionParams::interval_cycles cycles
-  bool initialized = false;  ///< the robot's init was realized in this step (its GS then names unum and team)
+  bool initialized = false;  ///< the robot's init was realized in this step (its agent's GS then names unum and team)
 };
 
 }  // namespace gs::sim

@@ -141,8 +141,6 @@ void World::step() {
   ++w.cycle;
   // SimulationServer::Step: mSimTime += finalStep, both floats (one 0.02f step per cycle)
   if (w.options.clock == ClockMode::float32) w.clock32 += static_cast<float>(w.model->world.step);
-  if (w.game.play_mode != PlayMode::before_kick_off && w.game.play_mode != PlayMode::game_over)
-    w.game.game_time += w.model->world.step;
 
   // the partitions, side by side when more than one has work; asleep ones cost little and run
   // on this thread

@@ -2,7 +2,6 @@
 #include "sim_server/physics/detail/step_pool.hpp"
 #include "sim_server/physics/detail/world_impl.hpp"
 
-#include <array>
 #include <cstdarg>
 #include <cstdio>
 #include <mutex>
@@ -12,12 +11,6 @@
 
 namespace gs::sim {
 namespace {
-
-constexpr std::array<std::string_view, 21> play_mode_names = {
-    "BeforeKickOff", "KickOff_Left", "KickOff_Right", "PlayOn", "KickIn_Left", "KickIn_Right",
-    "corner_kick_left", "corner_kick_right", "goal_kick_left", "goal_kick_right", "offside_left",
-    "offside_right", "GameOver", "Goal_Left", "Goal_Right", "free_kick_left", "free_kick_right",
-    "direct_free_kick_left", "direct_free_kick_right", "pass_left", "pass_right"};
 
 // ODE's error and debug handlers abort when they return: ours throw, so that a failed check
 // inside a step costs a reset, not the process; messages are only counted
@@ -50,14 +43,6 @@ BodyState state_of(dBodyID b) {
 }
 
 }  // namespace
-
-std::string_view play_mode_name(PlayMode mode) { return play_mode_names.at(static_cast<std::size_t>(mode)); }
-
-std::optional<PlayMode> play_mode_from_name(std::string_view name) {
-  for (std::size_t i = 0; i < play_mode_names.size(); ++i)
-    if (play_mode_names[i] == name) return static_cast<PlayMode>(i);
-  return std::nullopt;
-}
 
 namespace detail {
 Robot& WorldImpl::robot(RobotId id) {
@@ -153,7 +138,6 @@ RobotId World::add_robot(int type, Team team, int unum) {
   r.calibration_error = Eigen::Vector3d(u(w.rng), u(w.rng), u(w.rng));
   for (std::size_t j = 0; j < r.joints.size(); ++j) r.perception.joint_angles[j] = 0.0;
   r.perception.time = w.clock_reading();
-  r.perception.game = w.game;
   return id;
 }
 
@@ -210,6 +194,8 @@ void World::init(RobotId id) { impl_->robot(id).incoming_init = true; }
 
 void World::beam(RobotId id, double x, double y, double angle) { impl_->robot(id).incoming_beam = detail::BeamCommand{x, y, angle}; }
 
+void World::enable_beams(bool enabled) { impl_->beams_enabled = enabled; }
+
 // ---- trainer placement -----------------------------------------------------------------------
 
 void World::reset_robot(RobotId id, double x, double y, double heading) {
@@ -244,8 +230,6 @@ void World::set_ball_velocity(const Eigen::Vector3d& vel) {
 // ---- reading ---------------------------------------------------------------------------------
 
 const Perception& World::perception(RobotId id) const { return impl_->robot(id).perception; }
-GameState& World::game_state() { return impl_->game; }
-const GameState& World::game_state() const { return impl_->game; }
 double World::time() const { return static_cast<double>(impl_->cycle) * impl_->model->world.step; }
 double World::clock() const { return impl_->clock_reading(); }
 const WorldStats& World::stats() const { return impl_->stats; }

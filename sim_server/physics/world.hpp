@@ -138,9 +138,13 @@ class World {
   /// and marks that step's perception `initialized`.
   void init(RobotId id);
   /// The agent's beam (x, y in m, angle in rad, 0 facing the opponent goal) in the team's own
-  /// coordinates. Realized like an effector; effective only before kick-off or after a goal;
-  /// puts the torso upright at the beam height with the joint angles kept, zero velocities.
+  /// coordinates. Realized like an effector, when beams are enabled (enable_beams) in the step
+  /// that realizes it; puts the torso upright at the beam height with the joint angles kept,
+  /// zero velocities.
   void beam(RobotId id, double x, double y, double angle);
+  /// Whether the beams realized from the next step on take effect (the game's rule, which
+  /// depends on the play mode, decides); enabled when the World is built.
+  void enable_beams(bool enabled);
 
   // ---- trainer placement (immediate) --------------------------------------------------------
 
@@ -165,9 +169,6 @@ class World {
   void step();
   /// The perception of robot `id` after the last step (before any step: after creation).
   [[nodiscard]] const Perception& perception(RobotId id) const;
-  /// The game state; the game layer may change it at any time.
-  [[nodiscard]] GameState& game_state();
-  [[nodiscard]] const GameState& game_state() const;
   /// Simulation time, s (cycles x step).
   [[nodiscard]] double time() const;
   /// What the perceptions' clock reads now, s (WorldOptions::clock and clock_origin).

@@ -66,7 +66,6 @@ TEST_CASE("robots with collisions off pass through each other and still stand on
 TEST_CASE("the goals are obstacles", "[unit][contacts]") {
   const auto model = make_sim_model();
   World w(model);
-  w.game_state().play_mode = PlayMode::play_on;
   // a ball rolled at the right goal's post stops short of passing it
   w.set_ball_position({14.0, 1.07, model.ball.radius});
   w.set_ball_velocity({3.0, 0.0, 0.0});
@@ -80,7 +79,6 @@ TEST_CASE("a rolled ball rolls and slows down, its spin stays bounded", "[unit][
   // and the ball blows up within a few cycles
   const auto model = make_sim_model();
   World w(model);
-  w.game_state().play_mode = PlayMode::play_on;
   w.set_ball_position({0.0, 3.0, model.ball.radius});
   w.set_ball_velocity({1.5, 0.0, 0.0});
   double speed = 1.5;

@@ -23,9 +23,10 @@ const std::array<std::string, 2> kTeams{"Probe", "Opponent"};
 Eigen::Vector3d eigen(const proto::Vec3& v) { return {v[0], v[1], v[2]}; }
 sim::Polar polar(const proto::Polar& p) { return {p.distance, p.theta, p.phi}; }
 
-// A recorded message as the physics would have reported it, and whom its GS announces.
+// A recorded message as the physics and the game would have reported it, and whom its GS announces.
 struct Rebuilt {
   sim::Perception perception;
+  sim::game::GameState game;
   std::optional<simnet::Identity> announce;
 };
 
@@ -37,12 +38,12 @@ Rebuilt rebuild(const proto::Perception& w, const model::RobotType& type) {
   REQUIRE(w.hears.empty());
   REQUIRE(w.unknown.empty());
   s.time = *w.time;
-  const auto mode = sim::play_mode_from_name(w.game->play_mode);
+  const auto mode = sim::game::play_mode_from_name(w.game->play_mode);
   REQUIRE(mode);
-  s.game.play_mode = *mode;
-  s.game.game_time = w.game->game_time;
-  s.game.score_left = w.game->score_left;
-  s.game.score_right = w.game->score_right;
+  r.game.play_mode = *mode;
+  r.game.game_time = w.game->game_time;
+  r.game.score_left = w.game->score_left;
+  r.game.score_right = w.game->score_right;
   if (w.game->unum) {
     REQUIRE(w.game->team);
     r.announce = simnet::Identity{*w.game->unum, *w.game->team == proto::Side::left ? sim::Team::left : sim::Team::right};
@@ -105,9 +106,9 @@ struct Reused {
   simnet::PerceptionSpare spare;
   std::string out;
 
-  const std::string& send(const sim::Perception& p, const model::RobotType& type, const std::optional<simnet::Identity>& announce,
-                          std::vector<proto::Hear> hears = {}) {
-    simnet::to_wire(p, type, announce, kTeams, wire, &spare);
+  const std::string& send(const sim::Perception& p, const sim::game::GameState& game, const model::RobotType& type,
+                          const std::optional<simnet::Identity>& announce, std::vector<proto::Hear> hears = {}) {
+    simnet::to_wire(p, game, type, announce, kTeams, wire, &spare);
     wire.hears.swap(hears);
     out.clear();
     proto::format_perception(wire, out);
@@ -115,9 +116,9 @@ struct Reused {
   }
 };
 
-std::string fresh(const sim::Perception& p, const model::RobotType& type, const std::optional<simnet::Identity>& announce,
-                  std::vector<proto::Hear> hears = {}) {
-  proto::Perception w = simnet::to_wire(p, type, announce, kTeams);
+std::string fresh(const sim::Perception& p, const sim::game::GameState& game, const model::RobotType& type,
+                  const std::optional<simnet::Identity>& announce, std::vector<proto::Hear> hears = {}) {
+  proto::Perception w = simnet::to_wire(p, game, type, announce, kTeams);
   w.hears = std::move(hears);
   return proto::format_perception(w);
 }
@@ -165,12 +166,12 @@ TEST_CASE("recorded perceptions, rebuilt as the physics', give the real server's
       const Message& m = all[pass == 1 ? all.size() - 1 - k : k];
       INFO("pass " << pass << " message " << k);
       if (pass == 2) dirty(agent.wire, agent.spare);
-      simnet::to_wire(m.rebuilt.perception, *m.type, m.rebuilt.announce, kTeams, agent.wire, &agent.spare);
-      REQUIRE(agent.wire == simnet::to_wire(m.rebuilt.perception, *m.type, m.rebuilt.announce, kTeams));
+      simnet::to_wire(m.rebuilt.perception, m.rebuilt.game, *m.type, m.rebuilt.announce, kTeams, agent.wire, &agent.spare);
+      REQUIRE(agent.wire == simnet::to_wire(m.rebuilt.perception, m.rebuilt.game, *m.type, m.rebuilt.announce, kTeams));
       agent.out.clear();
       proto::format_perception(agent.wire, agent.out);
       REQUIRE(agent.out == m.text);
-      REQUIRE(fresh(m.rebuilt.perception, *m.type, m.rebuilt.announce) == m.text);
+      REQUIRE(fresh(m.rebuilt.perception, m.rebuilt.game, *m.type, m.rebuilt.announce) == m.text);
     }
   }
 }
@@ -186,13 +187,15 @@ TEST_CASE("a stepped world's perceptions give the same bytes reused as fresh, he
     world.reset_robot(ids.back(), 2.0 * std::cos(a), 2.0 * std::sin(a), a + std::numbers::pi);
   }
   world.set_robot_position(ids[1], {0.0, 2.0, 1.2});  // in the air: no FRP until it lands
-  const sim::PlayMode modes[] = {sim::PlayMode::before_kick_off, sim::PlayMode::play_on, sim::PlayMode::goal_left,
-                                 sim::PlayMode::direct_free_kick_right};
+  using sim::game::PlayMode;
+  const PlayMode modes[] = {PlayMode::before_kick_off, PlayMode::play_on, PlayMode::goal_left,
+                            PlayMode::direct_free_kick_right};
+  sim::game::GameState game;
   std::vector<Reused> agents(ids.size());
   std::size_t sees = 0, no_frp = 0, frp = 0, seen_players = 0;
   for (int c = 0; c < 40; ++c) {
-    world.game_state().play_mode = modes[(c / 5) % 4];
-    world.game_state().score_left = c / 10;
+    game.play_mode = modes[(c / 5) % 4];
+    game.score_left = c / 10;
     world.step();
     for (std::size_t i = 0; i < ids.size(); ++i) {
       INFO("cycle " << c << " robot " << i);
@@ -206,7 +209,7 @@ TEST_CASE("a stepped world's perceptions give the same bytes reused as fresh, he
       if (c % 4 == 1) hears.push_back({std::nullopt, world.time(), i == 0, 0.3 * static_cast<double>(i), "hello"});
       if (c % 8 == 1) hears.push_back({std::string("Opponent"), world.time(), false, -1.0, "x"});
       const model::RobotType& type = world.robot_model(ids[i]);
-      REQUIRE(agents[i].send(p, type, announce, hears) == fresh(p, type, announce, hears));
+      REQUIRE(agents[i].send(p, game, type, announce, hears) == fresh(p, game, type, announce, hears));
     }
   }
   CHECK(sees == 13 * 4);
@@ -220,7 +223,6 @@ TEST_CASE("a reused value follows a See that shrinks, loses its ground truth, go
   auto part = [](const char* name, double d) { return sim::SeenObject{name, {d, 0.1 * d, -0.2}}; };
   sim::Perception big;
   big.time = 12.34;
-  big.game.play_mode = sim::PlayMode::direct_free_kick_left;
   big.gyro = {0.1, -0.2, 0.3};
   big.acc = {0.0, 0.1, 9.81};
   big.joint_angles.assign(type.joints.size(), 0.25);
@@ -239,7 +241,6 @@ TEST_CASE("a reused value follows a See that shrinks, loses its ground truth, go
 
   sim::Perception small = big;
   small.time = 12.36;
-  small.game.play_mode = sim::PlayMode::play_on;
   small.joint_angles.resize(2);
   small.frp.erase(small.frp.begin());
   small.vision->objects = {part("F2R_long_name_beyond_sso", 20.0)};
@@ -253,6 +254,12 @@ TEST_CASE("a reused value follows a See that shrinks, loses its ground truth, go
   blind.vision.reset();
   blind.frp.clear();
 
+  // the game state that goes with each: big's in a free kick, the others' in PlayOn
+  sim::game::GameState big_game, small_game;
+  big_game.play_mode = sim::game::PlayMode::direct_free_kick_left;
+  small_game.play_mode = sim::game::PlayMode::play_on;
+  auto game_of = [&](const sim::Perception* p) -> const sim::game::GameState& { return p == &big ? big_game : small_game; };
+
   const std::optional<simnet::Identity> announce = simnet::Identity{7, sim::Team::right};
   const std::pair<const sim::Perception*, bool> sequence[] = {
       {&big, true}, {&small, false}, {&blind, false}, {&big, false}, {&blind, true},
@@ -263,14 +270,14 @@ TEST_CASE("a reused value follows a See that shrinks, loses its ground truth, go
     INFO("step " << k);
     const auto& [p, announced] = sequence[k];
     const std::optional<simnet::Identity> a = announced ? announce : std::nullopt;
-    const std::string expected = fresh(*p, type, a);
-    CHECK(agent.send(*p, type, a) == expected);
-    simnet::to_wire(*p, type, a, kTeams, without_spare.wire);
+    const std::string expected = fresh(*p, game_of(p), type, a);
+    CHECK(agent.send(*p, game_of(p), type, a) == expected);
+    simnet::to_wire(*p, game_of(p), type, a, kTeams, without_spare.wire);
     CHECK(proto::format_perception(without_spare.wire) == expected);
     CHECK(agent.spare.vision.has_value() == !p->vision.has_value());  // a See's memory waits between two
   }
   // and the fresh path itself, by hand
-  const std::string text = fresh(small, type, std::nullopt);
+  const std::string text = fresh(small, small_game, type, std::nullopt);
   CHECK(text ==
         "(time (now 12.36))(GS (sl 0) (sr 0) (t 0.00) (pm PlayOn))(GYR (n torso) (rt 5.73 -11.46 17.19))"
         "(ACC (n torso) (a 0.00 0.10 9.81))(HJ (n hj1) (ax 14.32))(HJ (n hj2) (ax 14.32))"

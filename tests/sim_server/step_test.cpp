@@ -154,12 +154,13 @@ TEST_CASE("beam works before kick-off only, in the team's own coordinates", "[un
   CHECK(sr.pos.x() == Approx(3.0).margin(1e-6));
   CHECK(sr.pos.y() == Approx(-2.0).margin(1e-6));
   CHECK((sr.rot * Eigen::Vector3d::UnitY()).x() == Approx(-1.0).margin(1e-6));  // faces the left goal
-  // beaming onto the other half is clamped to the own half; in PlayOn it is ignored
+  // beaming onto the other half is clamped to the own half; with beams disabled (the game's
+  // rule in PlayOn) it is ignored
   w.beam(l, 5.0, 0.0, 0.0);
   w.step();
   w.step();
   CHECK(w.body_state(l, 0).pos.x() == Approx(0.0).margin(1e-4));
-  w.game_state().play_mode = PlayMode::play_on;
+  w.enable_beams(false);
   w.beam(l, -8.0, 0.0, 0.0);
   w.step();
   w.step();
@@ -201,20 +202,13 @@ TEST_CASE("trainer move, set position and reset place the robot at once", "[unit
   CHECK(w.joint_angle(id, knee) == Approx(0.0).margin(0.001));  // the old command was dropped
 }
 
-TEST_CASE("the game clock runs outside BeforeKickOff and play modes have the server's names", "[unit][step]") {
+TEST_CASE("the simulation time advances by one step a cycle", "[unit][step]") {
   const auto model = make_sim_model();
   World w(model);
   w.step();
-  CHECK(w.game_state().game_time == 0.0);
   CHECK(w.time() == Approx(0.02));
-  w.game_state().play_mode = PlayMode::play_on;
   for (int i = 0; i < 10; ++i) w.step();
-  CHECK(w.game_state().game_time == Approx(0.2));
-  CHECK(play_mode_name(PlayMode::before_kick_off) == "BeforeKickOff");
-  CHECK(play_mode_name(PlayMode::play_on) == "PlayOn");
-  for (int m = 0; m <= static_cast<int>(PlayMode::pass_right); ++m)
-    CHECK(play_mode_from_name(play_mode_name(static_cast<PlayMode>(m))) == static_cast<PlayMode>(m));
-  CHECK_FALSE(play_mode_from_name("Nope").has_value());
+  CHECK(w.time() == Approx(0.22));
 }
 
 namespace {

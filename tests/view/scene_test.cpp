@@ -167,7 +167,7 @@ TEST_CASE("gaitswarm-sim's monitor messages give back its physics state", "[unit
 
   view::SceneTracker tracker;
   // what the monitor port writes, through the wire text and back
-  const std::string full = proto::format_monitor_message(simnet::monitor_full_state(world, model, {"Alpha", "Beta"}));
+  const std::string full = proto::format_monitor_message(simnet::monitor_full_state(world, model, {}, {"Alpha", "Beta"}));
   REQUIRE(tracker.feed(parsed(full)) == view::FeedResult::applied);
   CHECK(!tracker.updates_complete());  // no update seen yet
 
@@ -196,7 +196,7 @@ TEST_CASE("gaitswarm-sim's monitor messages give back its physics state", "[unit
 
   // 20 cycles later, an update (RDS) moves every body to the new state
   for (int i = 0; i < 20; ++i) world.step();
-  const std::string update = proto::format_monitor_message(simnet::monitor_update(world, model, {"Alpha", "Beta"}));
+  const std::string update = proto::format_monitor_message(simnet::monitor_update(world, model, {}, {"Alpha", "Beta"}));
   REQUIRE(tracker.feed(parsed(update)) == view::FeedResult::applied);
   // gaitswarm-sim's updates carry every transform
   CHECK(tracker.updates_complete());

@@ -135,7 +135,7 @@ struct WorldImpl {
   GeomTag ground_tag, obstacle_tag, ball_tag;
   std::map<RobotId, Robot> robots;     ///< ordered: every stage visits robots in id order
   RobotId next_id = 1;
-  GameState game;
+  bool beams_enabled = true;           ///< World::enable_beams
   WorldStats stats;
   std::vector<RobotId> last_faults;    ///< robots reset in the current step
   /// where the next robot of each team (left, right) is put by its init (GameStateAspect's
@@ -196,7 +196,7 @@ void apply_drag(WorldImpl& w, Partition& p);
 /// Contacts of one partition: its space against itself.
 void collide(WorldImpl& w, Partition& p);
 
-// ---- perceptors.cpp: HJ, GYR, ACC (pre- and post-physics parts), FRP, time, game state ----
+// ---- perceptors.cpp: HJ, GYR, ACC (pre- and post-physics parts), FRP, time ----------------
 /// The accelerometers of every robot, before this step's commands (on one thread).
 void sense_acc(WorldImpl& w);
 /// `awake` false: nothing in the partition moves this step, and the feet keep their contacts.
