@@ -17,3 +17,5 @@ target_compile_definitions(sim_load_client_test PRIVATE GS_SIM_LOAD_EXE="$<TARGE
 add_dependencies(sim_load_client_test gaitswarm-sim-load)
 # the real server's See around UT Austin Villa's kick beam, replayed: lines in its order and orientation
 gs_add_test(sim_see_replay_test SOURCES see_replay_test.cpp DEPS gs::sim_net nlohmann_json::nlohmann_json LABELS e2e)
+# the game around the physics, one test program per component (game/)
+add_subdirectory(game)
