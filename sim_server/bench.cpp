@@ -19,7 +19,7 @@ struct Drive {
       : he1(t.joint_index("he1")), he2(t.joint_index("he2")), lae1(t.joint_index("lae1")),
         rae1(t.joint_index("rae1")), lae2(t.joint_index("lae2")), rae2(t.joint_index("rae2")) {}
   // head and arm motors on sines: the robot stays awake and standing
-  void apply(World& w, RobotId id, int cycle) const {
+  void apply(physics::World& w, physics::RobotId id, int cycle) const {
     const double s = std::sin(2.0 * std::numbers::pi * cycle / 50.0);
     w.set_effector(id, he1, 1.0 * s);
     w.set_effector(id, he2, -0.5 * s);
@@ -36,8 +36,8 @@ double cpu_now() {
   return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
 }
 
-BenchResult finish(const SimModel& model, int robots, int threads, int cycles, double wall, double cpu,
-                   const std::vector<const World*>& worlds, bool world_set) {
+BenchResult finish(const physics::SimModel& model, int robots, int threads, int cycles, double wall, double cpu,
+                   const std::vector<const physics::World*>& worlds, bool world_set) {
   BenchResult r;
   r.world_set = world_set;
   r.cpu_seconds = cpu;
@@ -48,7 +48,7 @@ BenchResult finish(const SimModel& model, int robots, int threads, int cycles, d
   r.cycles_per_second = cycles / wall;
   r.real_time_factor = cycles * model.world.step / wall;
   double ode = 0.0, work = 0.0;
-  for (const World* w : worlds) {
+  for (const physics::World* w : worlds) {
     ode += w->stats().ode_seconds;
     work += w->stats().work_seconds;
     r.fault_resets += w->stats().fault_resets;
@@ -59,11 +59,11 @@ BenchResult finish(const SimModel& model, int robots, int threads, int cycles, d
 
 }  // namespace
 
-BenchResult run_bench(const SimModel& model, int robots, int cycles, int threads, bool world_set) {
+BenchResult run_bench(const physics::SimModel& model, int robots, int cycles, int threads, bool world_set) {
   if (robots < 1 || cycles < 1 || threads < 1)
     throw std::invalid_argument("bench: robots, cycles and threads must be positive (got " + std::to_string(robots) + ", " +
                                 std::to_string(cycles) + ", " + std::to_string(threads) + ")");
-  WorldOptions opt;
+  physics::WorldOptions opt;
   opt.robot_collisions = false;
   const Drive drive(model.robots.type(0));
   using clock = std::chrono::steady_clock;
@@ -71,16 +71,16 @@ BenchResult run_bench(const SimModel& model, int robots, int cycles, int threads
   if (!world_set) {
     // all robots in one world, standing side by side 0.9 m apart
     opt.threads = threads;
-    World world(model, opt);
-    std::vector<RobotId> ids;
+    physics::World world(model, opt);
+    std::vector<physics::RobotId> ids;
     for (int i = 0; i < robots; ++i) {
-      ids.push_back(world.add_robot(0, Team::left, i + 1));
+      ids.push_back(world.add_robot(0, physics::Team::left, i + 1));
       world.reset_robot(ids.back(), -5.0, -10.0 + 0.9 * i, 0.0);
     }
     const auto t0 = clock::now();
     const double c0 = cpu_now();
     for (int c = 0; c < cycles; ++c) {
-      for (RobotId id : ids) drive.apply(world, id, c);
+      for (physics::RobotId id : ids) drive.apply(world, id, c);
       world.step();
     }
     const double wall = std::chrono::duration<double>(clock::now() - t0).count();
@@ -88,10 +88,10 @@ BenchResult run_bench(const SimModel& model, int robots, int cycles, int threads
   }
 
   // one robot per world, the worlds spread over the threads
-  WorldSet set(model, robots, opt, threads);
-  std::vector<RobotId> ids;
+  physics::WorldSet set(model, robots, opt, threads);
+  std::vector<physics::RobotId> ids;
   for (int i = 0; i < robots; ++i) {
-    ids.push_back(set.world(i).add_robot(0, Team::left, i + 1));
+    ids.push_back(set.world(i).add_robot(0, physics::Team::left, i + 1));
     set.world(i).reset_robot(ids.back(), -5.0, -10.0 + 0.9 * i, 0.0);
   }
   const auto t0 = clock::now();
@@ -102,7 +102,7 @@ BenchResult run_bench(const SimModel& model, int robots, int cycles, int threads
   }
   const double wall = std::chrono::duration<double>(clock::now() - t0).count();
   const double cpu = cpu_now() - c0;
-  std::vector<const World*> worlds;
+  std::vector<const physics::World*> worlds;
   for (int i = 0; i < robots; ++i) worlds.push_back(&set.world(i));
   return finish(model, robots, threads, cycles, wall, cpu, worlds, true);
 }

@@ -1,4 +1,4 @@
-// gs-bench-perception: cost of turning a robot's sim::Perception into the wire text, per agent
+// gs-bench-perception: cost of turning a robot's sim::physics::Perception into the wire text, per agent
 // and cycle, as Server::send_perception does it. The scene: 11 robots (6 left, 5 right) on a
 // circle of 3 m around the ball, each facing the centre, heads panning a little, so that every
 // See holds most of the other robots (~8 of 10: with a 120 degree cone no placement lets all 11
@@ -43,14 +43,14 @@ constexpr int kRobots = 11;
 constexpr int kCycles = 60;  // 20 Sees per robot
 
 struct Message {
-  const sim::Perception* perception;
+  const sim::physics::Perception* perception;
   const model::RobotType* type;
   std::size_t agent;
-  std::optional<simnet::Identity> announce;
+  std::optional<sim::net::Identity> announce;
 };
 
 struct Scene {
-  std::vector<sim::Perception> perceptions;  // cycle-major: all robots of cycle 0, then cycle 1, ...
+  std::vector<sim::physics::Perception> perceptions;  // cycle-major: all robots of cycle 0, then cycle 1, ...
   std::vector<Message> messages;
   std::array<std::string, 2> team_names{"Probe", "Opponent"};
   sim::game::GameState game;  // PlayOn
@@ -58,12 +58,12 @@ struct Scene {
   std::size_t players_seen = 0;
 };
 
-Scene record_scene(const sim::SimModel& model, sim::World& world) {
+Scene record_scene(const sim::physics::SimModel& model, sim::physics::World& world) {
   Scene s;
-  std::vector<sim::RobotId> ids;
-  std::vector<simnet::Identity> who;
+  std::vector<sim::physics::RobotId> ids;
+  std::vector<sim::net::Identity> who;
   for (int i = 0; i < kRobots; ++i) {
-    const sim::Team team = i % 2 == 0 ? sim::Team::left : sim::Team::right;
+    const sim::physics::Team team = i % 2 == 0 ? sim::physics::Team::left : sim::physics::Team::right;
     const int unum = i / 2 + 1;
     ids.push_back(world.add_robot(0, team, unum));
     who.push_back({unum, team});
@@ -77,11 +77,11 @@ Scene record_scene(const sim::SimModel& model, sim::World& world) {
     for (std::size_t i = 0; i < ids.size(); ++i)  // heads pan a little, as a searching agent's do
       world.set_effector(ids[i], he1, 0.5 * std::sin(2.0 * std::numbers::pi * (c + 5.0 * static_cast<double>(i)) / 60.0));
     world.step();
-    for (sim::RobotId id : ids) s.perceptions.push_back(world.perception(id));
+    for (sim::physics::RobotId id : ids) s.perceptions.push_back(world.perception(id));
   }
   for (std::size_t k = 0; k < s.perceptions.size(); ++k) {
     const std::size_t agent = k % ids.size();
-    std::optional<simnet::Identity> announce;
+    std::optional<sim::net::Identity> announce;
     if (k < ids.size()) announce = who[agent];  // the first GS after init
     s.messages.push_back({&s.perceptions[k], &world.robot_model(ids[agent]), agent, announce});
     if (s.perceptions[k].vision) {
@@ -97,11 +97,11 @@ Scene record_scene(const sim::SimModel& model, sim::World& world) {
 struct Agents {
   std::vector<std::string> out = std::vector<std::string>(kRobots);
   std::vector<proto::Perception> wire = std::vector<proto::Perception>(kRobots);
-  std::vector<simnet::PerceptionSpare> spare = std::vector<simnet::PerceptionSpare>(kRobots);
+  std::vector<sim::net::PerceptionSpare> spare = std::vector<sim::net::PerceptionSpare>(kRobots);
 };
 
 const std::string& send_fresh(const Scene& s, const Message& m, Agents& a) {
-  proto::Perception p = simnet::to_wire(*m.perception, s.game, *m.type, m.announce, s.team_names);
+  proto::Perception p = sim::net::to_wire(*m.perception, s.game, *m.type, m.announce, s.team_names);
   std::string& out = a.out[m.agent];
   out.clear();
   proto::format_perception(p, out);
@@ -111,7 +111,7 @@ const std::string& send_fresh(const Scene& s, const Message& m, Agents& a) {
 // NOTE: what Server::send_perception does with the Agent's `wire`, `wire_spare` and `out`
 const std::string& send_reuse(const Scene& s, const Message& m, Agents& a) {
   proto::Perception& p = a.wire[m.agent];
-  simnet::to_wire(*m.perception, s.game, *m.type, m.announce, s.team_names, p, &a.spare[m.agent]);
+  sim::net::to_wire(*m.perception, s.game, *m.type, m.announce, s.team_names, p, &a.spare[m.agent]);
   std::string& out = a.out[m.agent];
   out.clear();
   proto::format_perception(p, out);
@@ -121,7 +121,7 @@ const std::string& send_reuse(const Scene& s, const Message& m, Agents& a) {
 // the same without a PerceptionSpare: a See's vectors are allocated anew every third cycle
 const std::string& send_reuse_no_spare(const Scene& s, const Message& m, Agents& a) {
   proto::Perception& p = a.wire[m.agent];
-  simnet::to_wire(*m.perception, s.game, *m.type, m.announce, s.team_names, p);
+  sim::net::to_wire(*m.perception, s.game, *m.type, m.announce, s.team_names, p);
   std::string& out = a.out[m.agent];
   out.clear();
   proto::format_perception(p, out);
@@ -156,10 +156,10 @@ double time_path(const Scene& s, double seconds, F&& send) {
 
 int main(int argc, char** argv) {
   const double seconds = argc > 1 ? std::atof(argv[1]) : 1.0;
-  const sim::SimModel model = sim::make_sim_model();
-  sim::WorldOptions options;
+  const sim::physics::SimModel model = sim::physics::make_sim_model();
+  sim::physics::WorldOptions options;
   options.robot_collisions = false;
-  sim::World world(model, options);
+  sim::physics::World world(model, options);
   const Scene scene = record_scene(model, world);
 
   // the same bytes from every path, each message in turn (the reuse path sees every change of

@@ -90,7 +90,7 @@ int main(int argc, char** argv) {
     po::notify(vm);
     gs::log::set_level(vm["log-level"].as<std::string>());
     if (vm.count("sync") && vm.count("real-time")) throw std::invalid_argument("--sync and --real-time exclude each other");
-    const gs::sim::SimModel model = gs::sim::make_sim_model();
+    const gs::sim::physics::SimModel model = gs::sim::physics::make_sim_model();
 
     const int threads = vm["threads"].as<int>() == 0 ? cores() : vm["threads"].as<int>();
 
@@ -114,7 +114,7 @@ int main(int argc, char** argv) {
     }
 
     // the server
-    gs::sim::WorldOptions world;
+    gs::sim::physics::WorldOptions world;
     world.robot_collisions = vm.count("no-robot-collisions") == 0;
     world.ground_truth = vm.count("sense-mypos") > 0;
     world.ground_truth_ball = vm.count("sense-ballpos") > 0;
@@ -124,17 +124,17 @@ int main(int argc, char** argv) {
     world.ode_threads = vm["ode-threads"].as<int>();
     world.seed = vm["seed"].as<std::uint64_t>();
     const std::string clock = vm["clock"].as<std::string>();
-    if (clock == "float32") world.clock = gs::sim::ClockMode::float32;
+    if (clock == "float32") world.clock = gs::sim::physics::ClockMode::float32;
     else if (clock != "exact") throw std::invalid_argument("--clock '" + clock + "' is not one of exact, float32");
     world.clock_origin = parse_clock_origin(vm["clock-origin"].as<std::string>(), world.seed);
-    gs::simnet::ServerOptions server;
+    gs::sim::net::ServerOptions server;
     server.bind = vm["bind"].as<std::string>();
     server.agent_port = vm["agent-port"].as<unsigned short>();
     server.monitor_port = vm["monitor-port"].as<unsigned short>();
     server.sync = vm.count("sync") > 0;
     server.sync_timeout = std::chrono::milliseconds(vm["sync-timeout-ms"].as<int>());
     server.monitor_interval = vm["monitor-interval"].as<int>();
-    return gs::simnet::serve(model, world, server, vm["port-file"].as<std::string>());
+    return gs::sim::serve(model, world, server, vm["port-file"].as<std::string>());
   } catch (const std::exception& e) {
     std::cerr << "gaitswarm-sim: " << e.what() << "\n";
     return 1;

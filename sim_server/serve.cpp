@@ -9,13 +9,13 @@
 #include "common/net/asio.hpp"
 #include "sim_server/net/server.hpp"
 
-namespace gs::simnet {
+namespace gs::sim {
 
-int serve(const sim::SimModel& model, const sim::WorldOptions& world, const ServerOptions& options,
+int serve(const physics::SimModel& model, const physics::WorldOptions& world, const net::ServerOptions& options,
           const std::string& port_file) {
   auto log = gs::log::get("net");
-  net::asio::io_context io;
-  Server server(io, model, world, options, log);
+  gs::net::asio::io_context io;
+  net::Server server(io, model, world, options, log);
   if (!port_file.empty()) {
     // written whole, then renamed, so a reader never sees half a line
     const std::string tmp = port_file + ".tmp";
@@ -24,7 +24,7 @@ int serve(const sim::SimModel& model, const sim::WorldOptions& world, const Serv
       throw std::runtime_error("cannot write the port file '" + port_file + "'");
   }
   // SIGINT and SIGTERM stop the server through the event loop
-  net::asio::signal_set signals(io, SIGINT, SIGTERM);
+  gs::net::asio::signal_set signals(io, SIGINT, SIGTERM);
   signals.async_wait([&](const boost::system::error_code& ec, int sig) {
     if (ec) return;
     log->info("signal {}: stopping", sig);
@@ -45,4 +45,4 @@ int serve(const sim::SimModel& model, const sim::WorldOptions& world, const Serv
   return 0;
 }
 
-}  // namespace gs::simnet
+}  // namespace gs::sim

@@ -4,7 +4,7 @@
 
 namespace gs::sim::game {
 
-std::optional<Identity> Game::init(World& world, RobotId robot, std::string_view team_name, int unum) {
+std::optional<Identity> Game::init(physics::World& world, physics::RobotId robot, std::string_view team_name, int unum) {
   const auto who = teams_.join(robot, team_name, unum);
   if (!who) return std::nullopt;
   world.set_robot_identity(robot, who->team, who->unum);
@@ -12,11 +12,11 @@ std::optional<Identity> Game::init(World& world, RobotId robot, std::string_view
   return who;
 }
 
-void Game::leave(RobotId robot) { teams_.leave(robot); }
+void Game::leave(physics::RobotId robot) { teams_.leave(robot); }
 
-void Game::say(RobotId speaker, std::string message) { radio_.say(speaker, teams_.name_of(speaker), std::move(message)); }
+void Game::say(physics::RobotId speaker, std::string message) { radio_.say(speaker, teams_.name_of(speaker), std::move(message)); }
 
-std::optional<std::string> Game::trainer(World& world, const proto::TrainerCommand& command) {
+std::optional<std::string> Game::trainer(physics::World& world, const proto::TrainerCommand& command) {
   return apply_trainer(command, teams_, state_, world);
 }
 
@@ -25,7 +25,7 @@ std::optional<std::string> Game::trainer(World& world, const proto::TrainerComma
 // spot at rest (so a (playMode BeforeKickOff) from a trainer also brings the ball back, which UT
 // Austin Villa's kick task relies on). Here it runs before the step, which is the same place in
 // the loop of cycles.
-void Game::before_step(World& world, bool robots) {
+void Game::before_step(physics::World& world, bool robots) {
   // the ball held on the centre spot before kick-off
   if (state_.play_mode == PlayMode::before_kick_off && robots)
     world.set_ball_position(Eigen::Vector3d(0.0, 0.0, model_.ball.radius));

@@ -17,12 +17,12 @@
 
 namespace gs::sim::game {
 
-/// One game on one World. A cycle: the session layer applies the commands due, calls
-/// before_step(), steps the World, calls after_step() and then reads hears() and state().
+/// One game on one physics::World. A cycle: the session layer applies the commands due, calls
+/// before_step(), steps the physics::World, calls after_step() and then reads hears() and state().
 class Game {
  public:
   /// `model` (the field's ball and the cycle's step) must outlive the Game.
-  explicit Game(const SimModel& model) : model_(model) {}
+  explicit Game(const physics::SimModel& model) : model_(model) {}
 
   /// The game state (play mode, game time, scores).
   [[nodiscard]] const GameState& state() const { return state_; }
@@ -30,29 +30,29 @@ class Game {
   [[nodiscard]] const Teams& teams() const { return teams_; }
 
   /// An agent's init for `robot` (see Teams::join): on success the robot gets its team and
-  /// number in `world` and is put at its team's init position by the next step (World::init).
+  /// number in `world` and is put at its team's init position by the next step (physics::World::init).
   /// Returns its identity, or std::nullopt (nothing changed) when it cannot join.
-  [[nodiscard]] std::optional<Identity> init(World& world, RobotId robot, std::string_view team_name, int unum);
+  [[nodiscard]] std::optional<Identity> init(physics::World& world, physics::RobotId robot, std::string_view team_name, int unum);
   /// The robot left the game (its agent went): its number is free again.
-  void leave(RobotId robot);
+  void leave(physics::RobotId robot);
   /// `speaker` says `message` in this cycle, for its team (see Radio).
-  void say(RobotId speaker, std::string message);
+  void say(physics::RobotId speaker, std::string message);
   /// A trainer command (see apply_trainer); returns a warning to log, or std::nullopt.
-  [[nodiscard]] std::optional<std::string> trainer(World& world, const proto::TrainerCommand& command);
+  [[nodiscard]] std::optional<std::string> trainer(physics::World& world, const proto::TrainerCommand& command);
 
   /// The rules before a step: in BeforeKickOff, while `robots` (any robot is in the game), the
   /// ball is put back on the centre spot at rest; beams act in the step only in the play modes
   /// that allow them (beam_allowed); the game clock advances by one step (advance_clock).
-  void before_step(World& world, bool robots);
+  void before_step(physics::World& world, bool robots);
   /// After a step: what was said reaches the listeners (Radio::next_cycle).
   void after_step() { radio_.next_cycle(); }
   /// Appends what `listener` hears after this step (Radio::hears, at the game time).
-  void hears(const World& world, RobotId listener, std::vector<proto::Hear>& out) const {
+  void hears(const physics::World& world, physics::RobotId listener, std::vector<proto::Hear>& out) const {
     radio_.hears(world, listener, state_.game_time, out);
   }
 
  private:
-  const SimModel& model_;
+  const physics::SimModel& model_;
   GameState state_;
   Teams teams_;
   Radio radio_;

@@ -29,7 +29,7 @@ bool beam_allowed(PlayMode mode) {
 
 bool clock_runs(PlayMode mode) { return mode != PlayMode::before_kick_off && mode != PlayMode::game_over; }
 
-PlayMode kick_off(Team team) { return team == Team::left ? PlayMode::kick_off_left : PlayMode::kick_off_right; }
+PlayMode kick_off(physics::Team team) { return team == physics::Team::left ? PlayMode::kick_off_left : PlayMode::kick_off_right; }
 
 void advance_clock(GameState& state, double step) {
   if (clock_runs(state.play_mode)) state.game_time += step;

@@ -39,7 +39,7 @@ inline constexpr std::size_t kPlayModes = 21;
 [[nodiscard]] bool clock_runs(PlayMode mode);
 
 /// The kick-off of a team: KickOff_Left or KickOff_Right.
-[[nodiscard]] PlayMode kick_off(Team team);
+[[nodiscard]] PlayMode kick_off(physics::Team team);
 
 /// The game state: changed by agents' and trainers' commands and by the clock, read by the GS
 /// perceptor and the monitor header.

@@ -15,7 +15,7 @@ double hear_direction(const Eigen::Vector3d& listener, const Eigen::Matrix3d& to
   return std::remainder(a, 2.0 * std::numbers::pi);
 }
 
-void Radio::say(RobotId speaker, std::string team, std::string message) {
+void Radio::say(physics::RobotId speaker, std::string team, std::string message) {
   said_.push_back({speaker, std::move(team), std::move(message)});
 }
 
@@ -24,7 +24,7 @@ void Radio::next_cycle() {
   said_.clear();
 }
 
-void Radio::hears(const World& world, RobotId listener, double time, std::vector<proto::Hear>& out) const {
+void Radio::hears(const physics::World& world, physics::RobotId listener, double time, std::vector<proto::Hear>& out) const {
   if (heard_.empty()) return;
   const Eigen::Vector3d here = world.camera_position(listener);
   const Eigen::Matrix3d torso = world.body_state(listener, 0).rot;

@@ -14,7 +14,7 @@ namespace gs::sim::game {
 
 /// Something said: by whom, for which team (the name the hears carry) and what.
 struct Said {
-  RobotId speaker = 0;
+  physics::RobotId speaker = 0;
   std::string team;
   std::string message;
 };
@@ -31,14 +31,14 @@ struct Said {
 class Radio {
  public:
   /// `speaker` says `message` for team `team` in the current cycle.
-  void say(RobotId speaker, std::string team, std::string message);
+  void say(physics::RobotId speaker, std::string team, std::string message);
   /// A cycle has been stepped: what was said before the last cycle is heard now, what was said
   /// since is due with the next cycle.
   void next_cycle();
   /// Appends to `out` what robot `listener` hears now, in the order said: (hear TEAM TIME self
   /// MESSAGE) for its own messages and (hear TEAM TIME DIRECTION MESSAGE) for the others' (see
   /// hear_direction); a speaker no longer in `world` is not heard. `time` is the game time, s.
-  void hears(const World& world, RobotId listener, double time, std::vector<proto::Hear>& out) const;
+  void hears(const physics::World& world, physics::RobotId listener, double time, std::vector<proto::Hear>& out) const;
 
  private:
   std::vector<Said> said_;   // in the current cycle

@@ -2,7 +2,7 @@
 
 namespace gs::sim::game {
 
-std::optional<Identity> Teams::join(RobotId robot, std::string_view team_name, int unum) {
+std::optional<Identity> Teams::join(physics::RobotId robot, std::string_view team_name, int unum) {
   // the first team name plays left, the second right
   int side = -1;
   for (int s = 0; s < 2; ++s)
@@ -13,7 +13,7 @@ std::optional<Identity> Teams::join(RobotId robot, std::string_view team_name, i
       side = s;
     }
   if (side < 0) return std::nullopt;
-  const Team team = side == 0 ? Team::left : Team::right;
+  const physics::Team team = side == 0 ? physics::Team::left : physics::Team::right;
 
   // a number is unique in its team; 0 takes the lowest free one
   auto taken = [&](int n) {
@@ -32,23 +32,23 @@ std::optional<Identity> Teams::join(RobotId robot, std::string_view team_name, i
   return who;
 }
 
-void Teams::leave(RobotId robot) { members_.erase(robot); }
+void Teams::leave(physics::RobotId robot) { members_.erase(robot); }
 
-std::optional<Identity> Teams::identity(RobotId robot) const {
+std::optional<Identity> Teams::identity(physics::RobotId robot) const {
   const auto it = members_.find(robot);
   if (it == members_.end()) return std::nullopt;
   return it->second;
 }
 
-std::optional<RobotId> Teams::find(Team team, int unum) const {
+std::optional<physics::RobotId> Teams::find(physics::Team team, int unum) const {
   for (const auto& [id, who] : members_)
     if (who.team == team && who.unum == unum) return id;
   return std::nullopt;
 }
 
-const std::string& Teams::name_of(RobotId robot) const {
+const std::string& Teams::name_of(physics::RobotId robot) const {
   const auto who = identity(robot);
-  return names_[who && who->team == Team::right ? 1 : 0];
+  return names_[who && who->team == physics::Team::right ? 1 : 0];
 }
 
 }  // namespace gs::sim::game

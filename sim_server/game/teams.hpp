@@ -15,7 +15,7 @@ namespace gs::sim::game {
 /// Who a robot is: its uniform number and side.
 struct Identity {
   int unum = 0;
-  Team team = Team::left;
+  physics::Team team = physics::Team::left;
   bool operator==(const Identity&) const = default;
 };
 
@@ -31,21 +31,21 @@ class Teams {
   /// names or the number is taken. A name keeps its side once it has one, even when the number
   /// was refused or its players left (as on the real server). A robot that has joined must
   /// leave before it joins again.
-  [[nodiscard]] std::optional<Identity> join(RobotId robot, std::string_view team_name, int unum);
+  [[nodiscard]] std::optional<Identity> join(physics::RobotId robot, std::string_view team_name, int unum);
   /// Removes `robot` from its team (nothing when it is in none); its number is free again.
-  void leave(RobotId robot);
+  void leave(physics::RobotId robot);
   /// The identity of `robot`; std::nullopt before its init.
-  [[nodiscard]] std::optional<Identity> identity(RobotId robot) const;
+  [[nodiscard]] std::optional<Identity> identity(physics::RobotId robot) const;
   /// The robot playing number `unum` on `team`; std::nullopt when there is none.
-  [[nodiscard]] std::optional<RobotId> find(Team team, int unum) const;
+  [[nodiscard]] std::optional<physics::RobotId> find(physics::Team team, int unum) const;
   /// The left and right teams' names; empty while no init has claimed the side.
   [[nodiscard]] const std::array<std::string, 2>& names() const { return names_; }
   /// The name of the team `robot` plays for; the left team's name (maybe empty) before its init.
-  [[nodiscard]] const std::string& name_of(RobotId robot) const;
+  [[nodiscard]] const std::string& name_of(physics::RobotId robot) const;
 
  private:
   std::array<std::string, 2> names_;
-  std::map<RobotId, Identity> members_;
+  std::map<physics::RobotId, Identity> members_;
 };
 
 }  // namespace gs::sim::game

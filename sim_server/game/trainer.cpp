@@ -5,11 +5,11 @@
 namespace gs::sim::game {
 
 std::optional<std::string> apply_trainer(const proto::TrainerCommand& command, const Teams& teams, GameState& state,
-                                         World& world) {
+                                         physics::World& world) {
   auto vec = [](const proto::Vec3& v) { return Eigen::Vector3d(v[0], v[1], v[2]); };
   // a robot: placed at once
   if (const auto* agent = std::get_if<proto::AgentCommand>(&command)) {
-    const Team team = agent->team == proto::Side::left ? Team::left : Team::right;
+    const physics::Team team = agent->team == proto::Side::left ? physics::Team::left : physics::Team::right;
     const auto robot = teams.find(team, agent->unum);
     if (!robot)
       return "no robot number " + std::to_string(agent->unum) + " on the " +
@@ -32,7 +32,7 @@ std::optional<std::string> apply_trainer(const proto::TrainerCommand& command, c
     if (!m) return "unknown play mode '" + mode->mode + "'";
     state.play_mode = *m;
   } else if (const auto* kick = std::get_if<proto::KickOffCommand>(&command)) {
-    state.play_mode = kick_off(kick->team == proto::Side::left ? Team::left : Team::right);
+    state.play_mode = kick_off(kick->team == proto::Side::left ? physics::Team::left : physics::Team::right);
   } else if (std::holds_alternative<proto::DropBallCommand>(command)) {
     world.set_ball_velocity(Eigen::Vector3d::Zero());
     state.play_mode = PlayMode::play_on;

@@ -15,7 +15,7 @@ namespace gs::sim::game {
 
 /// Applies one trainer command at once:
 /// - `(agent (unum N) (team T) ...)`: `(move X Y Z ROT)` and `(pos X Y Z)` place the torso
-///   (World::move_robot, World::set_robot_position); ours, `(reset X Y ROT)`, stands the robot
+///   (physics::World::move_robot, physics::World::set_robot_position); ours, `(reset X Y ROT)`, stands the robot
 ///   at (X, Y) facing ROT (rad, the monitor's convention: 0 faces +y);
 /// - `(ball (pos ...) (vel ...))`: the ball's position (at rest) and velocity;
 /// - `(playMode NAME)`: the play mode; `(kickOff T)`: KickOff_Left or KickOff_Right;
@@ -25,6 +25,6 @@ namespace gs::sim::game {
 /// Returns a warning for the caller to log when the command names no robot of `teams` or an
 /// unknown play mode (and then changes nothing), std::nullopt otherwise.
 [[nodiscard]] std::optional<std::string> apply_trainer(const proto::TrainerCommand& command, const Teams& teams,
-                                                       GameState& state, World& world);
+                                                       GameState& state, physics::World& world);
 
 }  // namespace gs::sim::game

@@ -2,11 +2,11 @@
 
 #include <cstdio>
 
-namespace gs::simnet {
+namespace gs::sim::net {
 namespace {
 
 // the settings the real server lists first, in its order (PROTOCOL.md, monitor.txt)
-std::vector<std::pair<std::string, double>> settings(const sim::SimModel& model) {
+std::vector<std::pair<std::string, double>> settings(const physics::SimModel& model) {
   return {{"FieldLength", model.field.length},
           {"FieldWidth", model.field.width},
           {"FieldHeight", 40.0},
@@ -29,11 +29,11 @@ std::vector<std::pair<std::string, double>> settings(const sim::SimModel& model)
 }
 
 std::vector<std::string> play_mode_names() {
-  const auto& names = sim::game::play_mode_names();
+  const auto& names = game::play_mode_names();
   return {names.begin(), names.end()};
 }
 
-proto::Transform transform(const sim::BodyState& b) {
+proto::Transform transform(const physics::BodyState& b) {
   proto::Transform t{};
   for (int c = 0; c < 3; ++c)
     for (int r = 0; r < 3; ++r) t[static_cast<std::size_t>(4 * c + r)] = b.rot(r, c);
@@ -84,14 +84,14 @@ std::string body_mesh(const std::string& body, int type) {
   return "";
 }
 
-proto::SceneGraph scene(const sim::World& world, const sim::SimModel& model) {
+proto::SceneGraph scene(const physics::World& world, const physics::SimModel& model) {
   proto::SceneGraph g;
   g.full = true;
   g.nodes.push_back(mesh_node(identity(), "models/naosoccerfield.obj", 1.0, {}));
   g.nodes.push_back(mesh_node(transform(world.ball_state()), "models/soccerball.obj", model.ball.radius, {}));
-  for (sim::RobotId id : world.robots()) {
+  for (physics::RobotId id : world.robots()) {
     const auto& type = world.robot_model(id);
-    const std::string side = world.robot_team(id) == sim::Team::left ? "matLeft" : "matRight";
+    const std::string side = world.robot_team(id) == physics::Team::left ? "matLeft" : "matRight";
     const std::string num = "matNum" + std::to_string(world.robot_unum(id));
     for (std::size_t b = 0; b < type.bodies.size(); ++b) {
       const std::string mesh = body_mesh(type.bodies[b].name, type.id);
@@ -111,8 +111,8 @@ proto::SceneNode strip(const proto::SceneNode& n) {
   return out;
 }
 
-proto::EnvironmentHeader header(const sim::game::GameState& gs, const std::array<std::string, 2>& team_names, bool full,
-                                const sim::SimModel& model) {
+proto::EnvironmentHeader header(const game::GameState& gs, const std::array<std::string, 2>& team_names, bool full,
+                                const physics::SimModel& model) {
   proto::EnvironmentHeader h;
   if (full) {
     h.settings = settings(model);
@@ -130,16 +130,16 @@ proto::EnvironmentHeader header(const sim::game::GameState& gs, const std::array
 
 }  // namespace
 
-proto::MonitorMessage monitor_full_state(const sim::World& world, const sim::SimModel& model,
-                                         const sim::game::GameState& game, const std::array<std::string, 2>& team_names) {
+proto::MonitorMessage monitor_full_state(const physics::World& world, const physics::SimModel& model,
+                                         const game::GameState& game, const std::array<std::string, 2>& team_names) {
   proto::MonitorMessage m;
   m.header = header(game, team_names, true, model);
   m.scene = scene(world, model);
   return m;
 }
 
-proto::MonitorMessage monitor_update(const sim::World& world, const sim::SimModel& model,
-                                     const sim::game::GameState& game, const std::array<std::string, 2>& team_names) {
+proto::MonitorMessage monitor_update(const physics::World& world, const physics::SimModel& model,
+                                     const game::GameState& game, const std::array<std::string, 2>& team_names) {
   proto::MonitorMessage m;
   m.header = header(game, team_names, false, model);
   const proto::SceneGraph full = scene(world, model);
@@ -150,4 +150,4 @@ proto::MonitorMessage monitor_update(const sim::World& world, const sim::SimMode
   return m;
 }
 
-}  // namespace gs::simnet
+}  // namespace gs::sim::net

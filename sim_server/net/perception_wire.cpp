@@ -3,12 +3,12 @@
 #include <algorithm>
 #include <string_view>
 
-namespace gs::simnet {
+namespace gs::sim::net {
 namespace {
 
 proto::Vec3 vec(const Eigen::Vector3d& v) { return {v.x(), v.y(), v.z()}; }
 
-proto::Polar polar(const sim::Polar& p) { return {p.dist, p.theta, p.phi}; }
+proto::Polar polar(const physics::Polar& p) { return {p.dist, p.theta, p.phi}; }
 
 // NOTE: the names are the same as last cycle's almost always; comparing is cheaper than assign.
 void set(std::string& dst, std::string_view src) {
@@ -16,7 +16,7 @@ void set(std::string& dst, std::string_view src) {
 }
 
 // `out` gets the vision `v`, keeping the strings and vectors it already holds
-void assign_vision(const sim::VisionSense& v, const std::array<std::string, 2>& team_names, proto::Vision& out) {
+void assign_vision(const physics::VisionSense& v, const std::array<std::string, 2>& team_names, proto::Vision& out) {
   out.objects.resize(v.objects.size());
   for (std::size_t i = 0; i < v.objects.size(); ++i) {
     set(out.objects[i].name, v.objects[i].name);
@@ -24,9 +24,9 @@ void assign_vision(const sim::VisionSense& v, const std::array<std::string, 2>& 
   }
   out.players.resize(v.players.size());
   for (std::size_t i = 0; i < v.players.size(); ++i) {
-    const sim::SeenPlayer& pl = v.players[i];
+    const physics::SeenPlayer& pl = v.players[i];
     proto::SeenPlayer& sp = out.players[i];
-    set(sp.team, team_names[pl.team == sim::Team::left ? 0 : 1]);
+    set(sp.team, team_names[pl.team == physics::Team::left ? 0 : 1]);
     sp.id = pl.unum;
     sp.parts.resize(pl.parts.size());
     for (std::size_t k = 0; k < pl.parts.size(); ++k) {
@@ -47,9 +47,9 @@ void assign_vision(const sim::VisionSense& v, const std::array<std::string, 2>& 
 
 }  // namespace
 
-proto::Side to_wire(sim::Team team) { return team == sim::Team::left ? proto::Side::left : proto::Side::right; }
+proto::Side to_wire(physics::Team team) { return team == physics::Team::left ? proto::Side::left : proto::Side::right; }
 
-void to_wire(const sim::Perception& p, const sim::game::GameState& game, const model::RobotType& type,
+void to_wire(const physics::Perception& p, const game::GameState& game, const model::RobotType& type,
              const std::optional<Identity>& announce, const std::array<std::string, 2>& team_names,
              proto::Perception& out, PerceptionSpare* spare) {
   out.time = p.time;
@@ -59,7 +59,7 @@ void to_wire(const sim::Perception& p, const sim::game::GameState& game, const m
   gs.score_left = game.score_left;
   gs.score_right = game.score_right;
   gs.game_time = game.game_time;
-  set(gs.play_mode, sim::game::play_mode_name(game.play_mode));
+  set(gs.play_mode, game::play_mode_name(game.play_mode));
   gs.unum.reset();
   gs.team.reset();
   if (announce) {
@@ -112,11 +112,11 @@ void to_wire(const sim::Perception& p, const sim::game::GameState& game, const m
   out.unknown.clear();
 }
 
-proto::Perception to_wire(const sim::Perception& p, const sim::game::GameState& game, const model::RobotType& type,
+proto::Perception to_wire(const physics::Perception& p, const game::GameState& game, const model::RobotType& type,
                           const std::optional<Identity>& announce, const std::array<std::string, 2>& team_names) {
   proto::Perception out;
   to_wire(p, game, type, announce, team_names, out);
   return out;
 }
 
-}  // namespace gs::simnet
+}  // namespace gs::sim::net

@@ -9,10 +9,10 @@
 #include "sim_server/net/monitor_view.hpp"
 #include "sim_server/net/perception_wire.hpp"
 
-namespace gs::simnet {
+namespace gs::sim::net {
 
-namespace asio = net::asio;
-using tcp = net::tcp;
+namespace asio = gs::net::asio;
+using tcp = gs::net::tcp;
 
 constexpr auto kCycle = std::chrono::milliseconds(20);
 // a new robot's first perception follows the second cycle after its creation, as on the real
@@ -23,8 +23,8 @@ constexpr int kCyclesToFirstPerception = 2;
 // ---- per-peer state ------------------------------------------------------------------------
 
 struct Server::Agent {
-  std::shared_ptr<net::FramedSession> session;
-  std::optional<sim::RobotId> robot;
+  std::shared_ptr<gs::net::FramedSession> session;
+  std::optional<physics::RobotId> robot;
   int type = 0;
   std::optional<Identity> identity;  // after init (the game's Teams hold it too)
   bool synced = false;               // sent (syn) for this cycle
@@ -39,7 +39,7 @@ struct Server::Agent {
 };
 
 struct Server::Monitor {
-  std::shared_ptr<net::FramedSession> session;
+  std::shared_ptr<gs::net::FramedSession> session;
   std::uint64_t robots_version = ~std::uint64_t{0};  // of the last full state it got
   bool full_next = true;
   int messages_this_cycle = 0;
@@ -83,7 +83,7 @@ std::optional<int> scene_type(const proto::SceneCommand& scene) {
 
 }  // namespace
 
-Server::Server(asio::io_context& io, const sim::SimModel& model, const sim::WorldOptions& world_options,
+Server::Server(asio::io_context& io, const physics::SimModel& model, const physics::WorldOptions& world_options,
                const ServerOptions& options, std::shared_ptr<spdlog::logger> log)
     : io_(io),
       model_(model),
@@ -91,8 +91,8 @@ Server::Server(asio::io_context& io, const sim::SimModel& model, const sim::Worl
       log_(std::move(log)),
       world_(model, world_options),
       game_(model),
-      agent_acceptor_(net::listen_on(io, options_.bind, options_.agent_port)),
-      monitor_acceptor_(net::listen_on(io, options_.bind, options_.monitor_port)),
+      agent_acceptor_(gs::net::listen_on(io, options_.bind, options_.agent_port)),
+      monitor_acceptor_(gs::net::listen_on(io, options_.bind, options_.monitor_port)),
       sync_timer_(io),
       realtime_timer_(io) {
   on_killsim_ = [this] { stop(); };
@@ -120,7 +120,7 @@ void Server::stop() {
   sync_timer_.cancel();
   realtime_timer_.cancel();
   // close sessions outside the iteration: their close handlers erase them
-  std::vector<std::shared_ptr<net::FramedSession>> sessions;
+  std::vector<std::shared_ptr<gs::net::FramedSession>> sessions;
   for (auto& [id, a] : agents_) sessions.push_back(a->session);
   for (auto& [id, m] : monitors_) sessions.push_back(m->session);
   for (auto& s : sessions) s->close("server stopping");
@@ -141,8 +141,8 @@ void Server::accept_agent() {
       return;
     }
     auto agent = std::make_unique<Agent>();
-    agent->session = std::make_shared<net::FramedSession>(
-        std::move(socket), net::SessionLimits{options_.max_frame, 16u << 20, options_.stall_timeout});
+    agent->session = std::make_shared<gs::net::FramedSession>(
+        std::move(socket), gs::net::SessionLimits{options_.max_frame, 16u << 20, options_.stall_timeout});
     agent->session->on_frame([this, id](std::string_view text) { on_agent_message(id, text); });
     agent->session->on_close([this, id](const std::string& reason) {
       auto it = agents_.find(id);
@@ -217,7 +217,7 @@ void Server::on_agent_message(std::uint64_t id, std::string_view text) {
         return;
       }
       agent.type = *type;
-      agent.robot = world_.add_robot(*type, sim::Team::left, 0);
+      agent.robot = world_.add_robot(*type, physics::Team::left, 0);
       ++robots_version_;
       log_->info("agent {}: robot of type {} created", id, *type);
       // NOTE: while other agents hold a sync-mode world (it waits for their (syn)), the new robot
@@ -240,7 +240,7 @@ void Server::on_agent_message(std::uint64_t id, std::string_view text) {
                            " (two teams playing, or the number is taken)");
         return;
       }
-      log_->info("agent {}: plays {} number {} for {}", id, agent.identity->team == sim::Team::left ? "left" : "right",
+      log_->info("agent {}: plays {} number {} for {}", id, agent.identity->team == physics::Team::left ? "left" : "right",
                  agent.identity->unum, init->team_name);
       // its team and number are in the scene's materials, which only a full state carries
       ++robots_version_;
@@ -385,7 +385,7 @@ void Server::arm_realtime_timer() {
 
 void Server::send_perception(Agent& agent) {
   const auto& type = world_.robot_model(*agent.robot);
-  const sim::Perception& p = world_.perception(*agent.robot);
+  const physics::Perception& p = world_.perception(*agent.robot);
   std::optional<Identity> announce;
   if (p.initialized && agent.identity) announce = agent.identity;
   to_wire(p, game_.state(), type, announce, game_.teams().names(), agent.wire, &agent.wire_spare);
@@ -409,8 +409,8 @@ void Server::accept_monitor() {
     if (ec || stopped_) return;
     const std::uint64_t id = next_id_++;
     auto monitor = std::make_unique<Monitor>();
-    monitor->session = std::make_shared<net::FramedSession>(
-        std::move(socket), net::SessionLimits{options_.max_frame, 64u << 20, options_.stall_timeout});
+    monitor->session = std::make_shared<gs::net::FramedSession>(
+        std::move(socket), gs::net::SessionLimits{options_.max_frame, 64u << 20, options_.stall_timeout});
     monitor->session->on_frame([this, id](std::string_view text) { on_monitor_message(id, text); });
     monitor->session->on_close([this, id](const std::string& reason) {
       auto it = monitors_.find(id);
@@ -488,4 +488,4 @@ void Server::apply_trainer(std::uint64_t id, const proto::TrainerCommand& comman
   if (const auto warning = game_.trainer(world_, command)) log_->warn("monitor {}: {}", id, *warning);
 }
 
-}  // namespace gs::simnet
+}  // namespace gs::sim::net

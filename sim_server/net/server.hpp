@@ -39,7 +39,7 @@
 #include "sim_server/game/game.hpp"
 #include "sim_server/physics/world.hpp"
 
-namespace gs::simnet {
+namespace gs::sim::net {
 
 /// The server's settings (what gaitswarm-sim's flags set).
 struct ServerOptions {
@@ -76,7 +76,7 @@ class Server {
  public:
   /// Binds both ports (throws std::runtime_error naming the address when it cannot) and builds
   /// the world. `model` must outlive the server.
-  Server(net::asio::io_context& io, const sim::SimModel& model, const sim::WorldOptions& world_options,
+  Server(gs::net::asio::io_context& io, const physics::SimModel& model, const physics::WorldOptions& world_options,
          const ServerOptions& options, std::shared_ptr<spdlog::logger> log);
   ~Server();
   Server(const Server&) = delete;
@@ -93,7 +93,7 @@ class Server {
   [[nodiscard]] unsigned short agent_port() const;
   [[nodiscard]] unsigned short monitor_port() const;
   [[nodiscard]] const ServerStats& stats() const { return stats_; }
-  [[nodiscard]] const sim::World& world() const { return world_; }
+  [[nodiscard]] const physics::World& world() const { return world_; }
 
  private:
   struct Agent;
@@ -115,18 +115,18 @@ class Server {
   void send_monitors();
   void send_hears();
 
-  net::asio::io_context& io_;
+  gs::net::asio::io_context& io_;
   bool cycle_posted_ = false;  // a sync-mode cycle is queued (see maybe_step)
   [[nodiscard]] bool world_waits_for_others(const Agent& self) const;
-  const sim::SimModel& model_;
+  const physics::SimModel& model_;
   ServerOptions options_;
   std::shared_ptr<spdlog::logger> log_;
-  sim::World world_;
-  sim::game::Game game_;
-  net::tcp::acceptor agent_acceptor_;
-  net::tcp::acceptor monitor_acceptor_;
-  net::asio::steady_timer sync_timer_;
-  net::asio::steady_timer realtime_timer_;
+  physics::World world_;
+  game::Game game_;
+  gs::net::tcp::acceptor agent_acceptor_;
+  gs::net::tcp::acceptor monitor_acceptor_;
+  gs::net::asio::steady_timer sync_timer_;
+  gs::net::asio::steady_timer realtime_timer_;
   std::map<std::uint64_t, std::unique_ptr<Agent>> agents_;
   std::map<std::uint64_t, std::unique_ptr<Monitor>> monitors_;
   struct TrainerOrder {
@@ -145,4 +145,4 @@ class Server {
   std::function<void()> on_killsim_;
 };
 
-}  // namespace gs::simnet
+}  // namespace gs::sim::net

@@ -8,7 +8,7 @@
 #include <array>
 #include <utility>
 
-namespace gs::sim::detail {
+namespace gs::sim::physics::detail {
 namespace {
 
 const GeomTag* tag_of(dGeomID g) { return static_cast<const GeomTag*>(dGeomGetData(g)); }
@@ -107,4 +107,4 @@ void collide(WorldImpl& w, Partition& p) {
   dSpaceCollide(p.space, &pass, &near_callback);
 }
 
-}  // namespace gs::sim::detail
+}  // namespace gs::sim::physics::detail

@@ -7,7 +7,7 @@
 #include <numbers>
 #include <utility>
 
-namespace gs::sim::detail {
+namespace gs::sim::physics::detail {
 namespace {
 
 // takes the command that is due now out of a delay line and feeds the newest one in
@@ -129,4 +129,4 @@ void apply_drag(WorldImpl& w, Partition& p) {
   if (p.has_ball) drag(w.ball_body, w.model->ball.linear_drag, w.model->ball.angular_drag);
 }
 
-}  // namespace gs::sim::detail
+}  // namespace gs::sim::physics::detail

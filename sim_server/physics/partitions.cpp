@@ -6,7 +6,7 @@
 #include <algorithm>
 #include <limits>
 
-namespace gs::sim::detail {
+namespace gs::sim::physics::detail {
 
 WorldImpl::WorldImpl() = default;
 WorldImpl::~WorldImpl() = default;
@@ -170,4 +170,4 @@ void place_ball(WorldImpl& w) {
   }
 }
 
-}  // namespace gs::sim::detail
+}  // namespace gs::sim::physics::detail

@@ -5,7 +5,7 @@
 
 #include <cmath>
 
-namespace gs::sim::detail {
+namespace gs::sim::physics::detail {
 namespace {
 
 // FRP: total force and its force-weighted centre, in the foot frame; when the feedback is all
@@ -88,4 +88,4 @@ void sense_vision(WorldImpl& w) {
   }
 }
 
-}  // namespace gs::sim::detail
+}  // namespace gs::sim::physics::detail

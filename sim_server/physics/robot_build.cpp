@@ -4,7 +4,7 @@
 
 #include <stdexcept>
 
-namespace gs::sim::detail {
+namespace gs::sim::physics::detail {
 namespace {
 
 void set_ode_rot(dBodyID b, const Eigen::Matrix3d& r) {
@@ -160,4 +160,4 @@ void reset_pose(Robot& r, const Eigen::Vector3d& torso_pos, const Eigen::Matrix3
   r.acc.setZero();
 }
 
-}  // namespace gs::sim::detail
+}  // namespace gs::sim::physics::detail

@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-namespace gs::sim {
+namespace gs::sim::physics {
 
 /// Which side a robot plays on.
 enum class Team { left, right };
@@ -69,4 +69,4 @@ struct Perception {
   bool initialized = false;  ///< the robot's init was realized in this step (its agent's GS then names unum and team)
 };
 
-}  // namespace gs::sim
+}  // namespace gs::sim::physics

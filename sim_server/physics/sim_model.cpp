@@ -4,7 +4,7 @@
 #include <numbers>
 #include <stdexcept>
 
-namespace gs::sim {
+namespace gs::sim::physics {
 namespace {
 
 // SimSpark mixes in float: a value both sides define is averaged, one side's value is taken
@@ -152,4 +152,4 @@ SimModel make_sim_model(const model::RobotModels& robots) {
   return m;
 }
 
-}  // namespace gs::sim
+}  // namespace gs::sim::physics

@@ -13,7 +13,7 @@
 #include <string>
 #include <vector>
 
-namespace gs::sim {
+namespace gs::sim::physics {
 
 /// One side's contact surface parameters, as a SimSpark ContactJointHandler holds them: each
 /// value is used only when its mode flag is on. Two sides are mixed per contact by
@@ -138,4 +138,4 @@ struct SimModel {
 /// Throws std::invalid_argument naming a parameter when the data are inconsistent.
 [[nodiscard]] SimModel make_sim_model(const model::RobotModels& robots = model::nao_models());
 
-}  // namespace gs::sim
+}  // namespace gs::sim::physics

@@ -11,7 +11,7 @@
 #include <utility>
 #include <vector>
 
-namespace gs::sim {
+namespace gs::sim::physics {
 namespace detail {
 namespace {
 
@@ -170,4 +170,4 @@ void World::step() {
   w.stats.cycle_seconds += detail::seconds(t0, t2);
 }
 
-}  // namespace gs::sim
+}  // namespace gs::sim::physics

@@ -11,7 +11,7 @@
 #include <utility>
 #include <vector>
 
-namespace gs::sim::detail {
+namespace gs::sim::physics::detail {
 
 struct StepPool::State {
   std::mutex mutex;
@@ -93,4 +93,4 @@ void StepPool::run(std::size_t count, const std::function<void(std::size_t)>& fn
   if (p.error) std::rethrow_exception(std::exchange(p.error, nullptr));
 }
 
-}  // namespace gs::sim::detail
+}  // namespace gs::sim::physics::detail

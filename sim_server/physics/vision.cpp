@@ -9,7 +9,7 @@
 #include <numbers>
 #include <vector>
 
-namespace gs::sim::detail {
+namespace gs::sim::physics::detail {
 namespace {
 
 constexpr double pi = std::numbers::pi;
@@ -198,4 +198,4 @@ VisionSense see(WorldImpl& w, Robot& r) {
   return v;
 }
 
-}  // namespace gs::sim::detail
+}  // namespace gs::sim::physics::detail

@@ -9,7 +9,7 @@
 #include <cmath>
 #include <stdexcept>
 
-namespace gs::sim {
+namespace gs::sim::physics {
 namespace {
 
 // ODE's error and debug handlers abort when they return: ours throw, so that a failed check
@@ -291,4 +291,4 @@ void World::inject_torso_velocity(RobotId id, const Eigen::Vector3d& vel) {
   dBodySetLinearVel(impl_->robot(id).bodies[0], vel.x(), vel.y(), vel.z());
 }
 
-}  // namespace gs::sim
+}  // namespace gs::sim::physics

@@ -16,7 +16,7 @@
 #include <string_view>
 #include <vector>
 
-namespace gs::sim {
+namespace gs::sim::physics {
 
 /// A handle to a robot of a World; stays valid until the robot is removed.
 using RobotId = std::uint32_t;
@@ -200,4 +200,4 @@ class World {
   std::unique_ptr<detail::WorldImpl> impl_;
 };
 
-}  // namespace gs::sim
+}  // namespace gs::sim::physics

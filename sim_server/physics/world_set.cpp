@@ -5,7 +5,7 @@
 #include <stdexcept>
 #include <string>
 
-namespace gs::sim {
+namespace gs::sim::physics {
 
 WorldSet::WorldSet(const SimModel& model, int worlds, const WorldOptions& options, int threads) {
   if (worlds < 1 || worlds > 4096) throw std::invalid_argument("world set: worlds = " + std::to_string(worlds) + ", allowed 1..4096");
@@ -28,4 +28,4 @@ void WorldSet::step_all() {
   pool_->run(worlds_.size(), [this](std::size_t i) { worlds_[i]->step(); });
 }
 
-}  // namespace gs::sim
+}  // namespace gs::sim::physics

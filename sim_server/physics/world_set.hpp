@@ -8,7 +8,7 @@
 #include <memory>
 #include <vector>
 
-namespace gs::sim {
+namespace gs::sim::physics {
 
 namespace detail {
 class StepPool;
@@ -38,4 +38,4 @@ class WorldSet {
   std::unique_ptr<detail::StepPool> pool_;
 };
 
-}  // namespace gs::sim
+}  // namespace gs::sim::physics

@@ -17,7 +17,7 @@ inline agent::SessionOptions session_to(const SimFixture& sim) {
 
 /// The torso (x, y) of the only robot.
 inline Eigen::Vector2d server_torso(SimFixture& sim) {
-  return sim.on_world([](const sim::World& w) {
+  return sim.on_world([](const sim::physics::World& w) {
     const auto id = w.robots().at(0);
     return Eigen::Vector2d(w.body_state(id, 0).pos.head<2>());
   });

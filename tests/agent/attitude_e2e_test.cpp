@@ -22,7 +22,7 @@ namespace {
 // (model axes x right, y forward, z up), turned into the walk's torso frame
 std::pair<double, double> true_attitude(SimFixture& sim) {
   const Eigen::Matrix3d rot =
-      sim.on_world([](const gs::sim::World& w) { return w.body_state(w.robots().at(0), 0).rot; });
+      sim.on_world([](const gs::sim::physics::World& w) { return w.body_state(w.robots().at(0), 0).rot; });
   const Eigen::Vector3d up = gs::agent::StateEstimator::from_model_axes(rot.transpose() * Eigen::Vector3d::UnitZ());
   return {std::atan2(-up.x(), up.z()), std::atan2(up.y(), up.z())};
 }

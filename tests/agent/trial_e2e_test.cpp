@@ -105,8 +105,8 @@ TEST_CASE("a fall is detected and penalised", "[e2e][trial]") {
                             options.fitness.gamma3 * r.terms.f_shake - options.fitness.fall_penalty));
   // the robot really is down, by the server's account, once it has finished falling
   for (int c = 0; c < 50; ++c) session.step(std::vector<gs::proto::HingeCommand>{});
-  const double torso_z = sim.on_world([](const gs::sim::World& w) { return w.body_state(w.robots().at(0), 0).pos.z(); });
-  const double up_z = sim.on_world([](const gs::sim::World& w) { return w.body_state(w.robots().at(0), 0).rot(2, 2); });
+  const double torso_z = sim.on_world([](const gs::sim::physics::World& w) { return w.body_state(w.robots().at(0), 0).pos.z(); });
+  const double up_z = sim.on_world([](const gs::sim::physics::World& w) { return w.body_state(w.robots().at(0), 0).rot(2, 2); });
   CHECK((torso_z < 0.25 || up_z < 0.6));
 }
 
@@ -144,7 +144,7 @@ TEST_CASE("the walk objective scores a position as -F of its gait", "[e2e][trial
 }
 
 TEST_CASE("a particle waiting for its swarm keeps the sync-mode world going", "[e2e][trial]") {
-  gs::simnet::ServerOptions server = gs::testing::training_server();
+  gs::sim::net::ServerOptions server = gs::testing::training_server();
   server.sync_timeout = 500ms;
   SimFixture sim(server, gs::testing::training_world());
   nlohmann::json oc = {{"gait", "default"}, {"trial", {{"duration", 2.0}, {"settle", 0.5}}}};
@@ -159,7 +159,7 @@ TEST_CASE("a particle waiting for its swarm keeps the sync-mode world going", "[
   CHECK(std::chrono::steady_clock::now() - t0 < 5s);
   CHECK(a.last().error.empty());
   CHECK(b.last().walked == Approx(2.0).margin(0.05));
-  CHECK(sim.on_world([](const gs::sim::World& w) { return w.robots().size(); }) == 2);
+  CHECK(sim.on_world([](const gs::sim::physics::World& w) { return w.robots().size(); }) == 2);
   CHECK_THAT(sim.logged(), !Catch::Contains("dropping"));
 }
 
@@ -291,7 +291,7 @@ TEST_CASE("a trial on gaitswarm-sim with rcssserver3d's float clock from 1366.57
           "[e2e][trial][clock]") {
   // the clock of a free-running rcssserver3d (docs/transfer.md): it stepped 0.03 s once in the
   // recording; the old agent, timed by it, walked another walk there
-  auto trial = [](gs::sim::WorldOptions world) {
+  auto trial = [](gs::sim::physics::WorldOptions world) {
     SimFixture sim(gs::testing::training_server(), world);
     gs::agent::AgentSession session(session_to(sim));
     gs::agent::Trainer trainer("127.0.0.1", sim.monitor_port(), 2s);
@@ -303,7 +303,7 @@ TEST_CASE("a trial on gaitswarm-sim with rcssserver3d's float clock from 1366.57
   };
   auto world = gs::testing::training_world();
   const auto exact = trial(world);
-  world.clock = gs::sim::ClockMode::float32;
+  world.clock = gs::sim::physics::ClockMode::float32;
   world.clock_origin = 1366.57;
   const auto real = trial(world);
   CHECK(real.server_clock > 1366.57);

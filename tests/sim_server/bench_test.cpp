@@ -3,7 +3,7 @@
 #include <catch2/catch.hpp>
 
 TEST_CASE("the benchmark steps moving robots and reports consistent figures", "[unit][bench]") {
-  const auto model = gs::sim::make_sim_model();
+  const auto model = gs::sim::physics::make_sim_model();
   const auto r = gs::sim::run_bench(model, 2, 50, 1);
   CHECK(r.cycles == 50);
   CHECK(r.fault_resets == 0);

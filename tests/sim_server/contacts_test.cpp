@@ -3,7 +3,7 @@
 #include <catch2/catch.hpp>
 #include <cmath>
 
-using namespace gs::sim;
+using namespace gs::sim::physics;
 
 TEST_CASE("a dropped ball falls as g says until it touches", "[unit][contacts]") {
   const auto model = make_sim_model();

@@ -3,7 +3,7 @@
 #include <catch2/catch.hpp>
 #include <cmath>
 
-using namespace gs::sim;
+using namespace gs::sim::physics;
 
 namespace {
 struct Standing {

@@ -21,18 +21,18 @@ namespace {
 const std::array<std::string, 2> kTeams{"Probe", "Opponent"};
 
 Eigen::Vector3d eigen(const proto::Vec3& v) { return {v[0], v[1], v[2]}; }
-sim::Polar polar(const proto::Polar& p) { return {p.distance, p.theta, p.phi}; }
+sim::physics::Polar polar(const proto::Polar& p) { return {p.distance, p.theta, p.phi}; }
 
 // A recorded message as the physics and the game would have reported it, and whom its GS announces.
 struct Rebuilt {
-  sim::Perception perception;
+  sim::physics::Perception perception;
   sim::game::GameState game;
-  std::optional<simnet::Identity> announce;
+  std::optional<sim::net::Identity> announce;
 };
 
 Rebuilt rebuild(const proto::Perception& w, const model::RobotType& type) {
   Rebuilt r;
-  sim::Perception& s = r.perception;
+  sim::physics::Perception& s = r.perception;
   REQUIRE(w.time);
   REQUIRE(w.game);
   REQUIRE(w.hears.empty());
@@ -46,7 +46,7 @@ Rebuilt rebuild(const proto::Perception& w, const model::RobotType& type) {
   r.game.score_right = w.game->score_right;
   if (w.game->unum) {
     REQUIRE(w.game->team);
-    r.announce = simnet::Identity{*w.game->unum, *w.game->team == proto::Side::left ? sim::Team::left : sim::Team::right};
+    r.announce = sim::net::Identity{*w.game->unum, *w.game->team == proto::Side::left ? sim::physics::Team::left : sim::physics::Team::right};
   }
   REQUIRE(w.gyros.size() == 1);
   REQUIRE(w.accels.size() == 1);
@@ -59,14 +59,14 @@ Rebuilt rebuild(const proto::Perception& w, const model::RobotType& type) {
   }
   for (const auto& f : w.frps) s.frp.push_back({f.name, eigen(f.centre), eigen(f.force)});
   if (w.vision) {
-    sim::VisionSense& v = s.vision.emplace();
+    sim::physics::VisionSense& v = s.vision.emplace();
     REQUIRE(w.vision->unknown.empty());
     for (const auto& o : w.vision->objects) v.objects.push_back({o.name, polar(o.pol)});
     for (const auto& p : w.vision->players) {
       REQUIRE((p.team == kTeams[0] || p.team == kTeams[1]));
       REQUIRE(p.id);
-      sim::SeenPlayer& sp = v.players.emplace_back();
-      sp.team = p.team == kTeams[0] ? sim::Team::left : sim::Team::right;
+      sim::physics::SeenPlayer& sp = v.players.emplace_back();
+      sp.team = p.team == kTeams[0] ? sim::physics::Team::left : sim::physics::Team::right;
       sp.unum = *p.id;
       for (const auto& part : p.parts) sp.parts.push_back({part.name, polar(part.pol)});
     }
@@ -79,7 +79,7 @@ Rebuilt rebuild(const proto::Perception& w, const model::RobotType& type) {
 }
 
 // Leaves stale content in every part of a reused value that to_wire must overwrite or clear.
-void dirty(proto::Perception& p, simnet::PerceptionSpare& spare) {
+void dirty(proto::Perception& p, sim::net::PerceptionSpare& spare) {
   const proto::SexpTree junk = proto::parse_sexp("(stale (x 1))").value();
   p.time = -1.0;
   p.hears.push_back({std::string("Stale"), 9.0, false, 1.0, "stale"});
@@ -103,12 +103,12 @@ void dirty(proto::Perception& p, simnet::PerceptionSpare& spare) {
 // The server's per-agent state of the reuse path.
 struct Reused {
   proto::Perception wire;
-  simnet::PerceptionSpare spare;
+  sim::net::PerceptionSpare spare;
   std::string out;
 
-  const std::string& send(const sim::Perception& p, const sim::game::GameState& game, const model::RobotType& type,
-                          const std::optional<simnet::Identity>& announce, std::vector<proto::Hear> hears = {}) {
-    simnet::to_wire(p, game, type, announce, kTeams, wire, &spare);
+  const std::string& send(const sim::physics::Perception& p, const sim::game::GameState& game, const model::RobotType& type,
+                          const std::optional<sim::net::Identity>& announce, std::vector<proto::Hear> hears = {}) {
+    sim::net::to_wire(p, game, type, announce, kTeams, wire, &spare);
     wire.hears.swap(hears);
     out.clear();
     proto::format_perception(wire, out);
@@ -116,9 +116,9 @@ struct Reused {
   }
 };
 
-std::string fresh(const sim::Perception& p, const sim::game::GameState& game, const model::RobotType& type,
-                  const std::optional<simnet::Identity>& announce, std::vector<proto::Hear> hears = {}) {
-  proto::Perception w = simnet::to_wire(p, game, type, announce, kTeams);
+std::string fresh(const sim::physics::Perception& p, const sim::game::GameState& game, const model::RobotType& type,
+                  const std::optional<sim::net::Identity>& announce, std::vector<proto::Hear> hears = {}) {
+  proto::Perception w = sim::net::to_wire(p, game, type, announce, kTeams);
   w.hears = std::move(hears);
   return proto::format_perception(w);
 }
@@ -166,8 +166,8 @@ TEST_CASE("recorded perceptions, rebuilt as the physics', give the real server's
       const Message& m = all[pass == 1 ? all.size() - 1 - k : k];
       INFO("pass " << pass << " message " << k);
       if (pass == 2) dirty(agent.wire, agent.spare);
-      simnet::to_wire(m.rebuilt.perception, m.rebuilt.game, *m.type, m.rebuilt.announce, kTeams, agent.wire, &agent.spare);
-      REQUIRE(agent.wire == simnet::to_wire(m.rebuilt.perception, m.rebuilt.game, *m.type, m.rebuilt.announce, kTeams));
+      sim::net::to_wire(m.rebuilt.perception, m.rebuilt.game, *m.type, m.rebuilt.announce, kTeams, agent.wire, &agent.spare);
+      REQUIRE(agent.wire == sim::net::to_wire(m.rebuilt.perception, m.rebuilt.game, *m.type, m.rebuilt.announce, kTeams));
       agent.out.clear();
       proto::format_perception(agent.wire, agent.out);
       REQUIRE(agent.out == m.text);
@@ -178,11 +178,11 @@ TEST_CASE("recorded perceptions, rebuilt as the physics', give the real server's
 
 TEST_CASE("a stepped world's perceptions give the same bytes reused as fresh, hears and announcements included",
           "[unit][wire]") {
-  const sim::SimModel model = sim::make_sim_model();
-  sim::World world(model);
-  std::vector<sim::RobotId> ids;
+  const sim::physics::SimModel model = sim::physics::make_sim_model();
+  sim::physics::World world(model);
+  std::vector<sim::physics::RobotId> ids;
   for (int i = 0; i < 4; ++i) {
-    ids.push_back(world.add_robot(i == 3 ? 4 : 0, i % 2 == 0 ? sim::Team::left : sim::Team::right, i + 1));
+    ids.push_back(world.add_robot(i == 3 ? 4 : 0, i % 2 == 0 ? sim::physics::Team::left : sim::physics::Team::right, i + 1));
     const double a = 2.0 * std::numbers::pi * i / 4.0;
     world.reset_robot(ids.back(), 2.0 * std::cos(a), 2.0 * std::sin(a), a + std::numbers::pi);
   }
@@ -199,12 +199,12 @@ TEST_CASE("a stepped world's perceptions give the same bytes reused as fresh, he
     world.step();
     for (std::size_t i = 0; i < ids.size(); ++i) {
       INFO("cycle " << c << " robot " << i);
-      const sim::Perception& p = world.perception(ids[i]);
+      const sim::physics::Perception& p = world.perception(ids[i]);
       sees += p.vision ? 1 : 0;
       seen_players += p.vision ? p.vision->players.size() : 0;
       (p.frp.empty() ? no_frp : frp) += 1;
-      std::optional<simnet::Identity> announce;
-      if ((c + static_cast<int>(i)) % 7 == 0) announce = simnet::Identity{static_cast<int>(i) + 1, world.robot_team(ids[i])};
+      std::optional<sim::net::Identity> announce;
+      if ((c + static_cast<int>(i)) % 7 == 0) announce = sim::net::Identity{static_cast<int>(i) + 1, world.robot_team(ids[i])};
       std::vector<proto::Hear> hears;
       if (c % 4 == 1) hears.push_back({std::nullopt, world.time(), i == 0, 0.3 * static_cast<double>(i), "hello"});
       if (c % 8 == 1) hears.push_back({std::string("Opponent"), world.time(), false, -1.0, "x"});
@@ -220,36 +220,36 @@ TEST_CASE("a stepped world's perceptions give the same bytes reused as fresh, he
 
 TEST_CASE("a reused value follows a See that shrinks, loses its ground truth, goes and comes back", "[unit][wire]") {
   const model::RobotType& type = model::nao_models().type(0);
-  auto part = [](const char* name, double d) { return sim::SeenObject{name, {d, 0.1 * d, -0.2}}; };
-  sim::Perception big;
+  auto part = [](const char* name, double d) { return sim::physics::SeenObject{name, {d, 0.1 * d, -0.2}}; };
+  sim::physics::Perception big;
   big.time = 12.34;
   big.gyro = {0.1, -0.2, 0.3};
   big.acc = {0.0, 0.1, 9.81};
   big.joint_angles.assign(type.joints.size(), 0.25);
   big.frp.push_back({"lf", {0.01, 0.02, -0.01}, {1.0, 2.0, 20.0}});
   big.frp.push_back({"rf", {0.01, 0.02, -0.01}, {1.0, 2.0, 21.0}});
-  sim::VisionSense& v = big.vision.emplace();
+  sim::physics::VisionSense& v = big.vision.emplace();
   v.objects = {part("F1L", 10.0), part("G2R", 12.0), part("B", 1.5)};
-  v.players.push_back({sim::Team::right, 11, {part("head", 3.0), part("rlowerarm", 3.1), part("llowerarm", 3.2),
+  v.players.push_back({sim::physics::Team::right, 11, {part("head", 3.0), part("rlowerarm", 3.1), part("llowerarm", 3.2),
                                                 part("rfoot", 3.3), part("lfoot", 3.4)}});
-  v.players.push_back({sim::Team::left, 2, {part("head", 4.0), part("lfoot", 4.4)}});
+  v.players.push_back({sim::physics::Team::left, 2, {part("head", 4.0), part("lfoot", 4.4)}});
   v.lines.push_back({{1.0, 0.1, -0.1}, {2.0, 0.2, -0.2}});
   v.lines.push_back({{3.0, 0.1, -0.1}, {4.0, 0.2, -0.2}});
   v.my_pos = Eigen::Vector3d(-1.0, 2.0, 0.54);
   v.my_orien = 0.5;
   v.ball_pos = Eigen::Vector3d(0.0, 0.0, 0.042);
 
-  sim::Perception small = big;
+  sim::physics::Perception small = big;
   small.time = 12.36;
   small.joint_angles.resize(2);
   small.frp.erase(small.frp.begin());
   small.vision->objects = {part("F2R_long_name_beyond_sso", 20.0)};
-  small.vision->players = {{sim::Team::left, 1, {part("rlowerarm", 0.2)}}};
+  small.vision->players = {{sim::physics::Team::left, 1, {part("rlowerarm", 0.2)}}};
   small.vision->lines.clear();
   small.vision->my_pos.reset();
   small.vision->ball_pos.reset();
 
-  sim::Perception blind = small;
+  sim::physics::Perception blind = small;
   blind.time = 12.38;
   blind.vision.reset();
   blind.frp.clear();
@@ -258,10 +258,10 @@ TEST_CASE("a reused value follows a See that shrinks, loses its ground truth, go
   sim::game::GameState big_game, small_game;
   big_game.play_mode = sim::game::PlayMode::direct_free_kick_left;
   small_game.play_mode = sim::game::PlayMode::play_on;
-  auto game_of = [&](const sim::Perception* p) -> const sim::game::GameState& { return p == &big ? big_game : small_game; };
+  auto game_of = [&](const sim::physics::Perception* p) -> const sim::game::GameState& { return p == &big ? big_game : small_game; };
 
-  const std::optional<simnet::Identity> announce = simnet::Identity{7, sim::Team::right};
-  const std::pair<const sim::Perception*, bool> sequence[] = {
+  const std::optional<sim::net::Identity> announce = sim::net::Identity{7, sim::physics::Team::right};
+  const std::pair<const sim::physics::Perception*, bool> sequence[] = {
       {&big, true}, {&small, false}, {&blind, false}, {&big, false}, {&blind, true},
       {&small, false}, {&big, false}, {&big, false}, {&blind, false}, {&blind, false}, {&small, true}};
   Reused agent;
@@ -269,10 +269,10 @@ TEST_CASE("a reused value follows a See that shrinks, loses its ground truth, go
   for (std::size_t k = 0; k < std::size(sequence); ++k) {
     INFO("step " << k);
     const auto& [p, announced] = sequence[k];
-    const std::optional<simnet::Identity> a = announced ? announce : std::nullopt;
+    const std::optional<sim::net::Identity> a = announced ? announce : std::nullopt;
     const std::string expected = fresh(*p, game_of(p), type, a);
     CHECK(agent.send(*p, game_of(p), type, a) == expected);
-    simnet::to_wire(*p, game_of(p), type, a, kTeams, without_spare.wire);
+    sim::net::to_wire(*p, game_of(p), type, a, kTeams, without_spare.wire);
     CHECK(proto::format_perception(without_spare.wire) == expected);
     CHECK(agent.spare.vision.has_value() == !p->vision.has_value());  // a See's memory waits between two
   }

@@ -13,8 +13,8 @@
 
 namespace {
 
-using gs::sim::RobotId;
-using gs::sim::World;
+using gs::sim::physics::RobotId;
+using gs::sim::physics::World;
 constexpr double deg = 180.0 / std::numbers::pi;
 
 // the agent prints 4 decimals and the server parses a float
@@ -65,9 +65,9 @@ std::vector<nlohmann::json> recording() {
   return rec;
 }
 
-Figures replay(const gs::sim::SimModel& model, const std::vector<nlohmann::json>& rec) {
+Figures replay(const gs::sim::physics::SimModel& model, const std::vector<nlohmann::json>& rec) {
   World w(model);
-  const RobotId id = w.add_robot(0, gs::sim::Team::left, 1);
+  const RobotId id = w.add_robot(0, gs::sim::physics::Team::left, 1);
   const auto& t = w.robot_model(id);
 
   // session: scene (first perception after 2 steps), init, beam in reply to the second
@@ -109,7 +109,7 @@ Figures replay(const gs::sim::SimModel& model, const std::vector<nlohmann::json>
 TEST_CASE("the squat replay reproduces the real server's joint angles, foot forces and head height", "[replay]") {
   const auto rec = recording();
   REQUIRE(rec.size() == 400);
-  const Figures f = replay(gs::sim::make_sim_model(), rec);
+  const Figures f = replay(gs::sim::physics::make_sim_model(), rec);
   // the recording prints 2 decimals: the RMS of pure rounding is 0.0029 deg, N, m/s^2, deg/s
   // and 2.9 mm for the head height
   WARN("squat replay RMS: joints " << f.joints.value() << " deg, foot-force sum " << f.force.value() << " N, head height "
@@ -128,18 +128,18 @@ TEST_CASE("the squat replay reproduces the real server's joint angles, foot forc
 TEST_CASE("the squat replay notices a wrong command latency or motor", "[replay]") {
   const auto rec = recording();
   SECTION("commands acting one cycle early") {
-    auto model = gs::sim::make_sim_model();
+    auto model = gs::sim::physics::make_sim_model();
     model.world.action_delay_cycles = 0;
     CHECK(replay(model, rec).joints.value() > 0.1);
   }
   SECTION("a weaker motor") {
-    auto model = gs::sim::make_sim_model();
+    auto model = gs::sim::physics::make_sim_model();
     model.robots.joint.max_force = 0.5;
     const Figures f = replay(model, rec);
     CHECK((f.joints.value() > 0.1 || f.force.value() > 1.0));
   }
   SECTION("an unfiltered accelerometer is what the real server has") {
-    auto model = gs::sim::make_sim_model();
+    auto model = gs::sim::physics::make_sim_model();
     model.world.acc_filter = 0.9;
     CHECK(replay(model, rec).acc.value() > 0.05);
   }

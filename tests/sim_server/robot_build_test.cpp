@@ -4,7 +4,7 @@
 #include <cmath>
 #include <numbers>
 
-using namespace gs::sim;
+using namespace gs::sim::physics;
 
 TEST_CASE("every robot type's ODE bodies carry the data's mass and centre of mass", "[unit][build]") {
   const auto model = make_sim_model();

@@ -47,10 +47,10 @@ TEST_CASE("gaitswarm-sim's See lists the real server's objects and lines in its 
           "[e2e][replay][vision]") {
   const auto rec = gs::testing::load_recording("kick_see_rcss073.jsonl");
   REQUIRE(rec.meta["server"].get<std::string>().find("rcssserver3d 0.7.3") == 0);
-  gs::sim::WorldOptions world;
+  gs::sim::physics::WorldOptions world;
   world.ground_truth = true;
   world.ground_truth_ball = true;
-  const auto got = gs::testing::replay_recording(gs::sim::make_sim_model(), rec, world);
+  const auto got = gs::testing::replay_recording(gs::sim::physics::make_sim_model(), rec, world);
 
   int sees = 0;
   int lines = 0;

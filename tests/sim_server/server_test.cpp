@@ -18,8 +18,8 @@ namespace proto = gs::proto;
 
 namespace {
 
-const gs::sim::SimModel& sim_model() {
-  static const gs::sim::SimModel model = gs::sim::make_sim_model();
+const gs::sim::physics::SimModel& sim_model() {
+  static const gs::sim::physics::SimModel model = gs::sim::physics::make_sim_model();
   return model;
 }
 
@@ -28,17 +28,17 @@ struct TestServer {
   gs::net::asio::io_context io;
   std::ostringstream log_text;
   std::shared_ptr<spdlog::logger> log;
-  std::unique_ptr<gs::simnet::Server> server;
+  std::unique_ptr<gs::sim::net::Server> server;
   std::thread thread;
 
-  explicit TestServer(gs::simnet::ServerOptions options, gs::sim::WorldOptions world = {}) {
+  explicit TestServer(gs::sim::net::ServerOptions options, gs::sim::physics::WorldOptions world = {}) {
     auto sink = std::make_shared<spdlog::sinks::ostream_sink_mt>(log_text);
     log = std::make_shared<spdlog::logger>("net-test", sink);
     log->set_level(spdlog::level::info);
     options.bind = "127.0.0.1";
     options.agent_port = 0;
     options.monitor_port = 0;
-    server = std::make_unique<gs::simnet::Server>(io, sim_model(), world, options, log);
+    server = std::make_unique<gs::sim::net::Server>(io, sim_model(), world, options, log);
     server->start();
     thread = std::thread([this] { io.run(); });
   }
@@ -59,8 +59,8 @@ struct TestServer {
   }
 };
 
-gs::simnet::ServerOptions sync_options(std::chrono::milliseconds timeout = 2000ms) {
-  gs::simnet::ServerOptions o;
+gs::sim::net::ServerOptions sync_options(std::chrono::milliseconds timeout = 2000ms) {
+  gs::sim::net::ServerOptions o;
   o.sync = true;
   o.sync_timeout = timeout;
   return o;
@@ -248,7 +248,7 @@ TEST_CASE("trainer commands move a robot and the ball, the state stream shows it
 }
 
 TEST_CASE("in BeforeKickOff the ball goes back to the centre spot, as the real server's rules put it", "[e2e][net]") {
-  gs::sim::WorldOptions world;
+  gs::sim::physics::WorldOptions world;
   world.ground_truth_ball = true;
   TestServer server(sync_options(), world);
   TestAgent agent(server.server->agent_port(), "T");
@@ -278,7 +278,7 @@ TEST_CASE("in BeforeKickOff the ball goes back to the centre spot, as the real s
 }
 
 TEST_CASE("bad input costs only its own session, a good agent misses no cycle", "[e2e][net]") {
-  gs::simnet::ServerOptions options = sync_options(500ms);
+  gs::sim::net::ServerOptions options = sync_options(500ms);
   options.max_frame = 4096;
   options.stall_timeout = 300ms;
   TestServer server(options);
@@ -327,7 +327,7 @@ TEST_CASE("bad input costs only its own session, a good agent misses no cycle", 
 }
 
 TEST_CASE("real-time mode paces cycles by the wall clock without waiting for syn", "[e2e][net]") {
-  gs::simnet::ServerOptions options;  // the default: real-time
+  gs::sim::net::ServerOptions options;  // the default: real-time
   TestServer server(options);
   TestAgent agent(server.server->agent_port(), "RT");
   agent.join();
@@ -347,7 +347,7 @@ TEST_CASE("real-time mode paces cycles by the wall clock without waiting for syn
 namespace {
 // three agents in sync mode drive their joints for 150 cycles; every byte they were sent
 std::vector<std::string> scripted_session(int threads) {
-  gs::sim::WorldOptions world;
+  gs::sim::physics::WorldOptions world;
   world.robot_collisions = false;
   world.ground_truth = true;
   world.vision_noise = true;  // noise draws in robot order

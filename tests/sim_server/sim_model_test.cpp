@@ -2,8 +2,8 @@
 
 #include <catch2/catch.hpp>
 
-using gs::sim::make_sim_model;
-using gs::sim::mix_surfaces;
+using gs::sim::physics::make_sim_model;
+using gs::sim::physics::mix_surfaces;
 
 TEST_CASE("contact surfaces mix to the real server's effective values", "[unit][model]") {
   const auto m = make_sim_model();

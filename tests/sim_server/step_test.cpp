@@ -6,7 +6,7 @@
 #include <numbers>
 #include <random>
 
-using namespace gs::sim;
+using namespace gs::sim::physics;
 
 TEST_CASE("a robot beamed standing stays standing for 10 s with the right sensor readings", "[unit][step]") {
   const auto model = make_sim_model();

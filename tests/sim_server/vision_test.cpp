@@ -4,7 +4,7 @@
 #include <cmath>
 #include <numbers>
 
-using namespace gs::sim;
+using namespace gs::sim::physics;
 
 namespace {
 const SeenObject* find(const VisionSense& v, const std::string& name) {

@@ -28,8 +28,8 @@ std::map<int, std::string> perceptions(const std::vector<RecordedRow>& rows) {
 }
 
 // a gaitswarm-sim in sync mode with ground truth (the recording's profile)
-std::map<int, std::string> replay(const gs::sim::SimModel& model, const Recording& rec) {
-  gs::sim::WorldOptions w;
+std::map<int, std::string> replay(const gs::sim::physics::SimModel& model, const Recording& rec) {
+  gs::sim::physics::WorldOptions w;
   w.ground_truth = true;
   return gs::testing::replay_recording(model, rec, w);
 }
@@ -111,7 +111,7 @@ bool within_bounds(const Figures& f) {
 TEST_CASE("a fast closed-loop walk recorded on rcssserver3d replays the same on gaitswarm-sim", "[e2e][replay]") {
   const Recording rec = load();
   REQUIRE(rec.meta["server"].get<std::string>().find("rcssserver3d 0.7.3") == 0);
-  const auto got = replay(gs::sim::make_sim_model(), rec);
+  const auto got = replay(gs::sim::physics::make_sim_model(), rec);
   const Figures f = compare(rec, got);
   WARN("walk replay over the walk: joints " << f.joints_deg.value() << " deg RMS, FRP sum " << f.frp_sum_n.value()
                                             << " N RMS, torso path " << 100.0 * f.path_m.value() << " cm RMS, "
@@ -136,12 +136,12 @@ TEST_CASE("a fast closed-loop walk recorded on rcssserver3d replays the same on 
 TEST_CASE("the walk replay notices a weaker motor or a cycle of extra latency", "[e2e][replay]") {
   const Recording rec = load();
   SECTION("a weaker motor (5 N m instead of 10)") {
-    auto model = gs::sim::make_sim_model();
+    auto model = gs::sim::physics::make_sim_model();
     model.robots.joint.max_force = 5.0;
     CHECK_FALSE(within_bounds(compare(rec, replay(model, rec))));
   }
   SECTION("commands acting a cycle later") {
-    auto model = gs::sim::make_sim_model();
+    auto model = gs::sim::physics::make_sim_model();
     model.world.action_delay_cycles = 2;
     CHECK_FALSE(within_bounds(compare(rec, replay(model, rec))));
   }

@@ -4,7 +4,7 @@
 #include <cmath>
 #include <cstring>
 
-using namespace gs::sim;
+using namespace gs::sim::physics;
 
 namespace {
 // torso states of every world after 200 cycles of a different joint drive per world

@@ -60,15 +60,15 @@ inline std::map<int, std::string> recorded_perceptions(const std::vector<Recorde
 /// A gaitswarm-sim in sync mode on loopback (ports chosen by the system), on its own thread.
 struct ReplayServer {
   net::asio::io_context io;
-  std::unique_ptr<simnet::Server> server;
+  std::unique_ptr<sim::net::Server> server;
   std::thread thread;
-  ReplayServer(const sim::SimModel& model, const sim::WorldOptions& world) {
-    simnet::ServerOptions o;
+  ReplayServer(const sim::physics::SimModel& model, const sim::physics::WorldOptions& world) {
+    sim::net::ServerOptions o;
     o.sync = true;
     o.bind = "127.0.0.1";
     o.agent_port = 0;
     o.monitor_port = 0;
-    server = std::make_unique<simnet::Server>(
+    server = std::make_unique<sim::net::Server>(
         io, model, world, o,
         std::make_shared<spdlog::logger>("replay", std::make_shared<spdlog::sinks::null_sink_mt>()));
     server->start();
@@ -84,8 +84,8 @@ struct ReplayServer {
 
 /// Replays the agent's and the monitor's messages of `rec` at their cycles on a fresh
 /// gaitswarm-sim in sync mode with `world` options, and returns what it sent the agent per cycle.
-inline std::map<int, std::string> replay_recording(const sim::SimModel& model, const Recording& rec,
-                                                   const sim::WorldOptions& world) {
+inline std::map<int, std::string> replay_recording(const sim::physics::SimModel& model, const Recording& rec,
+                                                   const sim::physics::WorldOptions& world) {
   using namespace std::chrono_literals;
   ReplayServer sim(model, world);
   net::BlockingClient monitor("127.0.0.1", sim.server->monitor_port(), 2s);

@@ -13,20 +13,20 @@
 namespace gs::testing {
 
 /// The physics model, built once per test program.
-inline const sim::SimModel& sim_model() {
-  static const sim::SimModel model = sim::make_sim_model();
+inline const sim::physics::SimModel& sim_model() {
+  static const sim::physics::SimModel model = sim::physics::make_sim_model();
   return model;
 }
 
 class SimFixture {
  public:
-  explicit SimFixture(simnet::ServerOptions options = {}, sim::WorldOptions world = {}) {
+  explicit SimFixture(sim::net::ServerOptions options = {}, sim::physics::WorldOptions world = {}) {
     auto sink = std::make_shared<spdlog::sinks::ostream_sink_mt>(log_text_);
     log_ = std::make_shared<spdlog::logger>("sim-test", sink);
     options.bind = "127.0.0.1";
     options.agent_port = 0;
     options.monitor_port = 0;
-    server_ = std::make_unique<simnet::Server>(io_, sim_model(), world, options, log_);
+    server_ = std::make_unique<sim::net::Server>(io_, sim_model(), world, options, log_);
     server_->start();
     thread_ = std::thread([this] { io_.run(); });
   }
@@ -51,25 +51,25 @@ class SimFixture {
   }
   /// Everything the server logged so far.
   std::string logged() {
-    return on_world([this](const sim::World&) { return log_text_.str(); });
+    return on_world([this](const sim::physics::World&) { return log_text_.str(); });
   }
 
  private:
   net::asio::io_context io_;
   std::ostringstream log_text_;
   std::shared_ptr<spdlog::logger> log_;
-  std::unique_ptr<simnet::Server> server_;
+  std::unique_ptr<sim::net::Server> server_;
   std::thread thread_;
 };
 
 /// Sync mode with ground truth and robot collisions off: the training scene.
-inline simnet::ServerOptions training_server() {
-  simnet::ServerOptions o;
+inline sim::net::ServerOptions training_server() {
+  sim::net::ServerOptions o;
   o.sync = true;
   return o;
 }
-inline sim::WorldOptions training_world() {
-  sim::WorldOptions w;
+inline sim::physics::WorldOptions training_world() {
+  sim::physics::WorldOptions w;
   w.robot_collisions = false;
   w.ground_truth = true;
   return w;

@@ -157,24 +157,24 @@ TEST_CASE("an update without a full state, or of another shape, asks for the ful
 }
 
 TEST_CASE("gaitswarm-sim's monitor messages give back its physics state", "[unit]") {
-  const sim::SimModel model = sim::make_sim_model();
-  sim::World world(model);
-  const sim::RobotId a = world.add_robot(0, sim::Team::left, 3);
-  const sim::RobotId b = world.add_robot(4, sim::Team::right, 7);
+  const sim::physics::SimModel model = sim::physics::make_sim_model();
+  sim::physics::World world(model);
+  const sim::physics::RobotId a = world.add_robot(0, sim::physics::Team::left, 3);
+  const sim::physics::RobotId b = world.add_robot(4, sim::physics::Team::right, 7);
   world.beam(a, -4.0, 2.0, 0.0);
   world.beam(b, 3.0, -1.5, 45.0);
   for (int i = 0; i < 30; ++i) world.step();
 
   view::SceneTracker tracker;
   // what the monitor port writes, through the wire text and back
-  const std::string full = proto::format_monitor_message(simnet::monitor_full_state(world, model, {}, {"Alpha", "Beta"}));
+  const std::string full = proto::format_monitor_message(sim::net::monitor_full_state(world, model, {}, {"Alpha", "Beta"}));
   REQUIRE(tracker.feed(parsed(full)) == view::FeedResult::applied);
   CHECK(!tracker.updates_complete());  // no update seen yet
 
   auto check_robots = [&](const view::SceneView& v) {
     REQUIRE(v.robots.size() == 2);
     for (const auto& r : v.robots) {
-      const sim::RobotId id = r.side == "left" ? a : b;
+      const sim::physics::RobotId id = r.side == "left" ? a : b;
       CHECK(r.unum == world.robot_unum(id));
       CHECK(r.type == world.robot_type(id));
       CHECK(r.team == (r.side == "left" ? "Alpha" : "Beta"));
@@ -184,7 +184,7 @@ TEST_CASE("gaitswarm-sim's monitor messages give back its physics state", "[unit
       for (const auto& pose : r.bodies) {
         const int index = type.body_index(pose.name);
         REQUIRE(index >= 0);
-        const sim::BodyState s = world.body_state(id, index);
+        const sim::physics::BodyState s = world.body_state(id, index);
         // %g keeps 6 significant digits: 1e-5 m at 10 m from the centre
         for (int k = 0; k < 3; ++k) CHECK_THAT(pose.pos[static_cast<std::size_t>(k)], WithinAbs(s.pos[k], 2e-5));
         const Eigen::Quaterniond q(s.rot);
@@ -196,7 +196,7 @@ TEST_CASE("gaitswarm-sim's monitor messages give back its physics state", "[unit
 
   // 20 cycles later, an update (RDS) moves every body to the new state
   for (int i = 0; i < 20; ++i) world.step();
-  const std::string update = proto::format_monitor_message(simnet::monitor_update(world, model, {}, {"Alpha", "Beta"}));
+  const std::string update = proto::format_monitor_message(sim::net::monitor_update(world, model, {}, {"Alpha", "Beta"}));
   REQUIRE(tracker.feed(parsed(update)) == view::FeedResult::applied);
   // gaitswarm-sim's updates carry every transform
   CHECK(tracker.updates_complete());

@@ -7,7 +7,7 @@
 #include <functional>
 #include <memory>
 
-namespace gs::sim::detail {
+namespace gs::sim::physics::detail {
 
 class StepPool {
  public:
@@ -26,4 +26,4 @@ class StepPool {
   std::unique_ptr<State> state_;
 };
 
-}  // namespace gs::sim::detail
+}  // namespace gs::sim::physics::detail

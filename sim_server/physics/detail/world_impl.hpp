@@ -25,7 +25,7 @@
 #include <optional>
 #include <random>
 
-namespace gs::sim::detail {
+namespace gs::sim::physics::detail {
 
 /// Thrown by our ODE error and debug handlers (which must not return).
 struct OdeFault : std::runtime_error {
@@ -216,4 +216,4 @@ int check_faults(WorldImpl& w, Partition& p);
 /// Standing pose at (x, y) facing `heading` (rad, 0 = +x), commands dropped.
 void stand_robot(Robot& r, double x, double y, double heading);
 
-}  // namespace gs::sim::detail
+}  // namespace gs::sim::physics::detail

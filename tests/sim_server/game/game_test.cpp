@@ -8,7 +8,8 @@
 
 #include "sim_server/physics/sim_model.hpp"
 
-using namespace gs::sim;
+using namespace gs::sim::physics;
+namespace game = gs::sim::game;
 using game::Game;
 using game::PlayMode;
 using gs::proto::PlayModeCommand;

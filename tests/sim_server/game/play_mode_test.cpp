@@ -85,6 +85,6 @@ TEST_CASE("the game clock runs in every play mode but BeforeKickOff and GameOver
 }
 
 TEST_CASE("a team's kick-off is its KickOff mode", "[unit][game]") {
-  CHECK(play_mode_name(kick_off(gs::sim::Team::left)) == "KickOff_Left");
-  CHECK(play_mode_name(kick_off(gs::sim::Team::right)) == "KickOff_Right");
+  CHECK(play_mode_name(kick_off(gs::sim::physics::Team::left)) == "KickOff_Left");
+  CHECK(play_mode_name(kick_off(gs::sim::physics::Team::right)) == "KickOff_Right");
 }

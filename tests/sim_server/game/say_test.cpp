@@ -10,7 +10,8 @@
 
 #include "sim_server/physics/sim_model.hpp"
 
-using namespace gs::sim;
+using namespace gs::sim::physics;
+namespace game = gs::sim::game;
 using game::hear_direction;
 using game::Radio;
 constexpr double pi = std::numbers::pi;

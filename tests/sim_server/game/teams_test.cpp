@@ -7,7 +7,8 @@
 
 #include <catch2/catch.hpp>
 
-using namespace gs::sim;
+using namespace gs::sim::physics;
+namespace game = gs::sim::game;
 using game::Identity;
 using game::Teams;
 

@@ -9,7 +9,8 @@
 
 #include "sim_server/physics/sim_model.hpp"
 
-using namespace gs::sim;
+using namespace gs::sim::physics;
+namespace game = gs::sim::game;
 using namespace gs::proto;
 using game::apply_trainer;
 
