@@ -1,5 +1,6 @@
 // The network half of gaitswarm-sim: the rcssserver3d agent port (3100) and monitor/trainer
-// port (3200) over Asio, on one thread with the physics.
+// port (3200) over Asio, on one thread with the physics and the game (sim_server/game/): the
+// sessions, their input and abuse limits, and the cycle scheduler.
 //
 // Agent port: length-prefixed S-expressions. `(scene ...)` creates the robot and is answered
 // with a first perception; `(init (unum N)(teamname X))` places it in a team (the first team
@@ -35,9 +36,10 @@
 #include "common/net/asio.hpp"
 #include "common/net/framed_session.hpp"
 #include "proto/monitor_messages.hpp"
+#include "sim_server/game/game.hpp"
 #include "sim_server/physics/world.hpp"
 
-namespace gs::simnet {
+namespace gs::sim::net {
 
 /// The server's settings (what gaitswarm-sim's flags set).
 struct ServerOptions {
@@ -74,7 +76,7 @@ class Server {
  public:
   /// Binds both ports (throws std::runtime_error naming the address when it cannot) and builds
   /// the world. `model` must outlive the server.
-  Server(net::asio::io_context& io, const sim::SimModel& model, const sim::WorldOptions& world_options,
+  Server(gs::net::asio::io_context& io, const physics::SimModel& model, const physics::WorldOptions& world_options,
          const ServerOptions& options, std::shared_ptr<spdlog::logger> log);
   ~Server();
   Server(const Server&) = delete;
@@ -91,7 +93,7 @@ class Server {
   [[nodiscard]] unsigned short agent_port() const;
   [[nodiscard]] unsigned short monitor_port() const;
   [[nodiscard]] const ServerStats& stats() const { return stats_; }
-  [[nodiscard]] const sim::World& world() const { return world_; }
+  [[nodiscard]] const physics::World& world() const { return world_; }
 
  private:
   struct Agent;
@@ -105,7 +107,6 @@ class Server {
   void warn_agent(std::uint64_t id, Agent& agent, const std::string& what);
   void maybe_step();
   void run_cycle();
-  void hold_ball_before_kick_off();
   void arm_sync_timer();
   void schedule_sync_check(std::chrono::steady_clock::time_point at);
   void on_sync_timeout();
@@ -113,29 +114,21 @@ class Server {
   void send_perception(Agent& agent);
   void send_monitors();
   void send_hears();
-  bool assign_identity(Agent& agent, int unum, const std::string& team);
 
-  net::asio::io_context& io_;
+  gs::net::asio::io_context& io_;
   bool cycle_posted_ = false;  // a sync-mode cycle is queued (see maybe_step)
   [[nodiscard]] bool world_waits_for_others(const Agent& self) const;
-  const sim::SimModel& model_;
+  const physics::SimModel& model_;
   ServerOptions options_;
   std::shared_ptr<spdlog::logger> log_;
-  sim::World world_;
-  net::tcp::acceptor agent_acceptor_;
-  net::tcp::acceptor monitor_acceptor_;
-  net::asio::steady_timer sync_timer_;
-  net::asio::steady_timer realtime_timer_;
+  physics::World world_;
+  game::Game game_;
+  gs::net::tcp::acceptor agent_acceptor_;
+  gs::net::tcp::acceptor monitor_acceptor_;
+  gs::net::asio::steady_timer sync_timer_;
+  gs::net::asio::steady_timer realtime_timer_;
   std::map<std::uint64_t, std::unique_ptr<Agent>> agents_;
   std::map<std::uint64_t, std::unique_ptr<Monitor>> monitors_;
-  std::array<std::string, 2> team_names_;
-  struct Said {
-    sim::RobotId speaker;
-    std::string team;  // the speaker's team name
-    std::string message;
-  };
-  std::vector<Said> said_;        // said since the last cycle
-  std::vector<Said> said_due_;    // heard with the next cycle's perceptions
   struct TrainerOrder {
     std::uint64_t monitor;
     proto::TrainerCommand command;
@@ -152,4 +145,4 @@ class Server {
   std::function<void()> on_killsim_;
 };
 
-}  // namespace gs::simnet
+}  // namespace gs::sim::net

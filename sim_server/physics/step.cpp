@@ -11,7 +11,7 @@
 #include <utility>
 #include <vector>
 
-namespace gs::sim {
+namespace gs::sim::physics {
 namespace detail {
 namespace {
 
@@ -141,8 +141,6 @@ void World::step() {
   ++w.cycle;
   // SimulationServer::Step: mSimTime += finalStep, both floats (one 0.02f step per cycle)
   if (w.options.clock == ClockMode::float32) w.clock32 += static_cast<float>(w.model->world.step);
-  if (w.game.play_mode != PlayMode::before_kick_off && w.game.play_mode != PlayMode::game_over)
-    w.game.game_time += w.model->world.step;
 
   // the partitions, side by side when more than one has work; asleep ones cost little and run
   // on this thread
@@ -172,4 +170,4 @@ void World::step() {
   w.stats.cycle_seconds += detail::seconds(t0, t2);
 }
 
-}  // namespace gs::sim
+}  // namespace gs::sim::physics

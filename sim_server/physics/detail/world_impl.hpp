@@ -25,7 +25,7 @@
 #include <optional>
 #include <random>
 
-namespace gs::sim::detail {
+namespace gs::sim::physics::detail {
 
 /// Thrown by our ODE error and debug handlers (which must not return).
 struct OdeFault : std::runtime_error {
@@ -135,7 +135,7 @@ struct WorldImpl {
   GeomTag ground_tag, obstacle_tag, ball_tag;
   std::map<RobotId, Robot> robots;     ///< ordered: every stage visits robots in id order
   RobotId next_id = 1;
-  GameState game;
+  bool beams_enabled = true;           ///< World::enable_beams
   WorldStats stats;
   std::vector<RobotId> last_faults;    ///< robots reset in the current step
   /// where the next robot of each team (left, right) is put by its init (GameStateAspect's
@@ -196,7 +196,7 @@ void apply_drag(WorldImpl& w, Partition& p);
 /// Contacts of one partition: its space against itself.
 void collide(WorldImpl& w, Partition& p);
 
-// ---- perceptors.cpp: HJ, GYR, ACC (pre- and post-physics parts), FRP, time, game state ----
+// ---- perceptors.cpp: HJ, GYR, ACC (pre- and post-physics parts), FRP, time ----------------
 /// The accelerometers of every robot, before this step's commands (on one thread).
 void sense_acc(WorldImpl& w);
 /// `awake` false: nothing in the partition moves this step, and the feet keep their contacts.
@@ -216,4 +216,4 @@ int check_faults(WorldImpl& w, Partition& p);
 /// Standing pose at (x, y) facing `heading` (rad, 0 = +x), commands dropped.
 void stand_robot(Robot& r, double x, double y, double heading);
 
-}  // namespace gs::sim::detail
+}  // namespace gs::sim::physics::detail
