@@ -25,7 +25,7 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 list(APPEND CMAKE_MODULE_PATH ${PROJECT_SOURCE_DIR}/cmake)
 include(GsHelpers)
 
-# ---- dependencies (Debian packages; scripts/setup-deps.sh installs them) ---------------------
+# ---- dependencies (Debian packages; scripts/setup/setup-deps.sh installs them) ---------------------
 find_package(Threads REQUIRED)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(nlohmann_json 3.10 REQUIRED)

@@ -114,7 +114,7 @@ void add_trial_options(po::options_description& opts) {
        "one small difference in one cycle, to see whether the walk forgets it: command:REL@T (every hinge velocity "
        "of the cycle at walk time T s times 1 + REL), gyro:RATE@T (rad/s, or e.g. 0.01deg for deg/s, added to the "
        "roll and pitch rates of the next GYR) or clock:S@T (the walk's clock S s ahead from T on); "
-       "scripts/walk-divergence.py compares the traces")
+       "scripts/experiments/walk-divergence.py compares the traces")
       ("no-trainer", "place the robot with beam instead of the monitor port's trainer commands");
 }
 

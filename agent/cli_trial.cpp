@@ -44,7 +44,7 @@ void write_trace(const std::string& path, const std::vector<TraceSample>& trace)
   out << "t,phase,pitch,roll,zmp_expected_x,zmp_expected_y,zmp_measured_x,zmp_measured_y,com_error_x,com_error_y";
   for (const auto n : walk::leg_joint_names) out << ",target_" << n << ",measured_" << n;
   out << "\n";
-  out.precision(17);  // every digit: traces of two runs are compared (scripts/walk-divergence.py)
+  out.precision(17);  // every digit: traces of two runs are compared (scripts/experiments/walk-divergence.py)
   for (const auto& s : trace) {
     out << s.t << "," << s.phase << "," << s.pitch << "," << s.roll << "," << s.zmp_expected.x() << ","
         << s.zmp_expected.y() << "," << s.zmp_measured.x() << "," << s.zmp_measured.y() << "," << s.com_error.x() << ","

@@ -1,10 +1,10 @@
 # One image with the five gaitswarm programs: gaitswarm-sim, gaitswarm-sim-load, gaitswarm-master,
 # gaitswarm-swap and gaitswarm-agent. Two stages: a build stage with the compiler and the -dev
 # packages, and a slim runtime with only the shared libraries the programs load. Build from the
-# repository root (where no registry is reachable, scripts/docker-base.sh makes debian:bookworm):
+# repository root (where no registry is reachable, scripts/cluster/docker-base.sh makes debian:bookworm):
 #   docker build --network host -f docker/Dockerfile -t gaitswarm:latest .
 FROM debian:bookworm AS build
-# the build part of scripts/setup-deps.sh (no tests, no plots)
+# the build part of scripts/setup/setup-deps.sh (no tests, no plots)
 RUN apt-get update -qq \
  && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq --no-install-recommends \
       build-essential cmake pkg-config libode-dev libeigen3-dev libboost-dev \

@@ -54,7 +54,7 @@ if grep -q 'UTAV_DIR' "$config"; then
 fi
 
 # ---- build ---------------------------------------------------------------------------------
-scripts/setup-deps.sh
+scripts/setup/setup-deps.sh
 build=${BUILD_DIR:-build}
 echo "run.sh: building in $build/ (first time: a few minutes; the whole output goes to $build/run-build.log)"
 cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=Release >/dev/null
@@ -170,7 +170,7 @@ if [[ $status -ne 0 || ! -f $out/best.json ]]; then
   echo "run.sh: the master ended with status $status; see $out/logs/master.log" >&2
   exit 1
 fi
-/usr/bin/python3 scripts/plot-run.py "$out" >/dev/null 2>&1 || echo "run.sh: the plot failed (python3-matplotlib?)"
+/usr/bin/python3 scripts/analysis/plot-run.py "$out" >/dev/null 2>&1 || echo "run.sh: the plot failed (python3-matplotlib?)"
 echo "run.sh: done."
 echo "  logs:        $out/logs/ (master.log, swap*.log, client-*.log, sim.log)"
 echo "  history:     $out/history.jsonl"

@@ -15,7 +15,7 @@ for arg in "$@"; do
   esac
 done
 
-scripts/setup-deps.sh
+scripts/setup/setup-deps.sh
 build=${BUILD_DIR:-build}
 jobs=${JOBS:-$(nproc)}
 cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=Release -DGS_BUILD_TESTS=ON -DGS_LONG_TESTS="$long" >/dev/null

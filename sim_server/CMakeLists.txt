@@ -19,7 +19,7 @@ gs_library(sim_net SOURCES net/perception_wire.cpp net/monitor_view.cpp net/serv
   DEPS gs::sim_game gs::sim_physics gs::proto gs::net gs::log)
 target_link_libraries(gaitswarm-sim PRIVATE gs::sim_net)
 
-# a load client for any rcssserver3d-compatible server (scripts/bench-sim.sh)
+# a load client for any rcssserver3d-compatible server (scripts/bench/bench-sim.sh)
 gs_executable(gaitswarm-sim-load SOURCES load/load_main.cpp
   DEPS gs::net gs::proto Boost::program_options nlohmann_json::nlohmann_json)
 

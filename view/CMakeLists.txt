@@ -19,6 +19,6 @@ gs_library(view_net SOURCES monitor_link.cpp web_server.cpp assets.cpp app.cpp $
 gs_executable(gaitswarm-view SOURCES main.cpp DEPS gs::view_net gs::log Boost::program_options)
 install(TARGETS gaitswarm-view RUNTIME DESTINATION bin)
 
-# a stand-in browser for the benchmark (scripts/bench-view.sh)
+# a stand-in browser for the benchmark (scripts/bench/bench-view.sh)
 gs_executable(gs-view-probe SOURCES bench/view_probe.cpp
   DEPS gs::net Boost::headers Boost::program_options nlohmann_json::nlohmann_json)

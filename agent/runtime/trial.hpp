@@ -50,7 +50,7 @@ struct Perturbation {
 };
 
 /// One small difference put into one cycle of the walk, to measure whether the closed loop
-/// forgets it or grows it into another walk (scripts/walk-divergence.py runs a trial with and
+/// forgets it or grows it into another walk (scripts/experiments/walk-divergence.py runs a trial with and
 /// without it and compares the traces). None by default.
 struct Nudge {
   enum class Kind {

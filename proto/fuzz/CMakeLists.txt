@@ -1,4 +1,4 @@
-# libFuzzer targets (configure with CC=clang CXX=clang++ -DGS_FUZZ=ON; scripts/fuzz.sh does it).
+# libFuzzer targets (configure with CC=clang CXX=clang++ -DGS_FUZZ=ON; scripts/bench/fuzz.sh does it).
 if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
   message(FATAL_ERROR "GS_FUZZ needs clang for libFuzzer: configure with CC=clang CXX=clang++")
 endif()

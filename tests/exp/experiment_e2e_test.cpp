@@ -1,4 +1,4 @@
-// scripts/experiment.sh end to end: experiment 1 in its quick mode, cut to one seed and two
+// scripts/experiments/experiment.sh end to end: experiment 1 in its quick mode, cut to one seed and two
 // iterations per arm (--seeds 1 --iterations 2) so it runs in about two minutes, into a temp
 // folder. Checks what a user reads: the tables parse and agree with the runs' own histories,
 // the two arms had the same budget (swarms x particles x iterations positions), every figure is

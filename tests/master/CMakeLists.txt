@@ -22,13 +22,13 @@ add_test(NAME master_listen_needs_out COMMAND gaitswarm-master --listen 127.0.0.
 set_tests_properties(master_listen_needs_out PROPERTIES LABELS e2e PASS_REGULAR_EXPRESSION "needs --out DIR")
 gs_add_test(report_test SOURCES report_test.cpp DEPS gs::master LABELS unit)
 
-# scripts/netns-cluster.sh: master, swaps, clients and simulator on four network namespaces, one
+# scripts/cluster/netns-cluster.sh: master, swaps, clients and simulator on four network namespaces, one
 # link cut for 10 s (about 30 s; needs root and iproute2, else CTest reports it skipped)
 add_executable(netns_cluster_e2e_test netns_cluster_e2e_test.cpp)
 target_link_libraries(netns_cluster_e2e_test PRIVATE gs_catch_main gs::swarm nlohmann_json::nlohmann_json)
 target_include_directories(netns_cluster_e2e_test PRIVATE ${PROJECT_SOURCE_DIR})
 target_compile_definitions(netns_cluster_e2e_test PRIVATE GS_BUILD_DIR="${PROJECT_BINARY_DIR}"
-  GS_NETNS_SCRIPT="${PROJECT_SOURCE_DIR}/scripts/netns-cluster.sh"
+  GS_NETNS_SCRIPT="${PROJECT_SOURCE_DIR}/scripts/cluster/netns-cluster.sh"
   GS_MASTER_EXE="$<TARGET_FILE:gaitswarm-master>" GS_SWAP_EXE="$<TARGET_FILE:gaitswarm-swap>"
   GS_AGENT_EXE="$<TARGET_FILE:gaitswarm-agent>")
 gs_warnings(netns_cluster_e2e_test)

@@ -1,4 +1,4 @@
-// scripts/netns-cluster.sh end to end: the cluster on four network namespaces, host a's link cut
+// scripts/cluster/netns-cluster.sh end to end: the cluster on four network namespaces, host a's link cut
 // for 10 s mid-run. The script checks the run itself; this test checks it again from the files
 // the run left (history.jsonl, the logs) and that no namespace is left behind. Where network
 // namespaces cannot be made (not root, no iproute2) the script exits 77 with the reason, which

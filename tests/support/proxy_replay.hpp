@@ -1,4 +1,4 @@
-// Recordings of a real rcssserver3d session in the proxy_record v1 format (scripts/proxy-record.py:
+// Recordings of a real rcssserver3d session in the proxy_record v1 format (scripts/analysis/proxy-record.py:
 // a header line {"meta": ...}, then one JSON line per message {"cycle", "dir", "text"}) and their
 // open-loop replay on a gaitswarm-sim over loopback, as /work/shared/tools/replay_walk.py does
 // it: the agent's and the monitor's messages are sent at their cycles, and what the server sent

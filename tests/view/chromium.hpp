@@ -57,7 +57,7 @@ class Chromium {
   /// `log`. Throws when it does not start or does not open its DevTools port within 20 s.
   Chromium(const std::string& profile_dir, const std::string& log, const std::vector<std::string>& flags) {
     if (::access(kChromium, X_OK) != 0)
-      throw std::runtime_error(std::string(kChromium) + " is missing: scripts/setup-deps.sh installs Debian's chromium");
+      throw std::runtime_error(std::string(kChromium) + " is missing: scripts/setup/setup-deps.sh installs Debian's chromium");
     std::filesystem::remove_all(profile_dir);
     std::filesystem::create_directories(profile_dir);
     std::vector<std::string> args = {kChromium,

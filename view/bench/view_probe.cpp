@@ -1,4 +1,4 @@
-// gs-view-probe: a stand-in browser for gaitswarm-view's benchmark (scripts/bench-view.sh). It
+// gs-view-probe: a stand-in browser for gaitswarm-view's benchmark (scripts/bench/bench-view.sh). It
 // connects to the view's WebSocket and reads frames for --seconds, then prints one JSON line:
 // frames and bytes received, scene frames, the robots in the last scene frame and its sequence
 // number. With --stall it reads nothing (a browser that hangs) and keeps the connection open.

@@ -1,10 +1,10 @@
 #!/usr/bin/env bash
 # Starts a PCLPSO cluster from a layout file (which process where, how many) and stops all it
 # started on Ctrl-C. Places are "local" or ssh destinations (see configs/cluster-local.conf).
-#   scripts/cluster.sh [LAYOUT]            (default configs/cluster-local.conf)
+#   scripts/cluster/cluster.sh [LAYOUT]            (default configs/cluster-local.conf)
 #   BUILD_DIR=...                          where the programs are (default build/)
 set -euo pipefail
-cd "$(dirname "$0")/.."
+cd "$(dirname "$0")/../.."
 layout=${1:-configs/cluster-local.conf}
 [[ $layout == -h || $layout == --help ]] && { sed -n '2,5p' "$0" | sed 's/^# \{0,1\}//'; exit 0; }
 [[ -f $layout ]] || { echo "cluster.sh: no layout file '$layout'" >&2; exit 2; }

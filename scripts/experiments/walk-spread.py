@@ -1,7 +1,7 @@
 #!/usr/bin/python3
 """The spread of F over repeated evaluations of one gait (trial noise).
 
-usage: scripts/walk-spread.py GAIT.json [--trials N] [--evaluations E] [--repeats R] [--seed S]
+usage: scripts/experiments/walk-spread.py GAIT.json [--trials N] [--evaluations E] [--repeats R] [--seed S]
                               [--port P --monitor-port M] [--trial-args "..."]
 
 Needs a running gaitswarm-sim --sync --sense-mypos. Prints three lines:
@@ -16,6 +16,7 @@ import os
 import statistics as st
 import sys
 
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), '..', 'lib'))  # gs_agent, servers
 from gs_agent import trial_rows
 
 

@@ -1,19 +1,19 @@
 #!/usr/bin/env bash
 # Builds the proto fuzz targets with clang, libFuzzer, ASan and UBSan in build-fuzz/ and runs them.
-#   scripts/fuzz.sh SECONDS     total fuzzing time, split evenly between the two targets
+#   scripts/bench/fuzz.sh SECONDS     total fuzzing time, split evenly between the two targets
 #                               (gs-sexp_fuzz: every proto parser; gs-frame_fuzz: the frame decoder)
-#   FUZZ_RUNS=N scripts/fuzz.sh SECONDS
+#   FUZZ_RUNS=N scripts/bench/fuzz.sh SECONDS
 #                               also stop each target after N executions (libFuzzer's -runs),
 #                               whichever of the two limits comes first
 # The corpora start from the recorded messages in tests/data/ and live in build-fuzz/corpus/.
 # Prints each target's executions and result; exits non-zero when a target finds a crash
 # (the input is left in build-fuzz/artifacts/).
 set -euo pipefail
-cd "$(dirname "$0")/.."
+cd "$(dirname "$0")/../.."
 
 seconds=${1:-}
 if [[ -z "$seconds" || ! "$seconds" =~ ^[0-9]+$ || "$seconds" -lt 2 ]]; then
-  echo "usage: scripts/fuzz.sh SECONDS   (total, at least 2; split between the two targets)" >&2
+  echo "usage: scripts/bench/fuzz.sh SECONDS   (total, at least 2; split between the two targets)" >&2
   exit 2
 fi
 per_target=$((seconds / 2))
@@ -23,7 +23,7 @@ if [[ -n "$runs_limit" && ! "$runs_limit" =~ ^[0-9]+$ ]]; then
   exit 2
 fi
 
-scripts/setup-deps.sh --fuzz
+scripts/setup/setup-deps.sh --fuzz
 build=build-fuzz
 CC=clang CXX=clang++ cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DGS_FOLDERS=proto \
   -DGS_BUILD_TESTS=OFF -DGS_FUZZ=ON >/dev/null

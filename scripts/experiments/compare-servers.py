@@ -1,7 +1,7 @@
 #!/usr/bin/python3
 """Walks the same gaits on gaitswarm-sim and on a real rcssserver3d, side by side, in each server setting.
 
-usage: scripts/compare-servers.py [--rcss DIR | --other HOST:AGENT_PORT:MONITOR_PORT]
+usage: scripts/experiments/compare-servers.py [--rcss DIR | --other HOST:AGENT_PORT:MONITOR_PORT]
                                   [--modes free,sync-rt,rt] [--ours exact,float32] [--gait FILE ...]
                                   [--trials N] [--duration S] [--agent EXE] [--build DIR]
                                   [--jsonl FILE] [--markdown]
@@ -29,9 +29,10 @@ import subprocess
 import sys
 import time
 
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), '..', 'lib'))  # gs_agent, servers
 import servers
 
-ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 
 
 def one_trial(agent, gait, server, duration, timeout):

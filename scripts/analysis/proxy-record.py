@@ -3,7 +3,7 @@
 monitor port that forwards both ways and writes every message as one JSON line (the proxy_record v1
 format of tests/data/walk_forward_rcss073.jsonl: {"cycle", "dir", "text"}, dir a2s, s2a, m2s, s2m).
 
-  scripts/proxy-record.py --server-port 3100 --server-mport 3200 --port 3300 --mport 3400 \
+  scripts/analysis/proxy-record.py --server-port 3100 --server-mport 3200 --port 3300 --mport 3400 \
       --out session.jsonl [--cycles N] [--meta '{"agent": "..."}']
 
 `cycle` is the count of perceptions (s2a) so far. A monitor message (m2s) is held until the agent's

@@ -1,9 +1,9 @@
 #!/usr/bin/env bash
 # Installs the Debian packages gaitswarm builds and runs with. Idempotent: quiet when all is there;
 # otherwise apt's own progress shows while it works.
-#   scripts/setup-deps.sh          build, test and plot dependencies
-#   scripts/setup-deps.sh --fuzz   also clang's libFuzzer runtime (for scripts/fuzz.sh)
-#   scripts/setup-deps.sh --help   this text
+#   scripts/setup/setup-deps.sh          build, test and plot dependencies
+#   scripts/setup/setup-deps.sh --fuzz   also clang's libFuzzer runtime (for scripts/bench/fuzz.sh)
+#   scripts/setup/setup-deps.sh --help   this text
 set -euo pipefail
 
 packages=(

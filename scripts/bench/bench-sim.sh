@@ -4,11 +4,11 @@
 # the headless step (gaitswarm-sim --bench), in one run, so that each figure can be read as a
 # ratio. Prints one JSON line per load run, the headless figures, then a summary table with the
 # real rcssserver3d's figures on this kind of machine (../shared/protocol/server-facts.md).
-#   scripts/bench-sim.sh [CYCLES]        (default 2000; idle runs use 10x as many)
+#   scripts/bench/bench-sim.sh [CYCLES]        (default 2000; idle runs use 10x as many)
 #   BUILD_DIR=...                        where the programs are (default build/)
 #   SIM_ARGS=...                         extra gaitswarm-sim flags (e.g. "--threads 1")
 set -euo pipefail
-cd "$(dirname "$0")/.."
+cd "$(dirname "$0")/../.."
 cycles=${1:-2000}
 build=${BUILD_DIR:-build}
 sim=$build/sim_server/gaitswarm-sim

@@ -12,12 +12,12 @@
 # trainer+view to trainer).
 # On a busy machine wall-clock figures scatter; COUNT=instructions runs the server under
 # valgrind's callgrind instead and prints the instructions it executed per cycle, which repeat.
-#   scripts/bench-view.sh [CYCLES] [REPEATS]   (default 3000 cycles, 3 repeats)
+#   scripts/bench/bench-view.sh [CYCLES] [REPEATS]   (default 3000 cycles, 3 repeats)
 #   AGENTS="1 11"  MODES="idle active"          the loads (agents; head and arms still or moving)
 #   COUNT=instructions                          instructions per cycle (callgrind), not cycles/s
 #   BUILD_DIR=...                               where the programs are (default build/)
 set -euo pipefail
-cd "$(dirname "$0")/.."
+cd "$(dirname "$0")/../.."
 case "${1:-}" in -h|--help) sed -n '2,18p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;; esac
 cycles=${1:-3000}
 repeats=${2:-3}

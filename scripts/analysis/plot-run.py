@@ -1,7 +1,7 @@
 #!/usr/bin/python3
 """Draws the convergence plot of a gaitswarm run (the gait paper's Fig. 4) from DIR/history.jsonl.
 
-usage: scripts/plot-run.py DIR [--out FILE.png] [--log]
+usage: scripts/analysis/plot-run.py DIR [--out FILE.png] [--log]
 
 One line per swarm (its lBest at each report round) and the gBest, against the number of
 evaluations, in the objective's own sense as each history line names it ("quantity", "sense"):

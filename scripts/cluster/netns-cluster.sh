@@ -18,7 +18,7 @@
 # fails, 77 (and says why) when network namespaces cannot be made here. It always removes the
 # namespaces and the processes it made.
 #
-#   scripts/netns-cluster.sh [--out DIR] [--cut SECONDS] [--iterations N] [--delay-ms D]
+#   scripts/cluster/netns-cluster.sh [--out DIR] [--cut SECONDS] [--iterations N] [--delay-ms D]
 #
 #   --out DIR        where the run's files and every log go (default: a new folder in /tmp, kept)
 #   --cut SECONDS    how long host a's link is down (default 10)
@@ -27,7 +27,7 @@
 #   BUILD_DIR=...    where the programs are built (default build/)
 # Needs root (ip netns) and a build of gaitswarm-master, -swap, -agent and -sim.
 set -euo pipefail
-cd "$(dirname "$0")/.."
+cd "$(dirname "$0")/../.."
 
 out="" cut=10 iterations=150 delay_ms=60
 while [[ $# -gt 0 ]]; do

@@ -2,7 +2,7 @@
 """What limits a walk: one trial's diagnostics as a table (joint tracking, motor saturation,
 kinematic reach, ZMP, torso attitude, slip, flight, the plan's joint rates).
 
-usage: scripts/walk-limits.py GAIT.json [--trials N] [--seed S] [--port P --monitor-port M]
+usage: scripts/analysis/walk-limits.py GAIT.json [--trials N] [--seed S] [--port P --monitor-port M]
                               [--trial-args "..."]
 
 Needs a running gaitswarm-sim --sync --sense-mypos. Runs `gaitswarm-agent trial --json`
@@ -21,6 +21,7 @@ import os
 import statistics as st
 import sys
 
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), '..', 'lib'))  # gs_agent, servers
 from gs_agent import trial_rows
 
 

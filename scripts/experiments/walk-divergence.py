@@ -1,7 +1,7 @@
 #!/usr/bin/python3
 """Does the walk forget a small difference? A trial with and without one nudge, compared cycle by cycle.
 
-usage: scripts/walk-divergence.py [--gait FILE] [--nudge KIND:SIZE@T ...] [--duration S]
+usage: scripts/experiments/walk-divergence.py [--gait FILE] [--nudge KIND:SIZE@T ...] [--duration S]
                                   [--times T1,T2,...] [--clock exact|float32] [--build DIR] [--agent EXE]
                                   [--plot PNG] [--json]
 
@@ -23,9 +23,10 @@ import subprocess
 import sys
 import tempfile
 
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), '..', 'lib'))  # gs_agent, servers
 import servers
 
-ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 WINDOWS = [(0.0, 0.5), (0.5, 1.0), (1.0, 2.0), (2.0, 4.0), (4.0, 8.0)]
 
 

@@ -5,7 +5,7 @@
 # trial processes that walk K trials each, and the wall time of those trials gives the trials
 # per minute. The limit is bench cycles/s x N x 60 / (cycles one trial takes).
 #
-#   scripts/walk-throughput.sh [--agents N] [--trials K] [--gait G] [--duration S] [--settle S]
+#   scripts/bench/walk-throughput.sh [--agents N] [--trials K] [--gait G] [--duration S] [--settle S]
 #
 #   --agents N     robots walking side by side (default 2, one per core here)
 #   --trials K     trials each agent walks (default 6)
@@ -15,7 +15,7 @@
 # Prints one summary line per figure and the ratio; the machine's load average is printed too,
 # since other work on the cores lowers both figures.
 set -euo pipefail
-cd "$(dirname "$0")/.."
+cd "$(dirname "$0")/../.."
 
 agents=2 trials=6 duration=10 settle=1 gait=""
 while [[ $# -gt 0 ]]; do

@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # The containers end to end (not in the default test suite: it builds the image and runs a walk
 # optimisation, several minutes). Steps, each checked, each printed:
-#   1. the base image (scripts/docker-base.sh) and the image, built through the compose file;
+#   1. the base image (scripts/cluster/docker-base.sh) and the image, built through the compose file;
 #   2. a short walk run of docker/compose.yaml (1 simulator, the master, 2 swaps, 4 clients per
 #      swarm; a report round every iteration), with the token given as a secret file;
 #   3. history.jsonl grows and best.json appears in the master's volume;
@@ -11,15 +11,15 @@
 #      best.json holds the final gBest;
 #   6. everything is torn down (containers, the network, the volume) and checked gone.
 #
-#   scripts/docker-smoke.sh [--compose "docker compose"|docker-compose] [--iterations N] [--keep]
+#   scripts/cluster/docker-smoke.sh [--compose "docker compose"|docker-compose] [--iterations N] [--keep]
 #
 #   --compose CMD    the compose command (default: `docker compose` when it answers, else docker-compose)
 #   --iterations N   the walk run's iterations (default 10: report rounds 1..N+1)
 #   --keep           leave the stack up at the end (no teardown check)
 #   --no-build       use the gaitswarm:latest image there is
-# Needs a running Docker engine (dockerd) and root for scripts/docker-base.sh.
+# Needs a running Docker engine (dockerd) and root for scripts/cluster/docker-base.sh.
 set -euo pipefail
-cd "$(dirname "$0")/.."
+cd "$(dirname "$0")/../.."
 
 compose_cmd="" iterations=10 keep=0 build=1
 while [[ $# -gt 0 ]]; do
@@ -66,7 +66,7 @@ trap 'say interrupted; exit 130' INT TERM
 docker info >/dev/null 2>&1 || fail "no Docker engine answers (start dockerd first)"
 say "compose command: $compose_cmd ($($compose_cmd version 2>/dev/null | head -n1))"
 if [[ $build -eq 1 ]]; then
-  scripts/docker-base.sh
+  scripts/cluster/docker-base.sh
   say "building gaitswarm:latest through the compose file"
   compose build >"$secret_dir/build.log" 2>&1 || { tail -n 30 "$secret_dir/build.log"; fail "the build failed"; }
 fi

@@ -2,7 +2,7 @@
 """Ablation of a walk: the gait as it is, then with one addition at a time turned back to its
 neutral value, each scored on the same seeded perturbed trials.
 
-usage: scripts/walk-ablation.py GAIT.json [--trials N] [--seed S] [--port P --monitor-port M]
+usage: scripts/experiments/walk-ablation.py GAIT.json [--trials N] [--seed S] [--port P --monitor-port M]
                                 [--trial-args "..."] [--markdown]
 
 Needs a running gaitswarm-sim --sync --sense-mypos (one agent connection is used per variant).
@@ -16,6 +16,7 @@ import os
 import statistics
 import sys
 
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), '..', 'lib'))  # gs_agent, servers
 from gs_agent import trial_rows
 
 # each addition and the values that turn it off (the walk without it)

@@ -1,7 +1,7 @@
 #!/usr/bin/python3
 """Replays the best gait of a walk run round by round: when did the run's best walk reach a speed?
 
-usage: scripts/walk-run-replay.py RUN_DIR [--target 0.74] [--every N] [--port P --monitor-port M]
+usage: scripts/analysis/walk-run-replay.py RUN_DIR [--target 0.74] [--every N] [--port P --monitor-port M]
                                   [--trial-args "..."] [--markdown]
 
 Reads RUN_DIR/best.json (the gait the run ended with: names of the searched parameters and every
@@ -17,6 +17,7 @@ import json
 import os
 import sys
 
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), '..', 'lib'))  # gs_agent, servers
 from gs_agent import trial_rows
 
 

@@ -1,7 +1,7 @@
 #!/usr/bin/python3
-"""The paper's three experiments (scripts/experiment.sh is the entry point; see its --help).
+"""The paper's three experiments (scripts/experiments/experiment.sh is the entry point; see its --help).
 
-usage: scripts/experiment.py N [--quick] [--out DIR] [--build DIR]
+usage: scripts/experiments/experiment.py N [--quick] [--out DIR] [--build DIR]
 
 Reads configs/exp/expN.json, runs the optimisations with scripts/run.sh (the project's own cluster:
 one gaitswarm-sim, the master, a swap per swarm, a particle client per particle), replays the
@@ -29,7 +29,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
 TRIAL_LINE = re.compile(r"trial (\d+) as robot .*?: F ([-+0-9.eE]+|nan|-?inf), speed ([-+0-9.eE]+) m/s")
-ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 PAPER_SPEEDS = {"pso": 0.56, "pclpso": 0.65, "constant": 0.65, "variable": 0.74}
 PAPER_TABLE2 = {"a0": 0.1954, "a1": 0.0831, "a2": -8.7899, "a3": 98.7102, "a4": -293.648,
                 "Ds": 0.141, "Hsw": 0.083, "Ts": 0.168, "Td": 0.016}
@@ -583,7 +583,7 @@ def experiment3(cfg, cfg_path, out, quick, build, results):
 
 README_HEAD = """# Results: the paper's three experiments
 
-Made by `scripts/experiment.sh N [--quick]` (its `--help` gives the budgets and times); the
+Made by `scripts/experiments/experiment.sh N [--quick]` (its `--help` gives the budgets and times); the
 budgets, seeds and arms are in `configs/exp/expN.json`. Each folder holds the runs
 (`runs/*/history.jsonl`, `best.json`, `run_config.json`, `trials.jsonl`: every trial's F from the
 clients' logs, `master.log.gz`), the tables as JSON, CSV and Markdown, and the figures.
@@ -664,7 +664,7 @@ def write_readme(results):
     parts.append(f"**Status:** {status}." + (
         " The quick runs are a check that the pipeline works end to end with budgets of a few dozen trials, "
         "not a reproduction of the paper: their numbers are far from converged. Full runs not made yet: "
-        + ", ".join(f"`scripts/experiment.sh {n}`" for n in missing) + " (in this order: 2 and 3 build on 1)."
+        + ", ".join(f"`scripts/experiments/experiment.sh {n}`" for n in missing) + " (in this order: 2 and 3 build on 1)."
         if missing else ""))
     summary = summary_table(results, modes)
     if summary:
@@ -708,15 +708,15 @@ def write_readme(results):
         d = os.path.join(results, f"exp{n}")
         parts.append(f"## {titles[n]}")
         if not os.path.exists(os.path.join(d, "meta.json")):
-            parts.append(f"Not run yet: `scripts/experiment.sh {n} --quick` (quick) or `scripts/experiment.sh {n}` (full).")
+            parts.append(f"Not run yet: `scripts/experiments/experiment.sh {n} --quick` (quick) or `scripts/experiments/experiment.sh {n}` (full).")
             continue
         meta = read_json(os.path.join(d, "meta.json"))
         mode = "QUICK run (small budget; not a reproduction of the paper's numbers)" if meta["quick"] else "full run"
-        parts.append(f"**{mode}.** Command: `scripts/experiment.sh {n}{' --quick' if meta['quick'] else ''}`; "
+        parts.append(f"**{mode}.** Command: `scripts/experiments/experiment.sh {n}{' --quick' if meta['quick'] else ''}`; "
                      f"{meta.get('iterations')} iterations per run"
                      + (f", seeds {meta['seeds']}" if "seeds" in meta else "")
                      + (f", base gait from `{meta['base_gait_from']}`" if "base_gait_from" in meta else "")
-                     + ". " + ("Full run not made yet: `scripts/experiment.sh %d` (see its --help for the time)." % n
+                     + ". " + ("Full run not made yet: `scripts/experiments/experiment.sh %d` (see its --help for the time)." % n
                                if meta["quick"] else ""))
         parts.append(notes[n])
         for t in tables[n]:
@@ -731,7 +731,7 @@ def write_readme(results):
 
 
 def main():
-    ap = argparse.ArgumentParser(description="the paper's experiments (see scripts/experiment.sh --help)")
+    ap = argparse.ArgumentParser(description="the paper's experiments (see scripts/experiments/experiment.sh --help)")
     ap.add_argument("n", type=int, choices=(1, 2, 3))
     ap.add_argument("--quick", action="store_true")
     ap.add_argument("--out")

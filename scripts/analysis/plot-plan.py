@@ -1,7 +1,7 @@
 #!/usr/bin/python3
 """Draws the paper's Figs. 6-9 from a plan CSV written by `gaitswarm-agent plan`.
 
-usage: scripts/plot-plan.py plan.csv [--out-dir DIR]
+usage: scripts/analysis/plot-plan.py plan.csv [--out-dir DIR]
 
 Writes <stem>-fig6-swing-z.png (swing foot height), <stem>-fig7-swing-x.png (swing foot x),
 <stem>-fig8-com-z.png (vertical CoM), <stem>-fig9-com-zmp-x.png (CoM and ZMP in x) and

@@ -1,7 +1,7 @@
 #!/usr/bin/python3
 """Do gaits whose plan stays inside the walk's model hold better under disturbance? One row per gait.
 
-usage: scripts/walk-model-check.py [GAIT.json ...] [--run DIR ...] [--trials N] [--seed S]
+usage: scripts/experiments/walk-model-check.py [GAIT.json ...] [--run DIR ...] [--trials N] [--seed S]
                                    [--build DIR] [--csv OUT] [--plot PNG]
 
 For every gait (files, and the distinct gBest gaits of each run folder's history.jsonl, rebuilt
@@ -26,9 +26,10 @@ import statistics as st
 import subprocess
 import sys
 
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), '..', 'lib'))  # gs_agent, servers
 import servers
 
-ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 DISTURB = ["--perturb-heading", "3", "--perturb-delay", "0.3", "--perturb-gyro-jitter", "0.01",
            "--perturb-clock-step", "0.01", "--settle", "1"]
 

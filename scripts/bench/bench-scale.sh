@@ -7,7 +7,7 @@
 # time, the swaps' CPU time (from /proc), and then memory per process (RSS and PSS), file
 # descriptors and threads per process, and this machine's limits for them.
 #
-#   scripts/bench-scale.sh [--swarms S] [--clients K] [--cost 50ms] [--iterations N]
+#   scripts/bench/bench-scale.sh [--swarms S] [--clients K] [--cost 50ms] [--iterations N]
 #                          [--period P] [--dim D] [--out DIR]
 #
 #   defaults: 32 swarms x 8 clients (256 client processes), sleep:50ms, 60 iterations, a report
@@ -15,7 +15,7 @@
 #   BUILD_DIR=...   where the programs are built (default build/)
 # It starts S x K + S + 1 processes: on 2 cores, 256 clients load the machine for ~10-20 s.
 set -euo pipefail
-cd "$(dirname "$0")/.."
+cd "$(dirname "$0")/../.."
 
 swarms=32 clients=8 cost=50ms iterations=60 period=5 dim=30 out=""
 while [[ $# -gt 0 ]]; do

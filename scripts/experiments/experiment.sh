@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # The paper's three experiments, with fixed seeds and budgets that fit a 2-core machine:
 #
-#   scripts/experiment.sh 1|2|3 [--quick] [--out DIR]
+#   scripts/experiments/experiment.sh 1|2|3 [--quick] [--out DIR]
 #
 #   1  single-swarm PSO (1 x 8 particles) against multi-swarm PCLPSO (2 x 4) on the fast forward
 #      walk with constant CoM height, equal budgets, seeds 1 2 3: convergence with its spread
@@ -33,7 +33,7 @@
 # master.log.gz), table-*.json/.csv/.md, fig*.png, meta.json. A run folder whose config is
 # unchanged and finished is kept (delete it to run again). Ctrl-C stops every process started.
 set -euo pipefail
-cd "$(dirname "$0")/.."
+cd "$(dirname "$0")/../.."
 usage() { awk 'NR > 1 && /^#/ { sub(/^# ?/, ""); print; next } NR > 1 { exit }' "$0"; }
 
 [[ $# -ge 1 ]] || { usage; exit 2; }
@@ -57,7 +57,7 @@ while [[ $# -gt 0 ]]; do
 done
 
 # packages (matplotlib among them) and the programs the replays use; run.sh builds the rest
-scripts/setup-deps.sh
+scripts/setup/setup-deps.sh
 build=${BUILD_DIR:-build}
 echo "experiment.sh: building gaitswarm-sim and gaitswarm-agent in $build/ (output in $build/experiment-build.log)"
 mkdir -p "$build"
@@ -68,4 +68,4 @@ if ! cmake --build "$build" -j "$(nproc)" --target gaitswarm-sim gaitswarm-agent
   tail -n 30 "$build/experiment-build.log" >&2
   exit 1
 fi
-exec /usr/bin/python3 scripts/experiment.py "$n" "${args[@]}" --build "$build"
+exec /usr/bin/python3 scripts/experiments/experiment.py "$n" "${args[@]}" --build "$build"

@@ -4,7 +4,7 @@
 # image is made here: a minbase debootstrap of bookworm from this machine's configured Debian
 # mirror, imported with `docker import` and tagged debian:bookworm (and debian:12).
 #
-#   scripts/docker-base.sh [--mirror URL] [--force]
+#   scripts/cluster/docker-base.sh [--mirror URL] [--force]
 #
 #   --mirror URL   the Debian mirror (default: the first deb.debian.org-style URI in
 #                  /etc/apt/sources.list or /etc/apt/sources.list.d/*.sources)
