@@ -262,12 +262,15 @@ TEST_CASE("a walk-to-targets evaluation walks to each point and scores their mea
   REQUIRE(scores.size() == 2);
   CHECK(value == Approx(-(scores[0] + scores[1]) / 2.0));
   CHECK_FALSE(objective.last().fell);
-  // both reached (a score above 1 m / 12 s): the straight one at most at the gait's top speed
-  // Ds / (Ts + Td) = 0.33 m/s, the one that needs a turn first more slowly
+  // both reached (a score above 1 m / 12 s), each at most at the gait's top speed
+  // Ds / (Ts + Td) = 0.33 m/s. NOTE: which of the two is faster is not a rule: the straight walk
+  // closes one step short of its point and starts again from a stand (two walks), so it took
+  // 5.5 s for 1 m, and the turning one 4.7 s after the walk driver (issue 21) started the walk
+  // from the placement itself (before: 6.5 s, after a one-cycle walk on the spot)
   CHECK(scores[0] > 1.0 / 12.0);
   CHECK(scores[0] < 0.34);
   CHECK(scores[1] > 1.0 / 12.0);
-  CHECK(scores[1] < scores[0]);
+  CHECK(scores[1] < 0.34);
   // the robot ends at the second point, as the server sees it
   const Eigen::Vector2d second(-5.0 + std::cos(std::numbers::pi / 3), std::sin(std::numbers::pi / 3));
   CHECK((server_torso(sim) - second).norm() < 0.45);
