@@ -8,7 +8,7 @@ FROM debian:bookworm AS build
 RUN apt-get update -qq \
  && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq --no-install-recommends \
       build-essential cmake pkg-config libode-dev libeigen3-dev libboost-dev \
-      libboost-program-options-dev nlohmann-json3-dev libspdlog-dev >/dev/null \
+      libboost-program-options-dev nlohmann-json3-dev libspdlog-dev libpagmo-dev >/dev/null \
  && rm -rf /var/lib/apt/lists/*
 WORKDIR /src
 # only what the build reads, so that an edit of scripts/, docker/ or tests/ keeps the compiled layer
@@ -34,7 +34,7 @@ FROM debian:bookworm AS runtime
 # health check, is in the base image)
 RUN apt-get update -qq \
  && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq --no-install-recommends \
-      libode8 libboost-program-options1.74.0 libspdlog1.10 libfmt9 >/dev/null \
+      libode8 libboost-program-options1.74.0 libspdlog1.10 libfmt9 libpagmo8 >/dev/null \
  && rm -rf /var/lib/apt/lists/* /var/cache/apt/*.bin /var/cache/apt/archives/*.deb /var/log/apt /var/log/dpkg.log \
  && useradd --uid 10001 --no-create-home --home-dir /gaitswarm --shell /usr/sbin/nologin gaitswarm \
  && mkdir -p /runs && chown gaitswarm:gaitswarm /runs

@@ -9,7 +9,7 @@ set -euo pipefail
 packages=(
   build-essential cmake pkg-config
   libode-dev libeigen3-dev libboost-dev libboost-program-options-dev
-  nlohmann-json3-dev libspdlog-dev catch2
+  nlohmann-json3-dev libspdlog-dev catch2 libpagmo-dev
   python3 python3-matplotlib
   libjs-three chromium
 )

@@ -3,3 +3,8 @@
 gs_library(swarm
   SOURCES rng.cpp params.cpp particle.cpp exchange.cpp runner.cpp benchmarks.cpp
   DEPS Eigen3::Eigen)
+# the generational algorithms of pagmo2 (CMA-ES, xNES, SaDE, generational PSO) driven one
+# generation per round by ask and tell, and their in-process runner
+gs_library(swarm_pagmo
+  SOURCES generational.cpp generation_runner.cpp
+  DEPS gs::swarm Pagmo::pagmo PRIVATE_DEPS nlohmann_json::nlohmann_json)

@@ -8,6 +8,9 @@
 namespace gs::swarm {
 namespace {
 
+constexpr Algorithm kAlgorithms[] = {Algorithm::clpso, Algorithm::pso,  Algorithm::cmaes,
+                                     Algorithm::xnes,  Algorithm::sade, Algorithm::pso_gen};
+
 // the shortest text that reads back as `x` ("0.1", "-inf", "nan")
 std::string text(double x) {
   if (std::isnan(x)) return "nan";
@@ -167,21 +170,47 @@ double init_upper(const Params& params, int d) {
   return params.init_upper.empty() ? params.upper[i] : params.init_upper[i];
 }
 
+bool in_search_range(const Params& params, std::span<const double> x) {
+  for (std::size_t d = 0; d < x.size(); ++d)
+    if (!(x[d] >= params.lower[d] && x[d] <= params.upper[d])) return false;
+  return true;
+}
+
 double vmax(const Params& params, int d) {
   const auto i = static_cast<std::size_t>(d);
   return params.vmax_fraction * (params.upper[i] - params.lower[i]);
 }
 
+bool is_generational(Algorithm algorithm) { return algorithm != Algorithm::clpso && algorithm != Algorithm::pso; }
+
 std::string_view to_string(Algorithm algorithm) {
-  return algorithm == Algorithm::clpso ? "clpso" : "pso";
+  switch (algorithm) {
+    case Algorithm::clpso: return "clpso";
+    case Algorithm::pso: return "pso";
+    case Algorithm::cmaes: return "cmaes";
+    case Algorithm::xnes: return "xnes";
+    case Algorithm::sade: return "sade";
+    case Algorithm::pso_gen: return "pso_gen";
+  }
+  return "clpso";
+}
+
+std::vector<std::string> algorithm_names() {
+  std::vector<std::string> names;
+  for (auto a : kAlgorithms) names.emplace_back(to_string(a));
+  return names;
 }
 
 std::string_view to_string(Variant variant) { return variant == Variant::paper ? "paper" : "code"; }
 
 Algorithm parse_algorithm(std::string_view name) {
-  if (name == "clpso") return Algorithm::clpso;
-  if (name == "pso") return Algorithm::pso;
-  throw std::invalid_argument("algorithm '" + std::string(name) + "' is not one of clpso, pso");
+  std::string known;
+  for (auto a : kAlgorithms) {
+    if (name == to_string(a)) return a;
+    if (!known.empty()) known += ", ";
+    known += to_string(a);
+  }
+  throw std::invalid_argument("algorithm '" + std::string(name) + "' is not one of " + known);
 }
 
 Variant parse_variant(std::string_view name) {

@@ -10,16 +10,24 @@
 
 #include <cstdint>
 #include <limits>
+#include <span>
 #include <string>
 #include <string_view>
 #include <vector>
 
 namespace gs::swarm {
 
-/// The update rule a particle follows.
+/// The update rule a particle follows, or the population-based algorithm of pagmo2 a swarm runs.
+/// CLPSO and PSO are particles (each client moves its own, Particle); the others are
+/// generational: the swarm's algorithm asks for a whole generation, the clients evaluate it,
+/// the algorithm is told the values (common/swarm/generational.hpp, one generation per round).
 enum class Algorithm {
-  clpso,  ///< comprehensive learning PSO (exemplars per dimension), optional gbest term c2
-  pso,    ///< plain global-best PSO with inertia: own pbest (c1) and the swarm's best (c2)
+  clpso,    ///< comprehensive learning PSO (exemplars per dimension), optional gbest term c2
+  pso,      ///< plain global-best PSO with inertia: own pbest (c1) and the swarm's best (c2)
+  cmaes,    ///< pagmo2's CMA-ES (Hansen's covariance matrix adaptation evolution strategy)
+  xnes,     ///< pagmo2's xNES (exponential natural evolution strategies, Glasmachers et al. 2010)
+  sade,     ///< pagmo2's SaDE (self-adaptive differential evolution, jDE adaptation)
+  pso_gen,  ///< pagmo2's generational PSO (every particle moves, then all are evaluated)
 };
 
 /// Which formula gives the learning probability Pc_i of particle i = 1..ps.
@@ -45,6 +53,10 @@ enum class Variant {
 /// benchmarks.hpp).
 struct Params {
   Algorithm algorithm = Algorithm::clpso;
+  /// The settings of a generational algorithm (pagmo2's own names, e.g. {"sigma0": 0.3}) as the
+  /// text of one JSON object; "{}" for their defaults. CLPSO and PSO take none (their settings
+  /// are the fields below). Checked by check_generational_settings (generational.hpp).
+  std::string algorithm_config = "{}";
   int swarms = 1;             ///< n, number of slave swarms (1: no master exchange at all)
   int particles = 40;         ///< k, particles per swarm (ps in the CLPSO paper), >= 2
   int migration_period = 10;  ///< P, rounds between exchanges with the master (Algorithm 2)
@@ -108,14 +120,24 @@ void validate(const Params& params);
 [[nodiscard]] double init_lower(const Params& params, int d);
 /// The upper initialisation bound of dimension `d` (init_upper, or upper when that is empty).
 [[nodiscard]] double init_upper(const Params& params, int d);
+/// Whether every coordinate of `x` lies in the search range of `params` (lower_d <= x_d <=
+/// upper_d): only such a position is evaluated (CLPSO's rule, kept for every algorithm).
+[[nodiscard]] bool in_search_range(const Params& params, std::span<const double> x);
 /// The velocity bound Vmax of dimension `d`: vmax_fraction * (upper[d] - lower[d]).
 [[nodiscard]] double vmax(const Params& params, int d);
 
-/// The name of `algorithm` ("clpso", "pso").
+/// Whether `algorithm` is generational (one of pagmo2's: asked for a generation per round)
+/// rather than a particle update (CLPSO, PSO).
+[[nodiscard]] bool is_generational(Algorithm algorithm);
+
+/// The name of `algorithm` ("clpso", "pso", "cmaes", "xnes", "sade", "pso_gen").
 [[nodiscard]] std::string_view to_string(Algorithm algorithm);
+/// Every algorithm's name, in the order of the enum.
+[[nodiscard]] std::vector<std::string> algorithm_names();
 /// The name of `variant` ("paper", "code").
 [[nodiscard]] std::string_view to_string(Variant variant);
-/// Parses "clpso" or "pso"; throws std::invalid_argument naming the value otherwise.
+/// Parses an algorithm's name (see algorithm_names); throws std::invalid_argument naming the
+/// value and the known names otherwise.
 [[nodiscard]] Algorithm parse_algorithm(std::string_view name);
 /// Parses "paper" or "code"; throws std::invalid_argument naming the value otherwise.
 [[nodiscard]] Variant parse_variant(std::string_view name);

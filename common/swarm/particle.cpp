@@ -67,11 +67,7 @@ void Particle::rejoin(const PoolEntry& pbest) {
   std::fill(velocity_.begin(), velocity_.end(), 0.0);
 }
 
-bool Particle::in_range(const Params& params) const {
-  for (std::size_t d = 0; d < position_.size(); ++d)
-    if (!(position_[d] >= params.lower[d] && position_[d] <= params.upper[d])) return false;
-  return true;
-}
+bool Particle::in_range(const Params& params) const { return in_search_range(params, position_); }
 
 bool Particle::record(const Params& params, std::optional<double> fitness) {
   // NaN ranks as +inf, so it never improves pbest

@@ -41,6 +41,9 @@ StopReason stop_reason(const Params& params, std::int64_t iterations, std::int64
 Runner::Runner(Params params, BatchEvaluator evaluator)
     : params_(std::move(params)), evaluator_(std::move(evaluator)) {
   validate(params_);
+  if (is_generational(params_.algorithm))
+    throw std::invalid_argument("Runner: " + std::string(to_string(params_.algorithm)) +
+                                " is generational (GenerationRunner runs it)");
   if (!evaluator_) throw std::invalid_argument("Runner: the evaluator is empty");
   // particles, their LocalPools and the swap streams
   const auto n = static_cast<std::size_t>(params_.swarms);

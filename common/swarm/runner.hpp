@@ -74,7 +74,8 @@ struct RunResult {
 /// Drives params.swarms swarms of params.particles particles in memory.
 class Runner {
  public:
-  /// Validates `params` (throws std::invalid_argument as validate() does) and builds every
+  /// Validates `params` (throws std::invalid_argument as validate() does, or for a generational
+  /// algorithm, which GenerationRunner runs) and builds every
   /// particle (Particle(params, {s, j})) and every swap stream (swap_rng(seed, s)); evaluates
   /// nothing yet.
   Runner(Params params, BatchEvaluator evaluator);

@@ -3,6 +3,7 @@ gs_add_test(swarm_benchmarks_test SOURCES swarm_benchmarks_test.cpp DEPS gs::swa
 gs_add_test(swarm_params_test SOURCES swarm_params_test.cpp DEPS gs::swarm LABELS unit)
 gs_add_test(swarm_particle_test SOURCES swarm_particle_test.cpp DEPS gs::swarm LABELS unit)
 gs_add_test(swarm_runner_test SOURCES swarm_runner_test.cpp DEPS gs::swarm LABELS unit)
+gs_add_test(swarm_generational_test SOURCES swarm_generational_test.cpp DEPS gs::swarm_pagmo LABELS unit)
 gs_add_test(clpso_tables_test SOURCES clpso_tables_test.cpp DEPS gs::swarm LABELS bench)
 if(TARGET gs::net)
   gs_add_test(net_test SOURCES net_test.cpp DEPS gs::net LABELS e2e)
