@@ -2,7 +2,8 @@
 
 #include "common/log.hpp"
 #include "common/swarm/benchmarks.hpp"
-#include "common/swarm/runner.hpp"
+#include "common/swarm/generation_runner.hpp"
+#include "common/swarm/generational.hpp"
 
 #include <chrono>
 #include <nlohmann/json.hpp>
@@ -28,7 +29,11 @@ po::options_description in_process_options() {
      "stop after this many moves (0: no limit)")
     ("target", po::value<double>(), "stop once the best fitness is at or below this value")
     ("seed", po::value<std::uint64_t>()->default_value(1), "run seed")
-    ("algorithm", po::value<std::string>()->default_value("clpso"), "clpso or pso")
+    ("algorithm", po::value<std::string>()->default_value("clpso"),
+     "clpso, pso (particles), or pagmo2's cmaes, xnes, sade, pso_gen (one generation per round)")
+    ("algorithm-config", po::value<std::string>()->default_value("{}"),
+     "the settings of cmaes, xnes, sade or pso_gen as a JSON object in pagmo's names, e.g. "
+     "'{\"sigma0\": 0.3}' (docs/optimizers.md lists them)")
     ("variant", po::value<std::string>()->default_value("code"),
      "CLPSO settings of the released code or of the paper text: code (Pc of the code, m = 5 "
      "without reset, w 0.9->0.2; reproduces Liang et al.'s Table IV) or paper (Pc Eq. 10, "
@@ -61,6 +66,11 @@ InProcessOptions read_in_process(const po::variables_map& vm) {
 
   // algorithm defaults, then the variant, then explicit flags
   const swarm::Algorithm algorithm = swarm::parse_algorithm(vm["algorithm"].as<std::string>());
+  if (swarm::is_generational(algorithm))
+    for (const char* flag : {"variant", "refresh-gap", "w0", "w1", "c1", "c2", "vmax-fraction", "no-adopt-migrant"})
+      if (vm.count(flag) && !vm[flag].defaulted())
+        throw std::invalid_argument(std::string("--") + flag + " is a setting of clpso and pso; " +
+                                    vm["algorithm"].as<std::string>() + " takes its settings in --algorithm-config");
   swarm::Params p = swarm::with_variant(swarm::default_params(algorithm),
                                         swarm::parse_variant(o.variant));
   p.swarms = vm["swarms"].as<int>();
@@ -77,10 +87,12 @@ InProcessOptions read_in_process(const po::variables_map& vm) {
   if (vm.count("c2")) p.c2 = vm["c2"].as<double>();
   if (vm.count("vmax-fraction")) p.vmax_fraction = vm["vmax-fraction"].as<double>();
   if (vm.count("no-adopt-migrant")) p.adopt_migrant = false;
+  p.algorithm_config = vm["algorithm-config"].as<std::string>();
 
   // the objective's ranges, then the whole check
   swarm::apply_ranges(p, swarm::make_benchmark(o.objective, o.dimension, o.rotation_seed));
   swarm::validate(p);
+  swarm::check_generational_settings(p);
   o.params = std::move(p);
   return o;
 }
@@ -88,14 +100,13 @@ InProcessOptions read_in_process(const po::variables_map& vm) {
 int run_in_process(const InProcessOptions& options, std::ostream& out) {
   const swarm::Benchmark bench =
       swarm::make_benchmark(options.objective, options.dimension, options.rotation_seed);
-  swarm::Runner runner(options.params, swarm::serial_evaluator(bench.function));
   auto logger = gs::log::get("opt");
 
   // run, with a progress line on stderr every few seconds
   using clock = std::chrono::steady_clock;
   const auto start = clock::now();
   auto last = start;
-  const swarm::RunResult r = runner.run([&](const swarm::Progress& p) {
+  const swarm::RunResult r = swarm::run_swarms(options.params, swarm::serial_evaluator(bench.function), [&](const swarm::Progress& p) {
     if (options.progress_seconds <= 0.0) return;
     const auto now = clock::now();
     if (std::chrono::duration<double>(now - last).count() < options.progress_seconds) return;
@@ -110,7 +121,9 @@ int run_in_process(const InProcessOptions& options, std::ostream& out) {
   if (options.json) {
     nlohmann::json j;
     j["algorithm"] = swarm::to_string(params.algorithm);
-    j["variant"] = options.variant;
+    const bool generational = swarm::is_generational(params.algorithm);
+    j["variant"] = generational ? nlohmann::json(nullptr) : nlohmann::json(options.variant);
+    if (generational) j["settings"] = nlohmann::json::parse(swarm::resolved_settings(params));
     j["objective"] = options.objective;
     j["dimension"] = options.dimension;
     j["swarms"] = params.swarms;
@@ -128,7 +141,9 @@ int run_in_process(const InProcessOptions& options, std::ostream& out) {
     j["best_position"] = r.best.position;
     out << j.dump() << '\n';
   } else {
-    out << swarm::to_string(params.algorithm) << " (" << options.variant << " variant) on "
+    out << swarm::to_string(params.algorithm) << " ("
+        << (swarm::is_generational(params.algorithm) ? swarm::resolved_settings(params) : options.variant + " variant")
+        << ") on "
         << options.objective << ", " << options.dimension << " dimensions, " << params.swarms
         << " swarm(s) of " << params.particles << " particles, seed " << params.seed << '\n'
         << "best f " << r.best.fitness << " (minimised) after " << r.evaluations << " evaluations ("

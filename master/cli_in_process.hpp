@@ -28,11 +28,13 @@ struct InProcessOptions {
 
 /// Builds the options of a run from parsed command-line values: the algorithm's defaults, then
 /// the variant's settings, then every explicit flag. Throws std::invalid_argument naming a bad
-/// value (an unknown objective, or a parameter validate() rejects).
+/// value (an unknown objective or algorithm, a parameter validate() rejects, a setting
+/// check_generational_settings rejects, or a CLPSO flag given with a generational algorithm).
 [[nodiscard]] InProcessOptions read_in_process(const boost::program_options::variables_map& vm);
 
-/// Runs the whole optimisation and prints the result to `out`: with options.json one JSON
-/// object (algorithm, objective, dimension, swarms, particles, seed, variant, quantity "f",
+/// Runs the whole optimisation (swarm::run_swarms) and prints the result to `out`: with
+/// options.json one JSON object (algorithm, objective, dimension, swarms, particles, seed,
+/// variant (null for a generational algorithm, which has "settings" instead), quantity "f",
 /// sense "minimised", best_fitness, evaluations, out_of_range (positions not evaluated because
 /// they lay outside the search range), iterations, migrations, stop_reason, seconds,
 /// best_position), else a summary.
