@@ -156,7 +156,16 @@ std::int64_t Master::next_report(std::int64_t after) const {
 }
 
 proto::Resume Master::resume_of(const SwapLink& link) const {
-  return proto::Resume{static_cast<int>(last_iteration_ + 1), link.evaluations, link.out_of_range};
+  proto::Resume r;
+  r.iteration = static_cast<int>(last_iteration_ + 1);
+  r.evaluations = link.evaluations;
+  r.out_of_range = link.out_of_range;
+  // a generational swarm continues from its state of the last closed round, with that round's gBest
+  if (proto::is_generational(wire_.algorithm) && last_iteration_ >= 0) {
+    r.state = link.state;
+    if (last_gbest_) r.gbest = proto::PoolEntry{last_gbest_->position, last_gbest_->fitness};
+  }
+  return r;
 }
 
 double Master::elapsed() const { return seconds_before_ + since(start_); }
@@ -238,6 +247,7 @@ int Master::run() {
         reporting.push_back(static_cast<int>(s));
         l.evaluations = l.pending->evaluations;
         l.out_of_range = l.pending->out_of_range;
+        if (!l.pending->state.empty()) l.state = l.pending->state;
         lbest_fitness.push_back(reported(l.pending->fitness, sense_));
         lbest_position.push_back(l.pending->position);
         swap_wait.push_back(l.pending->wait_seconds);
@@ -363,6 +373,7 @@ int Master::run() {
 void Master::write_best() const {
   json b;
   b["objective"] = wire_.objective;
+  b["algorithm"] = wire_.algorithm;
   b["names"] = wire_.dimension_names;
   b["position"] = best_.position;
   b["round"] = best_round_;
@@ -401,6 +412,11 @@ void Master::write_checkpoint(const json& history_line) const {
   }
   c["evaluations"] = evals;
   c["out_of_range"] = skipped;
+  if (proto::is_generational(wire_.algorithm)) {
+    json states = json::array();
+    for (const auto& l : swaps_) states.push_back(l.state.empty() ? json(nullptr) : json::parse(l.state));
+    c["states"] = states;
+  }
   c["seconds"] = elapsed();
   c["stopped"] = stopped_;
   c["stop_reason"] = stop_reason_;
@@ -416,7 +432,11 @@ void Master::load_checkpoint() {
   const int version = c.is_object() ? c.value("version", 0) : 0;
   if (c.is_discarded() || (version != 1 && version != 2))
     throw std::runtime_error("--resume: " + (dir / "checkpoint.json").string() + " is not a checkpoint");
-  auto params = proto::parse_cluster_message(c["params"].dump());
+  // NOTE: the params message of a checkpoint of protocol version 1 reads as version 2 (every key
+  // version 2 added is optional), so a run checkpointed by an older master resumes
+  json params_message = c["params"];
+  if (params_message.is_object()) params_message["version"] = proto::kClusterProtocolVersion;
+  auto params = proto::parse_cluster_message(params_message.dump());
   if (!params || !std::holds_alternative<proto::Params>(params.value().body))
     throw std::runtime_error("--resume: the checkpoint's params do not parse");
   wire_ = std::get<proto::Params>(params.value().body);
@@ -441,6 +461,9 @@ void Master::load_checkpoint() {
   const auto evals = c["evaluations"].get<std::vector<std::int64_t>>();
   const auto skipped = c.value("out_of_range", std::vector<std::int64_t>{});
   swaps_.resize(static_cast<std::size_t>(params_.swarms));
+  const json states = c.value("states", json::array());
+  for (std::size_t s = 0; s < swaps_.size() && s < states.size(); ++s)
+    if (states[s].is_object()) swaps_[s].state = states[s].dump();
   for (std::size_t s = 0; s < swaps_.size() && s < evals.size(); ++s) {
     swaps_[s].evaluations = evals[s];
     evaluations_ += evals[s];

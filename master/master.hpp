@@ -28,7 +28,10 @@
 //                   fitness, round, iteration, evaluations, out_of_range, seed, and for a walk
 //                   the full "gait".
 //   checkpoint.json everything a resumed master needs (--resume DIR); version 2, its fitness
-//                   values in the same sense (a version 1 checkpoint, minimised, still reads).
+//                   values in the same sense (a version 1 checkpoint, minimised, still reads);
+//                   for a generational algorithm also "states", each swarm's algorithm and
+//                   population after the round (what its lBest carried), which a restarted swap
+//                   gets back in resume with the round's gBest.
 //
 // NOTE (decisions): gBest is the best of the ElitePool, or the best ever found when that is
 // better (a swarm lost with the best takes nothing with it; in a run without failures the two
@@ -91,6 +94,7 @@ class Master {
     std::int64_t evaluations = 0;
     std::int64_t out_of_range = 0;  // positions it did not evaluate (outside the search range)
     bool lost = false;
+    std::string state;  // a generational swarm's state after its last closed lBest (empty: none)
   };
 
   void accept_next();

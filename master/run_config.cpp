@@ -5,6 +5,7 @@
 #include "common/cluster/sense.hpp"
 #include "common/cluster/wire.hpp"
 #include "common/swarm/benchmarks.hpp"
+#include "common/swarm/generational.hpp"
 
 #include <algorithm>
 #include <filesystem>
@@ -76,12 +77,24 @@ RunConfig make_run_config(const json& file, const ConfigOverrides& o, const std:
   static const std::set<std::string> known = {
       "swarms", "particles", "migration_period", "iterations", "seed", "algorithm", "variant", "c1", "c2", "w0", "w1",
       "refresh_gap", "vmax_fraction", "adopt_migrant", "objective", "dim", "rotation_seed", "parameters",
-      "objective_config", "stop", "timeouts", "comment"};
+      "objective_config", "stop", "timeouts", "comment", "algorithm_config"};
   for (const auto& [key, value] : f.items())
     if (!known.count(key)) bad(key, "unknown key");
 
   // the algorithm's defaults, the variant, then every key, then the flags
-  const auto algorithm = swarm::parse_algorithm(get<std::string>(f, "algorithm").value_or("clpso"));
+  swarm::Algorithm algorithm = swarm::Algorithm::clpso;
+  try {
+    algorithm = swarm::parse_algorithm(get<std::string>(f, "algorithm").value_or("clpso"));
+  } catch (const std::invalid_argument& e) {
+    bad("algorithm", e.what());
+  }
+  if (swarm::is_generational(algorithm)) {
+    // CLPSO's and PSO's own keys mean nothing to pagmo's algorithms
+    for (const char* key : {"variant", "c1", "c2", "w0", "w1", "refresh_gap", "vmax_fraction", "adopt_migrant"})
+      if (f.contains(key))
+        bad(key, std::string("a setting of clpso and pso; ") + std::string(swarm::to_string(algorithm)) +
+                     " takes its settings in algorithm_config");
+  }
   swarm::Params p = swarm::with_variant(swarm::default_params(algorithm),
                                         swarm::parse_variant(get<std::string>(f, "variant").value_or("code")));
   p.swarms = o.swarms.value_or(get<int>(f, "swarms").value_or(p.swarms));
@@ -96,6 +109,10 @@ RunConfig make_run_config(const json& file, const ConfigOverrides& o, const std:
   p.refresh_gap = get<int>(f, "refresh_gap").value_or(p.refresh_gap);
   p.vmax_fraction = get<double>(f, "vmax_fraction").value_or(p.vmax_fraction);
   p.adopt_migrant = get<bool>(f, "adopt_migrant").value_or(p.adopt_migrant);
+  if (f.contains("algorithm_config")) {
+    if (!f["algorithm_config"].is_object()) bad("algorithm_config", "expected an object");
+    p.algorithm_config = f["algorithm_config"].dump();
+  }
   const json stop = f.value("stop", json::object());
   const json timeouts = f.value("timeouts", json::object());
   if (!stop.is_object()) bad("stop", "expected an object");
@@ -144,6 +161,7 @@ RunConfig make_run_config(const json& file, const ConfigOverrides& o, const std:
     objective_config["rotation_seed"] = rotation;
   }
   swarm::validate(p);
+  swarm::check_generational_settings(p);
 
   // the wire form, with the stop's wall budget and the timeouts
   rc.wire = cluster::to_wire(p, objective, objective_config.dump(), get<double>(stop, "wall_seconds"));

@@ -3,9 +3,11 @@
 // configs/walk_forward.json. Every key is optional (flags of gaitswarm-master override the file):
 //
 //   {"swarms": 2, "particles": 4, "migration_period": 5, "iterations": 30, "seed": 1,
-//    "algorithm": "clpso" | "pso", "variant": "code" | "paper",
+//    "algorithm": "clpso" | "pso" | "cmaes" | "xnes" | "sade" | "pso_gen", "variant": "code" | "paper",
 //    "c1": 1.49445, "c2": 0.0, "w0": 0.9, "w1": 0.2, "refresh_gap": 5, "vmax_fraction": 0.2,
-//    "adopt_migrant": true,
+//    "adopt_migrant": true,                                  (clpso and pso only)
+//    "algorithm_config": {"sigma0": 0.3, ...}   (cmaes, xnes, sade, pso_gen only: pagmo's settings,
+//                       checked by swarm::check_generational_settings; docs/optimizers.md),
 //    "objective": "walk_forward" | "rastrigin" | any name of gs::swarm::benchmark_names(),
 //    "dim": 30, "rotation_seed": 2006                        (benchmarks only),
 //    "parameters": [{"name": "Ds", "lower": 0.04, "upper": 0.12}, ...]
@@ -60,7 +62,8 @@ struct RunConfig {
 
 /// Builds the run from the parsed file (null: no file), the overrides and the folder of the
 /// file (to resolve a relative gait path). Throws std::invalid_argument naming the key and the
-/// value for an unknown key, a value of the wrong type or out of range, or a gait file that
+/// value for an unknown key or algorithm, a value of the wrong type or out of range, a CLPSO key
+/// given with a generational algorithm, a bad algorithm_config setting, or a gait file that
 /// cannot be read.
 [[nodiscard]] RunConfig make_run_config(const nlohmann::json& file, const ConfigOverrides& overrides,
                                         const std::string& config_dir = ".");

@@ -6,6 +6,7 @@
 // function, and with --json FILE every run's best.
 #include "common/swarm/benchmarks.hpp"
 #include "common/swarm/generation_runner.hpp"
+#include "common/swarm/generational.hpp"
 #include "common/swarm/published.hpp"
 
 #include <boost/program_options.hpp>
@@ -48,11 +49,19 @@ std::string cell(double mean, double std) {
 struct Setting {
   std::string label;
   sw::Params params;
+  bool own = false;  // pagmo2's own run (one evolve of every generation), not our ask and tell
 };
 
-// the column of `name`: clpso (the released code's variant), clpso-paper, pso, or a pagmo
-// algorithm with its default settings
+// the column of `name`: clpso (the released code's variant), clpso-paper, pso, a pagmo algorithm
+// with its default settings, or NAME-own for pagmo2's own run of it
 Setting setting_of(const std::string& name) {
+  if (name.ends_with("-own")) {
+    Setting s = setting_of(name.substr(0, name.size() - 4));
+    if (!sw::is_generational(s.params.algorithm)) throw std::invalid_argument(name + ": only pagmo's algorithms have -own");
+    s.label += ", pagmo's own evolve";
+    s.own = true;
+    return s;
+  }
   if (name == "clpso-paper")
     return {"CLPSO paper variant", sw::with_variant(sw::default_params(sw::Algorithm::clpso), sw::Variant::paper)};
   const sw::Algorithm a = sw::parse_algorithm(name);
@@ -88,7 +97,8 @@ int main(int argc, char** argv) {
        "functions to run (default: all 13 of Table IV that make_benchmark knows)")
       ("algorithms", po::value<std::vector<std::string>>()->multitoken(),
        "columns: clpso-paper, clpso (the released code's variant), pso, cmaes, xnes, sade, pso_gen "
-       "(default: clpso-paper clpso pso)")
+       "(one generation per round, as a swarm runs them), or NAME-own for pagmo2's own run of one "
+       "(one evolve call of every generation the budget allows) (default: clpso-paper clpso pso)")
       ("json", po::value<std::string>(), "also write every run's best fitness to this JSON file");
     po::variables_map vm;
     po::store(po::parse_command_line(argc, argv, opts), vm);
@@ -137,7 +147,12 @@ int main(int argc, char** argv) {
           p.max_evaluations = evaluations;
           p.seed = first + static_cast<std::uint64_t>(i);
           sw::apply_ranges(p, bench);
-          best.push_back(sw::run_swarms(p, sw::serial_evaluator(bench.function)).best.fitness);
+          if (settings[c].own) {
+            const auto generations = static_cast<unsigned>(evaluations / particles - 1);
+            best.push_back(sw::pagmo_reference(p, bench.function, 1, generations).fitness);
+          } else {
+            best.push_back(sw::run_swarms(p, sw::serial_evaluator(bench.function)).best.fitness);
+          }
           runs.push_back({{"dim", dim}, {"function", name}, {"algorithm", names[c]}, {"seed", p.seed},
                           {"best_fitness", best.back()}});
         }

@@ -1,5 +1,6 @@
 #include "proto/cluster_messages.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <nlohmann/json.hpp>
@@ -163,6 +164,11 @@ Result<Params> read_params_object(const json& j) {
   GS_TRY(p.objective, get_string(j, "params", "objective"));
   // the swarm core's settings; each may be left out and then has its default
   if (j.contains("algorithm")) GS_TRY(p.algorithm, get_string(j, "params", "algorithm"));
+  if (j.contains("algorithm_config")) {
+    const json& ac = j["algorithm_config"];
+    if (!ac.is_object()) return field_error("params.algorithm_config", "expected an object, got " + shown(ac));
+    p.algorithm_config = ac.dump();
+  }
   if (j.contains("pc_formula")) GS_TRY(p.pc_formula, get_string(j, "params", "pc_formula"));
   if (j.contains("reset_on_improvement")) GS_TRY(p.reset_on_improvement, get_bool(j, "params", "reset_on_improvement"));
   if (j.contains("tournament_excludes_self"))
@@ -250,6 +256,28 @@ Result<ClusterBody> read_body(const json& j, std::string_view type) {
     GS_TRY(b.iteration, get_int32(j, type, "iteration"));
     GS_TRY(b.evaluations, get_int(j, type, "evaluations"));
     GS_TRY(b.out_of_range, get_int(j, type, "out_of_range"));
+    if (j.contains("state")) GS_TRY(b.state, get_string(j, type, "state"));
+    if (j.contains("gbest") && !j["gbest"].is_null()) {
+      PoolEntry pe;
+      GS_TRY(pe, read_entry(j["gbest"], "resume.gbest"));
+      b.gbest = std::move(pe);
+    }
+    return ClusterBody{std::move(b)};
+  }
+  if (type == "evaluate") {
+    Evaluate b;
+    GS_TRY(b.iteration, get_int32(j, type, "iteration"));
+    GS_TRY(b.index, get_int32(j, type, "index"));
+    GS_TRY(b.position, get_doubles(j, type, "position"));
+    return ClusterBody{std::move(b)};
+  }
+  if (type == "fitness") {
+    Fitness b;
+    GS_TRY(b.client_id, get_int32(j, type, "client"));
+    GS_TRY(b.iteration, get_int32(j, type, "iteration"));
+    GS_TRY(b.index, get_int32(j, type, "index"));
+    GS_TRY(b.fitness, get_fitness(j, type, "fitness"));
+    if (j.contains("seconds")) GS_TRY(b.seconds, get_double(j, type, "seconds"));
     return ClusterBody{std::move(b)};
   }
   if (type == "local_pool") {
@@ -268,6 +296,7 @@ Result<ClusterBody> read_body(const json& j, std::string_view type) {
     if (j.contains("wait_seconds")) GS_TRY(b.wait_seconds, get_double(j, type, "wait_seconds"));
     if (j.contains("fitness_seconds")) GS_TRY(b.fitness_seconds, get_double(j, type, "fitness_seconds"));
     if (j.contains("out_of_range")) GS_TRY(b.out_of_range, get_int(j, type, "out_of_range"));
+    if (j.contains("state")) GS_TRY(b.state, get_string(j, type, "state"));
     return ClusterBody{std::move(b)};
   }
   if (type == "welcome") return read_welcome(j);
@@ -335,8 +364,8 @@ std::optional<Error> check_params(const Params& p) {
   if (auto e = check_at_least(p.refreshing_gap, 1, "params.m")) return e;
   if (auto e = check_at_least(p.stop.max_iterations, 0, "params.stop.max_iterations")) return e;
   if (auto e = check_at_least(p.stop.max_evaluations, 0, "params.stop.max_evaluations")) return e;
-  if (p.algorithm != "clpso" && p.algorithm != "pso")
-    return field_error("params.algorithm", "expected clpso or pso, got \"" + p.algorithm + "\"");
+  if (std::find(std::begin(kClusterAlgorithms), std::end(kClusterAlgorithms), p.algorithm) == std::end(kClusterAlgorithms))
+    return field_error("params.algorithm", "expected clpso, pso, cmaes, xnes, sade or pso_gen, got \"" + p.algorithm + "\"");
   if (p.pc_formula != "paper" && p.pc_formula != "code")
     return field_error("params.pc_formula", "expected paper or code, got \"" + p.pc_formula + "\"");
   if (!std::isfinite(p.vmax_fraction) || p.vmax_fraction <= 0.0)
@@ -389,6 +418,8 @@ std::optional<Error> check_params(const Params& p) {
     if (!std::isfinite(v) || v <= 0.0) return field_error(name, "expected a finite number > 0, got " + num(v));
   const json oc = json::parse(p.objective_config, nullptr, false);
   if (!oc.is_object()) return field_error("params.objective_config", "is not the text of a JSON object");
+  const json ac = json::parse(p.algorithm_config, nullptr, false);
+  if (!ac.is_object()) return field_error("params.algorithm_config", "is not the text of a JSON object");
   return std::nullopt;
 }
 
@@ -429,6 +460,11 @@ std::optional<Error> check_body(const ClusterBody& body, std::size_t dim) {
       if (auto e = check_position(b->pbest->position, "welcome.pbest.position", d)) return e;
       if (auto e = check_fitness(b->pbest->fitness, "welcome.pbest.fitness")) return e;
     }
+    if (is_generational(b->params.algorithm)) {
+      if (b->resync || b->pbest || !b->pool.empty())
+        return field_error("welcome.pool", "a generational algorithm's welcome carries no pbest, pool or resync");
+      return std::nullopt;
+    }
     if (b->resync && (b->iteration <= 0 || b->pbest || !b->pool.empty()))
       return field_error("welcome.resync", "a resync is at an iteration > 0 and carries no pbest or pool");
     if (b->iteration > 0 && !b->resync &&
@@ -448,16 +484,34 @@ std::optional<Error> check_body(const ClusterBody& body, std::size_t dim) {
   if (const auto* b = std::get_if<Resume>(&body)) {
     if (auto e = check_at_least(b->iteration, 0, "resume.iteration")) return e;
     if (auto e = check_at_least(b->evaluations, 0, "resume.evaluations")) return e;
+    if (b->gbest) {
+      if (auto e = check_position(b->gbest->position, "resume.gbest.position", dim)) return e;
+      if (auto e = check_fitness(b->gbest->fitness, "resume.gbest.fitness")) return e;
+    }
     return check_at_least(b->out_of_range, 0, "resume.out_of_range");
+  }
+  if (const auto* b = std::get_if<Evaluate>(&body)) {
+    if (auto e = check_at_least(b->iteration, 0, "evaluate.iteration")) return e;
+    if (auto e = check_at_least(b->index, 0, "evaluate.index")) return e;
+    return check_position(b->position, "evaluate.position", dim);
+  }
+  if (const auto* b = std::get_if<Fitness>(&body)) {
+    if (auto e = check_at_least(b->iteration, 0, "fitness.iteration")) return e;
+    if (auto e = check_at_least(b->index, 0, "fitness.index")) return e;
+    if (auto e = check_seconds(b->seconds, "fitness.seconds")) return e;
+    return check_fitness(b->fitness, "fitness.fitness");
   }
   return std::nullopt;
 }
 
 }  // namespace
 
+bool is_generational(std::string_view algorithm) { return algorithm != "clpso" && algorithm != "pso"; }
+
 std::string_view cluster_type(const ClusterBody& body) {
-  static constexpr std::string_view kNames[] = {"hello", "params", "pbest", "local_pool", "lbest",
-                                                "gbest", "stop",   "heartbeat", "error", "welcome", "resume"};
+  static constexpr std::string_view kNames[] = {"hello", "params",  "pbest",  "local_pool", "lbest",
+                                                "gbest", "stop",    "heartbeat", "error",    "welcome",
+                                                "resume", "evaluate", "fitness"};
   static_assert(std::size(kNames) == std::variant_size_v<ClusterBody>);
   return kNames[body.index()];
 }
@@ -504,6 +558,7 @@ std::string to_json(const ClusterMessage& message) {
       j["stop"] = stop;
       j["objective"] = p.objective;
       j["algorithm"] = p.algorithm;
+      if (p.algorithm_config != "{}") j["algorithm_config"] = json::parse(p.algorithm_config);
       j["pc_formula"] = p.pc_formula;
       j["reset_on_improvement"] = p.reset_on_improvement;
       j["tournament_excludes_self"] = p.tournament_excludes_self;
@@ -529,6 +584,20 @@ std::string to_json(const ClusterMessage& message) {
       j["iteration"] = b.iteration;
       j["evaluations"] = b.evaluations;
       j["out_of_range"] = b.out_of_range;
+      if (!b.state.empty()) j["state"] = b.state;
+      if (b.gbest) j["gbest"] = entry(*b.gbest);
+    }
+    void operator()(const Evaluate& b) const {
+      j["iteration"] = b.iteration;
+      j["index"] = b.index;
+      j["position"] = b.position;
+    }
+    void operator()(const Fitness& b) const {
+      j["client"] = b.client_id;
+      j["iteration"] = b.iteration;
+      j["index"] = b.index;
+      j["fitness"] = fitness_json(b.fitness);
+      j["seconds"] = b.seconds;
     }
     void operator()(const Hello& h) const {
       j["role"] = h.role == Role::master ? "master" : h.role == Role::swap ? "swap" : "client";
@@ -558,6 +627,7 @@ std::string to_json(const ClusterMessage& message) {
       j["wait_seconds"] = b.wait_seconds;
       j["fitness_seconds"] = b.fitness_seconds;
       j["out_of_range"] = b.out_of_range;
+      if (!b.state.empty()) j["state"] = b.state;
     }
     void operator()(const GBest& b) const {
       j["round"] = b.round;

@@ -2,7 +2,7 @@
 // as JSON objects framed with the same 4-byte length prefix as the rcssserver3d ports
 // (proto/framing.hpp). Every object carries "type" (the message kind), "version" and "token".
 //
-// Example: {"type":"pbest","version":1,"token":"s3cret","client":4,"iteration":12,
+// Example: {"type":"pbest","version":2,"token":"s3cret","client":4,"iteration":12,
 //           "position":[0.1,0.2],"fitness":-3.5,"evaluated":true,"seconds":0.8}
 //
 // Conversation (common/cluster/README of the design, kept here because the messages are it):
@@ -16,6 +16,16 @@
 //   client -> swap  hello{role client, swarm s, client j or -1: assign}; swap -> client welcome
 //                   {swarm, client, iteration, params, pbest, pool}; client -> swap pbest{t};
 //                   swap -> client local_pool{iteration t + 1} (the pool to step with) or stop.
+//   A generational algorithm (params.algorithm cmaes, xnes, sade, pso_gen) runs in the swap, one
+//   generation per round: its welcome carries no pbest or pool; swap -> client evaluate{t, index,
+//   position} (one individual of generation t; again to another client when its first one goes
+//   silent); client -> swap fitness{t, index, value}. Its lbest carries the swarm's state (the
+//   pagmo algorithm and population) for the master's checkpoint, and a restarted swap gets it back
+//   in resume{state, gbest} with the gBest of the last closed round.
+//
+// Versions: 1, CLPSO and PSO only; 2 adds the generational algorithms (algorithm_config,
+// evaluate, fitness, lbest.state, resume.state and resume.gbest). A peer of another version is
+// refused with both numbers.
 //
 // NOTE: +inf (a pbest never evaluated yet) cannot be written in JSON; a fitness of +inf goes on
 // the wire as null and null reads back as +inf ("not yet"). NaN and -inf are refused.
@@ -35,7 +45,14 @@
 namespace gs::proto {
 
 /// The cluster protocol version this code speaks.
-inline constexpr int kClusterProtocolVersion = 1;
+inline constexpr int kClusterProtocolVersion = 2;
+
+/// The algorithms params.algorithm may name: "clpso", "pso" (particles, moved by the clients)
+/// and pagmo2's "cmaes", "xnes", "sade", "pso_gen" (generational, run by the swap).
+inline constexpr std::string_view kClusterAlgorithms[] = {"clpso", "pso", "cmaes", "xnes", "sade", "pso_gen"};
+
+/// Whether `algorithm` is one of the generational ones (not "clpso" or "pso").
+[[nodiscard]] bool is_generational(std::string_view algorithm);
 
 /// Who a process is.
 enum class Role { master, swap, client };
@@ -77,7 +94,10 @@ struct Params {
   std::string objective;  ///< e.g. "walk_forward", "sphere"; non-empty
   // the rest of gs::swarm::Params, so that clients run bit for bit as the in-process runner;
   // the defaults (when a message leaves a key out) are the released CLPSO code's, as there
-  std::string algorithm = "clpso";      ///< "clpso" or "pso"
+  std::string algorithm = "clpso";      ///< one of kClusterAlgorithms
+  /// A generational algorithm's settings (pagmo's names) as the text of one JSON object; "{}" for
+  /// CLPSO and PSO. Optional on the wire ("{}").
+  std::string algorithm_config = "{}";
   std::string pc_formula = "code";      ///< "code" or "paper"
   bool reset_on_improvement = false;
   bool tournament_excludes_self = false;
@@ -135,6 +155,9 @@ struct LBest {
   /// search range (CLPSO does not evaluate them); evaluations + out_of_range = pbests delivered.
   /// Optional on the wire (default 0).
   std::int64_t out_of_range = 0;
+  /// A generational swarm's whole state after round `round` (Generational::save's text), for
+  /// the master's checkpoint; empty for CLPSO and PSO (then absent on the wire).
+  std::string state{};
   bool operator==(const LBest&) const = default;
 };
 
@@ -169,7 +192,8 @@ struct ErrorMessage {
 /// of round t - 1) at move t and sends its pbest of round t. With `resync` (a swap restarted
 /// mid-run, which holds no pbests) there is no pbest or pool: the client sends the pbest it
 /// holds (pbest{held, iteration t - 1}; a client without one, its initial position) and steps
-/// with the local_pool{t} that follows.
+/// with the local_pool{t} that follows. A generational algorithm's welcome has neither (and no
+/// resync): its client only evaluates the evaluate messages that follow.
 struct Welcome {
   int swarm_id = 0;
   int client_id = 0;        ///< the index the client is (assigned when it asked for -1)
@@ -186,11 +210,36 @@ struct Resume {
   int iteration = 0;              ///< the round the swarm runs next (0: the run starts)
   std::int64_t evaluations = 0;   ///< >= 0, the swarm's evaluations so far (its last lbest's)
   std::int64_t out_of_range = 0;  ///< >= 0, and its positions not evaluated so far
+  /// A generational swarm's state after round iteration - 1 (its last closed lbest's), empty
+  /// when there is none; optional on the wire.
+  std::string state{};
+  /// The gBest the master sent after round iteration - 1 (a generational swarm takes it in on a
+  /// migration round); optional on the wire.
+  std::optional<PoolEntry> gbest{};
   bool operator==(const Resume&) const = default;
 };
 
-using ClusterBody =
-    std::variant<Hello, Params, PBest, LocalPool, LBest, GBest, Stop, Heartbeat, ErrorMessage, Welcome, Resume>;
+/// One individual of generation `iteration` for a client to evaluate, swap -> client (a
+/// generational algorithm). "evaluate".
+struct Evaluate {
+  int iteration = 0;
+  int index = 0;  ///< >= 0, the individual's place in the generation
+  std::vector<double> position;
+  bool operator==(const Evaluate&) const = default;
+};
+
+/// The objective's value (minimised) at an evaluate's position, client -> swap. "fitness".
+struct Fitness {
+  int client_id = 0;
+  int iteration = 0;
+  int index = 0;
+  double fitness = 0.0;   ///< finite, or +inf (null on the wire)
+  double seconds = 0.0;   ///< >= 0, time spent in the objective, s
+  bool operator==(const Fitness&) const = default;
+};
+
+using ClusterBody = std::variant<Hello, Params, PBest, LocalPool, LBest, GBest, Stop, Heartbeat, ErrorMessage, Welcome,
+                                 Resume, Evaluate, Fitness>;
 
 /// One cluster message: the envelope fields every message carries plus its body.
 struct ClusterMessage {
@@ -201,7 +250,7 @@ struct ClusterMessage {
 };
 
 /// The "type" string of a body: "hello", "params", "pbest", "local_pool", "lbest", "gbest",
-/// "stop", "heartbeat", "error", "welcome", "resume".
+/// "stop", "heartbeat", "error", "welcome", "resume", "evaluate", "fitness".
 [[nodiscard]] std::string_view cluster_type(const ClusterBody& body);
 
 /// Checks a message as a receiver would (see parse_cluster_message).

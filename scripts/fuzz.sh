@@ -32,9 +32,9 @@ if [[ -z "$(ls -A "$corpus/sexp")" ]]; then
   done
   grep -o 'sending on monitor port: .*' tests/data/trainer_commands.txt | sed 's/^sending on monitor port: //' |
     awk -v out="$corpus/sexp/trainer" '{ printf "%s", $0 > (out "_" NR); close(out "_" NR) }'
-  printf '%s' '{"type":"pbest","version":1,"token":"t","client":4,"iteration":12,"position":[0.1,0.2],"fitness":-3.5}' \
+  printf '%s' '{"type":"pbest","version":2,"token":"t","client":4,"iteration":12,"position":[0.1,0.2],"fitness":-3.5}' \
     >"$corpus/sexp/json_pbest"
-  printf '%s' '{"type":"hello","version":1,"token":"t","role":"client","swarm":1,"client":2}' >"$corpus/sexp/json_hello"
+  printf '%s' '{"type":"hello","version":2,"token":"t","role":"client","swarm":1,"client":2}' >"$corpus/sexp/json_hello"
 fi
 if [[ -z "$(ls -A "$corpus/frame")" ]]; then
   # two header bytes (cap, chunking), then frames of recorded messages

@@ -71,7 +71,10 @@ void Swap::accept_next() {
 void Swap::on_close(net::FramedSession* s, int index, const std::string& reason) {
   if (index >= 0 && slots_[static_cast<std::size_t>(index)].session.get() == s) {
     slots_[static_cast<std::size_t>(index)].session.reset();
-    if (!stopped_)
+    if (generation_) {
+      if (!stopped_) log_->warn("swarm {}: client {} left at round {} ({})", options_.swarm_id, index, round_, reason);
+      release(index);
+    } else if (!stopped_)
       log_->warn("swarm {}: client {} left at round {} ({}); its pbest {} {:.6g} stays in the pool", options_.swarm_id,
                  index, round_, reason, sense_.quantity, sense_.report(pool_[static_cast<std::size_t>(index)].fitness));
   }
@@ -83,6 +86,12 @@ void Swap::welcome(const std::shared_ptr<net::FramedSession>& s, int index) {
   w.client_id = index;
   w.params = *wire_;
   w.iteration = static_cast<int>(round_);
+  if (generation_) {
+    // a generational swarm's client gets the next individual waiting, if any
+    peers_.send(*s, std::move(w));
+    (void)dispatch();
+    return;
+  }
   if (resyncing_) {
     w.resync = true;
   } else if (round_ > 0) {
@@ -122,8 +131,13 @@ void Swap::on_message(const std::shared_ptr<net::FramedSession>& s, int& peer_in
     return;
   }
 
-  // then only its own pbests
+  // then only its own pbests (fitness values, for a generational algorithm)
   const int index = peer_index;
+  if (generation_) {
+    const auto* f = std::get_if<proto::Fitness>(&m.body);
+    if (f == nullptr) return peers_.refuse(s, "expected fitness, got " + std::string(proto::cluster_type(m.body)));
+    return on_fitness(s, index, *f);
+  }
   const auto* pb = std::get_if<proto::PBest>(&m.body);
   if (pb == nullptr) return peers_.refuse(s, "expected pbest, got " + std::string(proto::cluster_type(m.body)));
   if (pb->client_id != index)
@@ -359,6 +373,30 @@ int Swap::run() {
   }
 }
 
+bool Swap::report_round(const swarm::PoolEntry& lbest, std::string state, std::optional<proto::GBest>& gbest) {
+  // the round's line; on a report round lBest to the master and gBest (or stop) back
+  int connected = 0;
+  for (const auto& slot : slots_) connected += slot.session ? 1 : 0;
+  const bool report = (round_ + 1) % params_.migration_period == 0 ||
+                      (params_.max_iterations > 0 && round_ >= params_.max_iterations);
+  log_->info("swarm {} round {}: {} evaluations{}, lbest {} {:.6e}, {}/{} clients connected", options_.swarm_id, round_,
+             evaluations_, out_of_range_note(out_of_range_), sense_.quantity, sense_.report(lbest.fitness), connected,
+             slots_.size());
+  gbest.reset();
+  if (!report) return true;
+  proto::LBest lb{options_.swarm_id, static_cast<int>(round_), lbest.position, lbest.fitness,   evaluations_,
+                  period_wait_s_,    period_fitness_s_,        out_of_range_,  std::move(state)};
+  period_wait_s_ = period_fitness_s_ = 0.0;
+  proto::ClusterBody reply = exchange(lb);
+  if (auto* s = std::get_if<proto::Stop>(&reply)) {
+    log_->info("swarm {}: stop after round {} ({})", options_.swarm_id, round_, s->reason);
+    finish(s->reason);
+    return false;
+  }
+  gbest = std::get<proto::GBest>(reply);
+  return true;
+}
+
 int Swap::run_rounds() {
   accept_next();
   log_->info("swarm {}: listening on {}:{}", options_.swarm_id, options_.listen_host, port_);
@@ -374,8 +412,10 @@ int Swap::run_rounds() {
   if (options_.swarm_id >= params_.swarms)
     throw std::runtime_error("swarm " + std::to_string(options_.swarm_id) + " is not below n = " + std::to_string(params_.swarms));
 
-  // every slot holds its particle's initial position until a pbest comes
   slots_.assign(static_cast<std::size_t>(params_.particles), Slot{});
+  if (swarm::is_generational(params_.algorithm)) return run_generations();
+
+  // every slot holds its particle's initial position until a pbest comes
   pool_.clear();
   for (int j = 0; j < params_.particles; ++j) {
     const swarm::Particle p(params_, swarm::ParticleId{options_.swarm_id, j});
@@ -422,31 +462,12 @@ int Swap::run_rounds() {
       return 1;
     }
     swarm::LocalPool pool = pool_;
-    const std::size_t best = swarm::best_index(pool);
-    int connected = 0;
-    for (const auto& slot : slots_) connected += slot.session ? 1 : 0;
-    const bool report = (round_ + 1) % params_.migration_period == 0 ||
-                        (params_.max_iterations > 0 && round_ >= params_.max_iterations);
-    log_->info("swarm {} round {}: {} evaluations{}, lbest {} {:.6e}, {}/{} clients connected", options_.swarm_id, round_,
-               evaluations_, out_of_range_note(out_of_range_), sense_.quantity, sense_.report(pool[best].fitness),
-               connected, slots_.size());
-    if (report) {
-      // lBest to the master, gBest (or stop) back; inject it on migration rounds
-      proto::LBest lb{options_.swarm_id, static_cast<int>(round_), pool[best].position, pool[best].fitness,
-                      evaluations_,      period_wait_s_,           period_fitness_s_,  out_of_range_};
-      period_wait_s_ = period_fitness_s_ = 0.0;
-      proto::ClusterBody reply = exchange(lb);
-      if (auto* s = std::get_if<proto::Stop>(&reply)) {
-        log_->info("swarm {}: stop after round {} ({})", options_.swarm_id, round_, s->reason);
-        finish(s->reason);
-        return 0;
-      }
-      const auto& g = std::get<proto::GBest>(reply);
-      if (swarm::is_migration_round(params_, round_ + 1)) {
-        const std::size_t at = swarm::inject_migrant(pool, swarm::PoolEntry{g.position, g.fitness}, swap_stream);
-        log_->debug("swarm {}: gbest {} {:.6e} replaces entry {}", options_.swarm_id, sense_.quantity,
-                    sense_.report(g.fitness), at);
-      }
+    std::optional<proto::GBest> g;
+    if (!report_round(pool[swarm::best_index(pool)], "", g)) return 0;
+    if (g && swarm::is_migration_round(params_, round_ + 1)) {
+      const std::size_t at = swarm::inject_migrant(pool, swarm::PoolEntry{g->position, g->fitness}, swap_stream);
+      log_->debug("swarm {}: gbest {} {:.6e} replaces entry {}", options_.swarm_id, sense_.quantity,
+                  sense_.report(g->fitness), at);
     }
     // the LocalPool to every client
     pool_ = pool;

@@ -29,17 +29,40 @@
 // - A peer with a wrong token, a message that does not parse, or a message of the wrong type for
 //   its state (anything but hello first, anything but its own pbest after) is logged with the
 //   peer and the reason and closed; nothing of the swarm's state changes.
+//
+// A generational algorithm (CMA-ES, xNES, SaDE, generational PSO: params.algorithm; the rounds
+// are in generations.cpp) runs here, in the swap: every round it asks the algorithm
+// (swarm::Generational) for the generation, sends individual j to client j (evaluate), gathers
+// the fitness values and tells the algorithm; its clients hold nothing. Reports and migration
+// are as above, with the swarm's best as lBest and best-individual migration (accept_migrant);
+// the lBest carries the algorithm's state, which the master keeps in its checkpoint.
+// NOTE (decisions of this program for the generational rounds):
+// - Out-of-range individuals (CMA-ES or xNES without force_bounds) are not sent: they count as
+//   out of range and the algorithm is told they were not evaluated.
+// - When no fitness has come for client_s, the clients holding undelivered individuals are
+//   marked lagging and those individuals are sent to idle clients (the work goes back in the
+//   queue); a client that left gives its individual back at once. When no client can take them,
+//   the round ends with them told as not evaluated (and counted nowhere, as CLPSO's missed pbests).
+//   A late value of the current round is still taken; one of an earlier round counts as an
+//   evaluation only.
+// - A swap restarted mid-run takes the state of the master's last closed round from resume (and
+//   that round's gBest on a migration round) and runs again from the round after it: the rounds
+//   it had done since are done again, with the same positions, so the run stays bit identical on
+//   a deterministic objective. Without a state (it never reported) it starts its algorithm afresh.
 #pragma once
 
 #include "common/cluster/peers.hpp"
 #include "common/cluster/sense.hpp"
 #include "common/net/framed_session.hpp"
 #include "common/swarm/params.hpp"
+#include "common/swarm/generational.hpp"
 #include "common/swarm/particle.hpp"
 #include "common/swarm/rng.hpp"
 #include "proto/cluster_messages.hpp"
 
+#include <chrono>
 #include <cstdint>
+#include <deque>
 #include <map>
 #include <memory>
 #include <optional>
@@ -86,6 +109,14 @@ class Swap {
     std::shared_ptr<net::FramedSession> session;
     std::int64_t delivered = -1;  // the last round whose pbest came in
     bool lagging = false;
+    int item = -1;                // generational: the individual of this round it evaluates (-1: idle)
+  };
+
+  // generational: one individual of the round's generation
+  struct Item {
+    std::vector<double> position;
+    std::optional<double> value;  // its fitness once delivered (nullopt: not evaluated)
+    bool done = false;
   };
 
   void accept_next();
@@ -103,6 +134,14 @@ class Swap {
   int run_rounds();
   void finish(const std::string& reason);
   void run_for(double seconds);
+  bool report_round(const swarm::PoolEntry& lbest, std::string state, std::optional<proto::GBest>& gbest);
+  // generational rounds (generations.cpp)
+  int run_generations();
+  void start_generation();
+  int dispatch();
+  void gather_generation();
+  void on_fitness(const std::shared_ptr<net::FramedSession>& s, int index, const proto::Fitness& f);
+  void release(int index);
 
   SwapOptions options_;
   std::shared_ptr<spdlog::logger> log_;
@@ -130,6 +169,10 @@ class Swap {
   double period_fitness_s_ = 0.0;
   bool stopped_ = false;
   std::string stop_reason_;
+  std::unique_ptr<swarm::Generational> generation_;  // a generational swarm's algorithm
+  std::vector<Item> items_;                          // the round's generation
+  std::deque<int> pending_;                          // its individuals no client is evaluating
+  std::chrono::steady_clock::time_point last_value_;  // when the last fitness value came
 };
 
 }  // namespace gs::swap

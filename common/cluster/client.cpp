@@ -8,6 +8,8 @@
 #include "common/swarm/particle.hpp"
 
 #include <chrono>
+#include <cmath>
+#include <limits>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <stdexcept>
@@ -30,6 +32,35 @@ struct ClientState {
   bool connected = false;  // the last link got as far as a welcome
   std::optional<swarm::Particle> particle;  // this client's particle after its last recorded round
 };
+
+// a generational swarm's client: evaluates every position the swap sends, until stop
+LinkEnd evaluate_for_swap(net::BlockingClient& link, const ClientOptions& o, ClientState& st, const proto::Welcome& w,
+                          bool rejoining) {
+  auto log = gs::log::get("client");
+  const Sense sense = sense_of(st.wire->objective);
+  const std::size_t dim = st.wire->lower.size();
+  log->info("client {}/{} {} at round {} ({} asks, objective {}: {}, {})", w.swarm_id, w.client_id,
+            rejoining || w.iteration > 0 ? "rejoined" : "joined", w.iteration, st.wire->algorithm, st.wire->objective,
+            sense.quantity, sense.word());
+  for (;;) {
+    proto::ClusterMessage m = receive(link, o.token, seconds(o.wait_seconds), dim);
+    if (auto* s = std::get_if<proto::Stop>(&m.body)) {
+      st.result.stop_reason = s->reason;
+      return LinkEnd::stopped;
+    }
+    auto* e = std::get_if<proto::Evaluate>(&m.body);
+    if (e == nullptr) throw std::runtime_error("expected evaluate from the swap, got " + std::string(proto::cluster_type(m.body)));
+    // NaN goes back as +inf: the swap tells the algorithm it was not evaluated
+    const auto start = clock::now();
+    double value = st.objective(e->position);
+    const double spent = std::chrono::duration<double>(clock::now() - start).count();
+    if (std::isnan(value)) value = std::numeric_limits<double>::infinity();
+    ++st.result.evaluations;
+    send(link, o.token, proto::Fitness{w.client_id, e->iteration, e->index, value, spent}, seconds(o.connect_seconds));
+    ++st.result.rounds;
+    if (st.result.rounds == 1 || value < st.result.best_fitness) st.result.best_fitness = value;
+  }
+}
 
 // one connection: hello, welcome, then rounds until stop or a network failure
 LinkEnd serve(const ClientOptions& o, const ObjectiveFactory& make_objective, ClientState& st, bool rejoining) {
@@ -58,6 +89,7 @@ LinkEnd serve(const ClientOptions& o, const ObjectiveFactory& make_objective, Cl
   st.connected = true;
   st.result.swarm_id = w->swarm_id;
   st.result.client_id = w->client_id;
+  if (proto::is_generational(st.wire->algorithm)) return evaluate_for_swap(link, o, st, *w, rejoining);
   const std::size_t dim = st.wire->lower.size();
   swarm::Particle particle(st.params, swarm::ParticleId{w->swarm_id, w->client_id});
   std::int64_t t = w->iteration;

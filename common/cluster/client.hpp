@@ -10,6 +10,9 @@
 // client started again with the same --client index does the same.
 // NOTE: when several LocalPools are waiting (a client that fell behind), the client steps with
 // the newest only, so it catches up in one move.
+// A client of a generational algorithm (CMA-ES, xNES, SaDE, generational PSO, run by the swap)
+// holds no particle: it evaluates every evaluate message the swap sends and answers each with
+// its fitness, so a rejoin needs nothing but the welcome.
 #pragma once
 
 #include "common/swarm/params.hpp"
@@ -46,8 +49,8 @@ struct ClientResult {
   int swarm_id = 0;
   int client_id = 0;
   std::int64_t evaluations = 0;  ///< objective calls made by this process
-  std::int64_t rounds = 0;       ///< pbests sent
-  double best_fitness = 0.0;     ///< the particle's pbest at the end (minimised, the core's value)
+  std::int64_t rounds = 0;       ///< pbests (or, for a generational algorithm, fitness values) sent
+  double best_fitness = 0.0;     ///< the particle's pbest at the end, or the best value it computed (minimised)
   std::string objective;         ///< the run's objective (sense_of(objective) reports best_fitness)
   std::string stop_reason;       ///< the swap's stop reason
   int rejoins = 0;               ///< times it rejoined after losing the swap

@@ -16,6 +16,7 @@ std::string resolve_token(const std::string& flag) {
 swarm::Params to_swarm(const proto::Params& w) {
   swarm::Params p;
   p.algorithm = swarm::parse_algorithm(w.algorithm);
+  p.algorithm_config = w.algorithm_config;
   p.swarms = w.n_swarms;
   p.particles = w.k_particles;
   p.migration_period = w.migration_period;
@@ -70,6 +71,7 @@ proto::Params to_wire(const swarm::Params& p, const std::string& objective,
   w.stop.wall_seconds = wall_seconds;
   w.objective = objective;
   w.algorithm = std::string(swarm::to_string(p.algorithm));
+  w.algorithm_config = p.algorithm_config;
   w.pc_formula = p.pc_formula == swarm::PcFormula::code ? "code" : "paper";
   w.reset_on_improvement = p.reset_on_improvement;
   w.tournament_excludes_self = p.tournament_excludes_self;

@@ -57,6 +57,15 @@ struct ReplayProblem {
   }
 };
 
+// an objective as pagmo's problem, evaluated inside evolve (pagmo2's own run)
+struct ObjectiveProblem {
+  std::vector<double> lower;
+  std::vector<double> upper;
+  std::function<double(std::span<const double>)> objective;
+  pagmo::vector_double fitness(const pagmo::vector_double& x) const { return {objective(x)}; }
+  std::pair<pagmo::vector_double, pagmo::vector_double> get_bounds() const { return {lower, upper}; }
+};
+
 }  // namespace gs::swarm::detail
 
 PAGMO_S11N_PROBLEM_EXPORT(gs::swarm::detail::ReplayProblem)
@@ -221,20 +230,20 @@ json resolve(const Params& p) {
 double real(const json& s, const char* key) { return s.at(key).get<double>(); }
 unsigned whole(const json& s, const char* key) { return s.at(key).get<unsigned>(); }
 
-// pagmo's algorithm with the resolved settings, one generation per evolve, with memory
-pagmo::algorithm make_algorithm(Algorithm a, const json& s, unsigned seed) {
+// pagmo's algorithm with the resolved settings, `gen` generations per evolve (ours: 1), with memory
+pagmo::algorithm make_algorithm(Algorithm a, const json& s, unsigned seed, unsigned gen = 1) {
   try {
     switch (a) {
       case Algorithm::cmaes:
-        return pagmo::algorithm{pagmo::cmaes(1u, real(s, "cc"), real(s, "cs"), real(s, "c1"), real(s, "cmu"),
+        return pagmo::algorithm{pagmo::cmaes(gen, real(s, "cc"), real(s, "cs"), real(s, "c1"), real(s, "cmu"),
                                              real(s, "sigma0"), 0.0, 0.0, true, s.at("force_bounds").get<bool>(), seed)};
       case Algorithm::xnes:
-        return pagmo::algorithm{pagmo::xnes(1u, real(s, "eta_mu"), real(s, "eta_sigma"), real(s, "eta_b"),
+        return pagmo::algorithm{pagmo::xnes(gen, real(s, "eta_mu"), real(s, "eta_sigma"), real(s, "eta_b"),
                                             real(s, "sigma0"), 0.0, 0.0, true, s.at("force_bounds").get<bool>(), seed)};
       case Algorithm::sade:
-        return pagmo::algorithm{pagmo::sade(1u, whole(s, "variant"), whole(s, "variant_adptv"), 0.0, 0.0, true, seed)};
+        return pagmo::algorithm{pagmo::sade(gen, whole(s, "variant"), whole(s, "variant_adptv"), 0.0, 0.0, true, seed)};
       case Algorithm::pso_gen:
-        return pagmo::algorithm{pagmo::pso_gen(1u, real(s, "omega"), real(s, "eta1"), real(s, "eta2"),
+        return pagmo::algorithm{pagmo::pso_gen(gen, real(s, "omega"), real(s, "eta1"), real(s, "eta2"),
                                                real(s, "max_vel"), whole(s, "variant"), whole(s, "neighb_type"),
                                                whole(s, "neighb_param"), true, seed)};
       default: break;
@@ -259,6 +268,21 @@ std::string resolved_settings(const Params& params) { return resolve(params).dum
 unsigned pagmo_seed(std::uint64_t seed, int swarm) {
   Rng rng(swap_key(seed, swarm) ^ 0x9a6d05eedULL);
   return static_cast<unsigned>(rng.next() >> 32);
+}
+
+PoolEntry pagmo_reference(const Params& params, const std::function<double(std::span<const double>)>& objective,
+                          unsigned calls, unsigned generations) {
+  validate(params);
+  json s = resolve(params);
+  pagmo::population pop(pagmo::problem{detail::ObjectiveProblem{params.lower, params.upper, objective}}, 0u, 1u);
+  for (int j = 0; j < params.particles; ++j) {
+    const Particle particle(params, ParticleId{0, j});
+    const std::vector<double> x(particle.position().begin(), particle.position().end());
+    pop.push_back(x, {objective(x)});
+  }
+  pagmo::algorithm algorithm = make_algorithm(params.algorithm, s, pagmo_seed(params.seed, 0), generations);
+  for (unsigned c = 0; c < calls; ++c) pop = algorithm.evolve(pop);
+  return PoolEntry{pop.champion_x(), pop.champion_f()[0]};
 }
 
 // ---- the swarm ------------------------------------------------------------------------------------

@@ -47,6 +47,7 @@
 #include "common/swarm/particle.hpp"
 
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <optional>
 #include <span>
@@ -71,6 +72,15 @@ void check_generational_settings(const Params& params);
 /// The seed of the pagmo algorithm of swarm `swarm` in the run seeded with `seed` (pagmo seeds
 /// are 32 bits): the high half of the first output of Rng(swap_key(seed, swarm) ^ a constant).
 [[nodiscard]] unsigned pagmo_seed(std::uint64_t seed, int swarm);
+
+/// pagmo2's own run of swarm 0 of `params` (its algorithm with the resolved settings and seed,
+/// from the same initial population), with `objective` evaluated inside pagmo's evolve as pagmo
+/// does (no ask and tell): `calls` evolve calls of `generations` generations each. Returns the
+/// champion (the best individual it ever held) and counts its evaluations in `evaluations`
+/// when given. The reference the ask-and-tell drive is tested against, and, with one call of
+/// every generation, the table's "pagmo's own" column for generational PSO.
+[[nodiscard]] PoolEntry pagmo_reference(const Params& params, const std::function<double(std::span<const double>)>& objective,
+                                        unsigned calls, unsigned generations);
 
 /// One swarm of a generational algorithm (see the file comment).
 class Generational {

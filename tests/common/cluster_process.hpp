@@ -125,7 +125,7 @@ inline std::string fresh_dir(const std::string& name) {
 #include <regex>
 
 #include "common/swarm/benchmarks.hpp"
-#include "common/swarm/runner.hpp"
+#include "common/swarm/generation_runner.hpp"
 
 namespace gs::test {
 
@@ -140,6 +140,8 @@ struct ClusterRun {
   int seed = 7;
   int delay_ms = 0;
   std::string objective = "rastrigin";
+  std::string algorithm = "clpso";       // any of swarm::algorithm_names()
+  std::string algorithm_config = "{}";   // a generational algorithm's settings
   std::string token = "test-token";
   std::vector<std::string> extra_master;  // more master flags
   Process master;
@@ -154,7 +156,8 @@ struct ClusterRun {
   /// The in-process runner on the same run: the reference the transport must not change.
   [[nodiscard]] swarm::RunResult reference() const {
     // the defaults, as a master without a config file has them (the released code's variant)
-    auto p = swarm::default_params(swarm::Algorithm::clpso);
+    auto p = swarm::default_params(swarm::parse_algorithm(algorithm));
+    p.algorithm_config = algorithm_config;
     p.swarms = swarms;
     p.particles = particles;
     p.migration_period = period;
@@ -162,7 +165,17 @@ struct ClusterRun {
     p.seed = static_cast<std::uint64_t>(seed);
     const auto bench = swarm::make_benchmark(objective, dim);
     swarm::apply_ranges(p, bench);
-    return swarm::Runner(p, swarm::serial_evaluator(bench.function)).run();
+    return swarm::run_swarms(p, swarm::serial_evaluator(bench.function));
+  }
+
+  /// For a generational algorithm: the run config naming it (written to dir/algorithm.json and
+  /// passed with --config), merged with `more` keys (e.g. timeouts).
+  void use_algorithm_config(const nlohmann::json& more = nlohmann::json::object()) {
+    nlohmann::json c = more;
+    c["algorithm"] = algorithm;
+    c["algorithm_config"] = nlohmann::json::parse(algorithm_config);
+    std::ofstream(dir + "/algorithm.json") << c.dump();
+    extra_master = {"--config", dir + "/algorithm.json"};
   }
 
   void start_master(bool resume = false) {

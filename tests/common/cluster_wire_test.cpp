@@ -54,6 +54,21 @@ TEST_CASE("every swarm parameter survives the wire form and JSON", "[unit][clust
         std::vector<double>(b.position().begin(), b.position().end()));
 }
 
+TEST_CASE("a generational algorithm and its settings survive the wire form", "[unit][cluster]") {
+  auto p = swarm::default_params(swarm::Algorithm::sade);
+  p.algorithm_config = R"({"variant":7})";
+  p.max_iterations = 10;
+  swarm::apply_ranges(p, swarm::make_benchmark("ackley", 3));
+  const proto::Params w = cluster::to_wire(p, "ackley");
+  CHECK(w.algorithm == "sade");
+  const std::string text = proto::to_json(proto::ClusterMessage{proto::kClusterProtocolVersion, "t", w});
+  auto back = proto::parse_cluster_message(text);
+  REQUIRE(back.ok());
+  const swarm::Params q = cluster::to_swarm(std::get<proto::Params>(back.value().body));
+  CHECK(q.algorithm == swarm::Algorithm::sade);
+  CHECK(q.algorithm_config == R"({"variant":7})");
+}
+
 TEST_CASE("the token comes from the flag, else the environment, else it is an error", "[unit][cluster]") {
   ::unsetenv(cluster::kTokenVariable);
   CHECK_THROWS_WITH(cluster::resolve_token(""), Catch::Contains("GAITSWARM_TOKEN"));

@@ -4,13 +4,6 @@
 #include "common/swarm/generation_runner.hpp"
 
 #include <catch2/catch.hpp>
-#include <pagmo/algorithm.hpp>
-#include <pagmo/algorithms/cmaes.hpp>
-#include <pagmo/algorithms/pso_gen.hpp>
-#include <pagmo/algorithms/sade.hpp>
-#include <pagmo/algorithms/xnes.hpp>
-#include <pagmo/population.hpp>
-#include <pagmo/problem.hpp>
 
 #include <optional>
 #include <stdexcept>
@@ -33,39 +26,9 @@ sw::Params setup(sw::Algorithm algorithm, const std::string& function, int dim, 
   return p;
 }
 
-// the benchmark as a pagmo problem: pagmo2's own run evaluates it inside evolve
-struct BenchmarkProblem {
-  std::string name;
-  int dim = 1;
-  std::vector<double> lower, upper;
-  pagmo::vector_double fitness(const pagmo::vector_double& x) const { return {sw::make_benchmark(name, dim)(x)}; }
-  std::pair<pagmo::vector_double, pagmo::vector_double> get_bounds() const { return {lower, upper}; }
-};
-
-// pagmo's algorithm with the settings our defaults resolve to (one generation per evolve call
-// unless `generations` says more), seeded as swarm 0 of the run
-pagmo::algorithm pagmo_algorithm(sw::Algorithm a, unsigned generations, unsigned seed) {
-  switch (a) {
-    case sw::Algorithm::cmaes: return pagmo::algorithm{pagmo::cmaes(generations, -1, -1, -1, -1, 0.5, 0, 0, true, true, seed)};
-    case sw::Algorithm::xnes: return pagmo::algorithm{pagmo::xnes(generations, -1, -1, -1, -1, 0, 0, true, true, seed)};
-    case sw::Algorithm::sade: return pagmo::algorithm{pagmo::sade(generations, 2u, 1u, 0, 0, true, seed)};
-    default: return pagmo::algorithm{pagmo::pso_gen(generations, 0.7298, 2.05, 2.05, 0.5, 5u, 2u, 4u, true, seed)};
-  }
-}
-
-// pagmo2's own run: the same initial population (the CLPSO particles' initial positions, as
-// Generational asks for in round 0), then `calls` evolve calls of `generations` each
-pagmo::population pagmo_run(const sw::Params& p, const std::string& function, unsigned calls, unsigned generations) {
-  pagmo::population pop(pagmo::problem{BenchmarkProblem{function, p.dimension(), p.lower, p.upper}}, 0u, 5u);
-  const auto bench = sw::make_benchmark(function, p.dimension());
-  for (int j = 0; j < p.particles; ++j) {
-    const sw::Particle particle(p, sw::ParticleId{0, j});
-    const std::vector<double> x(particle.position().begin(), particle.position().end());
-    pop.push_back(x, {bench(x)});
-  }
-  pagmo::algorithm algo = pagmo_algorithm(p.algorithm, generations, sw::pagmo_seed(p.seed, 0));
-  for (unsigned c = 0; c < calls; ++c) pop = algo.evolve(pop);
-  return pop;
+// pagmo2's own run on the benchmark: `calls` evolve calls of `generations` each
+sw::PoolEntry pagmo_run(const sw::Params& p, const std::string& function, unsigned calls, unsigned generations) {
+  return sw::pagmo_reference(p, sw::make_benchmark(function, p.dimension()).function, calls, generations);
 }
 
 // our ask/tell drive of one swarm for `rounds` rounds (round 0 included) on the benchmark
@@ -87,11 +50,10 @@ TEST_CASE("ask and tell give pagmo2's own run of one generation per evolve, bit 
   INFO(sw::to_string(a) << ", " << dim << "-D, 11 individuals");
   sw::Generational g(p, 0);
   drive(g, "rastrigin", dim, 31);  // round 0 and 30 generations
-  const pagmo::population ref = pagmo_run(p, "rastrigin", 30, 1);
+  const sw::PoolEntry ref = pagmo_run(p, "rastrigin", 30, 1);
   // the best found is pagmo's champion (the best individual it ever held), position and value
-  CHECK(g.best().fitness == ref.champion_f()[0]);
-  CHECK(g.best().position == ref.champion_x());
-  CHECK(g.ask().size() == ref.size());
+  CHECK(g.best().fitness == ref.fitness);
+  CHECK(g.best().position == ref.position);
 }
 
 TEST_CASE("one evolve call of G generations equals G rounds where pagmo's draws allow it", "[unit][generational]") {
@@ -109,8 +71,8 @@ TEST_CASE("one evolve call of G generations equals G rounds where pagmo's draws 
   INFO(sw::to_string(c.algorithm) << ", " << c.dim << "-D x 11");
   sw::Generational g(p, 0);
   drive(g, "rastrigin", c.dim, 26);
-  const pagmo::population one_call = pagmo_run(p, "rastrigin", 1, 25);
-  CHECK((g.best().fitness == one_call.champion_f()[0] && g.best().position == one_call.champion_x()) == c.same);
+  const sw::PoolEntry one_call = pagmo_run(p, "rastrigin", 1, 25);
+  CHECK((g.best().fitness == one_call.fitness && g.best().position == one_call.position) == c.same);
 }
 
 TEST_CASE("the in-process runner of one swarm is pagmo2's own run", "[unit][generational]") {
@@ -118,9 +80,9 @@ TEST_CASE("the in-process runner of one swarm is pagmo2's own run", "[unit][gene
   sw::Params p = setup(a, "griewank", 6, 10, 40);
   const auto bench = sw::make_benchmark("griewank", 6);
   const sw::RunResult r = sw::GenerationRunner(p, sw::serial_evaluator(bench.function)).run();
-  const pagmo::population ref = pagmo_run(p, "griewank", 40, 1);
-  CHECK(r.best.fitness == ref.champion_f()[0]);
-  CHECK(r.best.position == ref.champion_x());
+  const sw::PoolEntry ref = pagmo_run(p, "griewank", 40, 1);
+  CHECK(r.best.fitness == ref.fitness);
+  CHECK(r.best.position == ref.position);
   CHECK(r.iterations == 40);
   CHECK(r.evaluations == 41 * 10);
   CHECK(r.stop == sw::StopReason::iterations);

@@ -1,6 +1,13 @@
 # the distributed master, swaps and clients as processes on loopback; the master's command line
 gs_add_test(cluster_e2e_test SOURCES cluster_e2e_test.cpp
   DEPS gs::master gs::swarm nlohmann_json::nlohmann_json LABELS e2e)
+# the generational algorithms (pagmo2's) through master, swap and clients
+gs_add_test(generational_e2e_test SOURCES generational_e2e_test.cpp
+  DEPS gs::master gs::swarm_pagmo nlohmann_json::nlohmann_json LABELS e2e)
+target_compile_definitions(generational_e2e_test PRIVATE
+  GS_MASTER_EXE="$<TARGET_FILE:gaitswarm-master>" GS_SWAP_EXE="$<TARGET_FILE:gaitswarm-swap>"
+  GS_AGENT_EXE="$<TARGET_FILE:gaitswarm-agent>")
+add_dependencies(generational_e2e_test gaitswarm-master gaitswarm-swap gaitswarm-agent)
 target_compile_definitions(cluster_e2e_test PRIVATE
   GS_MASTER_EXE="$<TARGET_FILE:gaitswarm-master>" GS_SWAP_EXE="$<TARGET_FILE:gaitswarm-swap>"
   GS_AGENT_EXE="$<TARGET_FILE:gaitswarm-agent>")
@@ -18,6 +25,21 @@ add_test(NAME master_rejects_bad_params
   COMMAND gaitswarm-master --in-process --particles 1 --evaluations 100)
 set_tests_properties(master_rejects_bad_params PROPERTIES LABELS e2e
   PASS_REGULAR_EXPRESSION "particles = 1 is out of range \\(allowed: 2 to")
+add_test(NAME master_in_process_cmaes_json
+  COMMAND gaitswarm-master --in-process --algorithm cmaes --algorithm-config "{\"sigma0\": 0.3}" --objective sphere
+          --dim 5 --particles 10 --evaluations 2000 --seed 3 --json)
+set_tests_properties(master_in_process_cmaes_json PROPERTIES LABELS e2e
+  PASS_REGULAR_EXPRESSION "^\\{.*\"algorithm\":\"cmaes\".*\"evaluations\":2000,.*\"settings\":\\{[^}]*\"sigma0\":0.3")
+add_test(NAME master_rejects_bad_algorithm COMMAND gaitswarm-master --in-process --algorithm cmaez --evaluations 100)
+set_tests_properties(master_rejects_bad_algorithm PROPERTIES LABELS e2e
+  PASS_REGULAR_EXPRESSION "algorithm 'cmaez' is not one of clpso, pso, cmaes, xnes, sade, pso_gen")
+add_test(NAME master_rejects_bad_algorithm_setting
+  COMMAND gaitswarm-master --in-process --algorithm xnes --algorithm-config "{\"gen\": 3}" --evaluations 100)
+set_tests_properties(master_rejects_bad_algorithm_setting PROPERTIES LABELS e2e
+  PASS_REGULAR_EXPRESSION "algorithm_config.gen is not a setting here")
+add_test(NAME master_rejects_clpso_flag_for_sade COMMAND gaitswarm-master --in-process --algorithm sade --c1 1 --evaluations 100)
+set_tests_properties(master_rejects_clpso_flag_for_sade PROPERTIES LABELS e2e
+  PASS_REGULAR_EXPRESSION "--c1 is a setting of clpso and pso. sade takes its settings in --algorithm-config")
 add_test(NAME master_listen_needs_out COMMAND gaitswarm-master --listen 127.0.0.1:0 --token t)
 set_tests_properties(master_listen_needs_out PROPERTIES LABELS e2e PASS_REGULAR_EXPRESSION "needs --out DIR")
 gs_add_test(report_test SOURCES report_test.cpp DEPS gs::master LABELS unit)

@@ -76,6 +76,24 @@ TEST_CASE("bad run configs name the key", "[unit][cluster]") {
   CHECK_THROWS_WITH(make_run_config(json{{"timeouts", {{"client_s", -1}}}}, {}), Catch::Contains("timeouts.client_s"));
 }
 
+TEST_CASE("a generational algorithm takes its settings in algorithm_config, checked with the key named", "[unit][cluster]") {
+  const gs::master::RunConfig rc = make_run_config(
+      json{{"algorithm", "cmaes"}, {"particles", 8}, {"algorithm_config", {{"sigma0", 0.25}, {"force_bounds", true}}}}, {});
+  CHECK(rc.params.algorithm == gs::swarm::Algorithm::cmaes);
+  CHECK(rc.wire.algorithm == "cmaes");
+  CHECK(json::parse(rc.wire.algorithm_config) == json{{"sigma0", 0.25}, {"force_bounds", true}});
+  CHECK_THROWS_WITH(make_run_config(json{{"algorithm", "cma"}}, {}),
+                    Catch::Contains("run config: algorithm: algorithm 'cma' is not one of"));
+  CHECK_THROWS_WITH(make_run_config(json{{"algorithm", "xnes"}, {"algorithm_config", {{"eta_mu", 2}}}}, {}),
+                    Catch::Contains("algorithm_config.eta_mu = 2 is out of range"));
+  CHECK_THROWS_WITH(make_run_config(json{{"algorithm", "xnes"}, {"algorithm_config", 3}}, {}),
+                    Catch::Contains("algorithm_config: expected an object"));
+  CHECK_THROWS_WITH(make_run_config(json{{"algorithm", "sade"}, {"variant", "code"}}, {}),
+                    Catch::Contains("run config: variant: a setting of clpso and pso; sade takes its settings in algorithm_config"));
+  CHECK_THROWS_WITH(make_run_config(json{{"algorithm", "pso"}, {"algorithm_config", {{"omega", 0.5}}}}, {}),
+                    Catch::Contains("pso takes no algorithm_config"));
+}
+
 TEST_CASE("a fixed-cost objective has its benchmark's ranges and keeps its name on the wire", "[unit][cluster]") {
   ConfigOverrides o;
   o.objective = "sleep:50ms";

@@ -41,6 +41,14 @@ Params sample_params() {
   return p;
 }
 
+// a CMA-ES run: its settings pass through in algorithm_config
+Params generational_params() {
+  Params p = sample_params();
+  p.algorithm = "cmaes";
+  p.algorithm_config = R"({"force_bounds":false,"sigma0":0.3})";
+  return p;
+}
+
 ClusterMessage msg(ClusterBody body) { return ClusterMessage{kClusterProtocolVersion, "tok", std::move(body)}; }
 
 }  // namespace
@@ -70,6 +78,13 @@ TEST_CASE("every message kind survives to_json then parse", "[unit][cluster]") {
       msg(PBest{3, 6, {0.05, 0.02, 0.5}, -1.0, false, 0.0, true}),
       msg(Resume{0, 0, 0}),
       msg(Resume{15, 118, 10}),
+      msg(Resume{15, 118, 10, "{\"format\":1}", PoolEntry{{0.05, 0.02, 0.5}, -4.0}}),
+      msg(LBest{1, 9, {0.05, 0.02, 0.5}, -3.5, 297, 1.5, 1.25, 23, "{\"format\":1,\"archive\":\"22 serialization::archive\"}"}),
+      msg(Evaluate{4, 3, {0.05, 0.02, 0.5}}),
+      msg(Fitness{2, 4, 3, -1.5, 0.25}),
+      msg(Fitness{2, 4, 3, std::numeric_limits<double>::infinity(), 0.0}),
+      msg(generational_params()),
+      msg(Welcome{1, 2, 7, generational_params(), std::nullopt, {}}),
   };
   for (const auto& m : all) {
     const std::string text = to_json(m);
@@ -78,7 +93,7 @@ TEST_CASE("every message kind survives to_json then parse", "[unit][cluster]") {
     REQUIRE(back.ok());
     CHECK(back.value() == m);
     CHECK_THAT(text, Catch::Contains("\"type\":\"" + std::string(cluster_type(m.body)) + "\"") &&
-                         Catch::Contains("\"token\":\"tok\"") && Catch::Contains("\"version\":1"));
+                         Catch::Contains("\"token\":\"tok\"") && Catch::Contains("\"version\":2"));
   }
 }
 
@@ -103,7 +118,7 @@ TEST_CASE("random positions and fitnesses round-trip exactly through framed JSON
 
 TEST_CASE("the example in the header parses", "[unit][cluster]") {
   auto m = parse_cluster_message(
-      R"({"type":"pbest","version":1,"token":"s3cret","client":4,"iteration":12,"position":[0.1,0.2],"fitness":-3.5})");
+      R"({"type":"pbest","version":2,"token":"s3cret","client":4,"iteration":12,"position":[0.1,0.2],"fitness":-3.5})");
   REQUIRE(m.ok());
   CHECK(m.value().token == "s3cret");
   CHECK(std::get<PBest>(m.value().body) == PBest{4, 12, {0.1, 0.2}, -3.5});
@@ -116,36 +131,45 @@ TEST_CASE("bad messages name the field and the value", "[unit][cluster]") {
     const char* says;
   };
   const Case cases[] = {
-      {R"({"type":"pbest","version":1,"token":"t","client":4,"iteration":12,"position":[0.1],"fitness":true})",
+      {R"({"type":"pbest","version":2,"token":"t","client":4,"iteration":12,"position":[0.1],"fitness":true})",
        "pbest.fitness", "got true"},
-      {R"({"type":"pbest","version":1,"token":"t","client":4,"iteration":1,"position":[0.1],"fitness":1,"evaluated":1})",
+      {R"({"type":"pbest","version":2,"token":"t","client":4,"iteration":1,"position":[0.1],"fitness":1,"evaluated":1})",
        "pbest.evaluated", "expected true or false"},
-      {R"({"type":"welcome","version":1,"token":"t","swarm":0,"client":0,"iteration":3,"params":5})", "params",
+      {R"({"type":"welcome","version":2,"token":"t","swarm":0,"client":0,"iteration":3,"params":5})", "params",
        "expected an object"},
-      {R"({"type":"pbest","version":1,"token":"t","client":"4","iteration":12,"position":[0.1],"fitness":1})",
+      {R"({"type":"pbest","version":2,"token":"t","client":"4","iteration":12,"position":[0.1],"fitness":1})",
        "pbest.client", "got \"4\""},
-      {R"({"type":"pbest","version":1,"token":"t","client":4,"position":[0.1],"fitness":1})", "pbest.iteration",
+      {R"({"type":"pbest","version":2,"token":"t","client":4,"position":[0.1],"fitness":1})", "pbest.iteration",
        "missing"},
-      {R"({"type":"pbest","version":1,"token":"t","client":4,"iteration":1.5,"position":[0.1],"fitness":1})",
+      {R"({"type":"pbest","version":2,"token":"t","client":4,"iteration":1.5,"position":[0.1],"fitness":1})",
        "pbest.iteration", "got 1.5"},
-      {R"({"type":"pbest","version":1,"token":"t","client":4,"iteration":1,"position":[0.1,"a"],"fitness":1})",
+      {R"({"type":"pbest","version":2,"token":"t","client":4,"iteration":1,"position":[0.1,"a"],"fitness":1})",
        "pbest.position[1]", "got \"a\""},
-      {R"({"type":"pbest","version":1,"token":"t","client":4,"iteration":1,"position":[],"fitness":1})",
+      {R"({"type":"pbest","version":2,"token":"t","client":4,"iteration":1,"position":[],"fitness":1})",
        "pbest.position", "empty"},
-      {R"({"type":"gbest","version":1,"token":"t","round":1,"position":[0.1,0.2],"fitness":1})", "gbest.position",
+      {R"({"type":"gbest","version":2,"token":"t","round":1,"position":[0.1,0.2],"fitness":1})", "gbest.position",
        "has 2 coordinates, expected 3"},
-      {R"({"type":"local_pool","version":1,"token":"t","iteration":1,"entries":[{"position":[1,2,3],"fitness":1},{"position":[1,2],"fitness":1}]})",
+      {R"({"type":"local_pool","version":2,"token":"t","iteration":1,"entries":[{"position":[1,2,3],"fitness":1},{"position":[1,2],"fitness":1}]})",
        "local_pool.entries[1].position", "has 2 coordinates"},
-      {R"({"type":"lbest","version":1,"token":"t","swarm":1,"round":1,"position":[1,2,3],"fitness":"NaN"})",
+      {R"({"type":"lbest","version":2,"token":"t","swarm":1,"round":1,"position":[1,2,3],"fitness":"NaN"})",
        "lbest.fitness", "got \"NaN\""},
-      {R"({"type":"lbest","version":1,"token":"t","swarm":1,"round":1,"position":[1,2,3],"fitness":1,"out_of_range":-2})",
+      {R"({"type":"lbest","version":2,"token":"t","swarm":1,"round":1,"position":[1,2,3],"fitness":1,"out_of_range":-2})",
        "lbest.out_of_range", "got -2"},
-      {R"({"type":"hello","version":1,"token":"t","role":"boss","swarm":1,"client":0})", "hello.role", "\"boss\""},
-      {R"({"type":"dance","version":1,"token":"t"})", "type", "unknown message type \"dance\""},
-      {R"({"version":1,"token":"t"})", ".type", "missing"},
-      {R"({"type":"stop","version":2,"token":"t","reason":"x"})", "version", "expected 1, got 2"},
-      {R"({"type":"stop","version":1,"token":"","reason":"x"})", "token", "empty"},
-      {R"({"type":"stop","version":1,"reason":"x"})", ".token", "missing"},
+      {R"({"type":"hello","version":2,"token":"t","role":"boss","swarm":1,"client":0})", "hello.role", "\"boss\""},
+      {R"({"type":"evaluate","version":2,"token":"t","iteration":1,"index":-1,"position":[1,2,3]})", "evaluate.index",
+       "got -1"},
+      {R"({"type":"evaluate","version":2,"token":"t","iteration":1,"index":0,"position":[1,2]})", "evaluate.position",
+       "has 2 coordinates, expected 3"},
+      {R"({"type":"fitness","version":2,"token":"t","client":0,"iteration":1,"index":0,"fitness":"x"})",
+       "fitness.fitness", "got \"x\""},
+      {R"({"type":"fitness","version":2,"token":"t","client":0,"iteration":1,"fitness":1})", "fitness.index", "missing"},
+      {R"({"type":"resume","version":2,"token":"t","iteration":1,"evaluations":0,"out_of_range":0,"state":5})",
+       "resume.state", "expected a string"},
+      {R"({"type":"dance","version":2,"token":"t"})", "type", "unknown message type \"dance\""},
+      {R"({"version":2,"token":"t"})", ".type", "missing"},
+      {R"({"type":"stop","version":1,"token":"t","reason":"x"})", "version", "expected 2, got 1"},
+      {R"({"type":"stop","version":2,"token":"","reason":"x"})", "token", "empty"},
+      {R"({"type":"stop","version":2,"reason":"x"})", ".token", "missing"},
       {R"([1,2])", "", "expected a JSON object"},
   };
   for (const auto& c : cases) {
@@ -184,6 +208,7 @@ TEST_CASE("params are validated field by field", "[unit][cluster]") {
        }},
       {"params.stop.max_iterations", "got -1", [](Params& p) { p.stop.max_iterations = -1; }},
       {"params.algorithm", "\"cma\"", [](Params& p) { p.algorithm = "cma"; }},
+      {"params.algorithm_config", "JSON object", [](Params& p) { p.algorithm_config = "7"; }},
       {"params.pc_formula", "\"x\"", [](Params& p) { p.pc_formula = "x"; }},
       {"params.vmax_fraction", "got 0", [](Params& p) { p.vmax_fraction = 0.0; }},
       {"params.init_lower", "has 1 bounds", [](Params& p) { p.init_lower = {0.0}; }},
@@ -250,13 +275,29 @@ TEST_CASE("a resync welcome (a restarted swap) carries no pbest or pool, resume 
   auto negative = validate(msg(Resume{-1, 0, 0}));
   REQUIRE(negative);
   CHECK(negative->field == "resume.iteration");
-  auto counts = parse_cluster_message(R"({"type":"resume","version":1,"token":"tok","iteration":5,"evaluations":-3,"out_of_range":0})");
+  auto counts = parse_cluster_message(R"({"type":"resume","version":2,"token":"tok","iteration":5,"evaluations":-3,"out_of_range":0})");
   REQUIRE_FALSE(counts.ok());
   CHECK(counts.error().field == "resume.evaluations");
   // "held" is optional: an older client's pbest reads as a new evaluation
   auto plain = parse_cluster_message(
-      R"({"type":"pbest","version":1,"token":"tok","client":1,"iteration":3,"position":[0.1],"fitness":2.0})");
+      R"({"type":"pbest","version":2,"token":"tok","client":1,"iteration":3,"position":[0.1],"fitness":2.0})");
   REQUIRE(plain.ok());
   CHECK_FALSE(std::get<PBest>(plain.value().body).held);
   CHECK(cluster_type(msg(Resume{}).body) == "resume");
+}
+
+TEST_CASE("a generational algorithm's welcome carries no pbest, pool or resync", "[unit][cluster]") {
+  const Params p = generational_params();
+  CHECK_FALSE(validate(msg(Welcome{1, 2, 7, p, std::nullopt, {}})));
+  auto resync = validate(msg(Welcome{1, 2, 7, p, std::nullopt, {}, true}));
+  REQUIRE(resync);
+  CHECK(resync->field == "welcome.pool");
+  auto pool = validate(msg(Welcome{1, 2, 7, p, PoolEntry{{0.05, 0.02, 0.5}, -2.0},
+                                   std::vector<PoolEntry>(10, PoolEntry{{0.01, 0.03, 0.7}, 1.0})}));
+  REQUIRE(pool);
+  CHECK(pool->field == "welcome.pool");
+  // algorithm_config is left out for CLPSO and PSO, and an older message without it reads as "{}"
+  CHECK_THAT(to_json(msg(sample_params())), !Catch::Contains("algorithm_config"));
+  CHECK(is_generational("sade"));
+  CHECK_FALSE(is_generational("clpso"));
 }
