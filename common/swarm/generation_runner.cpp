@@ -61,27 +61,12 @@ void GenerationRunner::advance() {
   }
 
   // the best over all swarms
-  for (const auto& swarm : swarms_)
-    if (swarm.best().fitness < best_.fitness || best_.position.empty()) best_ = swarm.best();
-
-  iteration_ = t;
-  progress_.iteration = t;
-  progress_.evaluations = evaluations_;
-  progress_.out_of_range = out_of_range_;
-  progress_.best_fitness = best_.fitness;
-  stop_ = stop_reason(params_, iteration_, evaluations_, best_.fitness);
+  for (const auto& swarm : swarms_) offer_best(swarm.best());
+  close_round(params_, t);
 }
 
 RunResult GenerationRunner::run(const std::function<void(const Progress&)>& on_round) {
-  while (!done()) {
-    advance();
-    if (on_round) on_round(progress_);
-  }
-  return result();
-}
-
-RunResult GenerationRunner::result() const {
-  return RunResult{best_, iteration_, evaluations_, migrations_, stop_, out_of_range_};
+  return run_rounds([this] { advance(); }, on_round);
 }
 
 RunResult run_swarms(const Params& params, BatchEvaluator evaluator,

@@ -20,7 +20,7 @@
 namespace gs::swarm {
 
 /// Drives params.swarms swarms of a generational algorithm in memory.
-class GenerationRunner {
+class GenerationRunner : public RunTally {
  public:
   /// Validates `params` (validate, check_generational_settings; throws std::invalid_argument as
   /// they do, or for CLPSO and PSO, which Runner runs) and builds every swarm; evaluates nothing yet.
@@ -33,28 +33,13 @@ class GenerationRunner {
   /// Runs rounds until the stop criterion holds, calling `on_round` (when set) after each one.
   RunResult run(const std::function<void(const Progress&)>& on_round = {});
 
-  /// Whether the stop criterion held after the last round.
-  [[nodiscard]] bool done() const { return stop_ != StopReason::none; }
-  /// The last round done (-1 before the first).
-  [[nodiscard]] std::int64_t iteration() const { return iteration_; }
   /// The swarm `s`.
   [[nodiscard]] Generational& swarm(int s) { return swarms_.at(static_cast<std::size_t>(s)); }
-  /// The progress record of the last round.
-  [[nodiscard]] const Progress& progress() const { return progress_; }
-  /// The result so far.
-  [[nodiscard]] RunResult result() const;
 
  private:
   Params params_;
   BatchEvaluator evaluator_;
   std::vector<Generational> swarms_;
-  std::int64_t iteration_ = -1;
-  std::int64_t evaluations_ = 0;
-  std::int64_t out_of_range_ = 0;
-  std::int64_t migrations_ = 0;
-  PoolEntry best_;
-  Progress progress_;
-  StopReason stop_ = StopReason::none;
 };
 
 /// Runs `params` to its end in memory with the runner its algorithm needs (Runner for CLPSO and

@@ -103,20 +103,33 @@ void Runner::advance() {
   }
 
   // the best pbest over all swarms
-  for (const auto& pool : pools_) {
-    const auto& lbest = pool[best_index(pool)];
-    if (lbest.fitness < best_.fitness || best_.position.empty()) best_ = lbest;
-  }
+  for (const auto& pool : pools_) offer_best(pool[best_index(pool)]);
+  close_round(params_, t);
+}
 
+RunResult Runner::run(const std::function<void(const Progress&)>& on_round) {
+  return run_rounds([this] { advance(); }, on_round);
+}
+
+const std::vector<Particle>& Runner::particles(int s) const {
+  return swarms_.at(static_cast<std::size_t>(s));
+}
+
+void RunTally::offer_best(const PoolEntry& candidate) {
+  if (candidate.fitness < best_.fitness || best_.position.empty()) best_ = candidate;
+}
+
+void RunTally::close_round(const Params& params, std::int64_t t) {
   iteration_ = t;
   progress_.iteration = t;
   progress_.evaluations = evaluations_;
   progress_.out_of_range = out_of_range_;
   progress_.best_fitness = best_.fitness;
-  stop_ = stop_reason(params_, iteration_, evaluations_, best_.fitness);
+  stop_ = stop_reason(params, iteration_, evaluations_, best_.fitness);
 }
 
-RunResult Runner::run(const std::function<void(const Progress&)>& on_round) {
+RunResult RunTally::run_rounds(const std::function<void()>& advance,
+                               const std::function<void(const Progress&)>& on_round) {
   while (!done()) {
     advance();
     if (on_round) on_round(progress_);
@@ -124,11 +137,7 @@ RunResult Runner::run(const std::function<void(const Progress&)>& on_round) {
   return result();
 }
 
-const std::vector<Particle>& Runner::particles(int s) const {
-  return swarms_.at(static_cast<std::size_t>(s));
-}
-
-RunResult Runner::result() const {
+RunResult RunTally::result() const {
   return RunResult{best_, iteration_, evaluations_, migrations_, stop_, out_of_range_};
 }
 

@@ -71,8 +71,48 @@ struct RunResult {
   std::int64_t out_of_range = 0;
 };
 
+/// What every in-process runner keeps from round to round: the counts, the best so far, the
+/// last round's progress and the stop criterion (Runner here, GenerationRunner for pagmo's
+/// algorithms).
+class RunTally {
+ public:
+  /// Whether the stop criterion held after the last round.
+  [[nodiscard]] bool done() const { return stop_ != StopReason::none; }
+  /// The last round done (-1 before the first).
+  [[nodiscard]] std::int64_t iteration() const { return iteration_; }
+  /// Fitness values computed so far.
+  [[nodiscard]] std::int64_t evaluations() const { return evaluations_; }
+  /// Positions so far not evaluated because they lay outside the search range.
+  [[nodiscard]] std::int64_t out_of_range() const { return out_of_range_; }
+  /// Exchanges done so far.
+  [[nodiscard]] std::int64_t migrations() const { return migrations_; }
+  /// The best so far over all swarms (fitness +inf before the first round).
+  [[nodiscard]] const PoolEntry& best() const { return best_; }
+  /// The progress record of the last round.
+  [[nodiscard]] const Progress& progress() const { return progress_; }
+  /// The result so far.
+  [[nodiscard]] RunResult result() const;
+
+ protected:
+  /// `candidate` becomes the best so far when it is better (or the first).
+  void offer_best(const PoolEntry& candidate);
+  /// Ends round `t`: the progress record gets the counts and the best, and the stop criterion
+  /// of `params` is checked.
+  void close_round(const Params& params, std::int64_t t);
+  /// Calls `advance` until the stop criterion holds, and `on_round` (when set) after each round.
+  RunResult run_rounds(const std::function<void()>& advance, const std::function<void(const Progress&)>& on_round);
+
+  std::int64_t iteration_ = -1;
+  std::int64_t evaluations_ = 0;
+  std::int64_t out_of_range_ = 0;
+  std::int64_t migrations_ = 0;
+  PoolEntry best_;
+  Progress progress_;
+  StopReason stop_ = StopReason::none;
+};
+
 /// Drives params.swarms swarms of params.particles particles in memory.
-class Runner {
+class Runner : public RunTally {
  public:
   /// Validates `params` (throws std::invalid_argument as validate() does, or for a generational
   /// algorithm, which GenerationRunner runs) and builds every
@@ -87,28 +127,12 @@ class Runner {
   /// Runs rounds until the stop criterion holds, calling `on_round` (when set) after each one.
   RunResult run(const std::function<void(const Progress&)>& on_round = {});
 
-  /// Whether the stop criterion held after the last round.
-  [[nodiscard]] bool done() const { return stop_ != StopReason::none; }
   /// The validated parameters.
   [[nodiscard]] const Params& params() const { return params_; }
-  /// The last round done (-1 before the first).
-  [[nodiscard]] std::int64_t iteration() const { return iteration_; }
-  /// Fitness values computed so far.
-  [[nodiscard]] std::int64_t evaluations() const { return evaluations_; }
-  /// Positions so far not evaluated because they lay outside the search range.
-  [[nodiscard]] std::int64_t out_of_range() const { return out_of_range_; }
-  /// Exchanges done so far.
-  [[nodiscard]] std::int64_t migrations() const { return migrations_; }
-  /// The best pbest so far over all swarms (fitness +inf before the first round).
-  [[nodiscard]] const PoolEntry& best() const { return best_; }
   /// The LocalPool of every swarm as the clients last received it (after any exchange).
   [[nodiscard]] const std::vector<LocalPool>& pools() const { return pools_; }
   /// The particles of swarm `s`.
   [[nodiscard]] const std::vector<Particle>& particles(int s) const;
-  /// The progress record of the last round.
-  [[nodiscard]] const Progress& progress() const { return progress_; }
-  /// The result so far.
-  [[nodiscard]] RunResult result() const;
 
  private:
   Params params_;
@@ -117,13 +141,6 @@ class Runner {
   std::vector<LocalPool> pools_;
   std::vector<Rng> swaps_;
   std::vector<std::vector<double>> batch_;
-  std::int64_t iteration_ = -1;
-  std::int64_t evaluations_ = 0;
-  std::int64_t out_of_range_ = 0;
-  std::int64_t migrations_ = 0;
-  PoolEntry best_;
-  Progress progress_;
-  StopReason stop_ = StopReason::none;
 };
 
 }  // namespace gs::swarm

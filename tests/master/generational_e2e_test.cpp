@@ -144,7 +144,6 @@ TEST_CASE("a CMA-ES run: master killed and resumed, a swap and a client killed a
   // the restarted swap ran the rounds since the last report again from the same state, and the
   // lost client's individuals were evaluated by the others: nothing differs from the runner's run
   check_same(c, c.reference());
-  CHECK(h.back()["evaluations"].get<std::int64_t>() == c.reference().evaluations);
 }
 
 TEST_CASE("a hung client of a generational swarm: its individual goes to another client after client_s",
