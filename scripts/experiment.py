@@ -31,6 +31,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 TRIAL_LINE = re.compile(r"trial (\d+) as robot .*?: F ([-+0-9.eE]+|nan|-?inf), speed ([-+0-9.eE]+) m/s")
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 PAPER_SPEEDS = {"pso": 0.56, "pclpso": 0.65, "constant": 0.65, "variable": 0.74}
+EXPERIMENTS = ("1", "1b", "2", "3")
 PAPER_TABLE2 = {"a0": 0.1954, "a1": 0.0831, "a2": -8.7899, "a3": 98.7102, "a4": -293.648,
                 "Ds": 0.141, "Hsw": 0.083, "Ts": 0.168, "Td": 0.016}
 
@@ -163,10 +164,17 @@ def run_optimisation(name, config, out_dir, build):
     return out_dir
 
 
+# the run config keys of CLPSO and PSO only (a run config refuses them with pagmo's algorithms)
+CLPSO_KEYS = ("variant", "c1", "c2", "w0", "w1", "refresh_gap", "vmax_fraction", "adopt_migrant")
+
+
 def arm_config(walk, overrides, seed, iterations):
     c = copy.deepcopy(walk)
     c.pop("comment", None)
     c.update(copy.deepcopy(overrides))
+    if c.get("algorithm", "clpso") not in ("clpso", "pso"):
+        for k in CLPSO_KEYS:
+            c.pop(k, None)
     c["seed"] = seed
     c["iterations"] = iterations
     # equal budgets: the iterations alone end a run (the walk config's own wall-clock stop, if any, is dropped)
@@ -397,6 +405,160 @@ def experiment1(cfg, cfg_path, out, quick, build):
                                                 "iterations": iterations, "seeds": cfg["seeds"]})
 
 
+# ---- experiment 1b: PCLPSO against pagmo2's CMA-ES, xNES and SaDE ------------------------------
+
+EXP1B_TARGET_SPEED = 0.74  # m/s: the paper's best (variable CoM height); evaluations each arm needed to reach it
+
+
+def history_curve(run):
+    """(evaluations, gBest F) at every report round of a run."""
+    h = read_history(run)
+    return [r["evaluations"] for r in h], [r["gbest_fitness"] for r in h]
+
+
+def convergence_by_evaluations(path, arms, title):
+    """gBest F against evaluations per arm: the mean over seeds and the min-max band, each run's
+    curve a step function of its report rounds sampled on a common grid."""
+    fig, ax = plt.subplots(figsize=(6.8, 4.2))
+    for arm, runs in arms.items():
+        curves = [history_curve(r) for r in runs]
+        top = min(c[0][-1] for c in curves)
+        grid = [top * i / 100 for i in range(1, 101)]
+
+        def at(curve, e):
+            xs, ys = curve
+            v = ys[0]
+            for x, y in zip(xs, ys):
+                if x <= e:
+                    v = y
+            return v
+        vals = [[at(c, e) for c in curves] for e in grid]
+        ax.plot(grid, [sum(v) / len(v) for v in vals], label=f"{arm} (mean of {len(runs)} seeds)")
+        ax.fill_between(grid, [min(v) for v in vals], [max(v) for v in vals], alpha=0.2)
+    ax.set_xlabel("evaluations (walk trials of the run)")
+    ax.set_ylabel("gBest F (Eq. 23, maximised)")
+    ax.set_title(title)
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=8)
+    save(fig, path)
+
+
+def evaluations_to_speed(run, speed):
+    """The evaluations (in time order, from trials.jsonl) until one walked at `speed` or faster
+    without falling; None when none did."""
+    with open(os.path.join(run, "trials.jsonl")) as f:
+        for i, line in enumerate(f, 1):
+            t = json.loads(line)
+            if t["speed"] >= speed and not t["fell"]:
+                return i
+    return None
+
+
+def real_server_trial(build, gait, rdir):
+    """One trial of `gait` on a fresh real rcssserver3d (sync mode, scripts/servers.py); None
+    without a build of it."""
+    sys.path.insert(0, os.path.join(ROOT, "scripts"))
+    import servers  # noqa: E402
+    if rdir is None:
+        return None
+    server = servers.start_rcss(rdir, "free")
+    try:
+        cmd = [os.path.join(build, "agent", "gaitswarm-agent"), "trial", "--gait", gait, "--json", "--log-level", "warn",
+               *server.agent_flags()]
+        p = subprocess.run(cmd, capture_output=True, text=True, timeout=300)
+        rows = [json.loads(x) for x in p.stdout.splitlines() if x.startswith("{")]
+        return rows[-1] if rows else {"error": (p.stderr.strip().splitlines() or ["no output"])[-1][:200]}
+    finally:
+        server.stop()
+
+
+def experiment1b(cfg, cfg_path, out, quick, build):
+    walk_path, walk = walk_config(cfg, cfg_path)
+    mode = "quick" if quick else "full"
+    # equal budgets: every arm gets the rounds whose positions come closest to the experiment's
+    # (positions_per_iteration x (iterations + 1)), half up: two swarms of 8 run half the rounds
+    budget = cfg["positions_per_iteration"] * (cfg["iterations"][mode] + 1)
+    arms, budgets = {}, {}
+    for arm, over in cfg["arms"].items():
+        per_round = over["swarms"] * over["particles"]
+        iterations = max(2, int(budget / per_round + 0.5)) - 1
+        budgets[arm] = per_round * (iterations + 1)
+        for seed in cfg["seeds"]:
+            c = arm_config(walk, over, seed, iterations)
+            arms.setdefault(arm, []).append(
+                run_optimisation(f"exp1b {arm} seed {seed}", c, os.path.join(out, "runs", f"{arm}-s{seed}"), build))
+
+    # replays: each run's best gait on a gaitswarm-sim of our own, and on a fresh real rcssserver3d
+    sys.path.insert(0, os.path.join(ROOT, "scripts"))
+    import servers  # noqa: E402
+    rdir = servers.rcss_dir()
+    if rdir is None:
+        say("exp1b: no rcssserver3d build ($RCSS_DIR or ~/rcss, ../shared/tools/build-rcssserver3d.sh): "
+            "the real-server column stays empty")
+    sim = Sim(build, out)
+    rows = []
+    try:
+        for arm, runs in arms.items():
+            for r in runs:
+                h = read_history(r)[-1]
+                rc = read_json(os.path.join(r, "run_config.json"))
+                gait = os.path.join(r, "best.json")
+                t = sim.trial(gait)
+                real = real_server_trial(build, gait, rdir)
+                rows.append({"arm": arm, "seed": rc["seed"], "algorithm": rc["algorithm"], "swarms": rc["swarms"],
+                             "particles": rc["particles"], "iterations": rc["iterations"], "positions": h["positions"],
+                             "evaluations": h["evaluations"], "gbest_F": h["gbest_fitness"], "replay_F": t["F"],
+                             "replay_speed": t["speed"], "replay_fell": t["fell"],
+                             "rcss_speed": real.get("speed") if real else None,
+                             "rcss_fell": real.get("fell") if real else None,
+                             "evaluations_to_target": evaluations_to_speed(r, EXP1B_TARGET_SPEED),
+                             "run": os.path.relpath(r, out)})
+                say(f"exp1b replay {arm} {os.path.basename(r)}: F {t['F']:.3f}, speed {t['speed']:.3f} m/s"
+                    + (f", rcssserver3d {real.get('speed', float('nan')):.3f} m/s" if real else ""))
+    finally:
+        sim.close()
+
+    cols = [("arm", "arm"), ("seed", "seed"), ("algorithm", "algorithm"), ("swarms", "swarms"),
+            ("particles", "particles"), ("iterations", "iterations"), ("positions", "positions (budget)"),
+            ("evaluations", "evaluations"), ("gbest_F", "gBest F"), ("replay_speed", "gaitswarm-sim m/s"),
+            ("replay_fell", "fell"), ("rcss_speed", "rcssserver3d m/s"), ("rcss_fell", "fell (rcss)"),
+            ("evaluations_to_target", f"evaluations to {EXP1B_TARGET_SPEED} m/s"), ("run", "run folder")]
+    write_table(out, "table-runs", rows, cols, "Experiment 1b: every run")
+    summary = []
+    for arm in arms:
+        rs = [r for r in rows if r["arm"] == arm]
+
+        def mean(key):
+            v = [r[key] for r in rs if r[key] is not None]
+            return sum(v) / len(v) if v else None
+        reached = [r["evaluations_to_target"] for r in rs if r["evaluations_to_target"] is not None]
+        summary.append({"arm": arm, "algorithm": rs[0]["algorithm"], "swarms": rs[0]["swarms"],
+                        "particles": rs[0]["particles"], "seeds": len(rs), "positions": budgets[arm],
+                        "gbest_F_mean": mean("gbest_F"), "gbest_F_min": min(r["gbest_F"] for r in rs),
+                        "gbest_F_max": max(r["gbest_F"] for r in rs), "speed_mean": mean("replay_speed"),
+                        "speed_best": max(r["replay_speed"] for r in rs), "rcss_speed_mean": mean("rcss_speed"),
+                        "reached_target": f"{len(reached)}/{len(rs)}",
+                        "evaluations_to_target_mean": sum(reached) / len(reached) if reached else None})
+    best = max(summary, key=lambda x: x["gbest_F_mean"])
+    for x in summary:
+        x["gbest_F_vs_best_pct"] = (x["gbest_F_mean"] / best["gbest_F_mean"] - 1) * 100 if best["gbest_F_mean"] else None
+    write_table(out, "table-speeds", summary,
+                [("arm", "arm"), ("algorithm", "algorithm"), ("swarms", "swarms"), ("particles", "particles"),
+                 ("seeds", "seeds"), ("positions", "positions per run"), ("gbest_F_mean", "gBest F mean"),
+                 ("gbest_F_min", "min"), ("gbest_F_max", "max"), ("gbest_F_vs_best_pct", "F vs best arm %"),
+                 ("speed_mean", "gaitswarm-sim m/s mean"), ("speed_best", "best"),
+                 ("rcss_speed_mean", "rcssserver3d m/s mean"), ("reached_target", f"runs reaching {EXP1B_TARGET_SPEED} m/s"),
+                 ("evaluations_to_target_mean", "evaluations to it (mean of those)")],
+                "Experiment 1b: PCLPSO against CMA-ES, xNES and SaDE at equal budgets",
+                f"Best arm by mean gBest F: {best['arm']} ({best['algorithm']}).")
+    convergence_by_evaluations(os.path.join(out, "fig-convergence.png"), arms,
+                               "gBest F against evaluations (band: min-max over seeds)")
+    write_json(os.path.join(out, "meta.json"), {"experiment": "1b", "quick": quick,
+                                                "walk_config": os.path.relpath(walk_path, ROOT),
+                                                "iterations": cfg["iterations"][mode], "seeds": cfg["seeds"],
+                                                "budgets": budgets, "best_arm": best["arm"]})
+
+
 # ---- experiment 2 -------------------------------------------------------------------------------
 
 def layered_base(spec, results):
@@ -622,19 +784,24 @@ def summary_table(results, modes):
     t1 = load(1, "table-speeds")
     if t1:
         for r in t1:
-            rows.append((f"1 ({modes[1]})", {"pso": "single-swarm PSO", "pclpso": "multi-swarm PCLPSO"}.get(r["arm"], r["arm"]),
+            rows.append((f"1 ({modes['1']})", {"pso": "single-swarm PSO", "pclpso": "multi-swarm PCLPSO"}.get(r["arm"], r["arm"]),
                          f"{r['speed_mean']:.3f} (best {r['speed_best']:.3f})", f"{r['paper_speed']:.2f}"))
+    t1b = load("1b", "table-speeds")
+    if t1b:
+        for r in t1b:
+            rows.append((f"1b ({modes['1b']})", f"{r['arm']} ({r['algorithm']} {r['swarms']} x {r['particles']})",
+                         f"{r['speed_mean']:.3f} (best {r['speed_best']:.3f}), gBest F {r['gbest_F_mean']:.3f}", "-"))
     t2 = load(2, "table-speeds")
     if t2:
         for arm, paper in (("constant", 0.65), ("variable", 0.74)):
             v = [r["replay_speed"] for r in t2 if r["arm"] == arm]
             if v:
-                rows.append((f"2 ({modes[2]})", f"{arm} CoM height", f"{spread(v)}", f"{paper:.2f}"))
+                rows.append((f"2 ({modes['2']})", f"{arm} CoM height", f"{spread(v)}", f"{paper:.2f}"))
     t3 = load(3, "table3")
     if t3:
         for r in t3:
             ours = f"{r['speed']:.3f} ({r['time_s']:.2f} s)" if r.get("speed") else ("fell" if r.get("fell") else "not reached")
-            rows.append((f"3 ({modes[3]})", f"turning test, {r['angle_deg']} deg", ours,
+            rows.append((f"3 ({modes['3']})", f"turning test, {r['angle_deg']} deg", ours,
                          f"{r['paper_speed']:.3f} ({r['paper_time_s']:.2f} s)"))
     if not rows:
         return ""
@@ -649,14 +816,14 @@ def summary_table(results, modes):
 def write_readme(results):
     parts = []
     walk = "configs/walk_forward.json"
-    for n in (1, 2, 3):
+    for n in EXPERIMENTS:
         meta_path = os.path.join(results, f"exp{n}", "meta.json")
         if os.path.exists(meta_path):
             walk = read_json(meta_path)["walk_config"]
             break
     parts.append(README_HEAD % {"walk": walk})
     modes = {}
-    for n in (1, 2, 3):
+    for n in EXPERIMENTS:
         mp = os.path.join(results, f"exp{n}", "meta.json")
         modes[n] = ("quick" if read_json(mp)["quick"] else "full") if os.path.exists(mp) else "not run"
     status = ", ".join(f"experiment {n}: {m}" for n, m in modes.items())
@@ -669,27 +836,36 @@ def write_readme(results):
     summary = summary_table(results, modes)
     if summary:
         parts.append(summary)
-    titles = {1: "Experiment 1: single-swarm PSO against multi-swarm PCLPSO (paper §4.1, Figs. 4-7)",
-              2: "Experiment 2: variable against constant CoM height and ZMP (paper §4.2, Figs. 8-9, Table 2)",
-              3: "Experiment 3: layered learning of the omnidirectional walk, Table 3's turning test (paper §4.3)"}
-    tables = {1: ["table-speeds.md", "table-runs.md"], 2: ["table-speeds.md", "table2.md"],
-              3: ["table3.md", "table-layers.md"]}
+    titles = {"1": "Experiment 1: single-swarm PSO against multi-swarm PCLPSO (paper §4.1, Figs. 4-7)",
+              "1b": "Experiment 1b: PCLPSO against CMA-ES, xNES and SaDE (pagmo2) at equal budgets (issue 24)",
+              "2": "Experiment 2: variable against constant CoM height and ZMP (paper §4.2, Figs. 8-9, Table 2)",
+              "3": "Experiment 3: layered learning of the omnidirectional walk, Table 3's turning test (paper §4.3)"}
+    tables = {"1": ["table-speeds.md", "table-runs.md"], "1b": ["table-speeds.md", "table-runs.md"],
+              "2": ["table-speeds.md", "table2.md"], "3": ["table3.md", "table-layers.md"]}
     notes = {
-        1: "Both arms: the same walk, parameters, bounds, CLPSO/PSO coefficients of the swarm core and the same "
+        "1b": "Experiment 1's fast walk search (the same walk, parameters, bounds, trial, and 8 positions per "
+              "iteration for 60 iterations: 488 a run), 3 seeds per arm: PCLPSO 2 x 4 (migration every 5), "
+              "CLPSO 1 x 8, and pagmo2's CMA-ES (population 8, one swarm, and two swarms of 8 for 30 iterations: "
+              "496 positions, two independent CMA-ES runs, which take no migrants), xNES and SaDE (population 8), "
+              "each with the defaults of docs/optimizers.md, one generation a round in the swap. Speeds: each run's "
+              "best gait replayed on gaitswarm-sim and in one trial on a fresh real rcssserver3d (sync mode); "
+              "evaluations to 0.74 m/s: the first evaluation of a run (trials.jsonl, in time order) that walked "
+              "that fast without falling.",
+        "1": "Both arms: the same walk, parameters, bounds, CLPSO/PSO coefficients of the swarm core and the same "
            "budget of positions (8 particles per iteration: PSO 1 x 8, PCLPSO 2 x 4, migration every 5 "
            "iterations). Positions outside the search range are counted but not evaluated (as in CLPSO), "
            "so evaluations can differ a little between arms. Paper: 0.56 m/s (PSO) and 0.65 m/s "
            "(multi-swarm), +16 %. Fig. 5 is x_f of Eq. 21 at every double support of the replay trial of each "
            "arm's best gait (`gaitswarm-agent trial --json`, a straight 10 s walk); Figs. 6-7 are "
            "the planned swing foot of each arm's best gait (`gaitswarm-agent plan`).",
-        2: "Both arms start from experiment 1's best multi-swarm gait (layered learning) with the same budget; "
+        "2": "Both arms start from experiment 1's best multi-swarm gait (layered learning) with the same budget; "
            "the variable arm adds a1-a4 of Eq. 1 and the ends of the Eq. 2 ZMP ramp (p_xmin, p_xmax) to "
            "the optimized parameters. a1 and a2 keep the fast walk's bounds (configs/walk_fast.json, where its "
            "0.96 m/s gait was found); a3 and a4 are bounded so that each term alone moves the height by at most "
            "about 1 cm over a step. The paper's Table 2 polynomial lies outside these bounds (and is infeasible in the "
            "pendulum model near the step ends: c_z''(0) = 2 a2 = -17.6 m/s^2, so g + c_z'' < 0 there), so our Table 2 is not "
            "expected to resemble the paper's in a1-a4. Paper: 0.74 m/s.",
-        3: "Layered learning: each layer is a PCLPSO run whose base gait is the previous layer's best "
+        "3": "Layered learning: each layer is a PCLPSO run whose base gait is the previous layer's best "
            "(the first: experiment 2's best gait). Layers: a sidestepping walk (Ds forward and 0.02 m to the "
            "left per step), a curving walk (Ds forward and 5 deg per step for 6 s), then the paper's two target "
            "points (objective `walk_targets`: each evaluation walks with goto's steering to a point 4 m away "
@@ -704,7 +880,7 @@ def write_readme(results):
            "2026-12-16, reached the target at 45, 60 and 90 deg, 0.776, 0.535 and 0.762 m/s, and fell at 30 deg): "
            "the layered gait turns, but not yet reliably over 15 m.",
     }
-    for n in (1, 2, 3):
+    for n in EXPERIMENTS:
         d = os.path.join(results, f"exp{n}")
         parts.append(f"## {titles[n]}")
         if not os.path.exists(os.path.join(d, "meta.json")):
@@ -716,7 +892,7 @@ def write_readme(results):
                      f"{meta.get('iterations')} iterations per run"
                      + (f", seeds {meta['seeds']}" if "seeds" in meta else "")
                      + (f", base gait from `{meta['base_gait_from']}`" if "base_gait_from" in meta else "")
-                     + ". " + ("Full run not made yet: `scripts/experiment.sh %d` (see its --help for the time)." % n
+                     + ". " + ("Full run not made yet: `scripts/experiment.sh %s` (see its --help for the time)." % n
                                if meta["quick"] else ""))
         parts.append(notes[n])
         for t in tables[n]:
@@ -732,7 +908,7 @@ def write_readme(results):
 
 def main():
     ap = argparse.ArgumentParser(description="the paper's experiments (see scripts/experiment.sh --help)")
-    ap.add_argument("n", type=int, choices=(1, 2, 3))
+    ap.add_argument("n", choices=EXPERIMENTS)
     ap.add_argument("--quick", action="store_true")
     ap.add_argument("--out")
     ap.add_argument("--build", default=os.path.join(ROOT, "build"))
@@ -754,9 +930,11 @@ def main():
     build = os.path.abspath(a.build)
     t0 = time.time()
     say(f"experiment {a.n} ({'quick' if a.quick else 'full'}) into {out}")
-    if a.n == 1:
+    if a.n == "1":
         experiment1(cfg, cfg_path, out, a.quick, build)
-    elif a.n == 2:
+    elif a.n == "1b":
+        experiment1b(cfg, cfg_path, out, a.quick, build)
+    elif a.n == "2":
         experiment2(cfg, cfg_path, out, a.quick, build, os.path.abspath(a.results))
     else:
         experiment3(cfg, cfg_path, out, a.quick, build, os.path.abspath(a.results))

@@ -1,11 +1,16 @@
 #!/usr/bin/env bash
 # The paper's three experiments, with fixed seeds and budgets that fit a 2-core machine:
 #
-#   scripts/experiment.sh 1|2|3 [--quick] [--out DIR]
+#   scripts/experiment.sh 1|1b|2|3 [--quick] [--out DIR]
 #
 #   1  single-swarm PSO (1 x 8 particles) against multi-swarm PCLPSO (2 x 4) on the fast forward
 #      walk with constant CoM height, equal budgets, seeds 1 2 3: convergence with its spread
 #      (Fig. 4), x_f over a walk (Fig. 5), swing foot (Figs. 6-7), best speeds (paper 0.56 vs 0.65).
+#   1b experiment 1's search with other optimizers at the same budget (issue 24): PCLPSO 2 x 4,
+#      CLPSO 1 x 8, pagmo2's CMA-ES (population 8, one swarm and two), xNES and SaDE (population
+#      8), seeds 1 2 3: gBest F, replayed speed on gaitswarm-sim and on a fresh real rcssserver3d
+#      (one trial per run, when ~/rcss or $RCSS_DIR holds a build), a convergence figure over
+#      evaluations with bands over seeds, evaluations to 0.74 m/s.
 #   2  constant against variable CoM height and ZMP ramp (Eq. 1 a1-a4, Eq. 2), PCLPSO 2 x 4, from
 #      experiment 1's best gait: Figs. 8-9, speeds (paper 0.74 m/s), Table 2 beside the paper's.
 #   3  layered learning of the omnidirectional walk (a sidestepping, a curving and a two-target-
@@ -19,9 +24,12 @@
 #               exp1: 3 seeds x 2 arms x 5 iterations x 8 particles (48 positions a run), ~3 min
 #               exp2: 3 seeds x 2 arms x 4 iterations x 8 (40 positions a run), ~3 min
 #               exp3: 3 layers x 3 iterations x 8 (32 positions a layer) + 4 goto walks, ~3 min
+#               exp1b: 3 seeds x 6 arms x 48 positions, ~20 min (not measured yet)
 #   (full)      exp1: 3 seeds x 2 arms x 60 iterations x 8 (488 positions a run): 28 min measured
 #               exp2: 3 seeds x 2 arms x 60 iterations x 8: 21 min measured
 #               exp3: 3 layers x 60 iterations x 8 + 4 goto walks: 7 min measured
+#               exp1b: 3 seeds x 6 arms x 488 positions: about 1.5 h of both cores (estimated
+#               from exp1's 28 min for 6 runs; not run yet)
 #               (measured here on 2026-12-16, the machine partly shared with builds)
 #   --out DIR   output folder (default results/expN)
 #   --results D where earlier experiments' results are read from (default results/)
@@ -39,8 +47,8 @@ usage() { awk 'NR > 1 && /^#/ { sub(/^# ?/, ""); print; next } NR > 1 { exit }' 
 [[ $# -ge 1 ]] || { usage; exit 2; }
 case "$1" in
   -h|--help) usage; exit 0 ;;
-  1|2|3) ;;
-  *) echo "experiment.sh: the first argument is the experiment, 1, 2 or 3 (see --help)" >&2; exit 2 ;;
+  1|1b|2|3) ;;
+  *) echo "experiment.sh: the first argument is the experiment, 1, 1b, 2 or 3 (see --help)" >&2; exit 2 ;;
 esac
 n=$1; shift
 args=()
