@@ -55,7 +55,7 @@ Master::Master(MasterOptions options)
     wire_ = options_.config->wire;
     params_ = options_.config->params;
     walk_ = options_.config->walk;
-    sense_ = cluster::sense_of(wire_.objective);
+    sense_ = cluster::sense_of(wire_);
     // a new run starts a new history
     std::ofstream(std::filesystem::path(options_.out_dir) / "history.jsonl", std::ios::trunc);
   }
@@ -160,6 +160,7 @@ proto::Resume Master::resume_of(const SwapLink& link) const {
   r.iteration = static_cast<int>(last_iteration_ + 1);
   r.evaluations = link.evaluations;
   r.out_of_range = link.out_of_range;
+  r.failed = link.failed;
   // a generational swarm continues from its state of the last closed round, with that round's gBest
   if (proto::is_generational(wire_.algorithm) && last_iteration_ >= 0) {
     r.state = link.state;
@@ -248,6 +249,7 @@ int Master::run() {
         l.evaluations = l.pending->evaluations;
         l.out_of_range = l.pending->out_of_range;
         if (!l.pending->state.empty()) l.state = l.pending->state;
+        l.failed = l.pending->failed;
         lbest_fitness.push_back(reported(l.pending->fitness, sense_));
         lbest_position.push_back(l.pending->position);
         swap_wait.push_back(l.pending->wait_seconds);
@@ -275,9 +277,12 @@ int Master::run() {
     const std::int64_t evaluations_before = evaluations_;
     evaluations_ = 0;
     out_of_range_ = 0;
+    const std::int64_t failed_before = failed_;
+    failed_ = 0;
     for (const auto& l : swaps_) {
       evaluations_ += l.evaluations;
       out_of_range_ += l.out_of_range;
+      failed_ += l.failed;
     }
     const swarm::StopReason reason = swarm::stop_reason(params_, collecting_, evaluations_, best_.fitness);
     if (reason != swarm::StopReason::none) {
@@ -300,6 +305,8 @@ int Master::run() {
     h["evaluations"] = evaluations_;
     h["out_of_range"] = out_of_range_;
     h["positions"] = evaluations_ + out_of_range_;
+    h["failed"] = failed_ - failed_before;
+    h["failed_total"] = failed_;
     h["gbest_fitness"] = reported(best_.fitness, sense_);
     if (walk_) h["gbest_F"] = h["gbest_fitness"];
     h["gbest_position"] = best_.position;
@@ -335,9 +342,11 @@ int Master::run() {
       if (!lbests.empty()) lbests += ' ';
       lbests += f.is_number() ? fmt::format("{:.6g}", f.get<double>()) : std::string(1, '-');
     }
+    std::string evaluations = evaluations_text(evaluations_, out_of_range_);
+    if (failed_ > 0) evaluations += fmt::format(" ({} failed, {} in this round)", failed_, failed_ - failed_before);
     log_->info("round {} ({}): {}, lbest {} [{}], gbest {} {:.6g} ({}), {:.0f} evaluations/min", round_,
                iterations_text(first_iteration, collecting_, params_.max_iterations),
-               evaluations_text(evaluations_, out_of_range_), sense_.quantity, lbests, sense_.quantity,
+               evaluations, sense_.quantity, lbests, sense_.quantity,
                sense_.report(best_.fitness), change_text(previous, best_.fitness), h["rate_per_minute"].get<double>());
 
     // answers: gBest, or stop
@@ -383,6 +392,7 @@ void Master::write_best() const {
   name_sense(b, sense_);
   b["fitness"] = reported(best_.fitness, sense_);
   b["out_of_range"] = out_of_range_;
+  b["failed"] = failed_;
   if (walk_) {
     try {
       b["gait"] = gait_json_at(wire_, best_.position);
@@ -405,10 +415,11 @@ void Master::write_checkpoint(const json& history_line) const {
                 {"fitness", reported(last_gbest_->fitness, sense_)}};
   c["best"] = {{"position", best_.position}, {"fitness", reported(best_.fitness, sense_)}, {"round", best_round_},
                {"iteration", best_iteration_}};
-  json evals = json::array(), skipped = json::array();
+  json evals = json::array(), skipped = json::array(), failed = json::array();
   for (const auto& l : swaps_) {
     evals.push_back(l.evaluations);
     skipped.push_back(l.out_of_range);
+    failed.push_back(l.failed);
   }
   c["evaluations"] = evals;
   c["out_of_range"] = skipped;
@@ -417,6 +428,7 @@ void Master::write_checkpoint(const json& history_line) const {
     for (const auto& l : swaps_) states.push_back(l.state.empty() ? json(nullptr) : json::parse(l.state));
     c["states"] = states;
   }
+  c["failed"] = failed;
   c["seconds"] = elapsed();
   c["stopped"] = stopped_;
   c["stop_reason"] = stop_reason_;
@@ -442,7 +454,7 @@ void Master::load_checkpoint() {
   wire_ = std::get<proto::Params>(params.value().body);
   params_ = cluster::to_swarm(wire_);
   walk_ = c.value("walk", false);
-  sense_ = cluster::sense_of(wire_.objective);
+  sense_ = cluster::sense_of(wire_);
   // version 1 held the core's minimised values, version 2 holds them in the objective's sense
   const cluster::Sense stored = version == 1 ? cluster::Sense{} : sense_;
   auto fitness_of = [&stored](const json& j) { return core_of(j, stored); };
@@ -460,6 +472,7 @@ void Master::load_checkpoint() {
   stop_reason_ = c.value("stop_reason", std::string());
   const auto evals = c["evaluations"].get<std::vector<std::int64_t>>();
   const auto skipped = c.value("out_of_range", std::vector<std::int64_t>{});
+  const auto failed = c.value("failed", std::vector<std::int64_t>{});
   swaps_.resize(static_cast<std::size_t>(params_.swarms));
   const json states = c.value("states", json::array());
   for (std::size_t s = 0; s < swaps_.size() && s < states.size(); ++s)
@@ -470,6 +483,10 @@ void Master::load_checkpoint() {
     if (s < skipped.size()) {
       swaps_[s].out_of_range = skipped[s];
       out_of_range_ += skipped[s];
+    }
+    if (s < failed.size()) {
+      swaps_[s].failed = failed[s];
+      failed_ += failed[s];
     }
   }
 

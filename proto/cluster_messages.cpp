@@ -249,6 +249,7 @@ Result<ClusterBody> read_body(const json& j, std::string_view type) {
     if (j.contains("evaluated")) GS_TRY(b.evaluated, get_bool(j, type, "evaluated"));
     if (j.contains("seconds")) GS_TRY(b.seconds, get_double(j, type, "seconds"));
     if (j.contains("held")) GS_TRY(b.held, get_bool(j, type, "held"));
+    if (j.contains("failure")) GS_TRY(b.failure, get_string(j, type, "failure"));
     return ClusterBody{std::move(b)};
   }
   if (type == "resume") {
@@ -256,6 +257,7 @@ Result<ClusterBody> read_body(const json& j, std::string_view type) {
     GS_TRY(b.iteration, get_int32(j, type, "iteration"));
     GS_TRY(b.evaluations, get_int(j, type, "evaluations"));
     GS_TRY(b.out_of_range, get_int(j, type, "out_of_range"));
+    if (j.contains("failed")) GS_TRY(b.failed, get_int(j, type, "failed"));
     if (j.contains("state")) GS_TRY(b.state, get_string(j, type, "state"));
     if (j.contains("gbest") && !j["gbest"].is_null()) {
       PoolEntry pe;
@@ -296,6 +298,7 @@ Result<ClusterBody> read_body(const json& j, std::string_view type) {
     if (j.contains("wait_seconds")) GS_TRY(b.wait_seconds, get_double(j, type, "wait_seconds"));
     if (j.contains("fitness_seconds")) GS_TRY(b.fitness_seconds, get_double(j, type, "fitness_seconds"));
     if (j.contains("out_of_range")) GS_TRY(b.out_of_range, get_int(j, type, "out_of_range"));
+    if (j.contains("failed")) GS_TRY(b.failed, get_int(j, type, "failed"));
     if (j.contains("state")) GS_TRY(b.state, get_string(j, type, "state"));
     return ClusterBody{std::move(b)};
   }
@@ -440,12 +443,14 @@ std::optional<Error> check_body(const ClusterBody& body, std::size_t dim) {
   if (const auto* b = std::get_if<PBest>(&body)) {
     if (auto e = check_position(b->position, "pbest.position", dim)) return e;
     if (auto e = check_seconds(b->seconds, "pbest.seconds")) return e;
+    if (b->failure.size() > 64) return field_error("pbest.failure", "longer than 64 characters");
     return check_fitness(b->fitness, "pbest.fitness");
   }
   if (const auto* b = std::get_if<LBest>(&body)) {
     if (auto e = check_position(b->position, "lbest.position", dim)) return e;
     if (auto e = check_at_least(b->evaluations, 0, "lbest.evaluations")) return e;
     if (auto e = check_at_least(b->out_of_range, 0, "lbest.out_of_range")) return e;
+    if (auto e = check_at_least(b->failed, 0, "lbest.failed")) return e;
     if (auto e = check_seconds(b->wait_seconds, "lbest.wait_seconds")) return e;
     if (auto e = check_seconds(b->fitness_seconds, "lbest.fitness_seconds")) return e;
     return check_fitness(b->fitness, "lbest.fitness");
@@ -484,6 +489,7 @@ std::optional<Error> check_body(const ClusterBody& body, std::size_t dim) {
   if (const auto* b = std::get_if<Resume>(&body)) {
     if (auto e = check_at_least(b->iteration, 0, "resume.iteration")) return e;
     if (auto e = check_at_least(b->evaluations, 0, "resume.evaluations")) return e;
+    if (auto e = check_at_least(b->failed, 0, "resume.failed")) return e;
     if (b->gbest) {
       if (auto e = check_position(b->gbest->position, "resume.gbest.position", dim)) return e;
       if (auto e = check_fitness(b->gbest->fitness, "resume.gbest.fitness")) return e;
@@ -584,6 +590,7 @@ std::string to_json(const ClusterMessage& message) {
       j["iteration"] = b.iteration;
       j["evaluations"] = b.evaluations;
       j["out_of_range"] = b.out_of_range;
+      if (b.failed != 0) j["failed"] = b.failed;
       if (!b.state.empty()) j["state"] = b.state;
       if (b.gbest) j["gbest"] = entry(*b.gbest);
     }
@@ -613,6 +620,7 @@ std::string to_json(const ClusterMessage& message) {
       j["evaluated"] = b.evaluated;
       j["seconds"] = b.seconds;
       if (b.held) j["held"] = true;
+      if (!b.failure.empty()) j["failure"] = b.failure;
     }
     void operator()(const LocalPool& b) const {
       j["iteration"] = b.iteration;
@@ -627,6 +635,7 @@ std::string to_json(const ClusterMessage& message) {
       j["wait_seconds"] = b.wait_seconds;
       j["fitness_seconds"] = b.fitness_seconds;
       j["out_of_range"] = b.out_of_range;
+      if (b.failed != 0) j["failed"] = b.failed;
       if (!b.state.empty()) j["state"] = b.state;
     }
     void operator()(const GBest& b) const {

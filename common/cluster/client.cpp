@@ -37,7 +37,7 @@ struct ClientState {
 LinkEnd evaluate_for_swap(net::BlockingClient& link, const ClientOptions& o, ClientState& st, const proto::Welcome& w,
                           bool rejoining) {
   auto log = gs::log::get("client");
-  const Sense sense = sense_of(st.wire->objective);
+  const Sense sense = sense_of(*st.wire);
   const std::size_t dim = st.wire->lower.size();
   log->info("client {}/{} {} at round {} ({} asks, objective {}: {}, {})", w.swarm_id, w.client_id,
             rejoining || w.iteration > 0 ? "rejoined" : "joined", w.iteration, st.wire->algorithm, st.wire->objective,
@@ -50,9 +50,17 @@ LinkEnd evaluate_for_swap(net::BlockingClient& link, const ClientOptions& o, Cli
     }
     auto* e = std::get_if<proto::Evaluate>(&m.body);
     if (e == nullptr) throw std::runtime_error("expected evaluate from the swap, got " + std::string(proto::cluster_type(m.body)));
-    // NaN goes back as +inf: the swap tells the algorithm it was not evaluated
+    // NaN, and a failed evaluation (EvaluationFailed), go back as +inf: the swap tells the
+    // algorithm the worst value
     const auto start = clock::now();
-    double value = st.objective(e->position);
+    double value = std::numeric_limits<double>::infinity();
+    try {
+      value = st.objective(e->position);
+    } catch (const EvaluationFailed& f) {
+      ++st.result.failed;
+      log->warn("client {}/{} round {}: the evaluation failed ({}): {}", w.swarm_id, w.client_id, e->iteration,
+                f.kind(), f.what());
+    }
     const double spent = std::chrono::duration<double>(clock::now() - start).count();
     if (std::isnan(value)) value = std::numeric_limits<double>::infinity();
     ++st.result.evaluations;
@@ -85,7 +93,8 @@ LinkEnd serve(const ClientOptions& o, const ObjectiveFactory& make_objective, Cl
     st.objective = make_objective(w->params);
     st.result.objective = w->params.objective;
   }
-  const Sense sense = sense_of(st.wire->objective);
+  const Sense sense = sense_of(*st.wire);
+  st.result.sense = sense;
   st.connected = true;
   st.result.swarm_id = w->swarm_id;
   st.result.client_id = w->client_id;
@@ -143,19 +152,31 @@ LinkEnd serve(const ClientOptions& o, const ObjectiveFactory& make_objective, Cl
 
   for (;;) {
     // evaluate (inside the search range only) and record
+    // (a failed evaluation is a result: no value, the pbest stays, the swap hears why)
     std::optional<double> value;
     double spent = 0.0;
+    bool evaluated = false;
+    std::string failure;
     if (particle.in_range(st.params)) {
       const auto start = clock::now();
-      value = st.objective(particle.position());
+      try {
+        value = st.objective(particle.position());
+      } catch (const EvaluationFailed& e) {
+        failure = e.kind();
+        ++st.result.failed;
+        log->warn("client {}/{} round {}: the evaluation failed ({}): {}", w->swarm_id, w->client_id, t, e.kind(),
+                  e.what());
+      }
       spent = std::chrono::duration<double>(clock::now() - start).count();
+      evaluated = true;
       ++st.result.evaluations;
     }
     particle.record(st.params, value);
     st.particle = particle;
     const auto& pb = particle.pbest();
     send(link, o.token,
-         proto::PBest{w->client_id, static_cast<int>(t), pb.position, pb.fitness, value.has_value(), spent}, io_timeout);
+         proto::PBest{w->client_id, static_cast<int>(t), pb.position, pb.fitness, evaluated, spent, false, failure},
+         io_timeout);
     ++st.result.rounds;
     st.result.best_fitness = pb.fitness;
 
