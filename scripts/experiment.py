@@ -463,7 +463,8 @@ def real_server_trial(build, gait, rdir):
         return None
     server = servers.start_rcss(rdir, "free")
     try:
-        cmd = [os.path.join(build, "agent", "gaitswarm-agent"), "trial", "--gait", gait, "--json", "--log-level", "warn",
+        cmd = [os.path.join(build, "agent", "gaitswarm-agent"), "trial", "--gait", gait, "--duration", "10", "--json",
+               "--log-level", "warn",
                *server.agent_flags()]
         p = subprocess.run(cmd, capture_output=True, text=True, timeout=300)
         rows = [json.loads(x) for x in p.stdout.splitlines() if x.startswith("{")]
@@ -503,8 +504,16 @@ def experiment1b(cfg, cfg_path, out, quick, build):
                 h = read_history(r)[-1]
                 rc = read_json(os.path.join(r, "run_config.json"))
                 gait = os.path.join(r, "best.json")
-                t = sim.trial(gait)
-                real = real_server_trial(build, gait, rdir)
+                # a run's replays are kept beside it (replays.json) and reused while its best.json is the same
+                cache = os.path.join(r, "replays.json")
+                best_text = open(gait).read()
+                kept = read_json(cache) if os.path.exists(cache) else {}
+                if kept.get("best") == best_text and (kept.get("rcss") is not None or rdir is None):
+                    t, real = kept["sim"], kept["rcss"]
+                else:
+                    t = sim.trial(gait)
+                    real = real_server_trial(build, gait, rdir)
+                    write_json(cache, {"best": best_text, "sim": t, "rcss": real})
                 rows.append({"arm": arm, "seed": rc["seed"], "algorithm": rc["algorithm"], "swarms": rc["swarms"],
                              "particles": rc["particles"], "iterations": rc["iterations"], "positions": h["positions"],
                              "evaluations": h["evaluations"], "gbest_F": h["gbest_fitness"], "replay_F": t["F"],
