@@ -108,7 +108,10 @@ def run_optimisation(name, config, out_dir, build):
     cfg_file = os.path.join(out_dir, "run_config.json")
     if os.path.exists(os.path.join(out_dir, "best.json")) and os.path.exists(os.path.join(out_dir, "history.jsonl")):
         hist = read_history(out_dir)
-        if hist and hist[-1].get("round", 0) >= 1 and os.path.exists(cfg_file) and read_json(cfg_file) == config:
+        # finished: the run cleaned up after itself (trials.jsonl written, no checkpoint left)
+        finished = os.path.exists(os.path.join(out_dir, "trials.jsonl")) and not os.path.exists(
+            os.path.join(out_dir, "checkpoint.json"))
+        if finished and hist and hist[-1].get("round", 0) >= 1 and os.path.exists(cfg_file) and read_json(cfg_file) == config:
             say(f"{name}: already done in {out_dir} (delete it to run again)")
             return out_dir
     for f in ("history.jsonl", "best.json", "checkpoint.json"):
@@ -473,7 +476,7 @@ def real_server_trial(build, gait, rdir):
         server.stop()
 
 
-def experiment1b(cfg, cfg_path, out, quick, build):
+def experiment1b(cfg, cfg_path, out, quick, build, only_arms=None, no_run=False):
     walk_path, walk = walk_config(cfg, cfg_path)
     mode = "quick" if quick else "full"
     # equal budgets: every arm gets the rounds whose positions come closest to the experiment's
@@ -484,10 +487,23 @@ def experiment1b(cfg, cfg_path, out, quick, build):
         per_round = over["swarms"] * over["particles"]
         iterations = max(2, int(budget / per_round + 0.5)) - 1
         budgets[arm] = per_round * (iterations + 1)
+        if only_arms and arm not in only_arms:
+            continue
         for seed in cfg["seeds"]:
             c = arm_config(walk, over, seed, iterations)
-            arms.setdefault(arm, []).append(
-                run_optimisation(f"exp1b {arm} seed {seed}", c, os.path.join(out, "runs", f"{arm}-s{seed}"), build))
+            run_dir = os.path.join(out, "runs", f"{arm}-s{seed}")
+            if no_run:
+                # tables only: the runs that finished (their config is this one, the run cleaned up after)
+                done = (os.path.exists(os.path.join(run_dir, "trials.jsonl"))
+                        and not os.path.exists(os.path.join(run_dir, "checkpoint.json"))
+                        and os.path.exists(os.path.join(run_dir, "run_config.json"))
+                        and read_json(os.path.join(run_dir, "run_config.json")) == c)
+                if done:
+                    arms.setdefault(arm, []).append(run_dir)
+                else:
+                    say(f"exp1b {arm} seed {seed}: not run (--no-run), left out of the tables")
+                continue
+            arms.setdefault(arm, []).append(run_optimisation(f"exp1b {arm} seed {seed}", c, run_dir, build))
 
     # replays: each run's best gait on a gaitswarm-sim of our own, and on a fresh real rcssserver3d
     sys.path.insert(0, os.path.join(ROOT, "scripts"))
@@ -565,6 +581,8 @@ def experiment1b(cfg, cfg_path, out, quick, build):
     write_json(os.path.join(out, "meta.json"), {"experiment": "1b", "quick": quick,
                                                 "walk_config": os.path.relpath(walk_path, ROOT),
                                                 "iterations": cfg["iterations"][mode], "seeds": cfg["seeds"],
+                                                "seeds_per_arm": {a: [read_json(os.path.join(r, "run_config.json"))["seed"]
+                                                                      for r in rs] for a, rs in arms.items()},
                                                 "budgets": budgets, "best_arm": best["arm"]})
 
 
@@ -925,6 +943,9 @@ def main():
                     help="where earlier experiments' results are read from (layered learning)")
     ap.add_argument("--seeds", help="comma-separated seeds instead of the config's")
     ap.add_argument("--iterations", type=int, help="iterations instead of the mode's")
+    ap.add_argument("--arms", help="experiment 1b: comma-separated arms of the config to run (default: all)")
+    ap.add_argument("--no-run", action="store_true",
+                    help="experiment 1b: start no run; replay and table the runs of the seeds and arms that finished")
     a = ap.parse_args()
     cfg_path = os.path.join(ROOT, "configs", "exp", f"exp{a.n}.json")
     cfg = read_json(cfg_path)
@@ -942,7 +963,8 @@ def main():
     if a.n == "1":
         experiment1(cfg, cfg_path, out, a.quick, build)
     elif a.n == "1b":
-        experiment1b(cfg, cfg_path, out, a.quick, build)
+        experiment1b(cfg, cfg_path, out, a.quick, build,
+                     only_arms=a.arms.split(",") if a.arms else None, no_run=a.no_run)
     elif a.n == "2":
         experiment2(cfg, cfg_path, out, a.quick, build, os.path.abspath(a.results))
     else:

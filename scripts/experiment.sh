@@ -24,17 +24,21 @@
 #               exp1: 3 seeds x 2 arms x 5 iterations x 8 particles (48 positions a run), ~3 min
 #               exp2: 3 seeds x 2 arms x 4 iterations x 8 (40 positions a run), ~3 min
 #               exp3: 3 layers x 3 iterations x 8 (32 positions a layer) + 4 goto walks, ~3 min
-#               exp1b: 3 seeds x 6 arms x 48 positions, ~20 min (not measured yet)
+#               exp1b: 3 seeds x 6 arms x 48 positions; seed 1 alone (6 runs): 9 min measured
 #   (full)      exp1: 3 seeds x 2 arms x 60 iterations x 8 (488 positions a run): 28 min measured
 #               exp2: 3 seeds x 2 arms x 60 iterations x 8: 21 min measured
 #               exp3: 3 layers x 60 iterations x 8 + 4 goto walks: 7 min measured
-#               exp1b: 3 seeds x 6 arms x 488 positions: about 1.5 h of both cores (estimated
-#               from exp1's 28 min for 6 runs; not run yet)
+#               exp1b: 3 seeds x 6 arms x 488 positions: 9-14 min a run measured (2026-12-20,
+#               two runs at a time on a machine shared with builds): about 1.8 h for all 18
+#               with two invocations at once (--seeds, --arms), longer one after another
 #               (measured here on 2026-12-16, the machine partly shared with builds)
 #   --out DIR   output folder (default results/expN)
 #   --results D where earlier experiments' results are read from (default results/)
 #   --seeds LIST, --iterations N   override the seeds (e.g. "1,2") and iterations of the mode
 #               (the e2e test runs 1 --quick --seeds 1 --iterations 2: about 85 s)
+#   --arms LIST (1b) run only these arms of the config (e.g. "pclpso,cmaes")
+#   --no-run    (1b) start no run: replay and table the finished runs of the seeds and arms
+#               (several invocations, e.g. one per seed at the same time, then one --no-run)
 #
 # Budgets, seeds, arms and the walk (the base run config, configs/transfer/walk_fast_issue12.json) are in
 # configs/exp/expN.json. Output: runs/<arm>-s<seed>/ (history.jsonl, best.json, run_config.json,
@@ -59,6 +63,8 @@ while [[ $# -gt 0 ]]; do
     --results) args+=(--results "$2"); shift 2 ;;
     --seeds) args+=(--seeds "$2"); shift 2 ;;
     --iterations) args+=(--iterations "$2"); shift 2 ;;
+    --arms) args+=(--arms "$2"); shift 2 ;;
+    --no-run) args+=(--no-run); shift ;;
     -h|--help) usage; exit 0 ;;
     *) echo "experiment.sh: unknown option '$1' (see --help)" >&2; exit 2 ;;
   esac
