@@ -4,10 +4,12 @@
 # 2 swaps and 2 x 4 particle clients on loopback, shows the master's progress, and ends by saying
 # where the logs, the best gait and the convergence plot are.
 #
-#   scripts/run.sh [--config FILE] [--iterations N] [--out DIR] [--swarms N --particles K] [--view]
+#   scripts/run.sh [--config FILE] [--algorithm NAME] [--iterations N] [--out DIR] [--swarms N --particles K] [--view]
 #
 #   --config FILE     run config (default configs/walk_forward.json; configs/command/*.json: any agent's
 #                     skill through the command objective, docs/command-objective.md)
+#   --algorithm NAME  the config's optimizer instead: clpso, pso, or pagmo2's cmaes, xnes, sade, pso_gen
+#                     (CLPSO's keys are dropped for pagmo's; the config used is kept as DIR/input_config.json)
 #   --iterations N    override the config's iterations
 #   --swarms N        number of swarms (one swap each; default from the config)
 #   --particles K     particles (clients) per swarm (default from the config)
@@ -24,17 +26,18 @@ cd "$(dirname "$0")/.."
 config=configs/walk_forward.json
 out=""
 overrides=()
-swarms="" particles=""
+swarms="" particles="" algorithm=""
 view=0
 while [[ $# -gt 0 ]]; do
   case "$1" in
     --config) config=$2; shift 2 ;;
+    --algorithm) algorithm=$2; shift 2 ;;
     --iterations) overrides+=(--iterations "$2"); shift 2 ;;
     --swarms) swarms=$2; overrides+=(--swarms "$2"); shift 2 ;;
     --particles) particles=$2; overrides+=(--particles "$2"); shift 2 ;;
     --out) out=$2; shift 2 ;;
     --view) view=1; shift ;;
-    -h|--help) sed -n '2,20p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
+    -h|--help) sed -n '2,22p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
     *) echo "run.sh: unknown option '$1' (see --help)" >&2; exit 2 ;;
   esac
 done
@@ -93,6 +96,19 @@ swarms=${swarms:-$(read_key swarms)}
 particles=${particles:-$(read_key particles)}
 out=${out:-runs/walk-$(date +%Y%m%d-%H%M%S)}
 mkdir -p "$out/logs"
+if [[ -n $algorithm ]]; then
+  # the config with another optimizer (experiment 1b: CMA-ES on the fast walk, results/README.md)
+  /usr/bin/python3 - "$config" "$algorithm" "$out/input_config.json" <<'PY'
+import json, sys
+c = json.load(open(sys.argv[1]))
+c["algorithm"] = sys.argv[2]
+if sys.argv[2] not in ("clpso", "pso"):
+    for k in ("variant", "c1", "c2", "w0", "w1", "refresh_gap", "vmax_fraction", "adopt_migrant"):
+        c.pop(k, None)
+json.dump(c, open(sys.argv[3], "w"), indent=1)
+PY
+  config=$out/input_config.json
+fi
 export GAITSWARM_TOKEN=${GAITSWARM_TOKEN:-$(head -c 16 /dev/urandom | od -An -tx1 | tr -d ' \n')}
 
 # ---- processes -----------------------------------------------------------------------------
