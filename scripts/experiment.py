@@ -411,6 +411,7 @@ def experiment1(cfg, cfg_path, out, quick, build):
 # ---- experiment 1b: PCLPSO against pagmo2's CMA-ES, xNES and SaDE ------------------------------
 
 EXP1B_TARGET_SPEED = 0.74  # m/s: the paper's best (variable CoM height); evaluations each arm needed to reach it
+EXP1B_SECOND_SPEED = 0.644  # m/s: experiment 1's PCLPSO (mean of its replays), a target every arm can reach
 
 
 def history_curve(run):
@@ -537,6 +538,7 @@ def experiment1b(cfg, cfg_path, out, quick, build, only_arms=None, no_run=False)
                              "rcss_speed": real.get("speed") if real else None,
                              "rcss_fell": real.get("fell") if real else None,
                              "evaluations_to_target": evaluations_to_speed(r, EXP1B_TARGET_SPEED),
+                             "evaluations_to_second": evaluations_to_speed(r, EXP1B_SECOND_SPEED),
                              "run": os.path.relpath(r, out)})
                 say(f"exp1b replay {arm} {os.path.basename(r)}: F {t['F']:.3f}, speed {t['speed']:.3f} m/s"
                     + (f", rcssserver3d {real.get('speed', float('nan')):.3f} m/s" if real else ""))
@@ -547,7 +549,8 @@ def experiment1b(cfg, cfg_path, out, quick, build, only_arms=None, no_run=False)
             ("particles", "particles"), ("iterations", "iterations"), ("positions", "positions (budget)"),
             ("evaluations", "evaluations"), ("gbest_F", "gBest F"), ("replay_speed", "gaitswarm-sim m/s"),
             ("replay_fell", "fell"), ("rcss_speed", "rcssserver3d m/s"), ("rcss_fell", "fell (rcss)"),
-            ("evaluations_to_target", f"evaluations to {EXP1B_TARGET_SPEED} m/s"), ("run", "run folder")]
+            ("evaluations_to_target", f"evaluations to {EXP1B_TARGET_SPEED} m/s"),
+            ("evaluations_to_second", f"evaluations to {EXP1B_SECOND_SPEED} m/s"), ("run", "run folder")]
     write_table(out, "table-runs", rows, cols, "Experiment 1b: every run")
     summary = []
     for arm in arms:
@@ -557,13 +560,16 @@ def experiment1b(cfg, cfg_path, out, quick, build, only_arms=None, no_run=False)
             v = [r[key] for r in rs if r[key] is not None]
             return sum(v) / len(v) if v else None
         reached = [r["evaluations_to_target"] for r in rs if r["evaluations_to_target"] is not None]
+        reached2 = [r["evaluations_to_second"] for r in rs if r["evaluations_to_second"] is not None]
         summary.append({"arm": arm, "algorithm": rs[0]["algorithm"], "swarms": rs[0]["swarms"],
                         "particles": rs[0]["particles"], "seeds": len(rs), "positions": budgets[arm],
                         "gbest_F_mean": mean("gbest_F"), "gbest_F_min": min(r["gbest_F"] for r in rs),
                         "gbest_F_max": max(r["gbest_F"] for r in rs), "speed_mean": mean("replay_speed"),
                         "speed_best": max(r["replay_speed"] for r in rs), "rcss_speed_mean": mean("rcss_speed"),
                         "reached_target": f"{len(reached)}/{len(rs)}",
-                        "evaluations_to_target_mean": sum(reached) / len(reached) if reached else None})
+                        "evaluations_to_target_mean": sum(reached) / len(reached) if reached else None,
+                        "reached_second": f"{len(reached2)}/{len(rs)}",
+                        "evaluations_to_second_mean": sum(reached2) / len(reached2) if reached2 else None})
     best = max(summary, key=lambda x: x["gbest_F_mean"])
     for x in summary:
         x["gbest_F_vs_best_pct"] = (x["gbest_F_mean"] / best["gbest_F_mean"] - 1) * 100 if best["gbest_F_mean"] else None
@@ -573,7 +579,9 @@ def experiment1b(cfg, cfg_path, out, quick, build, only_arms=None, no_run=False)
                  ("gbest_F_min", "min"), ("gbest_F_max", "max"), ("gbest_F_vs_best_pct", "F vs best arm %"),
                  ("speed_mean", "gaitswarm-sim m/s mean"), ("speed_best", "best"),
                  ("rcss_speed_mean", "rcssserver3d m/s mean"), ("reached_target", f"runs reaching {EXP1B_TARGET_SPEED} m/s"),
-                 ("evaluations_to_target_mean", "evaluations to it (mean of those)")],
+                 ("evaluations_to_target_mean", "evaluations to it (mean of those)"),
+                 ("reached_second", f"runs reaching {EXP1B_SECOND_SPEED} m/s"),
+                 ("evaluations_to_second_mean", "evaluations to it (mean of those)")],
                 "Experiment 1b: PCLPSO against CMA-ES, xNES and SaDE at equal budgets",
                 f"Best arm by mean gBest F: {best['arm']} ({best['algorithm']}).")
     convergence_by_evaluations(os.path.join(out, "fig-convergence.png"), arms,
@@ -871,13 +879,26 @@ def write_readme(results):
               "2": ["table-speeds.md", "table2.md"], "3": ["table3.md", "table-layers.md"]}
     notes = {
         "1b": "Experiment 1's fast walk search (the same walk, parameters, bounds, trial, and 8 positions per "
-              "iteration for 60 iterations: 488 a run), 3 seeds per arm: PCLPSO 2 x 4 (migration every 5), "
+              "iteration for 60 iterations: 488 a run), seeds 1-3 per arm as far as they were run (the tables' seeds "
+              "column; meta.json seeds_per_arm): PCLPSO 2 x 4 (migration every 5), "
               "CLPSO 1 x 8, and pagmo2's CMA-ES (population 8, one swarm, and two swarms of 8 for 30 iterations: "
               "496 positions, two independent CMA-ES runs, which take no migrants), xNES and SaDE (population 8), "
               "each with the defaults of docs/optimizers.md, one generation a round in the swap. Speeds: each run's "
               "best gait replayed on gaitswarm-sim and in one trial on a fresh real rcssserver3d (sync mode); "
-              "evaluations to 0.74 m/s: the first evaluation of a run (trials.jsonl, in time order) that walked "
-              "that fast without falling.",
+              "evaluations to 0.74 m/s (the paper's best) and to 0.644 m/s (experiment 1's PCLPSO): the first "
+              "evaluation of a run (trials.jsonl, in time order) whose last trial (of its 3) walked that fast "
+              "without falling. The figure's x is evaluations: CLPSO does not evaluate positions outside the "
+              "search range, so its curves end before 488. "
+              "Measured 2026-12-20 (full budget; seeds 1-3 of pclpso and cmaes, the other arms as the seeds "
+              "column says, for want of machine time): CMA-ES 1 x 8 wins, gBest F 6.547 (6.445-6.727) against "
+              "PCLPSO's 6.122 (6.008-6.248), +6.9 % at equal positions, and 0.690 against 0.646 m/s replayed "
+              "(+6.7 %; rcssserver3d 0.693 against 0.646); its worst seed beats PCLPSO's best. At equal "
+              "evaluations (PCLPSO's 356-396) the lead is smaller: CMA-ES's mean gBest F at 392 evaluations is "
+              "6.328, +3.4 %. The walk's trials are not bit-identical from run to run (robot slot, start cycle): "
+              "experiment 1's pclpso-s2, the same config as here, ended at 5.925 against 6.248, so one seed's "
+              "difference of 5 % is within the noise, and three seeds each are a small sample. No arm reached "
+              "0.74 m/s in any evaluation (the fastest: CMA-ES seed 1, 0.715). Two CMA-ES swarms of 8 for 30 "
+              "iterations (cmaes2), xNES and SaDE did worse than one CMA-ES of 60 generations.",
         "1": "Both arms: the same walk, parameters, bounds, CLPSO/PSO coefficients of the swarm core and the same "
            "budget of positions (8 particles per iteration: PSO 1 x 8, PCLPSO 2 x 4, migration every 5 "
            "iterations). Positions outside the search range are counted but not evaluated (as in CLPSO), "
