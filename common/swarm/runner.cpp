@@ -41,6 +41,9 @@ StopReason stop_reason(const Params& params, std::int64_t iterations, std::int64
 Runner::Runner(Params params, BatchEvaluator evaluator)
     : params_(std::move(params)), evaluator_(std::move(evaluator)) {
   validate(params_);
+  if (is_generational(params_.algorithm))
+    throw std::invalid_argument("Runner: " + std::string(to_string(params_.algorithm)) +
+                                " is generational (GenerationRunner runs it)");
   if (!evaluator_) throw std::invalid_argument("Runner: the evaluator is empty");
   // particles, their LocalPools and the swap streams
   const auto n = static_cast<std::size_t>(params_.swarms);
@@ -100,20 +103,33 @@ void Runner::advance() {
   }
 
   // the best pbest over all swarms
-  for (const auto& pool : pools_) {
-    const auto& lbest = pool[best_index(pool)];
-    if (lbest.fitness < best_.fitness || best_.position.empty()) best_ = lbest;
-  }
+  for (const auto& pool : pools_) offer_best(pool[best_index(pool)]);
+  close_round(params_, t);
+}
 
+RunResult Runner::run(const std::function<void(const Progress&)>& on_round) {
+  return run_rounds([this] { advance(); }, on_round);
+}
+
+const std::vector<Particle>& Runner::particles(int s) const {
+  return swarms_.at(static_cast<std::size_t>(s));
+}
+
+void RunTally::offer_best(const PoolEntry& candidate) {
+  if (candidate.fitness < best_.fitness || best_.position.empty()) best_ = candidate;
+}
+
+void RunTally::close_round(const Params& params, std::int64_t t) {
   iteration_ = t;
   progress_.iteration = t;
   progress_.evaluations = evaluations_;
   progress_.out_of_range = out_of_range_;
   progress_.best_fitness = best_.fitness;
-  stop_ = stop_reason(params_, iteration_, evaluations_, best_.fitness);
+  stop_ = stop_reason(params, iteration_, evaluations_, best_.fitness);
 }
 
-RunResult Runner::run(const std::function<void(const Progress&)>& on_round) {
+RunResult RunTally::run_rounds(const std::function<void()>& advance,
+                               const std::function<void(const Progress&)>& on_round) {
   while (!done()) {
     advance();
     if (on_round) on_round(progress_);
@@ -121,11 +137,7 @@ RunResult Runner::run(const std::function<void(const Progress&)>& on_round) {
   return result();
 }
 
-const std::vector<Particle>& Runner::particles(int s) const {
-  return swarms_.at(static_cast<std::size_t>(s));
-}
-
-RunResult Runner::result() const {
+RunResult RunTally::result() const {
   return RunResult{best_, iteration_, evaluations_, migrations_, stop_, out_of_range_};
 }
 
