@@ -8,18 +8,17 @@ one gaitswarm-sim, the master, a swap per swarm, a particle client per particle)
 best gaits on a gaitswarm-sim of its own (gaitswarm-agent trial, goto, plan), and writes into
 the output folder: runs/<arm>-s<seed>/ (history.jsonl, best.json, run_config.json, the master's
 log gzipped), table*.json/.csv/.md and fig*.png.
+
+This file holds the experiments themselves; what they are made of is in its neighbours:
+exp_runner.py (running an optimisation, the arms' configs, replays on a gaitswarm-sim of its own,
+the real-server trial), exp_tables.py (tables and results/README.md), exp_figures.py (figures),
+exp_common.py (paths, the paper's figures, run files), over scripts/lib/ (gs_agent.py, servers.py).
 """
 import argparse
 import copy
 import csv
-import gzip
-import json
 import math
 import os
-import shutil
-import re
-import signal
-import subprocess
 import sys
 import time
 
@@ -28,290 +27,11 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
-TRIAL_LINE = re.compile(r"trial (\d+) as robot .*?: F ([-+0-9.eE]+|nan|-?inf), speed ([-+0-9.eE]+) m/s")
-ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
-PAPER_SPEEDS = {"pso": 0.56, "pclpso": 0.65, "constant": 0.65, "variable": 0.74}
-EXPERIMENTS = ("1", "1b", "2", "3")
-PAPER_TABLE2 = {"a0": 0.1954, "a1": 0.0831, "a2": -8.7899, "a3": 98.7102, "a4": -293.648,
-                "Ds": 0.141, "Hsw": 0.083, "Ts": 0.168, "Td": 0.016}
+from exp_common import EXPERIMENTS, PAPER_SPEEDS, PAPER_TABLE2, ROOT, best_of, read_history, read_json, say, walk_config, write_json  # noqa: E402
+from exp_runner import Sim, arm_config, evaluations_to_speed, plan_csv, real_server_trial, run_optimisation  # noqa: E402
+from exp_figures import convergence_by_evaluations, convergence_figure, save, swing_of  # noqa: E402
+from exp_tables import write_readme, write_table  # noqa: E402
 
-
-def say(msg):
-    print(f"experiment: {msg}", flush=True)
-
-
-def read_json(path):
-    with open(path) as f:
-        return json.load(f)
-
-
-def write_json(path, obj):
-    with open(path, "w") as f:
-        json.dump(obj, f, indent=2)
-        f.write("\n")
-
-
-def read_history(run_dir):
-    rows = []
-    with open(os.path.join(run_dir, "history.jsonl")) as f:
-        for line in f:
-            line = line.strip()
-            if line:
-                rows.append(json.loads(line))
-    return rows
-
-
-def write_table(out, stem, rows, columns, title, note=""):
-    """rows as JSON, CSV and a Markdown table (columns: [(key, heading)])."""
-    write_json(os.path.join(out, stem + ".json"), rows)
-    with open(os.path.join(out, stem + ".csv"), "w", newline="") as f:
-        w = csv.writer(f)
-        w.writerow([k for k, _ in columns])
-        for r in rows:
-            w.writerow([r.get(k, "") for k, _ in columns])
-
-    def fmt(v):
-        if v is None or v == "":
-            return "-"
-        if isinstance(v, float):
-            return f"{v:.4g}" if abs(v) < 1000 else f"{v:.1f}"
-        return str(v)
-    lines = [f"### {title}", ""]
-    if note:
-        lines += [note, ""]
-    lines.append("| " + " | ".join(h for _, h in columns) + " |")
-    lines.append("|" + "---|" * len(columns))
-    for r in rows:
-        lines.append("| " + " | ".join(fmt(r.get(k)) for k, _ in columns) + " |")
-    with open(os.path.join(out, stem + ".md"), "w") as f:
-        f.write("\n".join(lines) + "\n")
-
-
-# ---- the cluster: one optimisation through scripts/run.sh ---------------------------------------
-
-def walk_config(exp_cfg, cfg_path):
-    """The run config an experiment's arms build on, with the parameters named in the experiment's
-    "drop" list taken out of the search (they keep the base gait's value)."""
-    path = os.path.normpath(os.path.join(os.path.dirname(cfg_path), exp_cfg["walk"]))
-    walk = read_json(path)
-    drop = set(exp_cfg.get("drop", []))
-    unknown = drop - {p["name"] for p in walk["parameters"]}
-    if unknown:
-        sys.exit(f"experiment: {cfg_path}: \"drop\" names {sorted(unknown)}, which {path} does not optimize")
-    walk["parameters"] = [p for p in walk["parameters"] if p["name"] not in drop]
-    return path, walk
-
-
-def run_optimisation(name, config, out_dir, build):
-    """Runs one optimisation; returns its folder. A folder with a finished history is kept."""
-    os.makedirs(out_dir, exist_ok=True)
-    cfg_file = os.path.join(out_dir, "run_config.json")
-    if os.path.exists(os.path.join(out_dir, "best.json")) and os.path.exists(os.path.join(out_dir, "history.jsonl")):
-        hist = read_history(out_dir)
-        # finished: the run cleaned up after itself (trials.jsonl written, no checkpoint left)
-        finished = os.path.exists(os.path.join(out_dir, "trials.jsonl")) and not os.path.exists(
-            os.path.join(out_dir, "checkpoint.json"))
-        if finished and hist and hist[-1].get("round", 0) >= 1 and os.path.exists(cfg_file) and read_json(cfg_file) == config:
-            say(f"{name}: already done in {out_dir} (delete it to run again)")
-            return out_dir
-    for f in ("history.jsonl", "best.json", "checkpoint.json"):
-        if os.path.exists(os.path.join(out_dir, f)):
-            os.remove(os.path.join(out_dir, f))
-    write_json(cfg_file, config)
-    say(f"{name}: {config['algorithm']} {config['swarms']} x {config['particles']} particles, "
-        f"{config['iterations']} iterations, seed {config['seed']} -> {out_dir}")
-    t0 = time.time()
-    env = dict(os.environ, BUILD_DIR=build)
-    proc = subprocess.Popen([os.path.join(ROOT, "scripts", "run.sh"), "--config", cfg_file, "--out", out_dir],
-                            cwd=ROOT, env=env, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
-    log_lines = []
-    # progress: the master's round lines as they come
-    for line in proc.stdout:
-        log_lines.append(line.rstrip("\n"))
-        if " round " in line and "gbest" in line.lower():
-            print(f"  {name}: {line.rstrip().split('] ')[-1][:160]}", flush=True)
-    proc.wait()
-    if proc.returncode != 0:
-        print("\n".join(log_lines[-30:]), file=sys.stderr)
-        sys.exit(f"experiment: {name} failed (scripts/run.sh exit {proc.returncode}); logs in {out_dir}/logs")
-    # keep the history, best gait and config, every trial's F from the clients' logs (trials.jsonl,
-    # in time order), the master's log gzipped; drop the rest
-    logs = os.path.join(out_dir, "logs")
-    if os.path.isdir(logs):
-        trials = []
-        for f in sorted(os.listdir(logs)):
-            m = re.match(r"client-(\d+)-(\d+)\.log$", f)
-            if not m:
-                continue
-            for line in open(os.path.join(logs, f), errors="replace"):
-                t = TRIAL_LINE.search(line)
-                if t:
-                    trials.append({"time": line[:23], "swarm": int(m.group(1)), "client": int(m.group(2)),
-                                   "trial": int(t.group(1)), "F": float(t.group(2)), "speed": float(t.group(3)),
-                                   "fell": line.rstrip().endswith("fell")})
-        trials.sort(key=lambda x: (x["time"], x["swarm"], x["client"]))
-        with open(os.path.join(out_dir, "trials.jsonl"), "w") as tf:
-            for x in trials:
-                tf.write(json.dumps(x) + "\n")
-        master_log = os.path.join(logs, "master.log")
-        if os.path.exists(master_log):
-            with open(master_log, "rb") as src, gzip.open(os.path.join(out_dir, "master.log.gz"), "wb") as dst:
-                shutil.copyfileobj(src, dst)
-        shutil.rmtree(logs)
-    for f in ("checkpoint.json", "convergence.png"):
-        if os.path.exists(os.path.join(out_dir, f)):
-            os.remove(os.path.join(out_dir, f))
-    hist = read_history(out_dir)
-    say(f"{name}: done in {time.time() - t0:.0f} s: {hist[-1]['evaluations']} evaluations, "
-        f"gBest F {hist[-1]['gbest_fitness']:.4f}")
-    return out_dir
-
-
-# the run config keys of CLPSO and PSO only (a run config refuses them with pagmo's algorithms)
-CLPSO_KEYS = ("variant", "c1", "c2", "w0", "w1", "refresh_gap", "vmax_fraction", "adopt_migrant")
-
-
-def arm_config(walk, overrides, seed, iterations):
-    c = copy.deepcopy(walk)
-    c.pop("comment", None)
-    c.update(copy.deepcopy(overrides))
-    if c.get("algorithm", "clpso") not in ("clpso", "pso"):
-        for k in CLPSO_KEYS:
-            c.pop(k, None)
-    c["seed"] = seed
-    c["iterations"] = iterations
-    # equal budgets: the iterations alone end a run (the walk config's own wall-clock stop, if any, is dropped)
-    c["stop"] = {"target_fitness": None, "wall_seconds": None}
-    return c
-
-
-# ---- a simulator of our own for replays ---------------------------------------------------------
-
-class Sim:
-    def __init__(self, build, workdir):
-        self.port_file = os.path.join(workdir, "replay-sim.port")
-        if os.path.exists(self.port_file):
-            os.remove(self.port_file)
-        self.log = open(os.path.join(workdir, "replay-sim.log"), "w")
-        self.proc = subprocess.Popen(
-            [os.path.join(build, "sim_server", "gaitswarm-sim"), "--sync", "--no-robot-collisions", "--sense-mypos",
-             "--agent-port", "0", "--monitor-port", "0", "--sync-timeout-ms", "10000", "--port-file", self.port_file,
-             "--log-level", "warn"], stdout=self.log, stderr=subprocess.STDOUT)
-        for _ in range(200):
-            if os.path.exists(self.port_file) and os.path.getsize(self.port_file) > 0:
-                break
-            time.sleep(0.05)
-        else:
-            self.close()
-            sys.exit("experiment: the replay gaitswarm-sim did not start")
-        parts = open(self.port_file).read().split()
-        self.port, self.monitor = parts[0], parts[1]
-        self.agent = os.path.join(build, "agent", "gaitswarm-agent")
-
-    def args(self):
-        return ["--port", self.port, "--monitor-port", self.monitor, "--log-level", "warn"]
-
-    def json_lines(self, sub, extra, ok=(0,)):
-        cmd = [self.agent, sub] + extra + self.args() + ["--json"]
-        p = subprocess.run(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
-        if p.returncode not in ok:
-            sys.exit(f"experiment: {' '.join(cmd)} failed ({p.returncode}): {p.stderr.strip()[-400:]}")
-        return [json.loads(x) for x in p.stdout.splitlines() if x.startswith("{")]
-
-    def trial(self, gait):
-        return self.json_lines("trial", ["--gait", gait])[-1]
-
-    def goto(self, gait, target, start, heading_deg, max_time, turn_gain=0.5, lateral_range=0.5):
-        lines = self.json_lines("goto", ["--gait", gait, "--target", str(target[0]), str(target[1]),
-                                         "--x", str(start[0]), "--y", str(start[1]), "--heading", str(heading_deg),
-                                         "--max-time", str(max_time), "--turn-gain", str(turn_gain),
-                                         "--lateral-range", str(lateral_range)], ok=(0, 3))
-        return lines[:-1], lines[-1]
-
-    def close(self):
-        if self.proc.poll() is None:
-            self.proc.send_signal(signal.SIGTERM)
-            try:
-                self.proc.wait(10)
-            except subprocess.TimeoutExpired:
-                self.proc.kill()
-                self.proc.wait()
-        self.log.close()
-        for f in (self.port_file, self.log.name):
-            if os.path.exists(f) and (f == self.port_file or os.path.getsize(f) == 0):
-                os.remove(f)
-
-
-def plan_csv(build, gait, out_csv, steps=8):
-    subprocess.run([os.path.join(build, "agent", "gaitswarm-agent"), "plan", "--gait", gait, "--steps", str(steps),
-                    "--out", out_csv], check=True, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
-    cols = {}
-    with open(out_csv, newline="") as f:
-        for row in csv.DictReader(f):
-            for k, v in row.items():
-                cols.setdefault(k, []).append(float(v))
-    return cols
-
-
-# ---- figures ------------------------------------------------------------------------------------
-
-def save(fig, path):
-    fig.tight_layout()
-    fig.savefig(path, dpi=80)
-    plt.close(fig)
-    say(f"wrote {os.path.relpath(path, ROOT)}")
-
-
-def best_so_far(run):
-    """(evaluations, best F so far) after every trial of a run, from its trials.jsonl."""
-    xs, ys, best = [], [], -math.inf
-    with open(os.path.join(run, "trials.jsonl")) as f:
-        for i, line in enumerate(f, 1):
-            best = max(best, json.loads(line)["F"])
-            xs.append(i)
-            ys.append(best)
-    return xs, ys
-
-
-def convergence_figure(path, arms, title):
-    """Best F so far against trials run, per arm: the mean over seeds and the min-max band (Fig. 4)."""
-    fig, ax = plt.subplots(figsize=(6.4, 4.0))
-    for arm, runs in arms.items():
-        series = [best_so_far(r) for r in runs]
-        n = min(len(s[0]) for s in series)
-        if n == 0:
-            continue
-        x = series[0][0][:n]
-        ys = [[s[1][i] for s in series] for i in range(n)]
-        mean = [sum(v) / len(v) for v in ys]
-        ax.plot(x, mean, label=f"{arm} (mean of {len(runs)} seeds)")
-        ax.fill_between(x, [min(v) for v in ys], [max(v) for v in ys], alpha=0.25)
-    ax.set_xlabel("walk trials (evaluations)")
-    ax.set_ylabel("best F so far (Eq. 23, maximised)")
-    ax.set_title(title)
-    ax.grid(alpha=0.3)
-    ax.legend()
-    save(fig, path)
-
-
-def swing_of(cols):
-    """The swing foot of each sample: the foot that is higher (z > 1 mm), as (t, x, z)."""
-    t, x, z = [], [], []
-    for i in range(len(cols["t"])):
-        lz, rz = cols["lfoot_z"][i], cols["rfoot_z"][i]
-        if max(lz, rz) > 0.001:
-            left = lz > rz
-            t.append(cols["t"][i])
-            x.append(cols["lfoot_x" if left else "rfoot_x"][i])
-            z.append(lz if left else rz)
-    return t, x, z
-
-
-# ---- experiment 1 -------------------------------------------------------------------------------
-
-def best_of(runs):
-    return max(runs, key=lambda r: read_json(os.path.join(r, "best.json")).get("gbest_fitness",
-                                                                               read_history(r)[-1]["gbest_fitness"]))
 
 
 def experiment1(cfg, cfg_path, out, quick, build):
@@ -411,70 +131,11 @@ def experiment1(cfg, cfg_path, out, quick, build):
 # ---- experiment 1b: PCLPSO against pagmo2's CMA-ES, xNES and SaDE ------------------------------
 
 EXP1B_TARGET_SPEED = 0.74  # m/s: the paper's best (variable CoM height); evaluations each arm needed to reach it
+
+
+EXP1B_TARGET_SPEED = 0.74  # m/s: the paper's best (variable CoM height); evaluations each arm needed to reach it
 EXP1B_SECOND_SPEED = 0.644  # m/s: experiment 1's PCLPSO (mean of its replays), a target every arm can reach
 
-
-def history_curve(run):
-    """(evaluations, gBest F) at every report round of a run."""
-    h = read_history(run)
-    return [r["evaluations"] for r in h], [r["gbest_fitness"] for r in h]
-
-
-def convergence_by_evaluations(path, arms, title):
-    """gBest F against evaluations per arm: the mean over seeds and the min-max band, each run's
-    curve a step function of its report rounds sampled on a common grid."""
-    fig, ax = plt.subplots(figsize=(6.8, 4.2))
-    for arm, runs in arms.items():
-        curves = [history_curve(r) for r in runs]
-        top = min(c[0][-1] for c in curves)
-        grid = [top * i / 100 for i in range(1, 101)]
-
-        def at(curve, e):
-            xs, ys = curve
-            v = ys[0]
-            for x, y in zip(xs, ys):
-                if x <= e:
-                    v = y
-            return v
-        vals = [[at(c, e) for c in curves] for e in grid]
-        ax.plot(grid, [sum(v) / len(v) for v in vals], label=f"{arm} (mean of {len(runs)} seeds)")
-        ax.fill_between(grid, [min(v) for v in vals], [max(v) for v in vals], alpha=0.2)
-    ax.set_xlabel("evaluations (walk trials of the run)")
-    ax.set_ylabel("gBest F (Eq. 23, maximised)")
-    ax.set_title(title)
-    ax.grid(alpha=0.3)
-    ax.legend(fontsize=8)
-    save(fig, path)
-
-
-def evaluations_to_speed(run, speed):
-    """The evaluations (in time order, from trials.jsonl) until one walked at `speed` or faster
-    without falling; None when none did."""
-    with open(os.path.join(run, "trials.jsonl")) as f:
-        for i, line in enumerate(f, 1):
-            t = json.loads(line)
-            if t["speed"] >= speed and not t["fell"]:
-                return i
-    return None
-
-
-def real_server_trial(build, gait, rdir):
-    """One trial of `gait` on a fresh real rcssserver3d (sync mode, scripts/lib/servers.py); None
-    without a build of it."""
-    sys.path.insert(0, os.path.join(ROOT, "scripts"))
-    import servers  # noqa: E402
-    if rdir is None:
-        return None
-    server = servers.start_rcss(rdir, "free")
-    try:
-        cmd = [os.path.join(build, "agent", "gaitswarm-agent"), "trial", "--gait", gait, "--duration", "10", "--json",
-               "--log-level", "warn",
-               *server.agent_flags()]
-        p = subprocess.run(cmd, capture_output=True, text=True, timeout=300)
-        rows = [json.loads(x) for x in p.stdout.splitlines() if x.startswith("{")]
-        return rows[-1] if rows else {"error": (p.stderr.strip().splitlines() or ["no output"])[-1][:200]}
-    finally:
-        server.stop()
 
 
 def experiment1b(cfg, cfg_path, out, quick, build, only_arms=None, no_run=False):
@@ -507,7 +168,7 @@ def experiment1b(cfg, cfg_path, out, quick, build, only_arms=None, no_run=False)
             arms.setdefault(arm, []).append(run_optimisation(f"exp1b {arm} seed {seed}", c, run_dir, build))
 
     # replays: each run's best gait on a gaitswarm-sim of our own, and on a fresh real rcssserver3d
-    sys.path.insert(0, os.path.join(ROOT, "scripts"))
+    sys.path.insert(0, os.path.join(ROOT, "scripts", "lib"))
     import servers  # noqa: E402
     rdir = servers.rcss_dir()
     if rdir is None:
@@ -612,6 +273,7 @@ def layered_base(spec, results):
         if runs:
             return best_of(runs)
     return None
+
 
 
 def experiment2(cfg, cfg_path, out, quick, build, results):
@@ -776,183 +438,6 @@ def experiment3(cfg, cfg_path, out, quick, build, results):
                                                 "iterations": iterations,
                                                 "base_gait_from": os.path.relpath(base_run, ROOT) if base_run else "walk config"})
 
-# ---- results/README.md ------------------------------------------------------------------------
-
-README_HEAD = """# Results: the paper's three experiments
-
-Made by `scripts/experiments/experiment.sh N [--quick]` (its `--help` gives the budgets and times); the
-budgets, seeds and arms are in `configs/exp/expN.json`. Each folder holds the runs
-(`runs/*/history.jsonl`, `best.json`, `run_config.json`, `trials.jsonl`: every trial's F from the
-clients' logs, `master.log.gz`), the tables as JSON, CSV and Markdown, and the figures.
-This file is rewritten by every experiment run from what the folders hold.
-
-**Walk used:** every run's walk layer (objective, optimized parameters and bounds, base gait,
-trial) comes from `%(walk)s`: the fast walk of issue 12 (docs/fast-walk.md: latency-compensated
-joint targets, torso attitude feedback, kp and start timing in the search; an evaluation is the
-mean F of 3 seeded perturbed 10 s trials after a 1 s stand, a fall ends a trial). Experiments 1
-and 2 take a1 and a2 out of its search (`"drop"` in `configs/exp/expN.json`: constant CoM height
-unless the arm adds them). The walk runs use CLPSO's `code` variant (Liang et al.'s published
-code; `--variant paper` is the paper's text).
-
-**Replays:** the speeds are those of each run's `best.json` walked again in a trial of its own
-(`gaitswarm-agent trial`, one robot on a fresh `gaitswarm-sim`); a replay can fall where the run's
-trial did not (the trial is not bit-identical: another robot slot and start cycle), and it is
-shown so; the speed of a replay that fell is its distance over the time it walked.
-"""
-
-
-def md_of(path):
-    return open(path).read().strip() if os.path.exists(path) else "(not made yet)"
-
-
-def summary_table(results, modes):
-    """The headline speeds, ours beside the paper's, from the experiments' tables."""
-    rows = []
-
-    def load(n, stem):
-        path = os.path.join(results, f"exp{n}", stem + ".json")
-        return read_json(path) if os.path.exists(path) else None
-
-    def spread(vals):
-        return f"{sum(vals) / len(vals):.3f} ({min(vals):.3f}-{max(vals):.3f})"
-
-    t1 = load(1, "table-speeds")
-    if t1:
-        for r in t1:
-            rows.append((f"1 ({modes['1']})", {"pso": "single-swarm PSO", "pclpso": "multi-swarm PCLPSO"}.get(r["arm"], r["arm"]),
-                         f"{r['speed_mean']:.3f} (best {r['speed_best']:.3f})", f"{r['paper_speed']:.2f}"))
-    t1b = load("1b", "table-speeds")
-    if t1b:
-        for r in t1b:
-            rows.append((f"1b ({modes['1b']})", f"{r['arm']} ({r['algorithm']} {r['swarms']} x {r['particles']})",
-                         f"{r['speed_mean']:.3f} (best {r['speed_best']:.3f}), gBest F {r['gbest_F_mean']:.3f}", "-"))
-    t2 = load(2, "table-speeds")
-    if t2:
-        for arm, paper in (("constant", 0.65), ("variable", 0.74)):
-            v = [r["replay_speed"] for r in t2 if r["arm"] == arm]
-            if v:
-                rows.append((f"2 ({modes['2']})", f"{arm} CoM height", f"{spread(v)}", f"{paper:.2f}"))
-    t3 = load(3, "table3")
-    if t3:
-        for r in t3:
-            ours = f"{r['speed']:.3f} ({r['time_s']:.2f} s)" if r.get("speed") else ("fell" if r.get("fell") else "not reached")
-            rows.append((f"3 ({modes['3']})", f"turning test, {r['angle_deg']} deg", ours,
-                         f"{r['paper_speed']:.3f} ({r['paper_time_s']:.2f} s)"))
-    if not rows:
-        return ""
-    lines = ["## Summary: ours beside the paper's", "",
-             "Speeds in m/s of the replayed best gaits (experiments 1-2: mean over seeds, range or best in "
-             "brackets; experiment 3: 15 m over the time to reach the target).", "",
-             "| experiment | what | ours | paper |", "|---|---|---|---|"]
-    lines += [f"| {a} | {b} | {c} | {d} |" for a, b, c, d in rows]
-    return "\n".join(lines)
-
-
-def write_readme(results):
-    parts = []
-    walk = "configs/walk_forward.json"
-    for n in EXPERIMENTS:
-        meta_path = os.path.join(results, f"exp{n}", "meta.json")
-        if os.path.exists(meta_path):
-            walk = read_json(meta_path)["walk_config"]
-            break
-    parts.append(README_HEAD % {"walk": walk})
-    modes = {}
-    for n in EXPERIMENTS:
-        mp = os.path.join(results, f"exp{n}", "meta.json")
-        modes[n] = ("quick" if read_json(mp)["quick"] else "full") if os.path.exists(mp) else "not run"
-    status = ", ".join(f"experiment {n}: {m}" for n, m in modes.items())
-    missing = [n for n, m in modes.items() if m != "full"]
-    parts.append(f"**Status:** {status}." + (
-        " The quick runs are a check that the pipeline works end to end with budgets of a few dozen trials, "
-        "not a reproduction of the paper: their numbers are far from converged. Full runs not made yet: "
-        + ", ".join(f"`scripts/experiments/experiment.sh {n}`" for n in missing) + " (in this order: 2 and 3 build on 1)."
-        if missing else ""))
-    summary = summary_table(results, modes)
-    if summary:
-        parts.append(summary)
-    titles = {"1": "Experiment 1: single-swarm PSO against multi-swarm PCLPSO (paper §4.1, Figs. 4-7)",
-              "1b": "Experiment 1b: PCLPSO against CMA-ES, xNES and SaDE (pagmo2) at equal budgets (issue 24)",
-              "2": "Experiment 2: variable against constant CoM height and ZMP (paper §4.2, Figs. 8-9, Table 2)",
-              "3": "Experiment 3: layered learning of the omnidirectional walk, Table 3's turning test (paper §4.3)"}
-    tables = {"1": ["table-speeds.md", "table-runs.md"], "1b": ["table-speeds.md", "table-runs.md"],
-              "2": ["table-speeds.md", "table2.md"], "3": ["table3.md", "table-layers.md"]}
-    notes = {
-        "1b": "Experiment 1's fast walk search (the same walk, parameters, bounds, trial, and 8 positions per "
-              "iteration for 60 iterations: 488 a run), seeds 1-3 per arm as far as they were run (the tables' seeds "
-              "column; meta.json seeds_per_arm): PCLPSO 2 x 4 (migration every 5), "
-              "CLPSO 1 x 8, and pagmo2's CMA-ES (population 8, one swarm, and two swarms of 8 for 30 iterations: "
-              "496 positions, two independent CMA-ES runs, which take no migrants), xNES and SaDE (population 8), "
-              "each with the defaults of docs/optimizers.md, one generation a round in the swap. Speeds: each run's "
-              "best gait replayed on gaitswarm-sim and in one trial on a fresh real rcssserver3d (sync mode); "
-              "evaluations to 0.74 m/s (the paper's best) and to 0.644 m/s (experiment 1's PCLPSO): the first "
-              "evaluation of a run (trials.jsonl, in time order) whose last trial (of its 3) walked that fast "
-              "without falling. The figure's x is evaluations: CLPSO does not evaluate positions outside the "
-              "search range, so its curves end before 488. "
-              "Measured 2026-12-20 (full budget; seeds 1-3 of pclpso and cmaes, 1-2 of clpso and cmaes2, 1 of "
-              "xnes and sade, for want of machine time): CMA-ES 1 x 8 wins, gBest F 6.547 (6.445-6.727) against "
-              "PCLPSO's 6.122 (6.008-6.248), +6.9 % at equal positions, and 0.690 against 0.646 m/s replayed "
-              "(+6.7 %; rcssserver3d 0.693 against 0.646); its worst seed beats PCLPSO's best. At equal "
-              "evaluations (PCLPSO's 356-396) the lead is smaller: CMA-ES's mean gBest F at 392 evaluations is "
-              "6.328, +3.4 %. The walk's trials are not bit-identical from run to run (robot slot, start cycle): "
-              "experiment 1's pclpso-s2, the same config as here, ended at 5.925 against 6.248, so one seed's "
-              "difference of 5 % is within the noise, and three seeds each are a small sample. No arm reached "
-              "0.74 m/s in any evaluation (the fastest: CMA-ES seed 1, 0.715). Two CMA-ES swarms of 8 for 30 "
-              "iterations (cmaes2, 5.995), xNES (5.971) and SaDE (5.902) did worse than one CMA-ES of 60 "
-              "generations, and worse than PCLPSO; single-swarm CLPSO 1 x 8 was last (5.370).",
-        "1": "Both arms: the same walk, parameters, bounds, CLPSO/PSO coefficients of the swarm core and the same "
-           "budget of positions (8 particles per iteration: PSO 1 x 8, PCLPSO 2 x 4, migration every 5 "
-           "iterations). Positions outside the search range are counted but not evaluated (as in CLPSO), "
-           "so evaluations can differ a little between arms. Paper: 0.56 m/s (PSO) and 0.65 m/s "
-           "(multi-swarm), +16 %. Fig. 5 is x_f of Eq. 21 at every double support of the replay trial of each "
-           "arm's best gait (`gaitswarm-agent trial --json`, a straight 10 s walk); Figs. 6-7 are "
-           "the planned swing foot of each arm's best gait (`gaitswarm-agent plan`).",
-        "2": "Both arms start from experiment 1's best multi-swarm gait (layered learning) with the same budget; "
-           "the variable arm adds a1-a4 of Eq. 1 and the ends of the Eq. 2 ZMP ramp (p_xmin, p_xmax) to "
-           "the optimized parameters. a1 and a2 keep the fast walk's bounds (configs/transfer/walk_fast_issue12.json, where its "
-           "0.96 m/s gait was found); a3 and a4 are bounded so that each term alone moves the height by at most "
-           "about 1 cm over a step. The paper's Table 2 polynomial lies outside these bounds (and is infeasible in the "
-           "pendulum model near the step ends: c_z''(0) = 2 a2 = -17.6 m/s^2, so g + c_z'' < 0 there), so our Table 2 is not "
-           "expected to resemble the paper's in a1-a4. Paper: 0.74 m/s.",
-        "3": "Layered learning: each layer is a PCLPSO run whose base gait is the previous layer's best "
-           "(the first: experiment 2's best gait). Layers: a sidestepping walk (Ds forward and 0.02 m to the "
-           "left per step), a curving walk (Ds forward and 5 deg per step for 6 s), then the paper's two target "
-           "points (objective `walk_targets`: each evaluation walks with goto's steering to a point 4 m away "
-           "45 deg to the left and to one 4 m away 60 deg to the right, and scores the mean speed toward them, "
-           "distance / time when reached within 12 s, else distance made good / 12 s, less 5 after a fall); "
-           "the last layer adds the gait's limits D_lat (up to the paper's 0.04 m) and S_theta (up to 15 deg) "
-           "to the search, which goto steers within. Each walk's "
-           "path is in `turning-<angle>.csv`. The turning test walks the final "
-           "gait with `gaitswarm-agent goto` to a target 15 m away from (-7.5, 0), the robot turned "
-           "away from it by the initial angle; speed = 15 m / time as in the paper. One walk per angle: a fall "
-           "anywhere on the 15 m ends it (an earlier full run of the same code with 30 iterations per layer, "
-           "2026-12-16, reached the target at 45, 60 and 90 deg, 0.776, 0.535 and 0.762 m/s, and fell at 30 deg): "
-           "the layered gait turns, but not yet reliably over 15 m.",
-    }
-    for n in EXPERIMENTS:
-        d = os.path.join(results, f"exp{n}")
-        parts.append(f"## {titles[n]}")
-        if not os.path.exists(os.path.join(d, "meta.json")):
-            parts.append(f"Not run yet: `scripts/experiments/experiment.sh {n} --quick` (quick) or `scripts/experiments/experiment.sh {n}` (full).")
-            continue
-        meta = read_json(os.path.join(d, "meta.json"))
-        mode = "QUICK run (small budget; not a reproduction of the paper's numbers)" if meta["quick"] else "full run"
-        parts.append(f"**{mode}.** Command: `scripts/experiments/experiment.sh {n}{' --quick' if meta['quick'] else ''}`; "
-                     f"{meta.get('iterations')} iterations per run"
-                     + (f", seeds {meta['seeds']}" if "seeds" in meta else "")
-                     + (f", base gait from `{meta['base_gait_from']}`" if "base_gait_from" in meta else "")
-                     + ". " + ("Full run not made yet: `scripts/experiments/experiment.sh %s` (see its --help for the time)." % n
-                               if meta["quick"] else ""))
-        parts.append(notes[n])
-        for t in tables[n]:
-            parts.append(md_of(os.path.join(d, t)))
-        pngs = sorted(f for f in os.listdir(d) if f.endswith(".png"))
-        if pngs:
-            parts.append(" ".join(f'<img src="exp{n}/{f}" width="360" alt="{f}">' for f in pngs))
-    with open(os.path.join(results, "README.md"), "w") as f:
-        f.write("\n\n".join(parts) + "\n")
-    say(f"wrote {os.path.join(results, 'README.md')}")
-
 
 
 def main():
@@ -994,6 +479,7 @@ def main():
     if os.path.dirname(out) == os.path.abspath(a.results):
         write_readme(os.path.abspath(a.results))
     say(f"experiment {a.n} done in {time.time() - t0:.0f} s; tables and figures in {out}")
+
 
 
 if __name__ == "__main__":
