@@ -3,6 +3,8 @@ gs_embed_text(${PROJECT_SOURCE_DIR}/data/nao_model.json nao_model_json
               ${PROJECT_BINARY_DIR}/generated/nao_model_json.cpp)
 
 gs_library(log SOURCES log.cpp DEPS spdlog::spdlog)
+# files written whole (write_atomically) and elapsed time (timing.hpp, header only)
+gs_library(files SOURCES files.cpp)
 gs_library(robot_model
   SOURCES robot_model.cpp ${PROJECT_BINARY_DIR}/generated/nao_model_json.cpp
   DEPS Eigen3::Eigen PRIVATE_DEPS nlohmann_json::nlohmann_json)

@@ -4,6 +4,8 @@
 #include "common/log.hpp"
 #include "common/swarm/runner.hpp"
 #include "master/report.hpp"
+#include "common/files.hpp"
+#include "common/timing.hpp"
 
 #include <chrono>
 #include <cmath>
@@ -22,20 +24,9 @@ using nlohmann::json;
 
 namespace {
 
-using clock = std::chrono::steady_clock;
-
-double since(clock::time_point start) { return std::chrono::duration<double>(clock::now() - start).count(); }
-
-void write_atomically(const std::filesystem::path& path, const std::string& text) {
-  const std::filesystem::path tmp = path.string() + ".tmp";
-  {
-    std::ofstream out(tmp, std::ios::trunc);
-    out << text;
-    out.flush();
-    if (!out) throw std::runtime_error("cannot write " + tmp.string());
-  }
-  std::filesystem::rename(tmp, path);
-}
+using clock = timing::clock;
+using files::write_atomically;
+using timing::since;
 
 
 }  // namespace

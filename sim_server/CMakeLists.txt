@@ -16,7 +16,7 @@ gs_library(sim_game SOURCES game/play_mode.cpp game/teams.cpp game/say.cpp game/
 
 # the network half: the rcssserver3d agent and monitor ports over Asio
 gs_library(sim_net SOURCES net/perception_wire.cpp net/monitor_view.cpp net/server.cpp serve.cpp
-  DEPS gs::sim_game gs::sim_physics gs::proto gs::net gs::log)
+  DEPS gs::sim_game gs::sim_physics gs::proto gs::net gs::files gs::log)
 target_link_libraries(gaitswarm-sim PRIVATE gs::sim_net)
 
 # a load client for any rcssserver3d-compatible server (scripts/bench/bench-sim.sh)

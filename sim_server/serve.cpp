@@ -8,6 +8,7 @@
 #include "common/log.hpp"
 #include "common/net/asio.hpp"
 #include "sim_server/net/server.hpp"
+#include "common/files.hpp"
 
 namespace gs::sim {
 
@@ -18,10 +19,8 @@ int serve(const physics::SimModel& model, const physics::WorldOptions& world, co
   net::Server server(io, model, world, options, log);
   if (!port_file.empty()) {
     // written whole, then renamed, so a reader never sees half a line
-    const std::string tmp = port_file + ".tmp";
-    std::ofstream(tmp) << server.agent_port() << ' ' << server.monitor_port() << '\n';
-    if (std::rename(tmp.c_str(), port_file.c_str()) != 0)
-      throw std::runtime_error("cannot write the port file '" + port_file + "'");
+    files::write_atomically(port_file,
+                            std::to_string(server.agent_port()) + ' ' + std::to_string(server.monitor_port()) + '\n');
   }
   // SIGINT and SIGTERM stop the server through the event loop
   gs::net::asio::signal_set signals(io, SIGINT, SIGTERM);

@@ -4,6 +4,7 @@
 
 #include "common/cluster/wire.hpp"
 #include "common/swarm/exchange.hpp"
+#include "common/timing.hpp"
 
 #include <algorithm>
 #include <chrono>
@@ -12,9 +13,8 @@ namespace gs::swap {
 
 namespace {
 
-using clock = std::chrono::steady_clock;
-
-double since(clock::time_point start) { return std::chrono::duration<double>(clock::now() - start).count(); }
+using clock = timing::clock;
+using timing::since;
 
 }  // namespace
 

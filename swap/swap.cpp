@@ -4,6 +4,8 @@
 #include "common/log.hpp"
 #include "common/net/blocking_client.hpp"
 #include "common/swarm/exchange.hpp"
+#include "common/files.hpp"
+#include "common/timing.hpp"
 
 #include <algorithm>
 #include <chrono>
@@ -17,20 +19,9 @@ namespace gs::swap {
 
 namespace {
 
-using clock = std::chrono::steady_clock;
-
-double since(clock::time_point start) { return std::chrono::duration<double>(clock::now() - start).count(); }
-
-// writes `text` to `path` through a temporary file and a rename
-void write_atomically(const std::string& path, const std::string& text) {
-  const std::string tmp = path + ".tmp";
-  {
-    std::ofstream out(tmp, std::ios::trunc);
-    out << text;
-    if (!out) throw std::runtime_error("cannot write " + tmp);
-  }
-  if (std::rename(tmp.c_str(), path.c_str()) != 0) throw std::runtime_error("cannot rename " + tmp + " to " + path);
-}
+using clock = timing::clock;
+using files::write_atomically;
+using timing::since;
 
 // " (+N positions out of the search range, not evaluated ...)" after an evaluation count; "" for 0
 std::string out_of_range_note(std::int64_t n) {

@@ -14,7 +14,7 @@ gs_library(view_core SOURCES scene.cpp run_watch.cpp frames.cpp
 
 # the network half: the monitor link, the web server (Boost.Beast), the page, the wiring
 gs_library(view_net SOURCES monitor_link.cpp web_server.cpp assets.cpp app.cpp ${view_assets}
-  DEPS gs::view_core gs::net spdlog::spdlog Boost::headers PRIVATE_DEPS nlohmann_json::nlohmann_json)
+  DEPS gs::view_core gs::net gs::files spdlog::spdlog Boost::headers PRIVATE_DEPS nlohmann_json::nlohmann_json)
 
 gs_executable(gaitswarm-view SOURCES main.cpp DEPS gs::view_net gs::log Boost::program_options)
 install(TARGETS gaitswarm-view RUNTIME DESTINATION bin)

@@ -8,6 +8,7 @@
 #include "proto/monitor_messages.hpp"
 #include "view/assets.hpp"
 #include "view/frames.hpp"
+#include "common/files.hpp"
 
 namespace gs::view {
 
@@ -39,9 +40,7 @@ void App::start() {
   link_->start();
   if (!options_.port_file.empty()) {
     // written whole, then renamed, so a reader never sees half a number
-    const std::string tmp = options_.port_file + ".tmp";
-    std::ofstream(tmp) << web_.port() << '\n';
-    std::filesystem::rename(tmp, options_.port_file);
+    files::write_atomically(options_.port_file, std::to_string(web_.port()) + '\n');
   }
   log_->info("serving http://{}:{}/ (scene from the monitor at {}:{}{}{})", options_.web.bind, web_.port(),
              options_.monitor.host, options_.monitor.port, run_ ? ", run " : "", run_ ? run_->dir().string() : "");

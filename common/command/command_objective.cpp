@@ -15,6 +15,7 @@
 #include <thread>
 
 #include "common/cluster/evaluation_failed.hpp"
+#include "common/timing.hpp"
 
 namespace gs::command {
 namespace {
@@ -25,9 +26,7 @@ using cluster::EvaluationFailed;
 
 constexpr auto kPoll = std::chrono::milliseconds(20);
 
-double since(clock::time_point t) {
-  return std::chrono::duration<double>(clock::now() - t).count();
-}
+using timing::since;
 
 std::optional<std::string> read_file(const fs::path& p) {
   std::ifstream in(p, std::ios::binary);
