@@ -2,8 +2,6 @@
 
 #include <Eigen/Geometry>
 #include <cmath>
-#include <deque>
-#include <numbers>
 #include <random>
 #include <stdexcept>
 
@@ -111,8 +109,6 @@ TrialResult run_trial(RobotLink& robot, TrainerLink* trainer, const walk::GaitPa
   const long first_cycle = robot.cycles();
   const long irregular0 = robot.state().clock_irregular;
   const model::RobotType& type = robot.robot_type();
-  const auto geometry = walk::LegGeometry::from_model(type);
-  ZmpMeasure zmp(type, geometry);
   const Draws draws = draw(options.perturb, options.duration);
 
   // the walk: enough steps to fill the trial, then the closing step
@@ -124,8 +120,8 @@ TrialResult run_trial(RobotLink& robot, TrainerLink* trainer, const walk::GaitPa
   std::optional<WalkDriver> driver;
   try {
     options.control_for(gait).validate();
-    engine.emplace(gait, geometry, request, steps, options.timing_for(gait));
     driver.emplace(robot, trainer, gait, options);
+    engine.emplace(gait, driver->geometry(), request, steps, driver->timing());
   } catch (const std::invalid_argument& e) {
     result.error = std::string("gait rejected: ") + e.what();
     result.fell = true;
@@ -138,6 +134,8 @@ TrialResult run_trial(RobotLink& robot, TrainerLink* trainer, const walk::GaitPa
   const PlanCheck plan = check_plan(*engine, options.duration);
   result.plan_outside = plan.outside;
   result.plan_zmp_miss = plan.zmp_miss;
+  const walk::LegGeometry& geometry = driver->geometry();
+  ZmpMeasure zmp(type, geometry);
 
   // place and settle (the drawn heading and extra standing are the perturbation's)
   const double heading = options.start_heading + draws.heading;
@@ -268,8 +266,7 @@ TrialResult run_trial(RobotLink& robot, TrainerLink* trainer, const walk::GaitPa
 
   // the end point: the latest ground truth (at most two cycles old)
   const double walk_end = robot.state().time;
-  for (int c = 0; c < 3 && robot.state().ground_truth_time < walk_end - 1e-9; ++c)
-    robot.step(control.commands(driver->targets(), robot.state().joint_angle));
+  for (int c = 0; c < 3 && robot.state().ground_truth_time < walk_end - 1e-9; ++c) driver->step();
   record.end = robot.estimator().torso_xy().value_or(record.start);
   record.zmp_measured = zmp.measured();
   record.zmp_expected = zmp.expected();

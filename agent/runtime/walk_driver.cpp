@@ -220,13 +220,10 @@ Placed place_robot(WalkDriver& driver, const WalkSetup& setup, double heading, d
     move.team = side;
     move.move = proto::AgentMove{{setup.start_x, setup.start_y, driver.stand().torso.z() + 0.005}, monitor_yaw};
     trainer->send({move});
-    robot.step(control.commands(targets, robot.state().joint_angle));
+    driver.step();
   } else {
     driver.blend_to_stand(setup.prepare);
-    std::vector<proto::Command> beam{proto::BeamCommand{setup.start_x, setup.start_y, heading}};
-    const auto hinges = control.commands(targets, robot.state().joint_angle);
-    beam.insert(beam.end(), hinges.begin(), hinges.end());
-    robot.step(beam);
+    driver.step({proto::BeamCommand{setup.start_x, setup.start_y, heading}});
   }
 
   // settle, then take the start from fresh ground truth (and the attitude of the still robot)
