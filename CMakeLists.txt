@@ -47,6 +47,10 @@ if(GS_BUILD_TESTS)
 endif()
 
 # ---- code --------------------------------------------------------------------------------------
+if("proto" IN_LIST GS_FOLDERS AND NOT "common" IN_LIST GS_FOLDERS)
+  message(FATAL_ERROR "GS_FOLDERS: proto/ needs common/ (its cluster messages carry the swarm's "
+                      "settings, common/swarm/params.hpp); add common")
+endif()
 foreach(folder IN LISTS GS_FOLDERS)
   # a source tree without one of them (the container's build copies only what it ships) skips it
   if(EXISTS ${PROJECT_SOURCE_DIR}/${folder}/CMakeLists.txt)

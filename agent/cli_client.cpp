@@ -32,12 +32,12 @@ namespace {
 // client loop logs that)
 cluster::Objective command_objective(const proto::Params& p, const SessionOptions& session, unsigned short monitor,
                                      const std::shared_ptr<spdlog::logger>& log) {
-  command::CommandConfig config = command::parse_command_config(p.dimension_names, nlohmann::json::parse(p.objective_config));
+  command::CommandConfig config = command::parse_command_config(p.swarm.names, nlohmann::json::parse(p.objective_config));
   command::CommandContext context;
   context.host = session.host;
   context.port = session.port;
   context.mport = monitor;
-  context.run_seed = p.seed;
+  context.run_seed = p.swarm.seed;
   std::error_code ec;
   context.sim_program = command::sibling_sim_program(std::filesystem::read_symlink("/proc/self/exe", ec).string());
   const bool maximised = config.maximised;
@@ -118,7 +118,7 @@ int run_client(const std::vector<std::string>& args) {
         };
       }
       session.validate();
-      WalkObjectiveConfig config = walk_objective_config(p.dimension_names, nlohmann::json::parse(p.objective_config));
+      WalkObjectiveConfig config = walk_objective_config(p.swarm.names, nlohmann::json::parse(p.objective_config));
       if (p.objective == "walk_targets" && config.targets.empty())
         throw std::runtime_error("the objective walk_targets needs objective_config.trial.targets (the target points)");
       walk = std::make_shared<WalkObjective>(session, monitor, std::move(config));

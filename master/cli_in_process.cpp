@@ -1,11 +1,15 @@
 #include "master/cli_in_process.hpp"
 
+#include "master/run_config.hpp"
+
 #include "common/log.hpp"
 #include "common/swarm/benchmarks.hpp"
 #include "common/swarm/generation_runner.hpp"
 #include "common/swarm/generational.hpp"
 
+#include <algorithm>
 #include <chrono>
+#include <filesystem>
 #include <nlohmann/json.hpp>
 #include <stdexcept>
 
@@ -14,28 +18,29 @@ namespace gs::master {
 namespace po = boost::program_options;
 
 po::options_description in_process_options() {
-  po::options_description opts("In-process mode (--in-process)");
+  // NOTE: no default values here: a run's defaults are make_run_config's, the same in both modes
+  po::options_description opts("Run settings (both modes; a flag given overrides the run config's key)");
   opts.add_options()
-    ("objective", po::value<std::string>()->default_value("rastrigin"),
-     "benchmark function: sphere, rosenbrock, ackley, griewank, weierstrass, rastrigin, "
+    ("objective", po::value<std::string>(),
+     "benchmark function (default rastrigin): sphere, rosenbrock, ackley, griewank, weierstrass, rastrigin, "
      "noncont_rastrigin, schwefel, rot_ackley, rot_griewank, rot_weierstrass, rot_rastrigin, "
-     "rot_noncont_rastrigin")
-    ("dim", po::value<int>()->default_value(30), "number of dimensions")
-    ("swarms", po::value<int>()->default_value(1), "n, number of swarms (1: plain CLPSO)")
-    ("particles", po::value<int>()->default_value(40), "k, particles per swarm")
-    ("evaluations", po::value<std::int64_t>()->default_value(200000),
-     "stop after this many fitness evaluations over all swarms (0: no limit)")
-    ("iterations", po::value<std::int64_t>()->default_value(0),
-     "stop after this many moves (0: no limit)")
+     "rot_noncont_rastrigin; the distributed mode also takes walk_* and command")
+    ("dim", po::value<int>(), "number of dimensions of a benchmark (default 30)")
+    ("swarms", po::value<int>(), "n, number of swarms (default 1: plain CLPSO)")
+    ("particles", po::value<int>(), "k, particles per swarm (default 40)")
+    ("evaluations", po::value<std::int64_t>(),
+     "stop after this many fitness evaluations over all swarms (stop.max_evaluations; 0: no limit)")
+    ("iterations", po::value<std::int64_t>(),
+     "stop after this many moves (0: no limit; default 30 when no evaluation budget is given)")
     ("target", po::value<double>(), "stop once the best fitness is at or below this value")
-    ("seed", po::value<std::uint64_t>()->default_value(1), "run seed")
-    ("algorithm", po::value<std::string>()->default_value("clpso"),
-     "clpso, pso (particles), or pagmo2's cmaes, xnes, sade, pso_gen (one generation per round)")
-    ("algorithm-config", po::value<std::string>()->default_value("{}"),
+    ("seed", po::value<std::uint64_t>(), "run seed (default 1)")
+    ("algorithm", po::value<std::string>(),
+     "clpso (default), pso (particles), or pagmo2's cmaes, xnes, sade, pso_gen (one generation per round)")
+    ("algorithm-config", po::value<std::string>(),
      "the settings of cmaes, xnes, sade or pso_gen as a JSON object in pagmo's names, e.g. "
      "'{\"sigma0\": 0.3}' (docs/optimizers.md lists them)")
-    ("variant", po::value<std::string>()->default_value("code"),
-     "CLPSO settings of the released code or of the paper text: code (Pc of the code, m = 5 "
+    ("variant", po::value<std::string>(),
+     "CLPSO settings of the released code or of the paper text: code (default: Pc of the code, m = 5 "
      "without reset, w 0.9->0.2; reproduces Liang et al.'s Table IV) or paper (Pc Eq. 10, "
      "m = 7, w 0.9->0.4)")
     ("migration-period", po::value<int>(), "P, rounds between exchanges (default 10)")
@@ -47,66 +52,107 @@ po::options_description in_process_options() {
      "coefficient of the term toward the swarm's best (default 0 for clpso, 1.49445 for pso)")
     ("vmax-fraction", po::value<double>(), "Vmax as a fraction of the range (default 0.2)")
     ("no-adopt-migrant", "the particle whose pool entry gBest replaced keeps its own pbest")
-    ("rotation-seed", po::value<std::uint64_t>()->default_value(2006),
-     "seed of the rotation matrix of the rot_* functions (made as the released CLPSO code makes it)")
-    ("json", "print one JSON object instead of a summary")
+    ("rotation-seed", po::value<std::uint64_t>(),
+     "seed of the rotation matrix of the rot_* functions (default 2006, made as the released CLPSO code makes it)")
+    ("json", "in-process: print one JSON object instead of a summary")
     ("progress-seconds", po::value<double>()->default_value(2.0),
-     "seconds between progress lines on stderr (0: none)");
+     "in-process: seconds between progress lines on stderr (0: none)");
   return opts;
+}
+
+nlohmann::json config_with_flags(nlohmann::json file, const po::variables_map& vm) {
+  using nlohmann::json;
+  json f = file.is_null() ? json::object() : std::move(file);
+  if (!f.is_object()) throw std::invalid_argument("run config: (top): expected a JSON object");
+  // CLPSO's flags with another algorithm (an unknown one is make_run_config's to name)
+  const json& in_file = f.contains("algorithm") ? f["algorithm"] : json("clpso");
+  const std::string algorithm = vm.count("algorithm") ? vm["algorithm"].as<std::string>()
+                                                      : (in_file.is_string() ? in_file.get<std::string>() : "clpso");
+  const auto known = swarm::algorithm_names();
+  const bool generational = std::find(known.begin(), known.end(), algorithm) != known.end() &&
+                            swarm::is_generational(swarm::parse_algorithm(algorithm));
+  if (generational)
+    for (const char* flag : {"variant", "refresh-gap", "w0", "w1", "c1", "c2", "vmax-fraction", "no-adopt-migrant"})
+      if (vm.count(flag))
+        throw std::invalid_argument(std::string("--") + flag + " is a setting of clpso and pso; " + algorithm +
+                                    " takes its settings in --algorithm-config");
+  // each flag given, over its key
+  auto put = [&]<class T>(const char* flag, const char* key, T) {
+    if (vm.count(flag)) f[key] = vm[flag].as<T>();
+  };
+  put("objective", "objective", std::string());
+  put("dim", "dim", 0);
+  put("swarms", "swarms", 0);
+  put("particles", "particles", 0);
+  put("migration-period", "migration_period", 0);
+  put("iterations", "iterations", std::int64_t{});
+  put("seed", "seed", std::uint64_t{});
+  put("algorithm", "algorithm", std::string());
+  put("variant", "variant", std::string());
+  put("refresh-gap", "refresh_gap", 0);
+  put("w0", "w0", 0.0);
+  put("w1", "w1", 0.0);
+  put("c1", "c1", 0.0);
+  put("c2", "c2", 0.0);
+  put("vmax-fraction", "vmax_fraction", 0.0);
+  put("rotation-seed", "rotation_seed", std::uint64_t{});
+  if (vm.count("no-adopt-migrant")) f["adopt_migrant"] = false;
+  if (vm.count("algorithm-config")) {
+    const json settings = json::parse(vm["algorithm-config"].as<std::string>(), nullptr, false);
+    if (!settings.is_object())
+      throw std::invalid_argument("--algorithm-config: expected a JSON object, got " + vm["algorithm-config"].as<std::string>());
+    f["algorithm_config"] = settings;
+  }
+  if (vm.count("evaluations") || vm.count("target")) {
+    if (!f.contains("stop") || f["stop"].is_null()) f["stop"] = json::object();
+    if (!f["stop"].is_object()) throw std::invalid_argument("run config: stop: expected an object");
+    if (vm.count("evaluations")) f["stop"]["max_evaluations"] = vm["evaluations"].as<std::int64_t>();
+    if (vm.count("target")) f["stop"]["target_fitness"] = vm["target"].as<double>();
+  }
+  return f;
 }
 
 InProcessOptions read_in_process(const po::variables_map& vm) {
   InProcessOptions o;
-  o.objective = vm["objective"].as<std::string>();
-  o.dimension = vm["dim"].as<int>();
-  o.rotation_seed = vm["rotation-seed"].as<std::uint64_t>();
-  o.variant = vm["variant"].as<std::string>();
   o.json = vm.count("json") > 0;
   o.progress_seconds = vm["progress-seconds"].as<double>();
 
-  // algorithm defaults, then the variant, then explicit flags
-  const swarm::Algorithm algorithm = swarm::parse_algorithm(vm["algorithm"].as<std::string>());
-  if (swarm::is_generational(algorithm))
-    for (const char* flag : {"variant", "refresh-gap", "w0", "w1", "c1", "c2", "vmax-fraction", "no-adopt-migrant"})
-      if (vm.count(flag) && !vm[flag].defaulted())
-        throw std::invalid_argument(std::string("--") + flag + " is a setting of clpso and pso; " +
-                                    vm["algorithm"].as<std::string>() + " takes its settings in --algorithm-config");
-  swarm::Params p = swarm::with_variant(swarm::default_params(algorithm),
-                                        swarm::parse_variant(o.variant));
-  p.swarms = vm["swarms"].as<int>();
-  p.particles = vm["particles"].as<int>();
-  p.max_evaluations = vm["evaluations"].as<std::int64_t>();
-  p.max_iterations = vm["iterations"].as<std::int64_t>();
-  p.seed = vm["seed"].as<std::uint64_t>();
-  if (vm.count("target")) p.target_fitness = vm["target"].as<double>();
-  if (vm.count("migration-period")) p.migration_period = vm["migration-period"].as<int>();
-  if (vm.count("refresh-gap")) p.refresh_gap = vm["refresh-gap"].as<int>();
-  if (vm.count("w0")) p.w0 = vm["w0"].as<double>();
-  if (vm.count("w1")) p.w1 = vm["w1"].as<double>();
-  if (vm.count("c1")) p.c1 = vm["c1"].as<double>();
-  if (vm.count("c2")) p.c2 = vm["c2"].as<double>();
-  if (vm.count("vmax-fraction")) p.vmax_fraction = vm["vmax-fraction"].as<double>();
-  if (vm.count("no-adopt-migrant")) p.adopt_migrant = false;
-  p.algorithm_config = vm["algorithm-config"].as<std::string>();
-
-  // the objective's ranges, then the whole check
-  swarm::apply_ranges(p, swarm::make_benchmark(o.objective, o.dimension, o.rotation_seed));
-  swarm::validate(p);
-  swarm::check_generational_settings(p);
-  o.params = std::move(p);
+  // the run as the distributed mode reads it: a benchmark function's
+  o.config = run_config_of(vm);
+  const std::string& objective = o.config.wire.objective;
+  const auto names = swarm::benchmark_names();
+  if (std::find(names.begin(), names.end(), objective) == names.end())
+    throw std::invalid_argument("--in-process runs a benchmark function; objective \"" + objective +
+                                "\" needs the distributed mode (--listen)");
   return o;
 }
 
+RunConfig run_config_of(const po::variables_map& vm) {
+  nlohmann::json file;
+  std::string dir = ".";
+  if (vm.count("config")) {
+    const std::string path = vm["config"].as<std::string>();
+    file = read_config_file(path);
+    // NOTE: not `dir = "."`, which GCC 12 flags with a false -Wrestrict (bug 105329)
+    const std::string parent = std::filesystem::path(path).parent_path().string();
+    if (!parent.empty()) dir = parent;
+  }
+  return make_run_config(config_with_flags(std::move(file), vm), dir);
+}
+
 int run_in_process(const InProcessOptions& options, std::ostream& out) {
+  const auto& params = options.config.wire.swarm;
+  const std::string& objective = options.config.wire.objective;
+  const auto config = nlohmann::json::parse(options.config.wire.objective_config);
   const swarm::Benchmark bench =
-      swarm::make_benchmark(options.objective, options.dimension, options.rotation_seed);
+      swarm::make_benchmark(objective, params.dimension(), config.value("rotation_seed", std::uint64_t{2006}));
   auto logger = gs::log::get("opt");
 
   // run, with a progress line on stderr every few seconds
   using clock = std::chrono::steady_clock;
   const auto start = clock::now();
   auto last = start;
-  const swarm::RunResult r = swarm::run_swarms(options.params, swarm::serial_evaluator(bench.function), [&](const swarm::Progress& p) {
+  const swarm::RunResult r = swarm::run_swarms(params, swarm::serial_evaluator(bench.function), [&](const swarm::Progress& p) {
     if (options.progress_seconds <= 0.0) return;
     const auto now = clock::now();
     if (std::chrono::duration<double>(now - last).count() < options.progress_seconds) return;
@@ -117,15 +163,14 @@ int run_in_process(const InProcessOptions& options, std::ostream& out) {
   const double seconds = std::chrono::duration<double>(clock::now() - start).count();
 
   // the result
-  const auto& params = options.params;
   if (options.json) {
     nlohmann::json j;
     j["algorithm"] = swarm::to_string(params.algorithm);
     const bool generational = swarm::is_generational(params.algorithm);
-    j["variant"] = generational ? nlohmann::json(nullptr) : nlohmann::json(options.variant);
+    j["variant"] = generational ? nlohmann::json(nullptr) : nlohmann::json(options.config.variant);
     if (generational) j["settings"] = nlohmann::json::parse(swarm::resolved_settings(params));
-    j["objective"] = options.objective;
-    j["dimension"] = options.dimension;
+    j["objective"] = objective;
+    j["dimension"] = params.dimension();
     j["swarms"] = params.swarms;
     j["particles"] = params.particles;
     j["seed"] = params.seed;
@@ -142,9 +187,9 @@ int run_in_process(const InProcessOptions& options, std::ostream& out) {
     out << j.dump() << '\n';
   } else {
     out << swarm::to_string(params.algorithm) << " ("
-        << (swarm::is_generational(params.algorithm) ? swarm::resolved_settings(params) : options.variant + " variant")
+        << (swarm::is_generational(params.algorithm) ? swarm::resolved_settings(params) : options.config.variant + " variant")
         << ") on "
-        << options.objective << ", " << options.dimension << " dimensions, " << params.swarms
+        << objective << ", " << params.dimension() << " dimensions, " << params.swarms
         << " swarm(s) of " << params.particles << " particles, seed " << params.seed << '\n'
         << "best f " << r.best.fitness << " (minimised) after " << r.evaluations << " evaluations ("
         << r.out_of_range << " more positions out of the search range, not evaluated), " << r.iterations

@@ -31,25 +31,8 @@ int run_distributed(const po::variables_map& vm) {
   } else {
     if (!vm.count("out")) throw std::invalid_argument("--listen needs --out DIR (or --resume DIR)");
     o.out_dir = vm["out"].as<std::string>();
-    nlohmann::json file;
-    std::string dir = ".";
-    if (vm.count("config")) {
-      file = gs::master::read_config_file(vm["config"].as<std::string>());
-      // NOTE: not `dir = "."`, which GCC 12 flags with a false -Wrestrict (bug 105329)
-      const std::string parent = std::filesystem::path(vm["config"].as<std::string>()).parent_path().string();
-      if (!parent.empty()) dir = parent;
-    }
-    // a flag overrides the file only when it was given
-    auto given = [&](const char* name) { return vm.count(name) && !vm[name].defaulted(); };
-    gs::master::ConfigOverrides ov;
-    if (given("swarms")) ov.swarms = vm["swarms"].as<int>();
-    if (given("particles")) ov.particles = vm["particles"].as<int>();
-    if (given("migration-period")) ov.migration_period = vm["migration-period"].as<int>();
-    if (given("iterations")) ov.iterations = vm["iterations"].as<std::int64_t>();
-    if (given("objective")) ov.objective = vm["objective"].as<std::string>();
-    if (given("dim")) ov.dim = vm["dim"].as<int>();
-    if (given("seed")) ov.seed = vm["seed"].as<std::uint64_t>();
-    o.config = gs::master::make_run_config(file, ov, dir);
+    // the file, a flag given over its key (the same flags and reader as --in-process)
+    o.config = gs::master::run_config_of(vm);
   }
   gs::master::Master master(std::move(o));
   return master.run();
@@ -65,7 +48,7 @@ int main(int argc, char** argv) {
       ("help,h", "print this help")
       ("in-process", "run every swarm and particle in this process on a benchmark function")
       ("listen", po::value<std::string>(), "distributed master on HOST:PORT (Algorithm 1 over the network)")
-      ("config", po::value<std::string>(), "the run config (run.json) of the distributed mode")
+      ("config", po::value<std::string>(), "the run config (run.json; configs/ has examples); the flags below override its keys")
       ("out", po::value<std::string>(), "output folder: history.jsonl, best.json, checkpoint.json")
       ("resume", po::value<std::string>(), "continue the run whose output folder is DIR from its checkpoint")
       ("token", po::value<std::string>()->default_value(""), "the run token (else $GAITSWARM_TOKEN)")

@@ -1,11 +1,12 @@
 #include "master/master.hpp"
 
 #include "common/cluster/wire.hpp"
-#include "common/log.hpp"
-#include "common/swarm/runner.hpp"
-#include "master/report.hpp"
 #include "common/files.hpp"
+#include "common/log.hpp"
+#include "common/swarm/exchange.hpp"
+#include "common/swarm/runner.hpp"
 #include "common/timing.hpp"
+#include "master/report.hpp"
 
 #include <chrono>
 #include <cmath>
@@ -44,13 +45,12 @@ Master::Master(MasterOptions options)
   } else {
     if (!options_.config) throw std::invalid_argument("master: no run config");
     wire_ = options_.config->wire;
-    params_ = options_.config->params;
     walk_ = options_.config->walk;
     sense_ = cluster::sense_of(wire_);
     // a new run starts a new history
     std::ofstream(std::filesystem::path(options_.out_dir) / "history.jsonl", std::ios::trunc);
   }
-  swaps_.resize(static_cast<std::size_t>(params_.swarms));
+  swaps_.resize(static_cast<std::size_t>(params().swarms));
   acceptor_ = net::listen_on(io_, options_.listen_host, options_.listen_port);
   port_ = acceptor_.local_endpoint().port();
   if (!options_.port_file.empty()) write_atomically(options_.port_file, std::to_string(port_) + "\n");
@@ -67,7 +67,7 @@ Master::~Master() = default;
 
 void Master::accept_next() {
   peers_.accept(
-      acceptor_, static_cast<std::size_t>(params_.dimension()),
+      acceptor_, static_cast<std::size_t>(params().dimension()),
       [this](const std::shared_ptr<net::FramedSession>& s, int& index, const proto::ClusterMessage& m) {
         on_message(s, index, m);
       },
@@ -88,8 +88,8 @@ void Master::on_message(const std::shared_ptr<net::FramedSession>& s, int& peer_
     const auto* hello = std::get_if<proto::Hello>(&m.body);
     if (hello == nullptr) return peers_.refuse(s, "expected hello, got " + std::string(proto::cluster_type(m.body)));
     if (hello->role != proto::Role::swap) return peers_.refuse(s, "only swaps connect to the master");
-    if (hello->swarm_id < 0 || hello->swarm_id >= params_.swarms)
-      return peers_.refuse(s, "swarm " + std::to_string(hello->swarm_id) + " is not below n = " + std::to_string(params_.swarms));
+    if (hello->swarm_id < 0 || hello->swarm_id >= params().swarms)
+      return peers_.refuse(s, "swarm " + std::to_string(hello->swarm_id) + " is not below n = " + std::to_string(params().swarms));
     auto& link = swaps_[static_cast<std::size_t>(hello->swarm_id)];
     if (link.session) return peers_.refuse(s, "swarm " + std::to_string(hello->swarm_id) + " is already connected");
     link.session = s;
@@ -143,7 +143,7 @@ void Master::run_for(double seconds) {
 
 std::int64_t Master::next_report(std::int64_t after) const {
   for (std::int64_t t = after + 1;; ++t)
-    if ((t + 1) % params_.migration_period == 0 || (params_.max_iterations > 0 && t >= params_.max_iterations)) return t;
+    if ((t + 1) % params().migration_period == 0 || (params().max_iterations > 0 && t >= params().max_iterations)) return t;
 }
 
 proto::Resume Master::resume_of(const SwapLink& link) const {
@@ -153,7 +153,7 @@ proto::Resume Master::resume_of(const SwapLink& link) const {
   r.out_of_range = link.out_of_range;
   r.failed = link.failed;
   // a generational swarm continues from its state of the last closed round, with that round's gBest
-  if (proto::is_generational(wire_.algorithm) && last_iteration_ >= 0) {
+  if (swarm::is_generational(wire_.swarm.algorithm) && last_iteration_ >= 0) {
     r.state = link.state;
     if (last_gbest_) r.gbest = proto::PoolEntry{last_gbest_->position, last_gbest_->fitness};
   }
@@ -166,22 +166,22 @@ int Master::run() {
   start_ = clock::now();
   accept_next();
   log_->info("listening on {}:{} for {} swarms (objective {}: {}, {}; {} dimensions, {} particles each)",
-             options_.listen_host, port_, params_.swarms, wire_.objective, sense_.quantity, sense_.word(),
-             params_.dimension(), params_.particles);
+             options_.listen_host, port_, params().swarms, wire_.objective, sense_.quantity, sense_.word(),
+             params().dimension(), params().particles);
 
   // the n swaps, then the parameters
   const auto wait_start = clock::now();
   for (;;) {
     int connected = 0;
     for (const auto& l : swaps_) connected += l.session ? 1 : 0;
-    if (connected == params_.swarms || interrupted_) break;
+    if (connected == params().swarms || interrupted_) break;
     const double left = wire_.swap_timeout_s - since(wait_start);
     if (left <= 0.0) {
       if (connected == 0) {
         log_->error("no swap connected within {} s", wire_.swap_timeout_s);
         return 2;
       }
-      log_->warn("{} of {} swaps connected within {} s; going on with them", connected, params_.swarms, wire_.swap_timeout_s);
+      log_->warn("{} of {} swaps connected within {} s; going on with them", connected, params().swarms, wire_.swap_timeout_s);
       break;
     }
     run_for(left);
@@ -228,36 +228,23 @@ int Master::run() {
     }
     const auto work_start = clock::now();
 
-    // the ElitePool, gBest, and the stop criterion
+    // the ElitePool (the lBests that came), gBest, and the stop criterion
     std::vector<swarm::PoolEntry> elite;
-    std::vector<int> reporting;
-    json lbest_fitness = json::array(), lbest_position = json::array(), swap_wait = json::array(), swap_fit = json::array();
-    for (std::size_t s = 0; s < swaps_.size(); ++s) {
-      auto& l = swaps_[s];
-      if (l.pending) {
-        elite.push_back(swarm::PoolEntry{l.pending->position, l.pending->fitness});
-        reporting.push_back(static_cast<int>(s));
-        l.evaluations = l.pending->evaluations;
-        l.out_of_range = l.pending->out_of_range;
-        if (!l.pending->state.empty()) l.state = l.pending->state;
-        l.failed = l.pending->failed;
-        lbest_fitness.push_back(reported(l.pending->fitness, sense_));
-        lbest_position.push_back(l.pending->position);
-        swap_wait.push_back(l.pending->wait_seconds);
-        swap_fit.push_back(l.pending->fitness_seconds);
-      } else {
-        lbest_fitness.push_back(nullptr);
-        lbest_position.push_back(nullptr);
-        swap_wait.push_back(nullptr);
-        swap_fit.push_back(nullptr);
-      }
+    std::vector<const proto::LBest*> lbests;
+    for (auto& l : swaps_) {
+      lbests.push_back(l.pending ? &*l.pending : nullptr);
+      if (!l.pending) continue;
+      elite.push_back(swarm::PoolEntry{l.pending->position, l.pending->fitness});
+      l.evaluations = l.pending->evaluations;
+      l.out_of_range = l.pending->out_of_range;
+      if (!l.pending->state.empty()) l.state = l.pending->state;
+      l.failed = l.pending->failed;
     }
     if (elite.empty()) {
       log_->error("every swap is lost at round {}; the best so far is in {}", collecting_, options_.out_dir);
       return 2;
     }
-    swarm::PoolEntry gbest = elite[swarm::best_index(elite)];
-    if (!best_.position.empty() && best_.fitness < gbest.fitness) gbest = best_;
+    const swarm::PoolEntry gbest = swarm::choose_gbest(elite, &best_);
     const double previous = best_.fitness;
     ++round_;
     if (best_.position.empty() || gbest.fitness < best_.fitness) {
@@ -275,11 +262,11 @@ int Master::run() {
       out_of_range_ += l.out_of_range;
       failed_ += l.failed;
     }
-    const swarm::StopReason reason = swarm::stop_reason(params_, collecting_, evaluations_, best_.fitness);
+    const swarm::StopReason reason = swarm::stop_reason(params(), collecting_, evaluations_, best_.fitness);
     if (reason != swarm::StopReason::none) {
       stopped_ = true;
       stop_reason_ = std::string(swarm::to_string(reason));
-    } else if (wire_.stop.wall_seconds && elapsed() >= *wire_.stop.wall_seconds) {
+    } else if (wire_.wall_seconds && elapsed() >= *wire_.wall_seconds) {
       stopped_ = true;
       stop_reason_ = "wall_seconds";
     }
@@ -288,39 +275,29 @@ int Master::run() {
     last_gbest_ = proto::GBest{static_cast<int>(collecting_), gbest.position, gbest.fitness};
 
     // the history line, best.json and the checkpoint, before anyone hears of the round
-    const double round_s = wait_s + since(work_start);
-    json h;
-    h["round"] = round_;
-    h["iteration"] = collecting_;
-    name_sense(h, sense_);
-    h["evaluations"] = evaluations_;
-    h["out_of_range"] = out_of_range_;
-    h["positions"] = evaluations_ + out_of_range_;
-    h["failed"] = failed_ - failed_before;
-    h["failed_total"] = failed_;
-    h["gbest_fitness"] = reported(best_.fitness, sense_);
-    if (walk_) h["gbest_F"] = h["gbest_fitness"];
-    h["gbest_position"] = best_.position;
-    h["gbest_change"] = std::isfinite(previous) ? json(previous - best_.fitness) : json(nullptr);
-    h["lbest_fitness"] = lbest_fitness;
-    h["lbest_position"] = lbest_position;
-    h["swarms_reporting"] = reporting;
-    h["seconds"] = elapsed();
-    h["round_seconds"] = round_s;
-    h["master_wait_seconds"] = wait_s;
-    h["swap_wait_seconds"] = swap_wait;
-    h["swap_fitness_seconds"] = swap_fit;
-    h["stop"] = stopped_ ? json(stop_reason_) : json(nullptr);
+    RoundRecord record;
+    record.round = round_;
+    record.iteration = collecting_;
+    record.evaluations = evaluations_;
+    record.out_of_range = out_of_range_;
+    record.failed = failed_ - failed_before;
+    record.failed_total = failed_;
+    record.best = best_;
+    record.previous_best = previous;
+    record.lbests = lbests;
+    record.seconds = elapsed();
+    record.round_seconds = wait_s + since(work_start);
+    record.wait_seconds = wait_s;
+    if (stopped_) record.stop = stop_reason_;
     // the rate over the time since the last history line (wall clock, so that after a resume it
     // also covers the master's downtime, in which the swaps finished the round they were in)
-    const std::int64_t delta = evaluations_ - evaluations_before;
-    const double now_wall = std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
-    const double period = last_line_wall_ ? now_wall - *last_line_wall_ : round_s;
-    h["rate_per_minute"] = period > 0.0 ? 60.0 * static_cast<double>(delta) / period : 0.0;
-    h["wall_time"] = now_wall;
-    last_line_wall_ = now_wall;
+    record.wall_time = std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
+    record.rate_per_minute = rate_per_minute(evaluations_ - evaluations_before,
+                                             last_line_wall_ ? record.wall_time - *last_line_wall_ : record.round_seconds);
+    last_line_wall_ = record.wall_time;
     write_best();
-    h["master_work_seconds"] = since(work_start);
+    record.work_seconds = since(work_start);
+    const json h = history_line(record, sense_, walk_);
     {
       std::ofstream out(std::filesystem::path(options_.out_dir) / "history.jsonl", std::ios::app);
       out << h.dump() << '\n';
@@ -328,17 +305,17 @@ int Master::run() {
     write_checkpoint(h);
 
     // the log line in the objective's sense, as the history line
-    std::string lbests;
-    for (const auto& f : lbest_fitness) {
-      if (!lbests.empty()) lbests += ' ';
-      lbests += f.is_number() ? fmt::format("{:.6g}", f.get<double>()) : std::string(1, '-');
+    std::string lbest_text;
+    for (const auto& f : h["lbest_fitness"]) {
+      if (!lbest_text.empty()) lbest_text += ' ';
+      lbest_text += f.is_number() ? fmt::format("{:.6g}", f.get<double>()) : std::string(1, '-');
     }
     std::string evaluations = evaluations_text(evaluations_, out_of_range_);
-    if (failed_ > 0) evaluations += fmt::format(" ({} failed, {} in this round)", failed_, failed_ - failed_before);
+    if (failed_ > 0) evaluations += fmt::format(" ({} failed, {} in this round)", failed_, record.failed);
     log_->info("round {} ({}): {}, lbest {} [{}], gbest {} {:.6g} ({}), {:.0f} evaluations/min", round_,
-               iterations_text(first_iteration, collecting_, params_.max_iterations),
-               evaluations, sense_.quantity, lbests, sense_.quantity,
-               sense_.report(best_.fitness), change_text(previous, best_.fitness), h["rate_per_minute"].get<double>());
+               iterations_text(first_iteration, collecting_, params().max_iterations),
+               evaluations, sense_.quantity, lbest_text, sense_.quantity,
+               sense_.report(best_.fitness), change_text(previous, best_.fitness), record.rate_per_minute);
 
     // answers: gBest, or stop
     for (auto& l : swaps_) {
@@ -373,13 +350,13 @@ int Master::run() {
 void Master::write_best() const {
   json b;
   b["objective"] = wire_.objective;
-  b["algorithm"] = wire_.algorithm;
-  b["names"] = wire_.dimension_names;
+  b["algorithm"] = swarm::to_string(wire_.swarm.algorithm);
+  b["names"] = wire_.swarm.names;
   b["position"] = best_.position;
   b["round"] = best_round_;
   b["iteration"] = best_iteration_;
   b["evaluations"] = evaluations_;
-  b["seed"] = wire_.seed;
+  b["seed"] = wire_.swarm.seed;
   name_sense(b, sense_);
   b["fitness"] = reported(best_.fitness, sense_);
   b["out_of_range"] = out_of_range_;
@@ -414,7 +391,7 @@ void Master::write_checkpoint(const json& history_line) const {
   }
   c["evaluations"] = evals;
   c["out_of_range"] = skipped;
-  if (proto::is_generational(wire_.algorithm)) {
+  if (swarm::is_generational(wire_.swarm.algorithm)) {
     json states = json::array();
     for (const auto& l : swaps_) states.push_back(l.state.empty() ? json(nullptr) : json::parse(l.state));
     c["states"] = states;
@@ -439,11 +416,10 @@ void Master::load_checkpoint() {
   // version 2 added is optional), so a run checkpointed by an older master resumes
   json params_message = c["params"];
   if (params_message.is_object()) params_message["version"] = proto::kClusterProtocolVersion;
-  auto params = proto::parse_cluster_message(params_message.dump());
-  if (!params || !std::holds_alternative<proto::Params>(params.value().body))
+  auto parsed = proto::parse_cluster_message(params_message.dump());
+  if (!parsed || !std::holds_alternative<proto::Params>(parsed.value().body))
     throw std::runtime_error("--resume: the checkpoint's params do not parse");
-  wire_ = std::get<proto::Params>(params.value().body);
-  params_ = cluster::to_swarm(wire_);
+  wire_ = std::get<proto::Params>(parsed.value().body);
   walk_ = c.value("walk", false);
   sense_ = cluster::sense_of(wire_);
   // version 1 held the core's minimised values, version 2 holds them in the objective's sense
@@ -464,7 +440,7 @@ void Master::load_checkpoint() {
   const auto evals = c["evaluations"].get<std::vector<std::int64_t>>();
   const auto skipped = c.value("out_of_range", std::vector<std::int64_t>{});
   const auto failed = c.value("failed", std::vector<std::int64_t>{});
-  swaps_.resize(static_cast<std::size_t>(params_.swarms));
+  swaps_.resize(static_cast<std::size_t>(params().swarms));
   const json states = c.value("states", json::array());
   for (std::size_t s = 0; s < swaps_.size() && s < states.size(); ++s)
     if (states[s].is_object()) swaps_[s].state = states[s].dump();

@@ -122,7 +122,7 @@ class Master {
   unsigned short port_ = 0;
   bool interrupted_ = false;
   proto::Params wire_;
-  swarm::Params params_;
+  [[nodiscard]] const swarm::Params& params() const { return wire_.swarm; }  // the swarm's settings
   bool walk_ = false;
   cluster::Sense sense_;  // F maximised (walks) or f minimised: every record and log line
   std::vector<SwapLink> swaps_;

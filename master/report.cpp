@@ -19,6 +19,51 @@ void name_sense(nlohmann::json& record, const cluster::Sense& sense) {
   record["sense"] = std::string(sense.word());
 }
 
+nlohmann::json history_line(const RoundRecord& r, const cluster::Sense& sense, bool walk) {
+  using nlohmann::json;
+  json h;
+  h["round"] = r.round;
+  h["iteration"] = r.iteration;
+  name_sense(h, sense);
+  h["evaluations"] = r.evaluations;
+  h["out_of_range"] = r.out_of_range;
+  h["positions"] = r.evaluations + r.out_of_range;
+  h["failed"] = r.failed;
+  h["failed_total"] = r.failed_total;
+  h["gbest_fitness"] = reported(r.best.fitness, sense);
+  if (walk) h["gbest_F"] = h["gbest_fitness"];
+  h["gbest_position"] = r.best.position;
+  h["gbest_change"] = std::isfinite(r.previous_best) ? json(r.previous_best - r.best.fitness) : json(nullptr);
+  // per swarm, null where no lBest came
+  json fitness = json::array(), position = json::array(), wait = json::array(), spent = json::array();
+  json reporting = json::array();
+  for (std::size_t s = 0; s < r.lbests.size(); ++s) {
+    const proto::LBest* l = r.lbests[s];
+    fitness.push_back(l ? reported(l->fitness, sense) : json(nullptr));
+    position.push_back(l ? json(l->position) : json(nullptr));
+    wait.push_back(l ? json(l->wait_seconds) : json(nullptr));
+    spent.push_back(l ? json(l->fitness_seconds) : json(nullptr));
+    if (l) reporting.push_back(static_cast<int>(s));
+  }
+  h["lbest_fitness"] = fitness;
+  h["lbest_position"] = position;
+  h["swap_wait_seconds"] = wait;
+  h["swap_fitness_seconds"] = spent;
+  h["swarms_reporting"] = reporting;
+  h["seconds"] = r.seconds;
+  h["round_seconds"] = r.round_seconds;
+  h["master_wait_seconds"] = r.wait_seconds;
+  h["master_work_seconds"] = r.work_seconds;
+  h["rate_per_minute"] = r.rate_per_minute;
+  h["wall_time"] = r.wall_time;
+  h["stop"] = r.stop ? json(*r.stop) : json(nullptr);
+  return h;
+}
+
+double rate_per_minute(std::int64_t evaluations, double period_s) {
+  return period_s > 0.0 ? 60.0 * static_cast<double>(evaluations) / period_s : 0.0;
+}
+
 std::string evaluations_text(std::int64_t evaluations, std::int64_t out_of_range) {
   if (out_of_range == 0) return fmt::format("{} evaluations", evaluations);
   return fmt::format("{} evaluations of {} positions ({} out of the search range, not evaluated, as in CLPSO)",

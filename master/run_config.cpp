@@ -100,7 +100,7 @@ bool is_walk_objective(const std::string& objective) { return cluster::is_walk_o
 
 json read_config_file(const std::string& path) { return read_json_file(path); }
 
-RunConfig make_run_config(const json& file, const ConfigOverrides& o, const std::string& config_dir) {
+RunConfig make_run_config(const json& file, const std::string& config_dir) {
   const json f = file.is_null() ? json::object() : file;
   if (!f.is_object()) bad("(top)", "expected a JSON object");
   static const std::set<std::string> known = {
@@ -124,13 +124,13 @@ RunConfig make_run_config(const json& file, const ConfigOverrides& o, const std:
         bad(key, std::string("a setting of clpso and pso; ") + std::string(swarm::to_string(algorithm)) +
                      " takes its settings in algorithm_config");
   }
-  swarm::Params p = swarm::with_variant(swarm::default_params(algorithm),
-                                        swarm::parse_variant(get<std::string>(f, "variant").value_or("code")));
-  p.swarms = o.swarms.value_or(get<int>(f, "swarms").value_or(p.swarms));
-  p.particles = o.particles.value_or(get<int>(f, "particles").value_or(p.particles));
-  p.migration_period = o.migration_period.value_or(get<int>(f, "migration_period").value_or(p.migration_period));
-  p.max_iterations = o.iterations.value_or(get<std::int64_t>(f, "iterations").value_or(30));
-  p.seed = o.seed.value_or(get<std::uint64_t>(f, "seed").value_or(p.seed));
+  RunConfig rc;
+  rc.variant = get<std::string>(f, "variant").value_or("code");
+  swarm::Params p = swarm::with_variant(swarm::default_params(algorithm), swarm::parse_variant(rc.variant));
+  p.swarms = get<int>(f, "swarms").value_or(p.swarms);
+  p.particles = get<int>(f, "particles").value_or(p.particles);
+  p.migration_period = get<int>(f, "migration_period").value_or(p.migration_period);
+  p.seed = get<std::uint64_t>(f, "seed").value_or(p.seed);
   p.c1 = get<double>(f, "c1").value_or(p.c1);
   p.c2 = get<double>(f, "c2").value_or(p.c2);
   p.w0 = get<double>(f, "w0").value_or(p.w0);
@@ -146,12 +146,13 @@ RunConfig make_run_config(const json& file, const ConfigOverrides& o, const std:
   const json timeouts = f.value("timeouts", json::object());
   if (!stop.is_object()) bad("stop", "expected an object");
   if (!timeouts.is_object()) bad("timeouts", "expected an object");
+  // the stop: what is given; neither a number of iterations nor of evaluations: 30 iterations
   p.max_evaluations = get<std::int64_t>(stop, "max_evaluations").value_or(0);
+  p.max_iterations = get<std::int64_t>(f, "iterations").value_or(p.max_evaluations > 0 ? 0 : kDefaultIterations);
   if (auto t = get<double>(stop, "target_fitness")) p.target_fitness = *t;
 
   // the objective: a benchmark's ranges, the walk's chosen gait parameters, or a command's named ones
-  RunConfig rc;
-  const std::string objective = o.objective.value_or(get<std::string>(f, "objective").value_or("rastrigin"));
+  const std::string objective = get<std::string>(f, "objective").value_or("rastrigin");
   json objective_config = f.value("objective_config", json::object());
   if (!objective_config.is_object()) bad("objective_config", "expected an object");
   rc.walk = is_walk_objective(objective);
@@ -189,7 +190,7 @@ RunConfig make_run_config(const json& file, const ConfigOverrides& o, const std:
       throw std::invalid_argument(std::string("run config: ") + e.what());
     }
   } else {
-    const int dim = o.dim.value_or(get<int>(f, "dim").value_or(30));
+    const int dim = get<int>(f, "dim").value_or(30);
     const auto rotation = get<std::uint64_t>(f, "rotation_seed").value_or(2006);
     swarm::apply_ranges(p, swarm::make_benchmark(cluster::benchmark_of(objective), dim, rotation));
     objective_config["rotation_seed"] = rotation;
@@ -197,14 +198,16 @@ RunConfig make_run_config(const json& file, const ConfigOverrides& o, const std:
   swarm::validate(p);
   swarm::check_generational_settings(p);
 
-  // the wire form, with the stop's wall budget and the timeouts
-  rc.wire = cluster::to_wire(p, objective, objective_config.dump(), get<double>(stop, "wall_seconds"));
-  rc.wire.client_timeout_s = get<double>(timeouts, "client_s").value_or(120.0);
-  rc.wire.swap_timeout_s = get<double>(timeouts, "swap_s").value_or(300.0);
-  rc.wire.master_timeout_s = get<double>(timeouts, "master_s").value_or(600.0);
+  // what only a distributed run has: the objective's name and config, the wall budget, the timeouts
+  rc.wire.swarm = std::move(p);
+  rc.wire.objective = objective;
+  rc.wire.objective_config = objective_config.dump();
+  rc.wire.wall_seconds = get<double>(stop, "wall_seconds");
+  rc.wire.client_timeout_s = get<double>(timeouts, "client_s").value_or(rc.wire.client_timeout_s);
+  rc.wire.swap_timeout_s = get<double>(timeouts, "swap_s").value_or(rc.wire.swap_timeout_s);
+  rc.wire.master_timeout_s = get<double>(timeouts, "master_s").value_or(rc.wire.master_timeout_s);
   if (auto e = proto::validate(proto::ClusterMessage{proto::kClusterProtocolVersion, "x", rc.wire}))
     bad(e->field, e->reason);
-  rc.params = cluster::to_swarm(rc.wire);
   return rc;
 }
 
@@ -212,8 +215,8 @@ json gait_json_at(const proto::Params& wire, const std::vector<double>& position
   const json config = json::parse(wire.objective_config);
   const walk::GaitParams base = base_gait(config.value("gait", json("default")));
   json values = json::object();
-  for (std::size_t d = 0; d < position.size() && d < wire.dimension_names.size(); ++d)
-    values[wire.dimension_names[d]] = position[d];
+  for (std::size_t d = 0; d < position.size() && d < wire.swarm.names.size(); ++d)
+    values[wire.swarm.names[d]] = position[d];
   return walk::to_json(walk::gait_from_json(values, base));
 }
 

@@ -23,7 +23,9 @@
 //
 // Defaults: the algorithm's (default_params), then the variant's settings (with_variant, default
 // "code": the released CLPSO code's, which reproduces Liang et al.'s Table IV; "paper" is the
-// paper text's), then each key. A walk objective is any name starting with "walk".
+// paper text's), then each key; objective rastrigin in 30 dimensions; 30 iterations when neither
+// "iterations" nor stop.max_evaluations is given (with only an evaluation budget, no iteration
+// limit). A walk objective is any name starting with "walk".
 // NOTE: "gait" given as a path that is not a preset name (a previous run's best.json, whose
 // "gait" object is taken, or a plain gait file) is read by the master and sent inline, so the
 // clients need no files; that is how the layered learning of §4.3 chains runs. A relative path
@@ -43,34 +45,30 @@
 
 namespace gs::master {
 
-/// The command-line values that override the file (unset: keep the file's or the default).
-struct ConfigOverrides {
-  std::optional<int> swarms;
-  std::optional<int> particles;
-  std::optional<int> migration_period;
-  std::optional<std::int64_t> iterations;
-  std::optional<std::string> objective;
-  std::optional<int> dim;
-  std::optional<std::uint64_t> seed;
-};
-
 /// A validated run.
 struct RunConfig {
-  proto::Params wire;     ///< what the swaps and clients get (the resolved objective_config included)
-  swarm::Params params;   ///< the swarm core's view of the same (cluster::to_swarm(wire))
+  /// What the swaps and clients get (the resolved objective_config included); wire.swarm is
+  /// what the swarm core and the in-process runner take.
+  proto::Params wire;
   bool walk = false;      ///< whether the objective is a walk (fitness reported as F = -value)
+  std::string variant = "code";  ///< the CLPSO variant the defaults came from ("code" or "paper")
 };
+
+/// The number of iterations of a run whose config gives neither "iterations" nor
+/// stop.max_evaluations.
+inline constexpr std::int64_t kDefaultIterations = 30;
 
 /// Whether `objective` names a walk objective (starts with "walk").
 [[nodiscard]] bool is_walk_objective(const std::string& objective);
 
-/// Builds the run from the parsed file (null: no file), the overrides and the folder of the
-/// file (to resolve a relative gait path). Throws std::invalid_argument naming the key and the
+/// Builds the run from the parsed file (null: no file; the command line's flags are merged into
+/// it first, config_with_flags) and the folder of the file (to resolve a relative gait path).
+/// This is the one reader of a run's settings: the distributed master and the in-process runner
+/// both take theirs from here, with the same defaults. Throws std::invalid_argument naming the key and the
 /// value for an unknown key or algorithm, a value of the wrong type or out of range, a CLPSO key
 /// given with a generational algorithm, a bad algorithm_config setting, or a gait file that
 /// cannot be read.
-[[nodiscard]] RunConfig make_run_config(const nlohmann::json& file, const ConfigOverrides& overrides,
-                                        const std::string& config_dir = ".");
+[[nodiscard]] RunConfig make_run_config(const nlohmann::json& file, const std::string& config_dir = ".");
 
 /// Reads and parses a run.json. Throws std::invalid_argument naming the file.
 [[nodiscard]] nlohmann::json read_config_file(const std::string& path);

@@ -1,8 +1,10 @@
-# proto/: pure wire code, bytes in and values out (no sockets, no ODE, no logging).
+# proto/: pure wire code, bytes in and values out (no sockets, no ODE, no logging). The one thing
+# it takes from elsewhere is the swarm's settings (common/swarm/params.hpp, plain data), which the
+# cluster's params message carries.
 gs_library(proto
   SOURCES sexp.cpp framing.cpp detail/wire.cpp agent_messages.cpp perception_format.cpp agent_commands.cpp
           monitor_messages.cpp scene_graph.cpp cluster_messages.cpp
-  PRIVATE_DEPS nlohmann_json::nlohmann_json)
+  DEPS gs::swarm_params PRIVATE_DEPS nlohmann_json::nlohmann_json)
 
 gs_executable(gs-bench-proto SOURCES bench/bench_proto.cpp DEPS gs::proto)
 

@@ -128,14 +128,15 @@ Result<ClusterBody> read_hello(const json& j) {
 Result<Params> read_params_object(const json& j) {
   if (!j.is_object()) return field_error("params", "expected an object, got " + shown(j));
   Params p;
-  GS_TRY(p.n_swarms, get_int32(j, "params", "n"));
-  GS_TRY(p.k_particles, get_int32(j, "params", "k"));
-  GS_TRY(p.migration_period, get_int32(j, "params", "P"));
-  GS_TRY(p.refreshing_gap, get_int32(j, "params", "m"));
-  GS_TRY(p.w0, get_double(j, "params", "w0"));
-  GS_TRY(p.w1, get_double(j, "params", "w1"));
-  GS_TRY(p.c1, get_double(j, "params", "c1"));
-  GS_TRY(p.c2, get_double(j, "params", "c2"));
+  swarm::Params& s = p.swarm;
+  GS_TRY(s.swarms, get_int32(j, "params", "n"));
+  GS_TRY(s.particles, get_int32(j, "params", "k"));
+  GS_TRY(s.migration_period, get_int32(j, "params", "P"));
+  GS_TRY(s.refresh_gap, get_int32(j, "params", "m"));
+  GS_TRY(s.w0, get_double(j, "params", "w0"));
+  GS_TRY(s.w1, get_double(j, "params", "w1"));
+  GS_TRY(s.c1, get_double(j, "params", "c1"));
+  GS_TRY(s.c2, get_double(j, "params", "c2"));
   const json* names = nullptr;
   GS_TRY(names, member(j, "params", "dimensions"));
   if (!names->is_array()) return field_error("params.dimensions", "expected an array of strings, got " + shown(*names));
@@ -144,39 +145,53 @@ Result<Params> read_params_object(const json& j) {
     if (!n.is_string()) {
       return field_error("params.dimensions[" + std::to_string(i) + "]", "expected a string, got " + shown(n));
     }
-    p.dimension_names.push_back(n.get<std::string>());
+    s.names.push_back(n.get<std::string>());
   }
-  GS_TRY(p.lower, get_doubles(j, "params", "lower"));
-  GS_TRY(p.upper, get_doubles(j, "params", "upper"));
+  GS_TRY(s.lower, get_doubles(j, "params", "lower"));
+  GS_TRY(s.upper, get_doubles(j, "params", "upper"));
   const json* seed = nullptr;
   GS_TRY(seed, member(j, "params", "seed"));
   if (!seed->is_number_unsigned() && !(seed->is_number_integer() && seed->get<long long>() >= 0)) {
     return field_error("params.seed", "expected a non-negative integer, got " + shown(*seed));
   }
-  p.seed = seed->get<std::uint64_t>();
+  s.seed = seed->get<std::uint64_t>();
   const json* stop = nullptr;
   GS_TRY(stop, member(j, "params", "stop"));
   if (!stop->is_object()) return field_error("params.stop", "expected an object, got " + shown(*stop));
-  GS_TRY(p.stop.max_iterations, get_int32(*stop, "params.stop", "max_iterations"));
-  if (stop->contains("max_evaluations")) GS_TRY(p.stop.max_evaluations, get_int(*stop, "params.stop", "max_evaluations"));
-  if (stop->contains("target_fitness")) GS_TRY(p.stop.target_fitness, get_double(*stop, "params.stop", "target_fitness"));
-  if (stop->contains("wall_seconds")) GS_TRY(p.stop.wall_seconds, get_double(*stop, "params.stop", "wall_seconds"));
+  GS_TRY(s.max_iterations, get_int(*stop, "params.stop", "max_iterations"));
+  if (stop->contains("max_evaluations")) GS_TRY(s.max_evaluations, get_int(*stop, "params.stop", "max_evaluations"));
+  if (stop->contains("target_fitness")) GS_TRY(s.target_fitness, get_double(*stop, "params.stop", "target_fitness"));
+  if (stop->contains("wall_seconds")) GS_TRY(p.wall_seconds, get_double(*stop, "params.stop", "wall_seconds"));
   GS_TRY(p.objective, get_string(j, "params", "objective"));
-  // the swarm core's settings; each may be left out and then has its default
-  if (j.contains("algorithm")) GS_TRY(p.algorithm, get_string(j, "params", "algorithm"));
+  // the rest of the swarm's settings; each may be left out and then has swarm::Params's default
+  if (j.contains("algorithm")) {
+    std::string name;
+    GS_TRY(name, get_string(j, "params", "algorithm"));
+    try {
+      s.algorithm = swarm::parse_algorithm(name);
+    } catch (const std::invalid_argument& ex) {
+      return field_error("params.algorithm", ex.what());
+    }
+  }
   if (j.contains("algorithm_config")) {
     const json& ac = j["algorithm_config"];
     if (!ac.is_object()) return field_error("params.algorithm_config", "expected an object, got " + shown(ac));
-    p.algorithm_config = ac.dump();
+    s.algorithm_config = ac.dump();
   }
-  if (j.contains("pc_formula")) GS_TRY(p.pc_formula, get_string(j, "params", "pc_formula"));
-  if (j.contains("reset_on_improvement")) GS_TRY(p.reset_on_improvement, get_bool(j, "params", "reset_on_improvement"));
+  if (j.contains("pc_formula")) {
+    std::string formula;
+    GS_TRY(formula, get_string(j, "params", "pc_formula"));
+    if (formula != "paper" && formula != "code")
+      return field_error("params.pc_formula", "expected paper or code, got \"" + formula + "\"");
+    s.pc_formula = formula == "code" ? swarm::PcFormula::code : swarm::PcFormula::paper;
+  }
+  if (j.contains("reset_on_improvement")) GS_TRY(s.reset_on_improvement, get_bool(j, "params", "reset_on_improvement"));
   if (j.contains("tournament_excludes_self"))
-    GS_TRY(p.tournament_excludes_self, get_bool(j, "params", "tournament_excludes_self"));
-  if (j.contains("adopt_migrant")) GS_TRY(p.adopt_migrant, get_bool(j, "params", "adopt_migrant"));
-  if (j.contains("vmax_fraction")) GS_TRY(p.vmax_fraction, get_double(j, "params", "vmax_fraction"));
-  if (j.contains("init_lower")) GS_TRY(p.init_lower, get_doubles(j, "params", "init_lower"));
-  if (j.contains("init_upper")) GS_TRY(p.init_upper, get_doubles(j, "params", "init_upper"));
+    GS_TRY(s.tournament_excludes_self, get_bool(j, "params", "tournament_excludes_self"));
+  if (j.contains("adopt_migrant")) GS_TRY(s.adopt_migrant, get_bool(j, "params", "adopt_migrant"));
+  if (j.contains("vmax_fraction")) GS_TRY(s.vmax_fraction, get_double(j, "params", "vmax_fraction"));
+  if (j.contains("init_lower")) GS_TRY(s.init_lower, get_doubles(j, "params", "init_lower"));
+  if (j.contains("init_upper")) GS_TRY(s.init_upper, get_doubles(j, "params", "init_upper"));
   if (j.contains("timeouts")) {
     const json& t = j["timeouts"];
     if (!t.is_object()) return field_error("params.timeouts", "expected an object, got " + shown(t));
@@ -361,59 +376,32 @@ std::optional<Error> check_at_least(long long v, long long min, std::string_view
 }
 
 std::optional<Error> check_params(const Params& p) {
-  if (auto e = check_at_least(p.n_swarms, 1, "params.n")) return e;
-  if (auto e = check_at_least(p.k_particles, 1, "params.k")) return e;
-  if (auto e = check_at_least(p.migration_period, 1, "params.P")) return e;
-  if (auto e = check_at_least(p.refreshing_gap, 1, "params.m")) return e;
-  if (auto e = check_at_least(p.stop.max_iterations, 0, "params.stop.max_iterations")) return e;
-  if (auto e = check_at_least(p.stop.max_evaluations, 0, "params.stop.max_evaluations")) return e;
-  if (std::find(std::begin(kClusterAlgorithms), std::end(kClusterAlgorithms), p.algorithm) == std::end(kClusterAlgorithms))
-    return field_error("params.algorithm", "expected clpso, pso, cmaes, xnes, sade or pso_gen, got \"" + p.algorithm + "\"");
-  if (p.pc_formula != "paper" && p.pc_formula != "code")
-    return field_error("params.pc_formula", "expected paper or code, got \"" + p.pc_formula + "\"");
-  if (!std::isfinite(p.vmax_fraction) || p.vmax_fraction <= 0.0)
-    return field_error("params.vmax_fraction", "expected a finite number > 0, got " + num(p.vmax_fraction));
-  const std::pair<const char*, double> coeffs[] = {{"params.w0", p.w0}, {"params.w1", p.w1}, {"params.c1", p.c1}, {"params.c2", p.c2}};
-  for (const auto& [name, v] : coeffs) {
-    if (!std::isfinite(v) || v < 0.0) return field_error(name, "expected a finite number >= 0, got " + num(v));
+  // the swarm's settings: the swarm core's own validator, so that a message this accepts is a
+  // run the core takes (its message names the setting: "particles = 1 is out of range ...")
+  const swarm::Params& s = p.swarm;
+  try {
+    swarm::validate(s);
+  } catch (const std::invalid_argument& e) {
+    std::string reason = e.what();
+    constexpr std::string_view kPrefix = "swarm params: ";
+    if (reason.starts_with(kPrefix)) reason.erase(0, kPrefix.size());
+    return field_error("params", reason);
   }
-  const std::size_t d = p.dimension_names.size();
-  if (d == 0) return field_error("params.dimensions", "needs at least one dimension");
-  if (p.lower.size() != d) {
-    return field_error("params.lower", "has " + std::to_string(p.lower.size()) + " bounds for " + std::to_string(d) + " dimensions");
+  // what the wire adds: a name per dimension, the objective, the wall budget, the timeouts
+  const std::size_t d = s.lower.size();
+  if (s.names.size() != d) {
+    return field_error("params.dimensions", "has " + std::to_string(s.names.size()) + " names for " + std::to_string(d) +
+                                                " dimensions");
   }
-  if (p.upper.size() != d) {
-    return field_error("params.upper", "has " + std::to_string(p.upper.size()) + " bounds for " + std::to_string(d) + " dimensions");
+  for (std::size_t i = 0; i < d; ++i)
+    if (s.names[i].empty()) return field_error("params.dimensions[" + std::to_string(i) + "]", "is empty");
+  if (s.target_fitness > -std::numeric_limits<double>::infinity() && !std::isfinite(s.target_fitness)) {
+    return field_error("params.stop.target_fitness", "expected a finite number, got " + num(s.target_fitness));
   }
-  for (std::size_t i = 0; i < d; ++i) {
-    if (p.dimension_names[i].empty()) return field_error("params.dimensions[" + std::to_string(i) + "]", "is empty");
-    const std::string idx = "[" + std::to_string(i) + "]";
-    if (!std::isfinite(p.lower[i])) return field_error("params.lower" + idx, "expected a finite number, got " + num(p.lower[i]));
-    if (!std::isfinite(p.upper[i])) return field_error("params.upper" + idx, "expected a finite number, got " + num(p.upper[i]));
-    if (!(p.lower[i] < p.upper[i])) {
-      return field_error("params.upper" + idx, num(p.upper[i]) + " is not above the lower bound " + num(p.lower[i]) +
-                                                   " of " + p.dimension_names[i]);
-    }
-  }
-  if (p.stop.target_fitness && !std::isfinite(*p.stop.target_fitness)) {
-    return field_error("params.stop.target_fitness", "expected a finite number, got " + num(*p.stop.target_fitness));
-  }
-  if (p.stop.wall_seconds && !(std::isfinite(*p.stop.wall_seconds) && *p.stop.wall_seconds > 0.0)) {
-    return field_error("params.stop.wall_seconds", "expected a finite number > 0, got " + num(*p.stop.wall_seconds));
+  if (p.wall_seconds && !(std::isfinite(*p.wall_seconds) && *p.wall_seconds > 0.0)) {
+    return field_error("params.stop.wall_seconds", "expected a finite number > 0, got " + num(*p.wall_seconds));
   }
   if (p.objective.empty()) return field_error("params.objective", "is empty");
-  // an initialisation range, when given, is finite, one per dimension, inside the search range
-  const std::pair<const char*, const std::vector<double>*> inits[] = {{"params.init_lower", &p.init_lower},
-                                                                      {"params.init_upper", &p.init_upper}};
-  for (const auto& [name, v] : inits) {
-    if (v->empty()) continue;
-    if (v->size() != d)
-      return field_error(name, "has " + std::to_string(v->size()) + " bounds for " + std::to_string(d) + " dimensions");
-    for (std::size_t i = 0; i < d; ++i)
-      if (!std::isfinite((*v)[i]) || (*v)[i] < p.lower[i] || (*v)[i] > p.upper[i])
-        return field_error(std::string(name) + "[" + std::to_string(i) + "]",
-                           "expected a number inside the search range, got " + num((*v)[i]));
-  }
   const std::pair<const char*, double> timeouts[] = {{"params.timeouts.client_s", p.client_timeout_s},
                                                      {"params.timeouts.swap_s", p.swap_timeout_s},
                                                      {"params.timeouts.master_s", p.master_timeout_s}};
@@ -421,7 +409,7 @@ std::optional<Error> check_params(const Params& p) {
     if (!std::isfinite(v) || v <= 0.0) return field_error(name, "expected a finite number > 0, got " + num(v));
   const json oc = json::parse(p.objective_config, nullptr, false);
   if (!oc.is_object()) return field_error("params.objective_config", "is not the text of a JSON object");
-  const json ac = json::parse(p.algorithm_config, nullptr, false);
+  const json ac = json::parse(s.algorithm_config, nullptr, false);
   if (!ac.is_object()) return field_error("params.algorithm_config", "is not the text of a JSON object");
   return std::nullopt;
 }
@@ -457,15 +445,16 @@ std::optional<Error> check_body(const ClusterBody& body, std::size_t dim) {
   }
   if (const auto* b = std::get_if<Welcome>(&body)) {
     if (auto e = check_params(b->params)) return e;
-    const std::size_t d = b->params.lower.size();
+    const swarm::Params& s = b->params.swarm;
+    const std::size_t d = s.lower.size();
     if (auto e = check_at_least(b->iteration, 0, "welcome.iteration")) return e;
-    if (b->client_id < 0 || b->client_id >= b->params.k_particles)
+    if (b->client_id < 0 || b->client_id >= s.particles)
       return field_error("welcome.client", "expected 0 to k - 1, got " + std::to_string(b->client_id));
     if (b->pbest) {
       if (auto e = check_position(b->pbest->position, "welcome.pbest.position", d)) return e;
       if (auto e = check_fitness(b->pbest->fitness, "welcome.pbest.fitness")) return e;
     }
-    if (is_generational(b->params.algorithm)) {
+    if (swarm::is_generational(s.algorithm)) {
       if (b->resync || b->pbest || !b->pool.empty())
         return field_error("welcome.pool", "a generational algorithm's welcome carries no pbest, pool or resync");
       return std::nullopt;
@@ -473,7 +462,7 @@ std::optional<Error> check_body(const ClusterBody& body, std::size_t dim) {
     if (b->resync && (b->iteration <= 0 || b->pbest || !b->pool.empty()))
       return field_error("welcome.resync", "a resync is at an iteration > 0 and carries no pbest or pool");
     if (b->iteration > 0 && !b->resync &&
-        (!b->pbest || b->pool.size() != static_cast<std::size_t>(b->params.k_particles)))
+        (!b->pbest || b->pool.size() != static_cast<std::size_t>(s.particles)))
       return field_error("welcome.pool", "a rejoin (iteration > 0) needs the pbest and k pool entries");
     return check_entries(b->pool, "welcome.pool", d);
   }
@@ -512,8 +501,6 @@ std::optional<Error> check_body(const ClusterBody& body, std::size_t dim) {
 
 }  // namespace
 
-bool is_generational(std::string_view algorithm) { return algorithm != "clpso" && algorithm != "pso"; }
-
 std::string_view cluster_type(const ClusterBody& body) {
   static constexpr std::string_view kNames[] = {"hello", "params",  "pbest",  "local_pool", "lbest",
                                                 "gbest", "stop",    "heartbeat", "error",    "welcome",
@@ -546,32 +533,33 @@ std::string to_json(const ClusterMessage& message) {
       return out;
     }
     static void params(json& j, const Params& p) {
-      j["n"] = p.n_swarms;
-      j["k"] = p.k_particles;
-      j["P"] = p.migration_period;
-      j["m"] = p.refreshing_gap;
-      j["w0"] = p.w0;
-      j["w1"] = p.w1;
-      j["c1"] = p.c1;
-      j["c2"] = p.c2;
-      j["dimensions"] = p.dimension_names;
-      j["lower"] = p.lower;
-      j["upper"] = p.upper;
-      j["seed"] = p.seed;
-      json stop = {{"max_iterations", p.stop.max_iterations}, {"max_evaluations", p.stop.max_evaluations}};
-      if (p.stop.target_fitness) stop["target_fitness"] = *p.stop.target_fitness;
-      if (p.stop.wall_seconds) stop["wall_seconds"] = *p.stop.wall_seconds;
+      const swarm::Params& s = p.swarm;
+      j["n"] = s.swarms;
+      j["k"] = s.particles;
+      j["P"] = s.migration_period;
+      j["m"] = s.refresh_gap;
+      j["w0"] = s.w0;
+      j["w1"] = s.w1;
+      j["c1"] = s.c1;
+      j["c2"] = s.c2;
+      j["dimensions"] = s.names;
+      j["lower"] = s.lower;
+      j["upper"] = s.upper;
+      j["seed"] = s.seed;
+      json stop = {{"max_iterations", s.max_iterations}, {"max_evaluations", s.max_evaluations}};
+      if (s.target_fitness > -std::numeric_limits<double>::infinity()) stop["target_fitness"] = s.target_fitness;
+      if (p.wall_seconds) stop["wall_seconds"] = *p.wall_seconds;
       j["stop"] = stop;
       j["objective"] = p.objective;
-      j["algorithm"] = p.algorithm;
-      if (p.algorithm_config != "{}") j["algorithm_config"] = json::parse(p.algorithm_config);
-      j["pc_formula"] = p.pc_formula;
-      j["reset_on_improvement"] = p.reset_on_improvement;
-      j["tournament_excludes_self"] = p.tournament_excludes_self;
-      j["adopt_migrant"] = p.adopt_migrant;
-      j["vmax_fraction"] = p.vmax_fraction;
-      if (!p.init_lower.empty()) j["init_lower"] = p.init_lower;
-      if (!p.init_upper.empty()) j["init_upper"] = p.init_upper;
+      j["algorithm"] = swarm::to_string(s.algorithm);
+      if (s.algorithm_config != "{}") j["algorithm_config"] = json::parse(s.algorithm_config);
+      j["pc_formula"] = s.pc_formula == swarm::PcFormula::code ? "code" : "paper";
+      j["reset_on_improvement"] = s.reset_on_improvement;
+      j["tournament_excludes_self"] = s.tournament_excludes_self;
+      j["adopt_migrant"] = s.adopt_migrant;
+      j["vmax_fraction"] = s.vmax_fraction;
+      if (!s.init_lower.empty()) j["init_lower"] = s.init_lower;
+      if (!s.init_upper.empty()) j["init_upper"] = s.init_upper;
       j["objective_config"] = json::parse(p.objective_config);
       j["timeouts"] = {{"client_s", p.client_timeout_s}, {"swap_s", p.swap_timeout_s}, {"master_s", p.master_timeout_s}};
     }

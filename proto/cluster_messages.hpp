@@ -40,19 +40,13 @@
 #include <variant>
 #include <vector>
 
+#include "common/swarm/params.hpp"
 #include "proto/result.hpp"
 
 namespace gs::proto {
 
 /// The cluster protocol version this code speaks.
 inline constexpr int kClusterProtocolVersion = 2;
-
-/// The algorithms params.algorithm may name: "clpso", "pso" (particles, moved by the clients)
-/// and pagmo2's "cmaes", "xnes", "sade", "pso_gen" (generational, run by the swap).
-inline constexpr std::string_view kClusterAlgorithms[] = {"clpso", "pso", "cmaes", "xnes", "sade", "pso_gen"};
-
-/// Whether `algorithm` is one of the generational ones (not "clpso" or "pso").
-[[nodiscard]] bool is_generational(std::string_view algorithm);
 
 /// Who a process is.
 enum class Role { master, swap, client };
@@ -67,44 +61,20 @@ struct Hello {
   bool operator==(const Hello&) const = default;
 };
 
-/// When a run stops: whichever criterion is met first.
-struct StopCriterion {
-  int max_iterations = 1000;            ///< >= 0, moves (0: no limit)
-  std::int64_t max_evaluations = 0;     ///< >= 0, fitness values over all swarms (0: no limit)
-  std::optional<double> target_fitness;  ///< stop once the best fitness is at or below it
-  std::optional<double> wall_seconds;    ///< > 0, wall-clock budget
-  bool operator==(const StopCriterion&) const = default;
-};
-
-/// The run's parameters, master -> swap -> client. "params".
+/// The run's parameters, master -> swap -> client. "params". The optimizer's settings are the
+/// swarm core's own struct (one set of defaults, one validator: swarm::validate); around them
+/// what only a distributed run has.
+///
+/// Wire keys of `swarm` (the older names kept): n (swarms), k (particles), P (migration_period),
+/// m (refresh_gap), w0, w1, c1, c2, dimensions (names: required on the wire, one per dimension),
+/// lower, upper, seed, stop {max_iterations, max_evaluations, target_fitness (absent: none)},
+/// and, each optional with swarm::Params's default, algorithm, algorithm_config, pc_formula,
+/// reset_on_improvement, tournament_excludes_self, adopt_migrant, vmax_fraction, init_lower,
+/// init_upper.
 struct Params {
-  int n_swarms = 1;          ///< n >= 1
-  int k_particles = 10;      ///< particles per swarm, k >= 1
-  int migration_period = 1;  ///< P >= 1, iterations between migrations
-  int refreshing_gap = 5;    ///< m >= 1, CLPSO's refreshing gap
-  double w0 = 0.9;           ///< inertia weight at the start
-  double w1 = 0.2;           ///< inertia weight at the end
-  double c1 = 1.49445;       ///< acceleration coefficients, finite and >= 0
-  double c2 = 1.49445;
-  std::vector<std::string> dimension_names;  ///< one per dimension, non-empty
-  std::vector<double> lower;  ///< lower bounds, one per dimension
-  std::vector<double> upper;  ///< upper bounds, each above its lower bound
-  std::uint64_t seed = 0;
-  StopCriterion stop;
-  std::string objective;  ///< e.g. "walk_forward", "sphere"; non-empty
-  // the rest of gs::swarm::Params, so that clients run bit for bit as the in-process runner;
-  // the defaults (when a message leaves a key out) are the released CLPSO code's, as there
-  std::string algorithm = "clpso";      ///< one of kClusterAlgorithms
-  /// A generational algorithm's settings (pagmo's names) as the text of one JSON object; "{}" for
-  /// CLPSO and PSO. Optional on the wire ("{}").
-  std::string algorithm_config = "{}";
-  std::string pc_formula = "code";      ///< "code" or "paper"
-  bool reset_on_improvement = false;
-  bool tournament_excludes_self = false;
-  bool adopt_migrant = true;
-  double vmax_fraction = 0.2;           ///< > 0
-  std::vector<double> init_lower;       ///< empty (the search range) or one per dimension
-  std::vector<double> init_upper;       ///< empty (the search range) or one per dimension
+  swarm::Params swarm;                 ///< the optimizer: what the in-process runner takes too
+  std::optional<double> wall_seconds;  ///< stop.wall_seconds: > 0, the run's wall-clock budget
+  std::string objective;               ///< e.g. "walk_forward", "sphere"; non-empty
   /// The objective's own settings as the text of one JSON object (e.g. the walk's base gait
   /// and trial settings), passed to the clients untouched; "{}" when there are none.
   std::string objective_config = "{}";

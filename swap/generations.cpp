@@ -22,26 +22,26 @@ int Swap::run_generations() {
   // the algorithm: afresh, or (a restarted swap) from the state of the master's last closed round
   const bool restarted = resume_ && resume_->iteration > 0;
   if (restarted && !resume_->state.empty()) {
-    generation_ = std::make_unique<swarm::Generational>(params_, options_.swarm_id, resume_->state);
+    generation_ = std::make_unique<swarm::Generational>(params(), options_.swarm_id, resume_->state);
     round_ = resume_->iteration;
     evaluations_ = resume_->evaluations;
     out_of_range_ = resume_->out_of_range;
-    if (resume_->gbest && swarm::is_migration_round(params_, round_))
+    if (resume_->gbest && swarm::is_migration_round(params(), round_))
       (void)generation_->accept_migrant(swarm::PoolEntry{resume_->gbest->position, resume_->gbest->fitness});
     log_->info("swarm {}: the run is at round {}: joining it (restarted swap) with the {} state of round {}",
-               options_.swarm_id, round_, wire_->algorithm, round_ - 1);
+               options_.swarm_id, round_, swarm::to_string(params().algorithm), round_ - 1);
   } else {
-    generation_ = std::make_unique<swarm::Generational>(params_, options_.swarm_id);
+    generation_ = std::make_unique<swarm::Generational>(params(), options_.swarm_id);
     if (restarted) {
       round_ = resume_->iteration;
       evaluations_ = resume_->evaluations;
       out_of_range_ = resume_->out_of_range;
       log_->warn("swarm {}: the run is at round {} but the master holds no state of this swarm: its {} starts afresh",
-                 options_.swarm_id, round_, wire_->algorithm);
+                 options_.swarm_id, round_, swarm::to_string(params().algorithm));
     }
   }
   log_->info("swarm {}: {} runs here, one generation of {} a round; waiting for clients", options_.swarm_id,
-             wire_->algorithm, params_.particles);
+             swarm::to_string(params().algorithm), params().particles);
   started_ = true;
   wait_for_joins();
 
@@ -59,7 +59,7 @@ int Swap::run_generations() {
     generation_->tell(told);
     std::optional<proto::GBest> g;
     if (!report_round(generation_->best(), generation_->save(), g)) return 0;
-    if (g && swarm::is_migration_round(params_, round_ + 1)) {
+    if (g && swarm::is_migration_round(params(), round_ + 1)) {
       const bool took = generation_->accept_migrant(swarm::PoolEntry{g->position, g->fitness});
       log_->debug("swarm {}: gbest {} {:.6e} {}", options_.swarm_id, sense_.quantity, sense_.report(g->fitness),
                   took ? "replaces the worst individual" : "not taken");
@@ -75,7 +75,7 @@ void Swap::start_generation() {
   for (auto& slot : slots_) slot.item = -1;
   for (std::size_t i = 0; i < asked.size(); ++i) {
     items_[i].position = asked[i];
-    if (!swarm::in_search_range(params_, asked[i])) {
+    if (!swarm::in_search_range(params(), asked[i])) {
       items_[i].done = true;
       ++out_of_range_;
       continue;

@@ -51,8 +51,9 @@ Swap::~Swap() = default;
 // ---- sessions -----------------------------------------------------------------------------------
 
 void Swap::accept_next() {
+  // the clients may come before the master's params: their dimension is checked once those came
   peers_.accept(
-      acceptor_, static_cast<std::size_t>(params_.dimension()),
+      acceptor_, wire_ ? static_cast<std::size_t>(params().dimension()) : 0,
       [this](const std::shared_ptr<net::FramedSession>& s, int& index, const proto::ClusterMessage& m) {
         on_message(s, index, m);
       },
@@ -326,7 +327,7 @@ proto::ClusterBody Swap::exchange(const proto::LBest& lbest) {
       cluster::send(*master_, options_.token, lbest, std::chrono::seconds(5));
       for (;;) {
         const double left = std::max(1.0, wire_->master_timeout_s - since(start));
-        proto::ClusterMessage m = receive_master(left, static_cast<std::size_t>(params_.dimension()));
+        proto::ClusterMessage m = receive_master(left, static_cast<std::size_t>(params().dimension()));
         if (std::holds_alternative<proto::GBest>(m.body) || std::holds_alternative<proto::Stop>(m.body)) return m.body;
         if (std::holds_alternative<proto::Heartbeat>(m.body)) continue;
         throw std::runtime_error("expected gbest or stop from the master, got " + std::string(proto::cluster_type(m.body)));
@@ -373,8 +374,8 @@ bool Swap::report_round(const swarm::PoolEntry& lbest, std::string state, std::o
   // the round's line; on a report round lBest to the master and gBest (or stop) back
   int connected = 0;
   for (const auto& slot : slots_) connected += slot.session ? 1 : 0;
-  const bool report = (round_ + 1) % params_.migration_period == 0 ||
-                      (params_.max_iterations > 0 && round_ >= params_.max_iterations);
+  const bool report = (round_ + 1) % params().migration_period == 0 ||
+                      (params().max_iterations > 0 && round_ >= params().max_iterations);
   log_->info("swarm {} round {}: {} evaluations{}, lbest {} {:.6e}, {}/{} clients connected", options_.swarm_id, round_,
              evaluations_, out_of_range_note(out_of_range_), sense_.quantity, sense_.report(lbest.fitness), connected,
              slots_.size());
@@ -403,24 +404,24 @@ int Swap::run_rounds() {
     log_->info("swarm {}: the master says the run is over ({})", options_.swarm_id, stop_reason_);
     return 0;
   }
-  params_ = cluster::to_swarm(*wire_);
   sense_ = cluster::sense_of(*wire_);
-  if (options_.swarm_id >= params_.swarms)
-    throw std::runtime_error("swarm " + std::to_string(options_.swarm_id) + " is not below n = " + std::to_string(params_.swarms));
+  peers_.set_dimension(static_cast<std::size_t>(params().dimension()));
+  if (options_.swarm_id >= params().swarms)
+    throw std::runtime_error("swarm " + std::to_string(options_.swarm_id) + " is not below n = " + std::to_string(params().swarms));
 
-  slots_.assign(static_cast<std::size_t>(params_.particles), Slot{});
-  if (swarm::is_generational(params_.algorithm)) return run_generations();
+  slots_.assign(static_cast<std::size_t>(params().particles), Slot{});
+  if (swarm::is_generational(params().algorithm)) return run_generations();
 
   // every slot holds its particle's initial position until a pbest comes
   pool_.clear();
-  for (int j = 0; j < params_.particles; ++j) {
-    const swarm::Particle p(params_, swarm::ParticleId{options_.swarm_id, j});
+  for (int j = 0; j < params().particles; ++j) {
+    const swarm::Particle p(params(), swarm::ParticleId{options_.swarm_id, j});
     pool_.push_back(p.pbest());
   }
   sent_pool_ = pool_;
-  swarm::Rng swap_stream = swarm::swap_rng(params_.seed, options_.swarm_id);
+  swarm::Rng swap_stream = swarm::swap_rng(params().seed, options_.swarm_id);
   log_->info("swarm {}: params received ({} swarms of {} particles, {} dimensions, objective {}: {}, {}); waiting for clients",
-             options_.swarm_id, params_.swarms, params_.particles, params_.dimension(), wire_->objective,
+             options_.swarm_id, params().swarms, params().particles, params().dimension(), wire_->objective,
              sense_.quantity, sense_.word());
   round_ = 0;
   if (resume_ && resume_->iteration > 0) {
@@ -461,7 +462,7 @@ int Swap::run_rounds() {
     swarm::LocalPool pool = pool_;
     std::optional<proto::GBest> g;
     if (!report_round(pool[swarm::best_index(pool)], "", g)) return 0;
-    if (g && swarm::is_migration_round(params_, round_ + 1)) {
+    if (g && swarm::is_migration_round(params(), round_ + 1)) {
       const std::size_t at = swarm::inject_migrant(pool, swarm::PoolEntry{g->position, g->fitness}, swap_stream);
       log_->debug("swarm {}: gbest {} {:.6e} replaces entry {}", options_.swarm_id, sense_.quantity,
                   sense_.report(g->fitness), at);

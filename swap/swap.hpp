@@ -156,7 +156,8 @@ class Swap {
   std::optional<proto::Resume> resume_;  // where the run stood when this swap first met the master
   bool started_ = false;                 // the rounds have begun (later resumes are ignored)
   bool resyncing_ = false;               // gathering the clients' held pbests (a restarted swap)
-  swarm::Params params_;
+  // the swarm's settings: the params message's, once the master sent them
+  [[nodiscard]] const swarm::Params& params() const { return wire_->swarm; }
   std::vector<Slot> slots_;
   swarm::LocalPool pool_;       // the pbests held, being updated in the current round
   swarm::LocalPool sent_pool_;  // the LocalPool last sent to the clients

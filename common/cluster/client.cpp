@@ -26,7 +26,6 @@ enum class LinkEnd { stopped, lost };
 
 struct ClientState {
   std::optional<proto::Params> wire;
-  swarm::Params params;
   Objective objective;
   ClientResult result;
   bool connected = false;  // the last link got as far as a welcome
@@ -38,9 +37,9 @@ LinkEnd evaluate_for_swap(net::BlockingClient& link, const ClientOptions& o, Cli
                           bool rejoining) {
   auto log = gs::log::get("client");
   const Sense sense = sense_of(*st.wire);
-  const std::size_t dim = st.wire->lower.size();
+  const std::size_t dim = st.wire->swarm.lower.size();
   log->info("client {}/{} {} at round {} ({} asks, objective {}: {}, {})", w.swarm_id, w.client_id,
-            rejoining || w.iteration > 0 ? "rejoined" : "joined", w.iteration, st.wire->algorithm, st.wire->objective,
+            rejoining || w.iteration > 0 ? "rejoined" : "joined", w.iteration, swarm::to_string(st.wire->swarm.algorithm), st.wire->objective,
             sense.quantity, sense.word());
   for (;;) {
     proto::ClusterMessage m = receive(link, o.token, seconds(o.wait_seconds), dim);
@@ -89,7 +88,6 @@ LinkEnd serve(const ClientOptions& o, const ObjectiveFactory& make_objective, Cl
   if (w == nullptr) throw std::runtime_error("expected a welcome from the swap, got " + std::string(proto::cluster_type(first.body)));
   if (!st.wire) {
     st.wire = w->params;
-    st.params = to_swarm(w->params);
     st.objective = make_objective(w->params);
     st.result.objective = w->params.objective;
   }
@@ -98,9 +96,9 @@ LinkEnd serve(const ClientOptions& o, const ObjectiveFactory& make_objective, Cl
   st.connected = true;
   st.result.swarm_id = w->swarm_id;
   st.result.client_id = w->client_id;
-  if (proto::is_generational(st.wire->algorithm)) return evaluate_for_swap(link, o, st, *w, rejoining);
-  const std::size_t dim = st.wire->lower.size();
-  swarm::Particle particle(st.params, swarm::ParticleId{w->swarm_id, w->client_id});
+  if (swarm::is_generational(st.wire->swarm.algorithm)) return evaluate_for_swap(link, o, st, *w, rejoining);
+  const std::size_t dim = st.wire->swarm.lower.size();
+  swarm::Particle particle(st.wire->swarm, swarm::ParticleId{w->swarm_id, w->client_id});
   std::int64_t t = w->iteration;
 
   // the next LocalPool (the newest, when several wait), or stop
@@ -136,12 +134,12 @@ LinkEnd serve(const ClientOptions& o, const ObjectiveFactory& make_objective, Cl
     const auto pool = next_pool();
     if (!pool) return LinkEnd::stopped;
     t = pool->iteration;
-    particle.step(st.params, to_swarm(pool->entries), t);
+    particle.step(st.wire->swarm, to_swarm(pool->entries), t);
     ++st.result.rejoins;
   } else if (t > 0) {
     // rejoin: continue from the held pbest with the current LocalPool
     particle.rejoin(to_swarm(*w->pbest));
-    particle.step(st.params, to_swarm(w->pool), t);
+    particle.step(st.wire->swarm, to_swarm(w->pool), t);
     ++st.result.rejoins;
     log->info("client {}/{} rejoined at round {} from pbest {} {:.6g}", w->swarm_id, w->client_id, t, sense.quantity,
               sense.report(w->pbest->fitness));
@@ -157,7 +155,7 @@ LinkEnd serve(const ClientOptions& o, const ObjectiveFactory& make_objective, Cl
     double spent = 0.0;
     bool evaluated = false;
     std::string failure;
-    if (particle.in_range(st.params)) {
+    if (particle.in_range(st.wire->swarm)) {
       const auto start = clock::now();
       try {
         value = st.objective(particle.position());
@@ -171,7 +169,7 @@ LinkEnd serve(const ClientOptions& o, const ObjectiveFactory& make_objective, Cl
       evaluated = true;
       ++st.result.evaluations;
     }
-    particle.record(st.params, value);
+    particle.record(st.wire->swarm, value);
     st.particle = particle;
     const auto& pb = particle.pbest();
     send(link, o.token,
@@ -183,7 +181,7 @@ LinkEnd serve(const ClientOptions& o, const ObjectiveFactory& make_objective, Cl
     const auto pool = next_pool();
     if (!pool) return LinkEnd::stopped;
     t = pool->iteration;
-    particle.step(st.params, to_swarm(pool->entries), t);
+    particle.step(st.wire->swarm, to_swarm(pool->entries), t);
   }
 }
 
@@ -224,7 +222,7 @@ ObjectiveFactory benchmark_objective_factory() {
     if (config.is_object() && config.contains("rotation_seed") && config["rotation_seed"].is_number_unsigned())
       rotation = config["rotation_seed"].get<std::uint64_t>();
     const auto fixed = parse_fixed_cost(p.objective);
-    auto bench = swarm::make_benchmark(benchmark_of(p.objective), static_cast<int>(p.lower.size()), rotation);
+    auto bench = swarm::make_benchmark(benchmark_of(p.objective), p.swarm.dimension(), rotation);
     if (!fixed) return [f = bench.function](std::span<const double> x) { return f(x); };
     // a fixed-cost objective: the wait, then the benchmark's value
     return [f = bench.function, cost = fixed->cost](std::span<const double> x) {

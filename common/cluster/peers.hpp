@@ -32,6 +32,10 @@ class PeerTable {
   void accept(net::tcp::acceptor& acceptor, std::size_t dimension, MessageHandler message_handler,
               CloseHandler close_handler);
 
+  /// From now on messages must have `dimension` coordinates (0: any), e.g. once the run's
+  /// params have come.
+  void set_dimension(std::size_t dimension) { dimension_ = dimension; }
+
   /// Sends `body` in the run's envelope.
   void send(net::FramedSession& peer, proto::ClusterBody body) const;
 

@@ -1,7 +1,6 @@
-// What the three cluster processes share: the wire form of the swarm parameters
-// (gs::swarm::Params <-> gs::proto::Params, exactly, so that the clients run the same particles
-// as the in-process runner), the run token, and sending and receiving one message on a
-// blocking link.
+// What the three cluster processes share: the wire form of pool entries, the run token, and
+// sending and receiving one message on a blocking link. (The run's parameters need no
+// conversion: proto::Params carries the swarm core's swarm::Params as it is.)
 #pragma once
 
 #include "common/net/blocking_client.hpp"
@@ -22,17 +21,6 @@ inline constexpr const char* kTokenVariable = "GAITSWARM_TOKEN";
 /// The run token: `flag` when non-empty, else $GAITSWARM_TOKEN. Throws std::invalid_argument
 /// when both are empty (every message must carry a token).
 [[nodiscard]] std::string resolve_token(const std::string& flag);
-
-/// The swarm core's parameters a wire Params stands for (seed, bounds, every setting), validated.
-/// Throws std::invalid_argument naming the field when they do not form valid swarm parameters.
-[[nodiscard]] swarm::Params to_swarm(const proto::Params& wire);
-
-/// The wire form of `params` plus what the core does not know: the objective's name and its
-/// config (the text of a JSON object), the wall-clock budget and the timeouts. to_swarm of the
-/// result gives `params` back.
-[[nodiscard]] proto::Params to_wire(const swarm::Params& params, const std::string& objective,
-                                    const std::string& objective_config = "{}",
-                                    std::optional<double> wall_seconds = std::nullopt);
 
 /// One pool entry on the wire and back.
 [[nodiscard]] proto::PoolEntry to_wire(const swarm::PoolEntry& entry);

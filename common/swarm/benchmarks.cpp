@@ -194,6 +194,13 @@ void apply_ranges(Params& params, const Benchmark& benchmark) {
   params.upper.assign(n, benchmark.upper);
   params.init_lower.assign(n, benchmark.init_lower);
   params.init_upper.assign(n, benchmark.init_upper);
+  params.names.clear();
+  for (std::size_t d = 0; d < n; ++d) {
+    // NOTE: not "x" + to_string(d), which GCC 12 flags with a false -Wrestrict (bug 105329)
+    std::string name = std::to_string(d);
+    name.insert(name.begin(), 'x');
+    params.names.push_back(std::move(name));
+  }
 }
 
 }  // namespace gs::swarm

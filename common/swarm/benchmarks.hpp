@@ -85,7 +85,8 @@ struct Benchmark {
 [[nodiscard]] Benchmark make_benchmark(std::string_view name, int dimension,
                                        std::uint64_t rotation_seed = 2006);
 
-/// Sets the search and initialisation ranges of `params` to those of `benchmark`.
+/// Sets the search and initialisation ranges of `params` to those of `benchmark`, and names its
+/// dimensions x0, x1, ...
 void apply_ranges(Params& params, const Benchmark& benchmark);
 
 }  // namespace gs::swarm

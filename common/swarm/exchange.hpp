@@ -34,6 +34,12 @@ namespace gs::swarm {
 /// swarm, see swap_rng) by `gbest`, and returns its index (Algorithm 2, line 16).
 std::size_t inject_migrant(std::vector<PoolEntry>& pool, const PoolEntry& gbest, Rng& swap);
 
+/// gBest of a round (Algorithm 1, lines 11-13): the best entry of the ElitePool `elite` (the
+/// swarms' lBests of the round; the lowest index on ties), or `best_so_far` when that is strictly
+/// better (a distributed run's master keeps it when the swarm that held it was lost or is late).
+/// Throws std::invalid_argument when `elite` is empty.
+[[nodiscard]] PoolEntry choose_gbest(const std::vector<PoolEntry>& elite, const PoolEntry* best_so_far = nullptr);
+
 /// One whole exchange over all swarms (Algorithm 1, lines 11-14, and Algorithm 2, lines
 /// 13-16): collects every pool's lBest, finds gBest, and injects it into every pool, drawing
 /// pool s's entry from `swaps[s]`. Returns gBest.

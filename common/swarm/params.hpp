@@ -6,6 +6,11 @@
 //
 // Fitness convention: the core minimises. The walk fitness F of the gait paper (Eq. 23) is
 // maximised, so the walk client passes -F to the core.
+//
+// NOTE: this header and params.cpp are their own library (gs::swarm_params, the standard library
+// only) on the lowest floor: the cluster's params message (proto/cluster_messages.hpp) carries a
+// Params as it is, so the distributed run and the in-process runner share one struct, one set of
+// defaults and one validator.
 #pragma once
 
 #include <cstdint>
@@ -89,6 +94,7 @@ struct Params {
 
   /// The number of dimensions, lower.size().
   [[nodiscard]] int dimension() const { return static_cast<int>(lower.size()); }
+  bool operator==(const Params&) const = default;
 };
 
 /// Throws std::invalid_argument when a value of `params` is out of range; the message names the

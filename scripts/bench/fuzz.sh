@@ -25,7 +25,7 @@ fi
 
 scripts/setup/setup-deps.sh --fuzz
 build=build-fuzz
-CC=clang CXX=clang++ cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DGS_FOLDERS=proto \
+CC=clang CXX=clang++ cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DGS_FOLDERS="common;proto" \
   -DGS_BUILD_TESTS=OFF -DGS_FUZZ=ON >/dev/null
 cmake --build "$build" -j "${JOBS:-$(nproc)}" --target gs-sexp_fuzz gs-frame_fuzz >/dev/null
 

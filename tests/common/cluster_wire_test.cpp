@@ -7,7 +7,7 @@
 
 using namespace gs;
 
-TEST_CASE("every swarm parameter survives the wire form and JSON", "[unit][cluster]") {
+TEST_CASE("every swarm parameter survives the params message and JSON", "[unit][cluster]") {
   // the paper variant: every setting differs from the defaults, so a field lost on the wire shows
   auto p = swarm::with_variant(swarm::default_params(swarm::Algorithm::pso), swarm::Variant::paper);
   swarm::apply_ranges(p, swarm::make_benchmark("sphere", 4));
@@ -21,11 +21,16 @@ TEST_CASE("every swarm parameter survives the wire form and JSON", "[unit][clust
   p.max_iterations = 50;
   p.max_evaluations = 999;
   p.target_fitness = 1e-3;
-  const proto::Params w = cluster::to_wire(p, "sphere", R"({"rotation_seed":3})", 12.5);
+  proto::Params w;
+  w.swarm = p;
+  w.objective = "sphere";
+  w.objective_config = R"({"rotation_seed":3})";
+  w.wall_seconds = 12.5;
   const std::string text = proto::to_json(proto::ClusterMessage{proto::kClusterProtocolVersion, "t", w});
   auto back = proto::parse_cluster_message(text);
   REQUIRE(back.ok());
-  const swarm::Params q = cluster::to_swarm(std::get<proto::Params>(back.value().body));
+  const swarm::Params q = std::get<proto::Params>(back.value().body).swarm;
+  CHECK(q == p);
   CHECK(q.algorithm == p.algorithm);
   CHECK(q.swarms == p.swarms);
   CHECK(q.particles == p.particles);
@@ -59,12 +64,14 @@ TEST_CASE("a generational algorithm and its settings survive the wire form", "[u
   p.algorithm_config = R"({"variant":7})";
   p.max_iterations = 10;
   swarm::apply_ranges(p, swarm::make_benchmark("ackley", 3));
-  const proto::Params w = cluster::to_wire(p, "ackley");
-  CHECK(w.algorithm == "sade");
+  proto::Params w;
+  w.swarm = p;
+  w.objective = "ackley";
   const std::string text = proto::to_json(proto::ClusterMessage{proto::kClusterProtocolVersion, "t", w});
   auto back = proto::parse_cluster_message(text);
   REQUIRE(back.ok());
-  const swarm::Params q = cluster::to_swarm(std::get<proto::Params>(back.value().body));
+  CHECK_THAT(text, Catch::Contains(R"("algorithm":"sade")"));
+  const swarm::Params q = std::get<proto::Params>(back.value().body).swarm;
   CHECK(q.algorithm == swarm::Algorithm::sade);
   CHECK(q.algorithm_config == R"({"variant":7})");
 }

@@ -45,7 +45,9 @@ TEST_CASE("a malformed sleep: name is refused with the name and what is wrong", 
 TEST_CASE("the clients' sleep: objective waits its cost and returns the benchmark's value", "[unit][cluster]") {
   auto p = swarm::with_variant(swarm::default_params(swarm::Algorithm::clpso), swarm::Variant::code);
   swarm::apply_ranges(p, swarm::make_benchmark("sphere", 3));
-  const auto f = cluster::benchmark_objective_factory()(cluster::to_wire(p, "sleep:20ms"));
+  // the params message of a run on `objective`
+  auto run = [&p](const char* objective) { return proto::Params{p, std::nullopt, objective}; };
+  const auto f = cluster::benchmark_objective_factory()(run("sleep:20ms"));
   const std::vector<double> x = {1.0, -2.0, 3.0};  // sphere: 1 + 4 + 9
   const auto start = std::chrono::steady_clock::now();
   const double v = f(x);
@@ -53,9 +55,9 @@ TEST_CASE("the clients' sleep: objective waits its cost and returns the benchmar
   CHECK(v == 14.0);
   CHECK(spent >= std::chrono::milliseconds(20));  // sleep_for waits at least that long
 
-  const auto g = cluster::benchmark_objective_factory()(cluster::to_wire(p, "sleep:0ms:rastrigin"));
+  const auto g = cluster::benchmark_objective_factory()(run("sleep:0ms:rastrigin"));
   const std::vector<double> zero = {0.0, 0.0, 0.0};
   CHECK(g(zero) == 0.0);
   CHECK(g(x) == Approx(swarm::make_benchmark("rastrigin", 3)(x)));
-  CHECK_THROWS_AS(cluster::benchmark_objective_factory()(cluster::to_wire(p, "sleep:1ms:nonesuch")), std::invalid_argument);
+  CHECK_THROWS_AS(cluster::benchmark_objective_factory()(run("sleep:1ms:nonesuch")), std::invalid_argument);
 }

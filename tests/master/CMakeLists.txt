@@ -12,7 +12,7 @@ target_compile_definitions(cluster_e2e_test PRIVATE
   GS_MASTER_EXE="$<TARGET_FILE:gaitswarm-master>" GS_SWAP_EXE="$<TARGET_FILE:gaitswarm-swap>"
   GS_AGENT_EXE="$<TARGET_FILE:gaitswarm-agent>")
 add_dependencies(cluster_e2e_test gaitswarm-master gaitswarm-swap gaitswarm-agent)
-gs_add_test(run_config_test SOURCES run_config_test.cpp DEPS gs::master gs::swarm LABELS unit)
+gs_add_test(run_config_test SOURCES run_config_test.cpp DEPS gs::master gs::master_cli gs::swarm LABELS unit)
 target_compile_definitions(run_config_test PRIVATE GS_CONFIGS_DIR="${PROJECT_SOURCE_DIR}/configs")
 
 # the in-process mode end to end: a short run prints one JSON object with the required keys
@@ -21,6 +21,15 @@ add_test(NAME master_in_process_json
           --evaluations 2000 --seed 3 --json)
 set_tests_properties(master_in_process_json PROPERTIES LABELS e2e
   PASS_REGULAR_EXPRESSION "^\\{.*\"best_fitness\":[0-9.e+-]+.*\"best_position\":\\[[^]]+\\].*\"evaluations\":20[0-9][0-9][,}]")
+# the in-process runner reads a distributed run's config (configs/rastrigin.json: 2 swarms of 4)
+add_test(NAME master_in_process_reads_run_config
+  COMMAND gaitswarm-master --in-process --config ${PROJECT_SOURCE_DIR}/configs/rastrigin.json --iterations 3 --json)
+set_tests_properties(master_in_process_reads_run_config PROPERTIES LABELS e2e
+  PASS_REGULAR_EXPRESSION "\"iterations\":3,.*\"particles\":4,.*\"swarms\":2")
+add_test(NAME master_in_process_refuses_a_walk
+  COMMAND gaitswarm-master --in-process --config ${PROJECT_SOURCE_DIR}/configs/walk_forward.json)
+set_tests_properties(master_in_process_refuses_a_walk PROPERTIES LABELS e2e
+  PASS_REGULAR_EXPRESSION "--in-process runs a benchmark function; objective .walk_forward. needs the distributed mode")
 add_test(NAME master_rejects_bad_params
   COMMAND gaitswarm-master --in-process --particles 1 --evaluations 100)
 set_tests_properties(master_rejects_bad_params PROPERTIES LABELS e2e

@@ -82,15 +82,15 @@ TEST_CASE("a fake agent's benchmark value through the command objective: the in-
 
   // the same run in process on sphere, with the master's parameters (the command's bounds are
   // also its initial range): the values passed through text with every digit
-  gs::master::ConfigOverrides o;
-  o.swarms = c.swarms;
-  o.particles = c.particles;
-  o.migration_period = c.period;
-  o.iterations = c.iterations;
-  o.seed = static_cast<std::uint64_t>(c.seed);
-  const auto rc = gs::master::make_run_config(gs::master::read_config_file(c.extra_master[1]), o);
+  json file = gs::master::read_config_file(c.extra_master[1]);
+  file["swarms"] = c.swarms;
+  file["particles"] = c.particles;
+  file["migration_period"] = c.period;
+  file["iterations"] = c.iterations;
+  file["seed"] = c.seed;
+  const auto rc = gs::master::make_run_config(file);
   const auto bench = gs::swarm::make_benchmark("sphere", 3);
-  const auto ref = gs::swarm::Runner(rc.params, gs::swarm::serial_evaluator(bench.function)).run();
+  const auto ref = gs::swarm::Runner(rc.wire.swarm, gs::swarm::serial_evaluator(bench.function)).run();
   const json best = json::parse(gs::test::read_text(c.out() + "/best.json"));
   CHECK(best["quantity"] == "fitness");
   CHECK(best["sense"] == "minimised");

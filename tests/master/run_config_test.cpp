@@ -1,39 +1,135 @@
 #include "master/run_config.hpp"
 
+#include "master/cli_in_process.hpp"
+
 #include <catch2/catch.hpp>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <optional>
+#include <string>
+#include <vector>
 
 #include "agent/walk/gait_params.hpp"
 #include "common/swarm/benchmarks.hpp"
 
-using gs::master::ConfigOverrides;
 using gs::master::make_run_config;
 using nlohmann::json;
 
+namespace {
+
+// the run-setting flags of gaitswarm-master's command line, parsed
+boost::program_options::variables_map flags(std::vector<std::string> args) {
+  namespace po = boost::program_options;
+  po::options_description all;
+  all.add_options()("config", po::value<std::string>(), "");
+  all.add(gs::master::in_process_options());
+  po::variables_map vm;
+  po::store(po::command_line_parser(args).options(all).run(), vm);
+  po::notify(vm);
+  return vm;
+}
+
+}  // namespace
+
 TEST_CASE("the example configs read, and flags override the file", "[unit][cluster]") {
   const json file = gs::master::read_config_file(GS_CONFIGS_DIR "/rastrigin.json");
-  auto rc = make_run_config(file, {});
-  CHECK(rc.params.swarms == 2);
-  CHECK(rc.params.particles == 4);
-  CHECK(rc.params.max_iterations == 30);
-  CHECK(rc.params.dimension() == 30);
-  CHECK(rc.params.pc_formula == gs::swarm::PcFormula::code);
-  CHECK(rc.params.refresh_gap == 5);
+  auto rc = make_run_config(file);
+  CHECK(rc.wire.swarm.swarms == 2);
+  CHECK(rc.wire.swarm.particles == 4);
+  CHECK(rc.wire.swarm.max_iterations == 30);
+  CHECK(rc.wire.swarm.dimension() == 30);
+  CHECK(rc.wire.swarm.pc_formula == gs::swarm::PcFormula::code);
+  CHECK(rc.wire.swarm.refresh_gap == 5);
   CHECK_FALSE(rc.walk);
   CHECK(rc.wire.client_timeout_s == 30.0);
-  ConfigOverrides o;
-  o.swarms = 3;
-  o.dim = 5;
-  o.seed = 9;
-  o.iterations = 7;
-  rc = make_run_config(file, o);
-  CHECK(rc.params.swarms == 3);
-  CHECK(rc.params.dimension() == 5);
-  CHECK(rc.params.seed == 9);
-  CHECK(rc.params.max_iterations == 7);
-  CHECK(rc.params.upper[0] == 5.12);
+  rc = make_run_config(gs::master::config_with_flags(
+      file, flags({"--swarms", "3", "--dim", "5", "--seed", "9", "--iterations", "7", "--evaluations", "900",
+                   "--no-adopt-migrant", "--c2", "0.5"})));
+  CHECK(rc.wire.swarm.swarms == 3);
+  CHECK(rc.wire.swarm.particles == 4);  // the file's: not given
+  CHECK(rc.wire.swarm.dimension() == 5);
+  CHECK(rc.wire.swarm.seed == 9);
+  CHECK(rc.wire.swarm.max_iterations == 7);
+  CHECK(rc.wire.swarm.max_evaluations == 900);
+  CHECK_FALSE(rc.wire.swarm.adopt_migrant);
+  CHECK(rc.wire.swarm.c2 == 0.5);
+  CHECK(rc.wire.swarm.upper[0] == 5.12);
+  CHECK_THROWS_WITH(gs::master::config_with_flags(file, flags({"--algorithm", "sade", "--c1", "1"})),
+                    Catch::Contains("--c1 is a setting of clpso and pso; sade takes its settings in --algorithm-config"));
+  CHECK_THROWS_WITH(gs::master::config_with_flags(file, flags({"--algorithm-config", "[1]"})),
+                    Catch::Contains("--algorithm-config: expected a JSON object"));
+}
+
+TEST_CASE("one set of defaults: an empty config is CLPSO as the released code has it, in either mode", "[unit][cluster]") {
+  // the released CLPSO code's settings (Liang et al. 2006; docs/optimizers.md), one swarm of 40
+  const gs::swarm::Params& p = make_run_config(json::object()).wire.swarm;
+  CHECK(p.algorithm == gs::swarm::Algorithm::clpso);
+  CHECK(p.swarms == 1);
+  CHECK(p.particles == 40);
+  CHECK(p.migration_period == 10);
+  CHECK(p.refresh_gap == 5);
+  CHECK_FALSE(p.reset_on_improvement);
+  CHECK(p.w0 == 0.9);
+  CHECK(p.w1 == 0.2);
+  CHECK(p.c1 == 1.49445);
+  CHECK(p.c2 == 0.0);
+  CHECK(p.vmax_fraction == 0.2);
+  CHECK(p.pc_formula == gs::swarm::PcFormula::code);
+  CHECK(p.seed == 1);
+  CHECK(p.max_iterations == gs::master::kDefaultIterations);
+  CHECK(p.max_evaluations == 0);
+  CHECK(p.dimension() == 30);  // rastrigin, [-5.12, 5.12]
+  CHECK(p.upper[29] == 5.12);
+  // an evaluation budget alone sets no iteration limit
+  const auto budget = make_run_config(json{{"stop", {{"max_evaluations", 5000}}}}).wire.swarm;
+  CHECK(budget.max_iterations == 0);
+  CHECK(budget.max_evaluations == 5000);
+  // the in-process runner without a flag: the same struct, field for field
+  CHECK(gs::master::read_in_process(flags({})).config.wire.swarm == p);
+}
+
+TEST_CASE("a config accepted by the in-process runner is accepted by the distributed run, and the other way", "[unit][cluster]") {
+  const auto dir = std::filesystem::temp_directory_path() / "gs-run-config-modes";
+  std::filesystem::create_directories(dir);
+  const std::vector<json> configs = {
+      gs::master::read_config_file(GS_CONFIGS_DIR "/rastrigin.json"),
+      json::object(),
+      json{{"algorithm", "pso"}, {"objective", "rot_ackley"}, {"dim", 10}, {"stop", {{"max_evaluations", 4000}}}},
+      json{{"algorithm", "cmaes"}, {"algorithm_config", {{"sigma0", 0.3}}}, {"particles", 8}, {"objective", "sphere"}},
+      json{{"variant", "paper"}, {"swarms", 3}, {"migration_period", 2}, {"objective", "griewank"}, {"dim", 4}},
+      // refused by both
+      json{{"particles", 1}},
+      json{{"w0", 1.5}},
+      json{{"algorithm", "sade"}, {"c1", 1.0}},
+  };
+  for (std::size_t i = 0; i < configs.size(); ++i) {
+    CAPTURE(configs[i].dump());
+    const std::string path = (dir / ("c" + std::to_string(i) + ".json")).string();
+    std::ofstream(path) << configs[i].dump();
+    std::string distributed_error, in_process_error;
+    std::optional<gs::master::RunConfig> distributed;
+    std::optional<gs::master::InProcessOptions> in_process;
+    try {
+      distributed = gs::master::run_config_of(flags({"--config", path}));
+    } catch (const std::invalid_argument& e) {
+      distributed_error = e.what();
+    }
+    try {
+      in_process = gs::master::read_in_process(flags({"--config", path}));
+    } catch (const std::invalid_argument& e) {
+      in_process_error = e.what();
+    }
+    CHECK(distributed_error == in_process_error);
+    REQUIRE(distributed.has_value() == in_process.has_value());
+    if (!distributed) continue;
+    CHECK(distributed->wire == in_process->config.wire);
+    // and what the clients get over the wire is that same struct
+    const std::string text = gs::proto::to_json(gs::proto::ClusterMessage{gs::proto::kClusterProtocolVersion, "t", distributed->wire});
+    auto back = gs::proto::parse_cluster_message(text);
+    REQUIRE(back.ok());
+    CHECK(std::get<gs::proto::Params>(back.value().body).swarm == in_process->config.wire.swarm);
+  }
 }
 
 TEST_CASE("a walk config takes gait names with default bounds and resolves a gait file", "[unit][cluster]") {
@@ -51,12 +147,12 @@ TEST_CASE("a walk config takes gait names with default bounds and resolves a gai
                                     json{{"name", "Ts"}, {"lower", 0.15}, {"upper", 0.35}},
                                     json{{"name", "Td"}, {"lower", 0.02}, {"upper", 0.1}}, json{{"name", "a0"}},
                                     json{{"name", "a1"}, {"lower", -0.2}, {"upper", 0.2}}});
-  const auto rc = make_run_config(file, {}, dir.string());
+  const auto rc = make_run_config(file, dir.string());
   CHECK(rc.walk);
-  REQUIRE(rc.params.names.size() == 6);
-  CHECK(rc.params.names[4] == "a0");
-  CHECK(rc.params.lower[4] == gs::walk::GaitParams::bounds("a0").min);
-  CHECK(rc.params.upper[4] == gs::walk::GaitParams::bounds("a0").max);
+  REQUIRE(rc.wire.swarm.names.size() == 6);
+  CHECK(rc.wire.swarm.names[4] == "a0");
+  CHECK(rc.wire.swarm.lower[4] == gs::walk::GaitParams::bounds("a0").min);
+  CHECK(rc.wire.swarm.upper[4] == gs::walk::GaitParams::bounds("a0").max);
   const json oc = json::parse(rc.wire.objective_config);
   REQUIRE(oc["gait"].is_object());
   CHECK(oc["gait"]["Ds"].get<double>() == 0.0911);
@@ -68,58 +164,52 @@ TEST_CASE("a walk config takes gait names with default bounds and resolves a gai
 }
 
 TEST_CASE("bad run configs name the key", "[unit][cluster]") {
-  CHECK_THROWS_WITH(make_run_config(json{{"swarmz", 2}}, {}), Catch::Contains("swarmz: unknown key"));
-  CHECK_THROWS_WITH(make_run_config(json{{"swarms", "two"}}, {}), Catch::Contains("swarms: wrong type"));
-  CHECK_THROWS_WITH(make_run_config(json{{"objective", "walk_forward"}}, {}), Catch::Contains("parameters"));
-  CHECK_THROWS_WITH(make_run_config(json{{"objective", "walk_forward"}, {"parameters", {{{"name", "Zz"}}}}}, {}),
+  CHECK_THROWS_WITH(make_run_config(json{{"swarmz", 2}}), Catch::Contains("swarmz: unknown key"));
+  CHECK_THROWS_WITH(make_run_config(json{{"swarms", "two"}}), Catch::Contains("swarms: wrong type"));
+  CHECK_THROWS_WITH(make_run_config(json{{"objective", "walk_forward"}}), Catch::Contains("parameters"));
+  CHECK_THROWS_WITH(make_run_config(json{{"objective", "walk_forward"}, {"parameters", {{{"name", "Zz"}}}}}),
                     Catch::Contains("parameters[0].name"));
-  CHECK_THROWS_WITH(make_run_config(json{{"particles", 1}}, {}), Catch::Contains("particles = 1"));
-  CHECK_THROWS_WITH(make_run_config(json{{"timeouts", {{"client_s", -1}}}}, {}), Catch::Contains("timeouts.client_s"));
+  CHECK_THROWS_WITH(make_run_config(json{{"particles", 1}}), Catch::Contains("particles = 1"));
+  CHECK_THROWS_WITH(make_run_config(json{{"timeouts", {{"client_s", -1}}}}), Catch::Contains("timeouts.client_s"));
 }
 
 TEST_CASE("a generational algorithm takes its settings in algorithm_config, checked with the key named", "[unit][cluster]") {
   const gs::master::RunConfig rc = make_run_config(
-      json{{"algorithm", "cmaes"}, {"particles", 8}, {"algorithm_config", {{"sigma0", 0.25}, {"force_bounds", true}}}}, {});
-  CHECK(rc.params.algorithm == gs::swarm::Algorithm::cmaes);
-  CHECK(rc.wire.algorithm == "cmaes");
-  CHECK(json::parse(rc.wire.algorithm_config) == json{{"sigma0", 0.25}, {"force_bounds", true}});
-  CHECK_THROWS_WITH(make_run_config(json{{"algorithm", "cma"}}, {}),
+      json{{"algorithm", "cmaes"}, {"particles", 8}, {"algorithm_config", {{"sigma0", 0.25}, {"force_bounds", true}}}});
+  CHECK(rc.wire.swarm.algorithm == gs::swarm::Algorithm::cmaes);
+  CHECK(json::parse(rc.wire.swarm.algorithm_config) == json{{"sigma0", 0.25}, {"force_bounds", true}});
+  CHECK_THROWS_WITH(make_run_config(json{{"algorithm", "cma"}}),
                     Catch::Contains("run config: algorithm: algorithm 'cma' is not one of"));
-  CHECK_THROWS_WITH(make_run_config(json{{"algorithm", "xnes"}, {"algorithm_config", {{"eta_mu", 2}}}}, {}),
+  CHECK_THROWS_WITH(make_run_config(json{{"algorithm", "xnes"}, {"algorithm_config", {{"eta_mu", 2}}}}),
                     Catch::Contains("algorithm_config.eta_mu = 2 is out of range"));
-  CHECK_THROWS_WITH(make_run_config(json{{"algorithm", "xnes"}, {"algorithm_config", 3}}, {}),
+  CHECK_THROWS_WITH(make_run_config(json{{"algorithm", "xnes"}, {"algorithm_config", 3}}),
                     Catch::Contains("algorithm_config: expected an object"));
-  CHECK_THROWS_WITH(make_run_config(json{{"algorithm", "sade"}, {"variant", "code"}}, {}),
+  CHECK_THROWS_WITH(make_run_config(json{{"algorithm", "sade"}, {"variant", "code"}}),
                     Catch::Contains("run config: variant: a setting of clpso and pso; sade takes its settings in algorithm_config"));
-  CHECK_THROWS_WITH(make_run_config(json{{"algorithm", "pso"}, {"algorithm_config", {{"omega", 0.5}}}}, {}),
+  CHECK_THROWS_WITH(make_run_config(json{{"algorithm", "pso"}, {"algorithm_config", {{"omega", 0.5}}}}),
                     Catch::Contains("pso takes no algorithm_config"));
 }
 
 TEST_CASE("a fixed-cost objective has its benchmark's ranges and keeps its name on the wire", "[unit][cluster]") {
-  ConfigOverrides o;
-  o.objective = "sleep:50ms";
-  o.dim = 4;
-  const auto rc = make_run_config(json::object(), o);
+  const auto rc = make_run_config(json{{"objective", "sleep:50ms"}, {"dim", 4}});
   CHECK(rc.wire.objective == "sleep:50ms");
-  CHECK(rc.params.dimension() == 4);
-  CHECK(rc.params.lower[0] == -100.0);  // sphere's Table II range
-  CHECK(rc.params.upper[3] == 100.0);
-  o.objective = "sleep:5ms:rastrigin";
-  CHECK(make_run_config(json::object(), o).params.upper[0] == 5.12);
-  o.objective = "sleep:5";
-  CHECK_THROWS_WITH(make_run_config(json::object(), o), Catch::Matchers::Contains("no unit"));
+  CHECK(rc.wire.swarm.dimension() == 4);
+  CHECK(rc.wire.swarm.lower[0] == -100.0);  // sphere's Table II range
+  CHECK(rc.wire.swarm.upper[3] == 100.0);
+  CHECK(make_run_config(json{{"objective", "sleep:5ms:rastrigin"}}).wire.swarm.upper[0] == 5.12);
+  CHECK_THROWS_WITH(make_run_config(json{{"objective", "sleep:5"}}), Catch::Matchers::Contains("no unit"));
 }
 
 TEST_CASE("a command config names and bounds every parameter, and the shipped ones read", "[unit][cluster]") {
   const json ok = json::parse(R"({"objective": "command", "parameters": [{"name": "step", "lower": 0, "upper": 2}],
     "objective_config": {"command": "agent --params {params} --out {out}", "sense": "minimised"}})");
-  const auto rc = make_run_config(ok, {});
-  CHECK(rc.params.names == std::vector<std::string>{"step"});
-  CHECK(rc.params.upper == std::vector<double>{2.0});
+  const auto rc = make_run_config(ok);
+  CHECK(rc.wire.swarm.names == std::vector<std::string>{"step"});
+  CHECK(rc.wire.swarm.upper == std::vector<double>{2.0});
   CHECK_FALSE(rc.walk);
   auto refused = [](const std::string& text) {
     try {
-      (void)make_run_config(json::parse(text), {});
+      (void)make_run_config(json::parse(text));
     } catch (const std::invalid_argument& e) {
       return std::string(e.what());
     }
@@ -141,9 +231,9 @@ TEST_CASE("a command config names and bounds every parameter, and the shipped on
   ::setenv("UTAV_DIR", "/tmp", 0);
   for (const char* name : {"walk.json", "utav_walk.json", "utav_kick.json"}) {
     INFO(name);
-    const auto c = make_run_config(gs::master::read_config_file(std::string(GS_CONFIGS_DIR "/command/") + name), {});
-    CHECK(c.params.swarms == 2);
-    CHECK(c.params.particles == 4);
-    CHECK(c.params.dimension() >= 6);
+    const auto c = make_run_config(gs::master::read_config_file(std::string(GS_CONFIGS_DIR "/command/") + name));
+    CHECK(c.wire.swarm.swarms == 2);
+    CHECK(c.wire.swarm.particles == 4);
+    CHECK(c.wire.swarm.dimension() >= 6);
   }
 }

@@ -1,5 +1,6 @@
 #include "proto/cluster_messages.hpp"
 
+#include <array>
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <limits>
@@ -13,30 +14,30 @@ namespace {
 
 Params sample_params() {
   Params p;
-  p.n_swarms = 4;
-  p.k_particles = 10;
-  p.migration_period = 5;
-  p.refreshing_gap = 7;
-  p.w0 = 0.9;
-  p.w1 = 0.4;
-  p.c1 = 1.49445;
-  p.c2 = 1.2;
-  p.dimension_names = {"step_length", "step_height", "period"};
-  p.lower = {0.0, 0.01, 0.2};
-  p.upper = {0.1, 0.05, 1.0};
-  p.seed = 18446744073709551615ull;  // the largest seed survives JSON
-  p.stop.max_iterations = 200;
-  p.stop.target_fitness = -1.25;
+  p.swarm.swarms = 4;
+  p.swarm.particles = 10;
+  p.swarm.migration_period = 5;
+  p.swarm.refresh_gap = 7;
+  p.swarm.w0 = 0.9;
+  p.swarm.w1 = 0.4;
+  p.swarm.c1 = 1.49445;
+  p.swarm.c2 = 1.2;
+  p.swarm.names = {"step_length", "step_height", "period"};
+  p.swarm.lower = {0.0, 0.01, 0.2};
+  p.swarm.upper = {0.1, 0.05, 1.0};
+  p.swarm.seed = 18446744073709551615ull;  // the largest seed survives JSON
+  p.swarm.max_iterations = 200;
+  p.swarm.target_fitness = -1.25;
   p.objective = "walk_forward";
-  p.algorithm = "pso";
-  p.pc_formula = "code";
-  p.reset_on_improvement = false;
-  p.tournament_excludes_self = false;
-  p.adopt_migrant = false;
-  p.vmax_fraction = 0.15;
-  p.init_lower = {0.0, 0.01, 0.3};
-  p.init_upper = {0.05, 0.02, 0.5};
-  p.stop.max_evaluations = 123456789012LL;
+  p.swarm.algorithm = gs::swarm::Algorithm::pso;
+  p.swarm.pc_formula = gs::swarm::PcFormula::code;
+  p.swarm.reset_on_improvement = false;
+  p.swarm.tournament_excludes_self = false;
+  p.swarm.adopt_migrant = false;
+  p.swarm.vmax_fraction = 0.15;
+  p.swarm.init_lower = {0.0, 0.01, 0.3};
+  p.swarm.init_upper = {0.05, 0.02, 0.5};
+  p.swarm.max_evaluations = 123456789012LL;
   p.objective_config = R"({"gait":{"Ds":0.07},"trial":{"duration":10}})";
   return p;
 }
@@ -44,8 +45,8 @@ Params sample_params() {
 // a CMA-ES run: its settings pass through in algorithm_config
 Params generational_params() {
   Params p = sample_params();
-  p.algorithm = "cmaes";
-  p.algorithm_config = R"({"force_bounds":false,"sigma0":0.3})";
+  p.swarm.algorithm = gs::swarm::Algorithm::cmaes;
+  p.swarm.algorithm_config = R"({"force_bounds":false,"sigma0":0.3})";
   return p;
 }
 
@@ -195,32 +196,36 @@ TEST_CASE("params are validated field by field", "[unit][cluster]") {
     void (*spoil)(Params&);
   };
   const Case cases[] = {
-      {"params.n", "must be >= 1, got 0", [](Params& p) { p.n_swarms = 0; }},
-      {"params.k", "got -3", [](Params& p) { p.k_particles = -3; }},
-      {"params.P", ">= 1", [](Params& p) { p.migration_period = 0; }},
-      {"params.m", ">= 1", [](Params& p) { p.refreshing_gap = 0; }},
-      {"params.c1", "got -1", [](Params& p) { p.c1 = -1.0; }},
-      {"params.w0", "got NaN", [](Params& p) { p.w0 = std::nan(""); }},
-      {"params.lower", "has 2 bounds for 3 dimensions", [](Params& p) { p.lower.pop_back(); }},
-      {"params.upper[1]", "not above the lower bound", [](Params& p) { p.upper[1] = p.lower[1]; }},
-      {"params.upper[2]", "got inf", [](Params& p) { p.upper[2] = std::numeric_limits<double>::infinity(); }},
-      {"params.dimensions", "at least one", [](Params& p) {
-         p.dimension_names.clear();
-         p.lower.clear();
-         p.upper.clear();
+      // the swarm's settings: the swarm core's validator, its message naming the setting
+      {"params", "swarms = 0 is out of range", [](Params& p) { p.swarm.swarms = 0; }},
+      {"params", "particles = 1 is out of range (allowed: 2 to", [](Params& p) { p.swarm.particles = 1; }},
+      {"params", "migration_period = 0", [](Params& p) { p.swarm.migration_period = 0; }},
+      {"params", "refresh_gap = 0", [](Params& p) { p.swarm.refresh_gap = 0; }},
+      {"params", "c1 = -1", [](Params& p) { p.swarm.c1 = -1.0; }},
+      {"params", "w0 = nan", [](Params& p) { p.swarm.w0 = std::nan(""); }},
+      {"params", "upper.size() = 3", [](Params& p) { p.swarm.lower.pop_back(); }},
+      {"params", "upper[1] = 0.01 is out of range (allowed: a finite number above lower[1]",
+       [](Params& p) { p.swarm.upper[1] = p.swarm.lower[1]; }},
+      {"params", "upper[2] = inf", [](Params& p) { p.swarm.upper[2] = std::numeric_limits<double>::infinity(); }},
+      {"params", "lower.size() = 0", [](Params& p) {
+         p.swarm.names.clear();
+         p.swarm.lower.clear();
+         p.swarm.upper.clear();
        }},
-      {"params.stop.max_iterations", "got -1", [](Params& p) { p.stop.max_iterations = -1; }},
-      {"params.algorithm", "\"cma\"", [](Params& p) { p.algorithm = "cma"; }},
-      {"params.algorithm_config", "JSON object", [](Params& p) { p.algorithm_config = "7"; }},
-      {"params.pc_formula", "\"x\"", [](Params& p) { p.pc_formula = "x"; }},
-      {"params.vmax_fraction", "got 0", [](Params& p) { p.vmax_fraction = 0.0; }},
-      {"params.init_lower", "has 1 bounds", [](Params& p) { p.init_lower = {0.0}; }},
-      {"params.init_upper[0]", "inside the search range", [](Params& p) {
-         p.init_lower = {0.0, 0.01, 0.2};
-         p.init_upper = {0.5, 0.05, 1.0};
+      {"params", "max_iterations = -1", [](Params& p) { p.swarm.max_iterations = -1; }},
+      {"params", "vmax_fraction = 0 ", [](Params& p) { p.swarm.vmax_fraction = 0.0; }},
+      {"params", "init_lower.size() = 1", [](Params& p) { p.swarm.init_lower = {0.0}; }},
+      {"params", "init_upper[0] = 0.5 is out of range (allowed: inside the search range", [](Params& p) {
+         p.swarm.init_lower = {0.0, 0.01, 0.2};
+         p.swarm.init_upper = {0.5, 0.05, 1.0};
        }},
+      {"params", "names.size() = 2", [](Params& p) { p.swarm.names.pop_back(); }},
+      // what the wire adds
+      {"params.dimensions", "has 0 names for 3 dimensions", [](Params& p) { p.swarm.names.clear(); }},
+      {"params.dimensions[1]", "is empty", [](Params& p) { p.swarm.names[1].clear(); }},
+      {"params.algorithm_config", "JSON object", [](Params& p) { p.swarm.algorithm_config = "7"; }},
       {"params.objective_config", "JSON object", [](Params& p) { p.objective_config = "[1]"; }},
-      {"params.stop.wall_seconds", "> 0", [](Params& p) { p.stop.wall_seconds = -5.0; }},
+      {"params.stop.wall_seconds", "> 0", [](Params& p) { p.wall_seconds = -5.0; }},
       {"params.objective", "empty", [](Params& p) { p.objective.clear(); }},
   };
   CHECK_FALSE(validate(msg(sample_params())).has_value());
@@ -234,6 +239,21 @@ TEST_CASE("params are validated field by field", "[unit][cluster]") {
     CHECK_THAT(e->reason, Catch::Contains(c.says));
     // the writer refuses what a reader would refuse
     CHECK_THROWS_WITH(to_json(msg(p)), Catch::Contains(c.field));
+  }
+  // the names the wire spells out: an unknown algorithm or Pc formula is refused by the reader
+  const std::string text = to_json(msg(sample_params()));
+  const std::array<std::array<std::string, 4>, 2> renamed = {{
+      {R"("algorithm":"pso")", R"("algorithm":"cma")", "params.algorithm", "algorithm 'cma' is not one of clpso"},
+      {R"("pc_formula":"code")", R"("pc_formula":"x")", "params.pc_formula", "expected paper or code, got \"x\""},
+  }};
+  for (const auto& [from, to, field, says] : renamed) {
+    std::string spoilt = text;
+    REQUIRE(spoilt.find(from) != std::string::npos);
+    spoilt.replace(spoilt.find(from), from.size(), to);
+    auto r = parse_cluster_message(spoilt);
+    REQUIRE_FALSE(r.ok());
+    CHECK(r.error().field == field);
+    CHECK_THAT(r.error().reason, Catch::Contains(says));
   }
 }
 
@@ -301,6 +321,4 @@ TEST_CASE("a generational algorithm's welcome carries no pbest, pool or resync",
   CHECK(pool->field == "welcome.pool");
   // algorithm_config is left out for CLPSO and PSO, and an older message without it reads as "{}"
   CHECK_THAT(to_json(msg(sample_params())), !Catch::Contains("algorithm_config"));
-  CHECK(is_generational("sade"));
-  CHECK_FALSE(is_generational("clpso"));
 }
