@@ -9,7 +9,7 @@
 #include "agent/runtime/walk_objective.hpp"
 #include "common/cluster/client.hpp"
 #include "common/cluster/sense.hpp"
-#include "common/cluster/wire.hpp"
+#include "common/cluster/messaging.hpp"
 #include "common/command/command_objective.hpp"
 #include "common/log.hpp"
 #include "common/net/framed_session.hpp"
@@ -30,7 +30,7 @@ namespace {
 
 // an external command per evaluation; one log line each (its fitness, or why it failed: the
 // client loop logs that)
-cluster::Objective command_objective(const proto::Params& p, const SessionOptions& session, unsigned short monitor,
+cluster::Objective command_objective(const proto::Params& p, const runtime::SessionOptions& session, unsigned short monitor,
                                      const std::shared_ptr<spdlog::logger>& log) {
   command::CommandConfig config = command::parse_command_config(p.swarm.names, nlohmann::json::parse(p.objective_config));
   command::CommandContext context;
@@ -95,7 +95,7 @@ int run_client(const std::vector<std::string>& args) {
     o.token = cluster::resolve_token(vm["token"].as<std::string>());
 
     // the simulator session, used only when the run's objective is a walk
-    SessionOptions session;
+    runtime::SessionOptions session;
     std::tie(session.host, session.port) = net::split_host_port(vm["sim"].as<std::string>(), "--sim");
     session.team = vm["team"].as<std::string>();
     session.unum = vm["unum"].as<int>();
@@ -103,7 +103,7 @@ int run_client(const std::vector<std::string>& args) {
     const unsigned short monitor = vm.count("no-trainer") ? 0 : vm["monitor-port"].as<unsigned short>();
     const std::string expected = vm["objective"].as<std::string>();
     const int delay_ms = vm["eval-delay-ms"].as<int>();
-    std::shared_ptr<WalkObjective> walk;
+    std::shared_ptr<runtime::WalkObjective> walk;
     const cluster::ObjectiveFactory benchmarks = cluster::benchmark_objective_factory();
     cluster::ObjectiveFactory factory = [&](const proto::Params& p) -> cluster::Objective {
       if (!expected.empty() && expected != p.objective)
@@ -118,15 +118,15 @@ int run_client(const std::vector<std::string>& args) {
         };
       }
       session.validate();
-      WalkObjectiveConfig config = walk_objective_config(p.swarm.names, nlohmann::json::parse(p.objective_config));
+      runtime::WalkObjectiveConfig config = runtime::walk_objective_config(p.swarm.names, nlohmann::json::parse(p.objective_config));
       if (p.objective == "walk_targets" && config.targets.empty())
         throw std::runtime_error("the objective walk_targets needs objective_config.trial.targets (the target points)");
-      walk = std::make_shared<WalkObjective>(session, monitor, std::move(config));
+      walk = std::make_shared<runtime::WalkObjective>(session, monitor, std::move(config));
       // one line per trial: which robot this particle drives and how it did (gaitswarm-view reads it)
       return [walk, log, trials = 0, notes = SessionNotes{}](std::span<const double> x) mutable {
         const double value = (*walk)(x);
         notes.log(*log, walk->notes());
-        const TrialResult& t = walk->last();
+        const runtime::TrialResult& t = walk->last();
         log->info("trial {} as robot {} {}: F {:.9g}, speed {:.4f} m/s, walked {:.2f} s{}", ++trials,
                   walk->side() == proto::Side::right ? "right" : "left", walk->unum().value_or(0), t.terms.F, t.speed,
                   t.walked, t.fell ? ", fell" : "");

@@ -46,8 +46,8 @@ void add_session_options(po::options_description& opts) {
       ("timeout-ms", po::value<int>()->default_value(3000), "longest wait for a perception before giving up");
 }
 
-SessionOptions session_options(const po::variables_map& vm) {
-  SessionOptions o;
+runtime::SessionOptions session_options(const po::variables_map& vm) {
+  runtime::SessionOptions o;
   o.host = vm["host"].as<std::string>();
   o.port = vm["port"].as<unsigned short>();
   o.team = vm["team"].as<std::string>();
@@ -69,8 +69,8 @@ unsigned short monitor_port(const po::variables_map& vm) {
 }
 
 void add_trial_options(po::options_description& opts) {
-  const TrialOptions d;
-  const FitnessOptions f;
+  const runtime::TrialOptions d;
+  const runtime::FitnessOptions f;
   opts.add_options()
       ("duration", po::value<double>()->default_value(d.duration), "walking time of a trial, s")
       ("settle", po::value<double>()->default_value(d.settle), "standing still at the start before walking, s")
@@ -118,10 +118,10 @@ void add_trial_options(po::options_description& opts) {
       ("no-trainer", "place the robot with beam instead of the monitor port's trainer commands");
 }
 
-TrialOptions trial_options(const po::variables_map& vm) {
+runtime::TrialOptions trial_options(const po::variables_map& vm) {
   using units::deg;
-  TrialOptions o;
-  if (vm.count("nudge")) o.nudge = Nudge::parse(vm["nudge"].as<std::string>());
+  runtime::TrialOptions o;
+  if (vm.count("nudge")) o.nudge = runtime::Nudge::parse(vm["nudge"].as<std::string>());
   o.duration = vm["duration"].as<double>();
   o.settle = vm["settle"].as<double>();
   o.start_x = vm["x"].as<double>();
@@ -177,7 +177,7 @@ int parse_subcommand(const char* name, const po::options_description& opts, cons
   return -1;
 }
 
-void SessionNotes::log(spdlog::logger& log, const ServerNotes& n) {
+void SessionNotes::log(spdlog::logger& log, const runtime::ServerNotes& n) {
   if (!said_skipped_ && n.skipped_items > 0) {
     log.warn("the server sent an unusable value ({}); its item was skipped and the rest of the perception kept "
              "({} such items so far; said once per session)",

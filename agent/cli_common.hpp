@@ -26,7 +26,7 @@ int parse_subcommand(const char* name, const boost::program_options::options_des
                      const std::vector<std::string>& args, boost::program_options::variables_map& vm);
 
 /// The session options the flags give. Throws std::invalid_argument naming the flag.
-[[nodiscard]] SessionOptions session_options(const boost::program_options::variables_map& vm);
+[[nodiscard]] runtime::SessionOptions session_options(const boost::program_options::variables_map& vm);
 
 /// The monitor port, or 0 when --no-trainer was given.
 [[nodiscard]] unsigned short monitor_port(const boost::program_options::variables_map& vm);
@@ -36,13 +36,13 @@ int parse_subcommand(const char* name, const boost::program_options::options_des
 void add_trial_options(boost::program_options::options_description& opts);
 
 /// The trial options the flags give (validated). Throws std::invalid_argument naming the flag.
-[[nodiscard]] TrialOptions trial_options(const boost::program_options::variables_map& vm);
+[[nodiscard]] runtime::TrialOptions trial_options(const boost::program_options::variables_map& vm);
 
 /// Says, once per session each, what the agent did about a server that sent unusable values or
 /// whose clock stepped off the 20 ms grid (call it after each trial or evaluation).
 class SessionNotes {
  public:
-  void log(spdlog::logger& log, const ServerNotes& notes);
+  void log(spdlog::logger& log, const runtime::ServerNotes& notes);
 
  private:
   bool said_skipped_ = false, said_clock_ = false;

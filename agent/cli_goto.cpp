@@ -22,7 +22,7 @@ namespace {
 namespace po = boost::program_options;
 constexpr double kDeg = units::deg;
 
-nlohmann::json sample_json(const GotoSample& s) {
+nlohmann::json sample_json(const runtime::GotoSample& s) {
   return {{"t", s.t},
           {"x", s.xy.x()},
           {"y", s.xy.y()},
@@ -33,7 +33,7 @@ nlohmann::json sample_json(const GotoSample& s) {
           {"turn_deg", s.request.turn / kDeg}};
 }
 
-nlohmann::json summary_json(const GotoResult& r, const GotoOptions& o) {
+nlohmann::json summary_json(const runtime::GotoResult& r, const runtime::GotoOptions& o) {
   nlohmann::json j{{"summary", true},
                    {"reached", r.reached},
                    {"fell", r.fell},
@@ -74,12 +74,12 @@ int run_goto(const std::vector<std::string>& args) {
       ("heading", po::value<double>()->default_value(0.0), "start heading, degrees (0 faces +x)")
       ("settle", po::value<double>()->default_value(2.0), "standing still at the start before walking, s")
       ("max-time", po::value<double>()->default_value(120.0), "give up after this much walking, s")
-      ("arrive-radius", po::value<double>()->default_value(SteerOptions{}.arrive_radius), "arrived within this distance, m")
-      ("turn-gain", po::value<double>()->default_value(SteerOptions{}.turn_gain), "fraction of the heading error turned per step")
-      ("min-forward", po::value<double>()->default_value(SteerOptions{}.min_forward), "forward step while turning, fraction of Ds")
-      ("lateral-range", po::value<double>()->default_value(SteerOptions{}.lateral_range),
+      ("arrive-radius", po::value<double>()->default_value(runtime::SteerOptions{}.arrive_radius), "arrived within this distance, m")
+      ("turn-gain", po::value<double>()->default_value(runtime::SteerOptions{}.turn_gain), "fraction of the heading error turned per step")
+      ("min-forward", po::value<double>()->default_value(runtime::SteerOptions{}.min_forward), "forward step while turning, fraction of Ds")
+      ("lateral-range", po::value<double>()->default_value(runtime::SteerOptions{}.lateral_range),
        "closer than this, step onto the target without turning (lateral steps), m; 0: never")
-      ("steps-ahead", po::value<int>()->default_value(GotoOptions{}.steps_ahead),
+      ("steps-ahead", po::value<int>()->default_value(runtime::GotoOptions{}.steps_ahead),
        "steps of each request planned beyond the committed ones (the CoM plan's horizon)")
       ("kp", po::value<double>(), "joint controller gain, 1/s (default: the gait's kp, as in a trial)")
       ("json", "print the path and the summary as JSON lines")
@@ -96,7 +96,7 @@ int run_goto(const std::vector<std::string>& args) {
   auto log = gs::log::get("agent");
   try {
     const auto gait = load_gait(vm["gait"].as<std::string>());
-    GotoOptions o;
+    runtime::GotoOptions o;
     const auto target = vm["target"].as<std::vector<double>>();
     o.target = {target[0], target[1]};
     o.start_x = vm["x"].as<double>();
@@ -119,11 +119,11 @@ int run_goto(const std::vector<std::string>& args) {
     }
     const bool json = vm.count("json") > 0;
 
-    AgentSession session(session_options(vm));
-    std::optional<Trainer> trainer;
+    runtime::AgentSession session(session_options(vm));
+    std::optional<runtime::Trainer> trainer;
     if (monitor_port(vm)) trainer.emplace(vm["host"].as<std::string>(), monitor_port(vm), std::chrono::seconds(3));
     double next_line = 0.0;
-    const GotoResult r = walk_to(session, trainer ? &*trainer : nullptr, gait, o, [&](const GotoSample& s) {
+    const runtime::GotoResult r = runtime::walk_to(session, trainer ? &*trainer : nullptr, gait, o, [&](const runtime::GotoSample& s) {
       if (csv.is_open())
         csv << s.t << ',' << s.xy.x() << ',' << s.xy.y() << ',' << s.heading / kDeg << ',' << s.distance << ','
             << s.request.forward << ',' << s.request.lateral << ',' << s.request.turn / kDeg << '\n';

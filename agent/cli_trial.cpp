@@ -20,7 +20,7 @@ namespace po = boost::program_options;
 volatile std::sig_atomic_t g_interrupted = 0;
 extern "C" void on_signal(int) { g_interrupted = 1; }
 
-nlohmann::json to_json(const TrialResult& r) {
+nlohmann::json to_json(const runtime::TrialResult& r) {
   nlohmann::json j{{"f_dis", r.terms.f_dis},     {"f_zmp", r.terms.f_zmp},   {"f_shake", r.terms.f_shake},
                    {"f_falling", r.terms.f_falling}, {"F", r.terms.F},       {"speed", r.speed},
                    {"steps", r.steps},           {"fell", r.fell},           {"walked", r.walked},
@@ -38,7 +38,7 @@ nlohmann::json to_json(const TrialResult& r) {
 
 // one CSV row per walk cycle: time, phase, attitude, ZMPs, CoM error, then target and measured
 // angle of every leg joint (rad, m)
-void write_trace(const std::string& path, const std::vector<TraceSample>& trace) {
+void write_trace(const std::string& path, const std::vector<runtime::TraceSample>& trace) {
   std::ofstream out(path);
   if (!out) throw std::runtime_error("--trace: cannot write " + path);
   out << "t,phase,pitch,roll,zmp_expected_x,zmp_expected_y,zmp_measured_x,zmp_measured_y,com_error_x,com_error_y";
@@ -79,17 +79,17 @@ int run_stand(const std::vector<std::string>& args) {
     const auto gait = load_gait(vm["gait"].as<std::string>());
     const double duration = vm["duration"].as<double>();
     if (!(duration >= 0.0)) throw std::invalid_argument("--duration must be >= 0");
-    AgentSession session(session_options(vm));
-    std::optional<Trainer> trainer;
+    runtime::AgentSession session(session_options(vm));
+    std::optional<runtime::Trainer> trainer;
     if (monitor_port(vm)) trainer.emplace(vm["host"].as<std::string>(), monitor_port(vm), std::chrono::seconds(3));
 
     // place the robot, then hold the standing pose with a status line each simulated second
-    TrialOptions place;
+    runtime::TrialOptions place;
     place.start_x = vm["x"].as<double>();
     place.start_y = vm["y"].as<double>();
     double t0 = -1.0, next_status = 0.0;
-    const bool standing = stand_still(session, trainer ? &*trainer : nullptr, gait, place, duration,
-                                      [&](const RobotLink& a) {
+    const bool standing = runtime::stand_still(session, trainer ? &*trainer : nullptr, gait, place, duration,
+                                      [&](const runtime::RobotLink& a) {
       const auto& s = a.state();
       if (t0 < 0.0) t0 = next_status = s.time;
       if (s.time >= next_status - 1e-9) {
@@ -136,8 +136,8 @@ int run_trial_command(const std::vector<std::string>& args) {
     const auto options = trial_options(vm);
     const int trials = vm["trials"].as<int>();
     if (trials < 1) throw std::invalid_argument("--trials must be at least 1");
-    AgentSession session(session_options(vm));
-    std::optional<Trainer> trainer;
+    runtime::AgentSession session(session_options(vm));
+    std::optional<runtime::Trainer> trainer;
     if (monitor_port(vm)) trainer.emplace(vm["host"].as<std::string>(), monitor_port(vm), std::chrono::seconds(3));
     int failed = 0;
     SessionNotes notes;
@@ -146,7 +146,7 @@ int run_trial_command(const std::vector<std::string>& args) {
     for (int i = 0; i < trials; ++i) {
       // trial i of a perturbed series draws from seed + i
       if (options.perturb.seed != 0) run_options.perturb.seed = options.perturb.seed + static_cast<std::uint64_t>(i);
-      const TrialResult r = run_trial(session, trainer ? &*trainer : nullptr, gait, run_options);
+      const runtime::TrialResult r = runtime::run_trial(session, trainer ? &*trainer : nullptr, gait, run_options);
       notes.log(*log, session.notes());
       if (vm.count("trace") && i + 1 == trials) write_trace(vm["trace"].as<std::string>(), r.trace);
       if (!r.error.empty()) {

@@ -3,7 +3,7 @@
 //   --listen HOST:PORT --out DIR the distributed master of n swap programs (master/master.hpp),
 //                                with --config run.json and flags that override it, or
 //                                --resume DIR to continue a run from its checkpoint.
-#include "common/cluster/wire.hpp"
+#include "common/cluster/messaging.hpp"
 #include "common/log.hpp"
 #include "common/net/framed_session.hpp"
 #include "master/cli_in_process.hpp"

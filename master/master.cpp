@@ -1,6 +1,6 @@
 #include "master/master.hpp"
 
-#include "common/cluster/wire.hpp"
+#include "common/cluster/messaging.hpp"
 #include "common/files.hpp"
 #include "common/log.hpp"
 #include "common/swarm/exchange.hpp"

@@ -4,7 +4,7 @@
 #include "common/command/command_config.hpp"
 #include "common/cluster/fixed_cost.hpp"
 #include "common/cluster/sense.hpp"
-#include "common/cluster/wire.hpp"
+#include "common/cluster/messaging.hpp"
 #include "common/swarm/benchmarks.hpp"
 #include "common/swarm/generational.hpp"
 
@@ -48,7 +48,7 @@ json read_json_file(const std::string& path) {
 json resolve_gait(const json& gait, const std::string& config_dir) {
   if (!gait.is_string()) return gait;
   const std::string name = gait.get<std::string>();
-  const auto presets = walk::gait_preset_names();
+  const auto presets = agent::walk::gait_preset_names();
   if (std::find(presets.begin(), presets.end(), name) != presets.end()) return gait;
   std::string path = name;
   if (!std::filesystem::exists(path) && std::filesystem::exists(std::filesystem::path(config_dir) / name))
@@ -56,7 +56,7 @@ json resolve_gait(const json& gait, const std::string& config_dir) {
   json j = read_json_file(path);
   if (j.is_object() && j.contains("gait") && j["gait"].is_object()) j = j["gait"];
   try {
-    return walk::to_json(walk::gait_from_json(j));
+    return agent::walk::to_json(agent::walk::gait_from_json(j));
   } catch (const std::exception& e) {
     bad("objective_config.gait", path + ": " + e.what());
   }
@@ -65,7 +65,7 @@ json resolve_gait(const json& gait, const std::string& config_dir) {
 // the run's "parameters": each entry's name, lower and upper; `defaults` gives a name's bounds
 // when the entry leaves them out (nothing: both must be given). `what` says why none is refused.
 void read_parameters(const json& f, swarm::Params& p, const std::string& what,
-                     const std::function<std::optional<walk::Bounds>(const std::string& name, const std::string& key)>& defaults) {
+                     const std::function<std::optional<agent::walk::Bounds>(const std::string& name, const std::string& key)>& defaults) {
   const json params = f.value("parameters", json::array());
   if (!params.is_array() || params.empty()) bad("parameters", what);
   p.lower.clear();
@@ -77,7 +77,7 @@ void read_parameters(const json& f, swarm::Params& p, const std::string& what,
     if (!e.is_object()) bad(key, "expected {\"name\", \"lower\", \"upper\"}");
     const auto name = get<std::string>(e, "name");
     if (!name || name->empty()) bad(key + ".name", "missing (every parameter is named)");
-    const std::optional<walk::Bounds> b = defaults(*name, key);
+    const std::optional<agent::walk::Bounds> b = defaults(*name, key);
     const auto lower = get<double>(e, "lower");
     const auto upper = get<double>(e, "upper");
     if (!lower && !b) bad(key + ".lower", "missing");
@@ -88,10 +88,10 @@ void read_parameters(const json& f, swarm::Params& p, const std::string& what,
   }
 }
 
-walk::GaitParams base_gait(const json& gait) {
-  if (gait.is_string()) return walk::gait_preset(gait.get<std::string>());
-  if (gait.is_object()) return walk::gait_from_json(gait);
-  return walk::GaitParams{};
+agent::walk::GaitParams base_gait(const json& gait) {
+  if (gait.is_string()) return agent::walk::gait_preset(gait.get<std::string>());
+  if (gait.is_object()) return agent::walk::gait_from_json(gait);
+  return agent::walk::GaitParams{};
 }
 
 }  // namespace
@@ -158,9 +158,9 @@ RunConfig make_run_config(const json& file, const std::string& config_dir) {
   rc.walk = is_walk_objective(objective);
   if (rc.walk) {
     read_parameters(f, p, "a walk objective needs a non-empty list of gait parameters",
-                    [](const std::string& name, const std::string& key) -> std::optional<walk::Bounds> {
+                    [](const std::string& name, const std::string& key) -> std::optional<agent::walk::Bounds> {
                       try {
-                        return walk::GaitParams::bounds(name);
+                        return agent::walk::GaitParams::bounds(name);
                       } catch (const std::exception& ex) {
                         bad(key + ".name", ex.what());
                       }
@@ -175,7 +175,7 @@ RunConfig make_run_config(const json& file, const std::string& config_dir) {
   } else if (objective == "command") {
     // an external program: every parameter named, with its bounds
     read_parameters(f, p, "a command objective needs a non-empty list of {\"name\", \"lower\", \"upper\"}",
-                    [](const std::string&, const std::string&) { return std::optional<walk::Bounds>(); });
+                    [](const std::string&, const std::string&) { return std::optional<agent::walk::Bounds>(); });
     // a relative base params file is tried as given, then beside the config file
     if (objective_config.contains("params") && objective_config["params"].is_object() &&
         objective_config["params"].contains("base") && objective_config["params"]["base"].is_string()) {
@@ -213,11 +213,11 @@ RunConfig make_run_config(const json& file, const std::string& config_dir) {
 
 json gait_json_at(const proto::Params& wire, const std::vector<double>& position) {
   const json config = json::parse(wire.objective_config);
-  const walk::GaitParams base = base_gait(config.value("gait", json("default")));
+  const agent::walk::GaitParams base = base_gait(config.value("gait", json("default")));
   json values = json::object();
   for (std::size_t d = 0; d < position.size() && d < wire.swarm.names.size(); ++d)
     values[wire.swarm.names[d]] = position[d];
-  return walk::to_json(walk::gait_from_json(values, base));
+  return agent::walk::to_json(agent::walk::gait_from_json(values, base));
 }
 
 }  // namespace gs::master

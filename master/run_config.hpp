@@ -11,7 +11,7 @@
 //    "objective": "walk_forward" | "rastrigin" | any name of gs::swarm::benchmark_names() | "command",
 //    "dim": 30, "rotation_seed": 2006                        (benchmarks only),
 //    "parameters": [{"name": "Ds", "lower": 0.04, "upper": 0.12}, ...]
-//                  (walk objectives only: names of gs::walk::GaitParams; lower and upper default
+//                  (walk objectives only: names of gs::agent::walk::GaitParams; lower and upper default
 //                   to GaitParams::bounds(name)),
 //                  (command: every parameter with its name, lower and upper; the names go into
 //                   the params file),
@@ -73,7 +73,7 @@ inline constexpr std::int64_t kDefaultIterations = 30;
 /// Reads and parses a run.json. Throws std::invalid_argument naming the file.
 [[nodiscard]] nlohmann::json read_config_file(const std::string& path);
 
-/// The gait JSON (gs::walk::to_json) of a walk run's position: the run's base gait
+/// The gait JSON (gs::agent::walk::to_json) of a walk run's position: the run's base gait
 /// (objective_config "gait") with the optimized values set. Throws std::invalid_argument when
 /// the values do not form a valid gait.
 [[nodiscard]] nlohmann::json gait_json_at(const proto::Params& wire, const std::vector<double>& position);

@@ -2,7 +2,7 @@
 # it takes from elsewhere is the swarm's settings (common/swarm/params.hpp, plain data), which the
 # cluster's params message carries.
 gs_library(proto
-  SOURCES sexp.cpp framing.cpp detail/wire.cpp agent_messages.cpp perception_format.cpp agent_commands.cpp
+  SOURCES sexp.cpp framing.cpp detail/fields.cpp agent_messages.cpp perception_format.cpp agent_commands.cpp
           monitor_messages.cpp scene_graph.cpp cluster_messages.cpp
   DEPS gs::swarm_params PRIVATE_DEPS nlohmann_json::nlohmann_json)
 

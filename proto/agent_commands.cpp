@@ -3,7 +3,7 @@
 
 #include <string>
 
-#include "proto/detail/wire.hpp"
+#include "proto/detail/fields.hpp"
 #include "proto/units.hpp"
 
 namespace gs::proto {

@@ -2,7 +2,7 @@
 // the effector commands in agent_commands.cpp.
 #include "proto/agent_messages.hpp"
 
-#include "proto/detail/wire.hpp"
+#include "proto/detail/fields.hpp"
 #include "proto/units.hpp"
 
 namespace gs::proto {

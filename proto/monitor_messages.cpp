@@ -2,7 +2,7 @@
 // half is in scene_graph.cpp.
 #include "proto/monitor_messages.hpp"
 
-#include "proto/detail/wire.hpp"
+#include "proto/detail/fields.hpp"
 #include "proto/units.hpp"
 
 namespace gs::proto {

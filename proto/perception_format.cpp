@@ -5,7 +5,7 @@
 #include <charconv>
 #include <cstring>
 
-#include "proto/detail/wire.hpp"
+#include "proto/detail/fields.hpp"
 #include "proto/units.hpp"
 
 namespace gs::proto {

@@ -4,7 +4,7 @@
 
 #include <string>
 
-#include "proto/detail/wire.hpp"
+#include "proto/detail/fields.hpp"
 
 namespace gs::proto {
 

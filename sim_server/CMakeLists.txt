@@ -15,7 +15,7 @@ gs_library(sim_game SOURCES game/play_mode.cpp game/teams.cpp game/say.cpp game/
   DEPS gs::sim_physics gs::proto)
 
 # the network half: the rcssserver3d agent and monitor ports over Asio
-gs_library(sim_net SOURCES net/perception_wire.cpp net/monitor_view.cpp net/server.cpp serve.cpp
+gs_library(sim_net SOURCES net/perception_message.cpp net/monitor_view.cpp net/server.cpp serve.cpp
   DEPS gs::sim_game gs::sim_physics gs::proto gs::net gs::files gs::log)
 target_link_libraries(gaitswarm-sim PRIVATE gs::sim_net)
 
@@ -23,5 +23,5 @@ target_link_libraries(gaitswarm-sim PRIVATE gs::sim_net)
 gs_executable(gaitswarm-sim-load SOURCES load/load_main.cpp
   DEPS gs::net gs::proto Boost::program_options nlohmann_json::nlohmann_json)
 
-# to_wire + format_perception per agent and cycle, before and after the reuse path
+# to_message + format_perception per agent and cycle, before and after the reuse path
 gs_executable(gs-bench-perception SOURCES bench_perception.cpp DEPS gs::sim_net)

@@ -14,7 +14,7 @@
 //   gs-bench-perception [CPU_SECONDS_PER_PATH]   (default 1)
 //
 // The baseline, kept as recorded figures (no copy of old library code): until e30ef8b this
-// program also timed `legacy`, a verbatim copy of to_wire and format_perception as they were
+// program also timed `legacy`, a verbatim copy of to_message and format_perception as they were
 // at 41229fb (before feef6ef, the reuse path: a fresh proto::Perception per message and
 // std::to_chars for every number). Its figures, us per message, in one run with the others:
 //   feef6ef's run (its commit message):        legacy 8.4                      reused+spare 1.8
@@ -29,7 +29,7 @@
 #include <vector>
 
 #include "proto/agent_messages.hpp"
-#include "sim_server/net/perception_wire.hpp"
+#include "sim_server/net/perception_message.hpp"
 #include "sim_server/physics/sim_model.hpp"
 #include "sim_server/physics/world.hpp"
 
@@ -101,7 +101,7 @@ struct Agents {
 };
 
 const std::string& send_fresh(const Scene& s, const Message& m, Agents& a) {
-  proto::Perception p = sim::net::to_wire(*m.perception, s.game, *m.type, m.announce, s.team_names);
+  proto::Perception p = sim::net::to_message(*m.perception, s.game, *m.type, m.announce, s.team_names);
   std::string& out = a.out[m.agent];
   out.clear();
   proto::format_perception(p, out);
@@ -111,7 +111,7 @@ const std::string& send_fresh(const Scene& s, const Message& m, Agents& a) {
 // NOTE: what Server::send_perception does with the Agent's `wire`, `wire_spare` and `out`
 const std::string& send_reuse(const Scene& s, const Message& m, Agents& a) {
   proto::Perception& p = a.wire[m.agent];
-  sim::net::to_wire(*m.perception, s.game, *m.type, m.announce, s.team_names, p, &a.spare[m.agent]);
+  sim::net::to_message(*m.perception, s.game, *m.type, m.announce, s.team_names, p, &a.spare[m.agent]);
   std::string& out = a.out[m.agent];
   out.clear();
   proto::format_perception(p, out);
@@ -121,7 +121,7 @@ const std::string& send_reuse(const Scene& s, const Message& m, Agents& a) {
 // the same without a PerceptionSpare: a See's vectors are allocated anew every third cycle
 const std::string& send_reuse_no_spare(const Scene& s, const Message& m, Agents& a) {
   proto::Perception& p = a.wire[m.agent];
-  sim::net::to_wire(*m.perception, s.game, *m.type, m.announce, s.team_names, p);
+  sim::net::to_message(*m.perception, s.game, *m.type, m.announce, s.team_names, p);
   std::string& out = a.out[m.agent];
   out.clear();
   proto::format_perception(p, out);

@@ -2,7 +2,7 @@
 // hands the individuals to its clients, gathers their fitness values and tells the algorithm.
 #include "swap/swap.hpp"
 
-#include "common/cluster/wire.hpp"
+#include "common/cluster/messaging.hpp"
 #include "common/swarm/exchange.hpp"
 #include "common/timing.hpp"
 

@@ -1,6 +1,6 @@
 // gaitswarm-swap: the swap program of one swarm (Algorithm 2 of the gait paper).
 //   gaitswarm-swap --master HOST:PORT --listen HOST:PORT --swarm ID [--token T] [--port-file F]
-#include "common/cluster/wire.hpp"
+#include "common/cluster/messaging.hpp"
 #include "common/log.hpp"
 #include "common/net/framed_session.hpp"
 #include "swap/swap.hpp"

@@ -1,6 +1,6 @@
 #include "swap/swap.hpp"
 
-#include "common/cluster/wire.hpp"
+#include "common/cluster/messaging.hpp"
 #include "common/log.hpp"
 #include "common/net/blocking_client.hpp"
 #include "common/swarm/exchange.hpp"

@@ -16,7 +16,7 @@ double seconds_since(clock_type::time_point t0) {
 }  // namespace
 
 int main() {
-  using namespace gs::walk;
+  using namespace gs::agent::walk;
   const auto geometry = LegGeometry::from_model(gs::model::nao_models().type(0));
   const GaitParams params = gait_preset("constant-height");
   const StepRequest request{0.1, 0.0, 0.0};

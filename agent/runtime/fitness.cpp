@@ -5,7 +5,7 @@
 #include <stdexcept>
 #include <string>
 
-namespace gs::agent {
+namespace gs::agent::runtime {
 namespace {
 
 void require_nonnegative(double value, const char* name) {
@@ -72,4 +72,4 @@ double target_score(const TargetWalk& walk, double max_time, double fall_penalty
   return made_good - (walk.fell ? fall_penalty : 0.0);
 }
 
-}  // namespace gs::agent
+}  // namespace gs::agent::runtime

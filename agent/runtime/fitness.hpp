@@ -25,7 +25,7 @@
 #include <optional>
 #include <vector>
 
-namespace gs::agent {
+namespace gs::agent::runtime {
 
 /// Weights and penalties of Eq. 22-23. The defaults are ours (the paper gives none); they make
 /// one metre of walking worth as much as 1 cm of mean ZMP error over a 10 s walk at 50 Hz.
@@ -97,4 +97,4 @@ struct TargetWalk {
 /// is not positive or a reached walk has no time.
 [[nodiscard]] double target_score(const TargetWalk& walk, double max_time, double fall_penalty);
 
-}  // namespace gs::agent
+}  // namespace gs::agent::runtime

@@ -5,7 +5,7 @@
 #include <stdexcept>
 #include <string>
 
-namespace gs::agent {
+namespace gs::agent::runtime {
 
 void SteerOptions::validate() const {
   auto bad = [](const char* name, double v, const char* range) {
@@ -69,4 +69,4 @@ walk::Pose2 body_after_step(const walk::FootstepPlan& plan, std::size_t index) {
   return {0.5 * (st.support.x + st.to.x), 0.5 * (st.support.y + st.to.y), walk::wrap_angle(mean)};
 }
 
-}  // namespace gs::agent
+}  // namespace gs::agent::runtime

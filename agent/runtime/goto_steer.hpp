@@ -24,7 +24,7 @@
 #include "agent/walk/gait_params.hpp"
 #include "agent/walk/types.hpp"
 
-namespace gs::agent {
+namespace gs::agent::runtime {
 
 /// How the walk steers to its target.
 struct SteerOptions {
@@ -64,4 +64,4 @@ struct SteerCommand {
 /// std::out_of_range for an index beyond the plan.
 [[nodiscard]] walk::Pose2 body_after_step(const walk::FootstepPlan& plan, std::size_t index);
 
-}  // namespace gs::agent
+}  // namespace gs::agent::runtime

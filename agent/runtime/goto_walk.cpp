@@ -8,7 +8,7 @@
 
 #include "agent/runtime/walk_driver.hpp"
 
-namespace gs::agent {
+namespace gs::agent::runtime {
 namespace {
 
 // the plan's body pose now: the torso's position and heading
@@ -204,4 +204,4 @@ GotoResult walk_to(RobotLink& robot, TrainerLink* trainer, const walk::GaitParam
   return result;
 }
 
-}  // namespace gs::agent
+}  // namespace gs::agent::runtime

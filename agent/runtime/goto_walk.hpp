@@ -30,7 +30,7 @@
 #include "agent/walk/gait_params.hpp"
 #include "agent/walk/walk_engine.hpp"
 
-namespace gs::agent {
+namespace gs::agent::runtime {
 
 /// How a walk to a target runs: where it starts and how its joints are driven (WalkSetup, as in
 /// a walk trial), the target and the steering.
@@ -83,4 +83,4 @@ struct GotoResult {
                                  const GotoOptions& options,
                                  const std::function<void(const GotoSample&)>& each_sample = {});
 
-}  // namespace gs::agent
+}  // namespace gs::agent::runtime

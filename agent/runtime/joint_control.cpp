@@ -4,7 +4,7 @@
 #include <cmath>
 #include <stdexcept>
 
-namespace gs::agent {
+namespace gs::agent::runtime {
 
 void JointControlOptions::validate() const {
   auto bad = [](const char* name, double v, const char* range) {
@@ -66,4 +66,4 @@ std::vector<proto::HingeCommand> JointController::commands(const std::vector<dou
   return out;
 }
 
-}  // namespace gs::agent
+}  // namespace gs::agent::runtime

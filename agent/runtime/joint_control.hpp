@@ -19,7 +19,7 @@
 #include "common/robot_model.hpp"
 #include "proto/agent_messages.hpp"
 
-namespace gs::agent {
+namespace gs::agent::runtime {
 
 /// Gains and margins of the joint controller.
 struct JointControlOptions {
@@ -70,4 +70,4 @@ class JointController {
   std::vector<bool> saturated_, clamped_;
 };
 
-}  // namespace gs::agent
+}  // namespace gs::agent::runtime

@@ -10,7 +10,7 @@
 #include "proto/agent_messages.hpp"
 #include "proto/monitor_messages.hpp"
 
-namespace gs::agent {
+namespace gs::agent::runtime {
 
 /// One robot, cycle by cycle: the state built from its perceptions, and one reply per cycle.
 class RobotLink {
@@ -43,4 +43,4 @@ class TrainerLink {
   virtual int drain() = 0;
 };
 
-}  // namespace gs::agent
+}  // namespace gs::agent::runtime

@@ -6,7 +6,7 @@
 #include <utility>
 #include <Eigen/Geometry>
 
-namespace gs::agent {
+namespace gs::agent::runtime {
 
 StateEstimator::StateEstimator(const model::RobotType& type) : type_(type) {
   const int head = type.body_index("head");
@@ -159,4 +159,4 @@ std::optional<Eigen::Vector3d> measured_zmp(const std::optional<FootForce>& left
   return moment / total;
 }
 
-}  // namespace gs::agent
+}  // namespace gs::agent::runtime

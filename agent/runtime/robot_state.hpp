@@ -11,7 +11,7 @@
 #include "common/robot_model.hpp"
 #include "proto/agent_messages.hpp"
 
-namespace gs::agent {
+namespace gs::agent::runtime {
 
 /// One foot's pressure reading, in the foot's frame (model axes: x right, y forward, z up).
 struct FootForce {
@@ -140,4 +140,4 @@ class StateEstimator {
                                                           const Eigen::Matrix3d& right_rot,
                                                           const Eigen::Vector3d& right_pos);
 
-}  // namespace gs::agent
+}  // namespace gs::agent::runtime

@@ -2,7 +2,7 @@
 
 #include <stdexcept>
 
-namespace gs::agent {
+namespace gs::agent::runtime {
 namespace {
 
 const SessionOptions& validated(const SessionOptions& options) {
@@ -82,4 +82,4 @@ void AgentSession::finish_cycle() {
   receive(options_.cycle_timeout);
 }
 
-}  // namespace gs::agent
+}  // namespace gs::agent::runtime

@@ -14,7 +14,7 @@
 #include "common/robot_model.hpp"
 #include "proto/agent_messages.hpp"
 
-namespace gs::agent {
+namespace gs::agent::runtime {
 
 /// Where and as whom to connect.
 struct SessionOptions {
@@ -91,4 +91,4 @@ class AgentSession final : public RobotLink {
   std::string first_skipped_;
 };
 
-}  // namespace gs::agent
+}  // namespace gs::agent::runtime

@@ -1,6 +1,6 @@
 #include "agent/runtime/trainer.hpp"
 
-namespace gs::agent {
+namespace gs::agent::runtime {
 
 Trainer::Trainer(const std::string& host, unsigned short port, std::chrono::milliseconds timeout)
     : client_(host, port, timeout) {
@@ -21,4 +21,4 @@ int Trainer::drain() {
   return n;
 }
 
-}  // namespace gs::agent
+}  // namespace gs::agent::runtime

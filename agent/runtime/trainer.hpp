@@ -10,7 +10,7 @@
 #include "common/net/blocking_client.hpp"
 #include "proto/monitor_messages.hpp"
 
-namespace gs::agent {
+namespace gs::agent::runtime {
 
 /// A connection to a server's monitor port.
 class Trainer final : public TrainerLink {
@@ -35,4 +35,4 @@ class Trainer final : public TrainerLink {
   bool supports_reset_ = false;
 };
 
-}  // namespace gs::agent
+}  // namespace gs::agent::runtime

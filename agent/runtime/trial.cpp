@@ -8,7 +8,7 @@
 #include "agent/runtime/walk_measures.hpp"
 #include "common/units.hpp"
 
-namespace gs::agent {
+namespace gs::agent::runtime {
 namespace {
 
 // The seeded draws of one trial's perturbation.
@@ -308,4 +308,4 @@ bool stand_still(RobotLink& robot, TrainerLink* trainer, const walk::GaitParams&
   return !robot.estimator().fallen();
 }
 
-}  // namespace gs::agent
+}  // namespace gs::agent::runtime

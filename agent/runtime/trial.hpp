@@ -25,7 +25,7 @@
 #include "agent/walk/gait_params.hpp"
 #include "agent/walk/walk_engine.hpp"
 
-namespace gs::agent {
+namespace gs::agent::runtime {
 
 /// Seeded perturbations of a trial, so that a gait is not scored on one exact start alone. With
 /// seed 0 or all amplitudes 0 the trial is the plain one. The same seed gives the same draws.
@@ -134,4 +134,4 @@ bool stand_still(RobotLink& robot, TrainerLink* trainer, const walk::GaitParams&
 [[nodiscard]] TrialResult run_trial(RobotLink& robot, TrainerLink* trainer, const walk::GaitParams& gait,
                                     const TrialOptions& options);
 
-}  // namespace gs::agent
+}  // namespace gs::agent::runtime

@@ -6,7 +6,7 @@
 #include <nlohmann/json.hpp>
 #include <numbers>
 
-namespace gs::agent {
+namespace gs::agent::runtime {
 namespace {
 
 double rms(double sum_sq, int n) { return n > 0 ? std::sqrt(sum_sq / n) : 0.0; }
@@ -144,4 +144,4 @@ nlohmann::json to_json(const WalkDiagnostics& d) {
           {"speed_planned", d.speed_planned}};
 }
 
-}  // namespace gs::agent
+}  // namespace gs::agent::runtime

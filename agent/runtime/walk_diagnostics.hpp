@@ -12,7 +12,7 @@
 #include <string>
 #include <vector>
 
-namespace gs::agent {
+namespace gs::agent::runtime {
 
 /// How one leg joint followed its targets over a walk.
 struct JointTracking {
@@ -96,4 +96,4 @@ class DiagnosticsRecorder {
 /// "slip_steps", "speed_planned"} (angles in degrees for reading, lengths in m).
 [[nodiscard]] nlohmann::json to_json(const WalkDiagnostics& d);
 
-}  // namespace gs::agent
+}  // namespace gs::agent::runtime

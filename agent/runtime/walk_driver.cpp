@@ -8,7 +8,7 @@
 
 #include "agent/walk/feedback.hpp"
 
-namespace gs::agent {
+namespace gs::agent::runtime {
 
 void WalkSetup::validate(const std::string& what) const {
   auto bad = [&](const char* name, double v, const char* range) {
@@ -240,4 +240,4 @@ Placed place_robot(WalkDriver& driver, const WalkSetup& setup, double heading, d
   return placed;
 }
 
-}  // namespace gs::agent
+}  // namespace gs::agent::runtime

@@ -30,7 +30,7 @@
 #include "agent/walk/leg_kinematics.hpp"
 #include "agent/walk/walk_engine.hpp"
 
-namespace gs::agent {
+namespace gs::agent::runtime {
 
 /// The server's cycle, s.
 inline constexpr double kCycle = 0.02;
@@ -157,4 +157,4 @@ struct Placed {
 /// ground truth and levels the attitude from the accelerometer of the still robot.
 [[nodiscard]] Placed place_robot(WalkDriver& driver, const WalkSetup& setup, double heading, double settle);
 
-}  // namespace gs::agent
+}  // namespace gs::agent::runtime

@@ -6,7 +6,7 @@
 #include <stdexcept>
 #include <string>
 
-namespace gs::agent {
+namespace gs::agent::runtime {
 
 PlanRate::PlanRate(const model::RobotType& type, const std::array<std::size_t, 12>& legs) {
   for (std::size_t k = 0; k < 12; ++k) max_speed_[k] = type.joints[legs[k]].max_speed;
@@ -78,4 +78,4 @@ Eigen::Vector2d plan_to_torso(const walk::WalkTargets& tg, const Eigen::Vector2d
   return Eigen::Rotation2Dd(-tg.torso_yaw) * (p - tg.torso.head<2>());
 }
 
-}  // namespace gs::agent
+}  // namespace gs::agent::runtime

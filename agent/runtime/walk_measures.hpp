@@ -21,7 +21,7 @@
 #include "agent/walk/walk_engine.hpp"
 #include "common/robot_model.hpp"
 
-namespace gs::agent {
+namespace gs::agent::runtime {
 
 /// What one cycle of a walk shows its observers.
 struct WalkCycle {
@@ -92,4 +92,4 @@ struct PlanCheck {
 /// A world-frame point of the plan seen from the planned torso (its heading along x).
 [[nodiscard]] Eigen::Vector2d plan_to_torso(const walk::WalkTargets& tg, const Eigen::Vector2d& p);
 
-}  // namespace gs::agent
+}  // namespace gs::agent::runtime

@@ -10,7 +10,7 @@
 #include <string_view>
 #include <utility>
 
-namespace gs::agent {
+namespace gs::agent::runtime {
 namespace {
 
 using nlohmann::json;
@@ -275,4 +275,4 @@ double WalkObjective::run_trials(const walk::GaitParams& gait) {
   return sum / config_.repeats;
 }
 
-}  // namespace gs::agent
+}  // namespace gs::agent::runtime

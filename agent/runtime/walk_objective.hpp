@@ -27,7 +27,7 @@
 #include "agent/runtime/trial.hpp"
 #include "agent/walk/gait_params.hpp"
 
-namespace gs::agent {
+namespace gs::agent::runtime {
 
 /// A target point of a walk-to-target evaluation, from the trial's start pose.
 struct TargetPoint {
@@ -114,4 +114,4 @@ class WalkObjective {
   ServerNotes notes_;
 };
 
-}  // namespace gs::agent
+}  // namespace gs::agent::runtime

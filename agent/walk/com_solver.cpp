@@ -4,7 +4,7 @@
 
 #include "agent/walk/tridiagonal.hpp"
 
-namespace gs::walk {
+namespace gs::agent::walk {
 
 bool solve_pendulum(std::span<const double> h, std::span<const double> px, std::span<const double> py, double dt,
                     Start start, double c0x, double c0y, std::span<double> cx, std::span<double> cy,
@@ -44,4 +44,4 @@ bool solve_pendulum(std::span<const double> h, std::span<const double> px, std::
          solve_tridiagonal(scratch.sub, scratch.diag, scratch.super, cy, scratch.work);
 }
 
-}  // namespace gs::walk
+}  // namespace gs::agent::walk

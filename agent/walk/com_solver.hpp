@@ -18,7 +18,7 @@
 #include <span>
 #include <vector>
 
-namespace gs::walk {
+namespace gs::agent::walk {
 
 /// Standard gravity used by the pendulum, m/s^2 (rcssserver3d uses 9.81).
 inline constexpr double gravity = 9.81;
@@ -50,4 +50,4 @@ struct PendulumScratch {
                                   double dt, Start start, double c0x, double c0y, std::span<double> cx,
                                   std::span<double> cy, PendulumScratch& scratch);
 
-}  // namespace gs::walk
+}  // namespace gs::agent::walk

@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
-namespace gs::walk {
+namespace gs::agent::walk {
 namespace {
 
 // which legs carry the body: the support leg in single support, both otherwise
@@ -65,4 +65,4 @@ Eigen::Vector2d com_over_stance(const LegGeometry& geometry, const std::array<do
   return (com - sole).head<2>();
 }
 
-}  // namespace gs::walk
+}  // namespace gs::agent::walk

@@ -23,7 +23,7 @@
 #include "agent/walk/leg_kinematics.hpp"
 #include "agent/walk/walk_engine.hpp"
 
-namespace gs::walk {
+namespace gs::agent::walk {
 
 /// The measured torso attitude, torso frame.
 struct Attitude {
@@ -51,4 +51,4 @@ void apply_com_feedback(const LegGeometry& geometry, const GaitParams& params, c
                                               const std::array<double, 2>& arms, const Eigen::Matrix3d& level,
                                               const WalkTargets& phase);
 
-}  // namespace gs::walk
+}  // namespace gs::agent::walk

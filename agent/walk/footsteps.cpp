@@ -5,7 +5,7 @@
 #include <sstream>
 #include <stdexcept>
 
-namespace gs::walk {
+namespace gs::agent::walk {
 namespace {
 
 void check_field(const char* name, double v, double limit, const char* unit) {
@@ -113,4 +113,4 @@ FootstepPlan plan_footsteps(const GaitParams& params, const StepRequest& request
   return plan;
 }
 
-}  // namespace gs::walk
+}  // namespace gs::agent::walk

@@ -15,7 +15,7 @@
 #include "agent/walk/gait_params.hpp"
 #include "agent/walk/types.hpp"
 
-namespace gs::walk {
+namespace gs::agent::walk {
 
 /// What the walk should do per step: body motion in the body's own frame.
 struct StepRequest {
@@ -88,4 +88,4 @@ struct FootstepPlan {
 void replan_footsteps(FootstepPlan& plan, const GaitParams& params, const StepRequest& request, std::size_t keep,
                       int steps, const PlanTiming& timing = PlanTiming{});
 
-}  // namespace gs::walk
+}  // namespace gs::agent::walk

@@ -8,7 +8,7 @@
 #include <sstream>
 #include <stdexcept>
 
-namespace gs::walk {
+namespace gs::agent::walk {
 namespace {
 
 using units::deg;
@@ -166,4 +166,4 @@ GaitParams gait_from_json(const nlohmann::json& j, const GaitParams& base) {
   return p;
 }
 
-}  // namespace gs::walk
+}  // namespace gs::agent::walk

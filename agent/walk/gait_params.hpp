@@ -19,7 +19,7 @@
 #include <string_view>
 #include <vector>
 
-namespace gs::walk {
+namespace gs::agent::walk {
 
 /// Lower and upper bound of one parameter (inclusive), in the parameter's unit.
 struct Bounds {
@@ -132,4 +132,4 @@ struct GaitParams {
 /// for an unknown key, a value that is not a number or a value out of range.
 [[nodiscard]] GaitParams gait_from_json(const nlohmann::json& j, const GaitParams& base = GaitParams{});
 
-}  // namespace gs::walk
+}  // namespace gs::agent::walk

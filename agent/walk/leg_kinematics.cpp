@@ -4,7 +4,7 @@
 #include <numbers>
 #include <stdexcept>
 
-namespace gs::walk {
+namespace gs::agent::walk {
 namespace {
 
 // model frame (x right, y forward, z up) -> torso frame (x forward, y left, z up)
@@ -234,4 +234,4 @@ IkResult leg_ik(const LegGeometry& geometry, Side side, const Eigen::Isometry3d&
   return out;
 }
 
-}  // namespace gs::walk
+}  // namespace gs::agent::walk

@@ -25,7 +25,7 @@
 #include "agent/walk/types.hpp"
 #include "common/robot_model.hpp"
 
-namespace gs::walk {
+namespace gs::agent::walk {
 
 /// Six leg joint angles lj1..lj6, rad.
 using LegAngles = std::array<double, 6>;
@@ -120,4 +120,4 @@ struct IkResult {
 /// range. Angles are not clamped to the limits; `within_limits` says whether they are inside.
 [[nodiscard]] IkResult leg_ik(const LegGeometry& geometry, Side side, const Eigen::Isometry3d& target);
 
-}  // namespace gs::walk
+}  // namespace gs::agent::walk

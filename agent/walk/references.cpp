@@ -6,7 +6,7 @@
 
 #include "agent/walk/com_solver.hpp"
 
-namespace gs::walk {
+namespace gs::agent::walk {
 namespace {
 
 // cubic Hermite from (p0, v0) to (p1, v1) over duration T, at t in [0, T]: value, rate, accel
@@ -150,4 +150,4 @@ VerticalFeasibility check_vertical(const GaitParams& params) {
   return f;
 }
 
-}  // namespace gs::walk
+}  // namespace gs::agent::walk

@@ -11,7 +11,7 @@
 #include "agent/walk/footsteps.hpp"
 #include "agent/walk/gait_params.hpp"
 
-namespace gs::walk {
+namespace gs::agent::walk {
 
 /// The ZMP reference at time t, on the ground, world frame, m.
 ///
@@ -52,4 +52,4 @@ struct VerticalFeasibility {
 /// tau > 0.154 s. Never throws; the numbers are finite for any finite parameters.
 [[nodiscard]] VerticalFeasibility check_vertical(const GaitParams& params);
 
-}  // namespace gs::walk
+}  // namespace gs::agent::walk

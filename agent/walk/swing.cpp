@@ -4,7 +4,7 @@
 #include <cmath>
 #include <numbers>
 
-namespace gs::walk {
+namespace gs::agent::walk {
 
 SwingShare swing_share(double s, double ramp) {
   s = std::clamp(s, 0.0, 1.0);
@@ -46,4 +46,4 @@ SwingState swing_foot(const Pose2& from, const Pose2& to, double height, double 
   return out;
 }
 
-}  // namespace gs::walk
+}  // namespace gs::agent::walk

@@ -6,7 +6,7 @@
 
 #include "agent/walk/types.hpp"
 
-namespace gs::walk {
+namespace gs::agent::walk {
 
 /// The swing foot's pose and velocity at one instant (world frame, m, m/s).
 struct SwingState {
@@ -34,4 +34,4 @@ struct SwingShare {
 };
 [[nodiscard]] SwingShare swing_share(double s, double ramp);
 
-}  // namespace gs::walk
+}  // namespace gs::agent::walk

@@ -2,7 +2,7 @@
 
 #include <cmath>
 
-namespace gs::walk {
+namespace gs::agent::walk {
 
 bool solve_tridiagonal(std::span<const double> sub, std::span<const double> diag, std::span<const double> super,
                        std::span<double> rhs, std::span<double> work) {
@@ -26,4 +26,4 @@ bool solve_tridiagonal(std::span<const double> sub, std::span<const double> diag
   return true;
 }
 
-}  // namespace gs::walk
+}  // namespace gs::agent::walk

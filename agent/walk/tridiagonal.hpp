@@ -6,7 +6,7 @@
 #include <cstddef>
 #include <span>
 
-namespace gs::walk {
+namespace gs::agent::walk {
 
 /// Solves A x = d for a tridiagonal n x n matrix A with sub-diagonal `sub` (sub[0] unused),
 /// diagonal `diag` and super-diagonal `super` (super[n-1] unused): row i reads
@@ -19,4 +19,4 @@ namespace gs::walk {
                                      std::span<const double> super, std::span<double> rhs,
                                      std::span<double> work);
 
-}  // namespace gs::walk
+}  // namespace gs::agent::walk

@@ -8,7 +8,7 @@
 #include <cmath>
 #include <numbers>
 
-namespace gs::walk {
+namespace gs::agent::walk {
 
 /// Which foot: the left or the right one.
 enum class Side { left, right };
@@ -47,4 +47,4 @@ struct FootPose {
   double yaw = 0.0;
 };
 
-}  // namespace gs::walk
+}  // namespace gs::agent::walk

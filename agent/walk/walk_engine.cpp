@@ -6,7 +6,7 @@
 
 #include "agent/walk/swing.hpp"
 
-namespace gs::walk {
+namespace gs::agent::walk {
 namespace {
 
 double mean_angle(double a, double b) { return std::atan2(std::sin(a) + std::sin(b), std::cos(a) + std::cos(b)); }
@@ -301,4 +301,4 @@ WalkTargets standing_pose(const GaitParams& params, const LegGeometry& geometry,
   return engine.targets_at(0.0);
 }
 
-}  // namespace gs::walk
+}  // namespace gs::agent::walk

@@ -45,7 +45,7 @@
 #include "agent/walk/references.hpp"
 #include "agent/walk/types.hpp"
 
-namespace gs::walk {
+namespace gs::agent::walk {
 
 /// Numerical and timing options of the engine (not optimised).
 struct WalkOptions {
@@ -171,4 +171,4 @@ void solve_legs(const LegGeometry& geometry, WalkTargets& targets);
 [[nodiscard]] WalkTargets standing_pose(const GaitParams& params, const LegGeometry& geometry,
                                         const WalkOptions& options = WalkOptions{});
 
-}  // namespace gs::walk
+}  // namespace gs::agent::walk

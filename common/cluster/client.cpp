@@ -2,7 +2,7 @@
 
 #include "common/cluster/fixed_cost.hpp"
 #include "common/cluster/sense.hpp"
-#include "common/cluster/wire.hpp"
+#include "common/cluster/messaging.hpp"
 #include "common/log.hpp"
 #include "common/swarm/benchmarks.hpp"
 #include "common/swarm/particle.hpp"

@@ -1,6 +1,6 @@
 #include "common/cluster/peers.hpp"
 
-#include "common/cluster/wire.hpp"
+#include "common/cluster/messaging.hpp"
 
 namespace gs::cluster {
 

@@ -13,6 +13,10 @@ import time
 
 from exp_common import ROOT, TRIAL_LINE, read_history, read_json, say, write_json
 
+sys.path.insert(0, os.path.join(ROOT, "scripts", "lib"))
+import gs_agent  # noqa: E402  (scripts/lib: the agent's JSON lines)
+import servers  # noqa: E402  (scripts/lib: a real rcssserver3d per trial)
+
 
 
 def run_optimisation(name, config, out_dir, build):
@@ -126,11 +130,7 @@ class Sim:
         return ["--port", self.port, "--monitor-port", self.monitor, "--log-level", "warn"]
 
     def json_lines(self, sub, extra, ok=(0,)):
-        cmd = [self.agent, sub] + extra + self.args() + ["--json"]
-        p = subprocess.run(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
-        if p.returncode not in ok:
-            sys.exit(f"experiment: {' '.join(cmd)} failed ({p.returncode}): {p.stderr.strip()[-400:]}")
-        return [json.loads(x) for x in p.stdout.splitlines() if x.startswith("{")]
+        return gs_agent.json_lines(self.agent, sub, extra + self.args(), "experiment", ok=ok)[0]
 
     def trial(self, gait):
         return self.json_lines("trial", ["--gait", gait])[-1]
@@ -184,8 +184,6 @@ def evaluations_to_speed(run, speed):
 def real_server_trial(build, gait, rdir):
     """One trial of `gait` on a fresh real rcssserver3d (sync mode, scripts/lib/servers.py); None
     without a build of it."""
-    sys.path.insert(0, os.path.join(ROOT, "scripts", "lib"))
-    import servers  # noqa: E402
     if rdir is None:
         return None
     server = servers.start_rcss(rdir, "free")

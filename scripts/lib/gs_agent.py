@@ -1,11 +1,22 @@
-"""`gaitswarm-agent trial --json` for the walk scripts (walk-ablation, walk-limits, walk-run-replay,
-walk-spread, compare-servers): one place for the command line and the reading of its JSON lines.
+"""`gaitswarm-agent SUBCOMMAND --json` for the scripts (walk-ablation, walk-limits, walk-run-replay,
+walk-spread, compare-servers, the experiments): one place for the command line and the reading of
+its JSON lines.
 """
 import json
 import os
 import subprocess
 import sys
 import tempfile
+
+
+def json_lines(agent, subcommand, args, who, ok=None, timeout=None):
+    """Runs `agent subcommand args... --json` and returns (its JSON lines as objects, its stderr).
+    Exits naming `who` and the command when its exit status is not in `ok` (None: any status)."""
+    cmd = [agent, subcommand] + [str(a) for a in args] + ["--json"]
+    out = subprocess.run(cmd, capture_output=True, text=True, check=False, timeout=timeout)
+    if ok is not None and out.returncode not in ok:
+        sys.exit(f"{who}: {' '.join(cmd)} failed ({out.returncode}): {out.stderr.strip()[-400:]}")
+    return [json.loads(l) for l in out.stdout.splitlines() if l.startswith("{")], out.stderr
 
 
 def trial_rows(agent, gait, port, monitor_port, who, host=None, trials=1, seed=0, extra=(), expect=None, timeout=None):
@@ -19,19 +30,17 @@ def trial_rows(agent, gait, port, monitor_port, who, host=None, trials=1, seed=0
             json.dump(gait, f)
             path = gait = f.name
     try:
-        cmd = [agent, "trial", "--gait", gait, "--json", "--trials", str(trials), "--port", str(port),
-               "--monitor-port", str(monitor_port), "--log-level", "warn"]
+        args = ["--gait", gait, "--trials", trials, "--port", port, "--monitor-port", monitor_port, "--log-level", "warn"]
         if host:
-            cmd += ["--host", host]
+            args += ["--host", host]
         if seed:
-            cmd += ["--perturb-seed", str(seed)]
-        cmd += list(extra)
-        out = subprocess.run(cmd, capture_output=True, text=True, check=False, timeout=timeout)
-        rows = [json.loads(l) for l in out.stdout.splitlines() if l.startswith("{")]
+            args += ["--perturb-seed", seed]
+        args += list(extra)
+        rows, err = json_lines(agent, "trial", args, who, timeout=timeout)
         if expect is not None and len(rows) != expect:
-            sys.exit(f"{who}: expected {expect} results, got {len(rows)}: {out.stderr.strip()[-2000:]}")
+            sys.exit(f"{who}: expected {expect} results, got {len(rows)}: {err.strip()[-2000:]}")
         if not rows:
-            sys.exit(f"{who}: the agent gave no result: {out.stderr.strip()[-2000:]}")
+            sys.exit(f"{who}: the agent gave no result: {err.strip()[-2000:]}")
         return rows
     finally:
         if path:

@@ -7,7 +7,7 @@
 #include "proto/agent_messages.hpp"
 #include "proto/monitor_messages.hpp"
 #include "sim_server/net/monitor_view.hpp"
-#include "sim_server/net/perception_wire.hpp"
+#include "sim_server/net/perception_message.hpp"
 
 namespace gs::sim::net {
 
@@ -388,8 +388,8 @@ void Server::send_perception(Agent& agent) {
   const physics::Perception& p = world_.perception(*agent.robot);
   std::optional<Identity> announce;
   if (p.initialized && agent.identity) announce = agent.identity;
-  to_wire(p, game_.state(), type, announce, game_.teams().names(), agent.wire, &agent.wire_spare);
-  agent.wire.hears.swap(agent.hears);  // to_wire left wire.hears empty; both keep their memory
+  to_message(p, game_.state(), type, announce, game_.teams().names(), agent.wire, &agent.wire_spare);
+  agent.wire.hears.swap(agent.hears);  // to_message left wire.hears empty; both keep their memory
   agent.hears.clear();
   agent.out.clear();
   proto::format_perception(agent.wire, agent.out);

@@ -8,8 +8,8 @@
 
 namespace gs::testing {
 
-inline agent::SessionOptions session_to(const SimFixture& sim) {
-  agent::SessionOptions o;
+inline agent::runtime::SessionOptions session_to(const SimFixture& sim) {
+  agent::runtime::SessionOptions o;
   o.port = sim.agent_port();
   o.team = "Test";
   return o;

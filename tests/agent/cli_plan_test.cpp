@@ -59,7 +59,7 @@ TEST_CASE("plan's defaults work with the preset gaits: full steps of the gait's 
   const int rc = plan("--gait " + gait + " --steps 4 --out " + dir + "/plan.csv", dir + "/plan.log");
   INFO(gait << ": " << read_text(dir + "/plan.log"));
   REQUIRE(rc == 0);
-  const double ds = gs::walk::gait_preset(gait).step_length;
+  const double ds = gs::agent::walk::gait_preset(gait).step_length;
   CHECK_THAT(read_text(dir + "/plan.log"), Catch::Contains("m/step (the gait's Ds"));
   // 4 steps of Ds forward and a closing step: both feet end 4 Ds ahead of the start
   const std::string csv = read_text(dir + "/plan.csv");
@@ -69,7 +69,7 @@ TEST_CASE("plan's defaults work with the preset gaits: full steps of the gait's 
 
 TEST_CASE("plan names the gait's limit when --forward exceeds it", "[e2e][plan]") {
   const std::string dir = fresh_dir("plan-too-far");
-  const double ds = gs::walk::GaitParams{}.step_length;
+  const double ds = gs::agent::walk::GaitParams{}.step_length;
   const std::string forward = std::to_string(ds + 0.02);
   CHECK(plan("--gait default --forward " + forward + " --out " + dir + "/plan.csv", dir + "/plan.log") == 1);
   CHECK_THAT(read_text(dir + "/plan.log"), Catch::Contains("--forward") && Catch::Contains("(the gait's Ds)"));

@@ -114,20 +114,20 @@ std::vector<std::string> replay(const Recording& rec, const std::function<double
 // the fast gait's trial without a trainer (beam), as the recording was made, cut short of the
 // recording's end
 std::vector<std::string> agent_commands(const Recording& rec, const std::function<double(std::size_t)>& clock,
-                                        gs::agent::TrialResult* out = nullptr) {
+                                        gs::agent::runtime::TrialResult* out = nullptr) {
   std::ifstream g(std::string(GS_GAITS_DIR) + "/issue12_forward_fast.json");
   REQUIRE(g.good());
   nlohmann::json j;
   g >> j;
-  const auto gait = gs::walk::gait_from_json(j.contains("gait") ? j["gait"] : j);  // a best.json
+  const auto gait = gs::agent::walk::gait_from_json(j.contains("gait") ? j["gait"] : j);  // a best.json
   return replay(rec, clock, [&](unsigned short port) {
-    gs::agent::SessionOptions so;
+    gs::agent::runtime::SessionOptions so;
     so.port = port;
     so.team = "gaitswarm";
-    gs::agent::AgentSession session(so);
-    gs::agent::TrialOptions to;
+    gs::agent::runtime::AgentSession session(so);
+    gs::agent::runtime::TrialOptions to;
     to.duration = 9.0;
-    const auto r = gs::agent::run_trial(session, nullptr, gait, to);
+    const auto r = gs::agent::runtime::run_trial(session, nullptr, gait, to);
     if (out) *out = r;
     session.close();
   });
@@ -145,7 +145,7 @@ TEST_CASE("the agent's commands do not depend on the origin or the odd steps of 
     if (std::abs(rec.now[i] - rec.now[i - 1] - 0.02) > 0.005) ++odd;
   REQUIRE(odd == 1);
 
-  gs::agent::TrialResult as_recorded;
+  gs::agent::runtime::TrialResult as_recorded;
   const auto recorded = agent_commands(rec, [&](std::size_t i) { return rec.now[i]; }, &as_recorded);
   INFO("the trial on the recording: " << as_recorded.error);
   REQUIRE(as_recorded.error.empty());

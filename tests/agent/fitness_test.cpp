@@ -2,9 +2,9 @@
 
 #include <catch2/catch.hpp>
 
-using gs::agent::FitnessOptions;
-using gs::agent::score;
-using gs::agent::TrialRecord;
+using gs::agent::runtime::FitnessOptions;
+using gs::agent::runtime::score;
+using gs::agent::runtime::TrialRecord;
 
 TEST_CASE("a robot that does not move scores f_dis = 0", "[unit][fitness]") {
   TrialRecord r;
@@ -64,8 +64,8 @@ TEST_CASE("bad fitness options and records are rejected by name", "[unit][fitnes
 }
 
 TEST_CASE("target score: a reached target scores its speed, one not reached the distance made good per second allowed", "[unit][fitness]") {
-  using gs::agent::target_score;
-  using gs::agent::TargetWalk;
+  using gs::agent::runtime::target_score;
+  using gs::agent::runtime::TargetWalk;
   // 15 m in 21.27 s: the paper's Table 3, 30 deg row (0.705 m/s)
   CHECK(target_score(TargetWalk{15.0, 0.15, true, 21.27, false}, 30.0, 5.0) == Approx(15.0 / 21.27));
   // 4 m to go of 6 after the 12 s allowed: 2 m / 12 s

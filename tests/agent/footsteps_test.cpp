@@ -4,13 +4,13 @@
 #include <cmath>
 #include <numbers>
 
-using gs::walk::Side;
-using gs::walk::StepRequest;
+using gs::agent::walk::Side;
+using gs::agent::walk::StepRequest;
 
 TEST_CASE("a forward walk puts the footholds one step length apart and closes the feet", "[unit][footsteps]") {
-  const auto params = gs::walk::GaitParams{};
-  const gs::walk::PlanTiming timing;
-  const auto plan = gs::walk::plan_footsteps(params, StepRequest{0.07, 0.0, 0.0}, 6, timing);
+  const auto params = gs::agent::walk::GaitParams{};
+  const gs::agent::walk::PlanTiming timing;
+  const auto plan = gs::agent::walk::plan_footsteps(params, StepRequest{0.07, 0.0, 0.0}, 6, timing);
   REQUIRE(plan.steps.size() == 7);  // 6 steps + the closing one
   CHECK(plan.left0.y == Approx(0.055));
   CHECK(plan.right0.y == Approx(-0.055));
@@ -32,9 +32,9 @@ TEST_CASE("a forward walk puts the footholds one step length apart and closes th
 }
 
 TEST_CASE("lateral and turning walks lead with the foot on the side of the motion", "[unit][footsteps]") {
-  const auto params = gs::walk::GaitParams{};
+  const auto params = gs::agent::walk::GaitParams{};
   // to the right: the right foot steps out 2*lateral, the left closes to Dw
-  const auto side = gs::walk::plan_footsteps(params, StepRequest{0.0, -0.03, 0.0}, 4);
+  const auto side = gs::agent::walk::plan_footsteps(params, StepRequest{0.0, -0.03, 0.0}, 4);
   CHECK(side.steps[0].swing == Side::right);
   CHECK(side.steps[0].support.y - side.steps[0].to.y == Approx(params.step_width + 0.06));
   CHECK(side.steps[1].to.y - side.steps[1].support.y == Approx(params.step_width));
@@ -42,7 +42,7 @@ TEST_CASE("lateral and turning walks lead with the foot on the side of the motio
   CHECK(mid == Approx(-0.03 * 4));
   // turning left by 10 deg per step: 4 steps turn the body 40 deg, the feet end parallel
   const double turn = 10.0 * std::numbers::pi / 180.0;
-  const auto t = gs::walk::plan_footsteps(params, StepRequest{0.0, 0.0, turn}, 4);
+  const auto t = gs::agent::walk::plan_footsteps(params, StepRequest{0.0, 0.0, turn}, 4);
   CHECK(t.steps[0].swing == Side::left);
   CHECK(t.steps[0].to.theta == Approx(2 * turn));
   CHECK(t.final_foot(Side::left).theta == Approx(4 * turn));
@@ -53,11 +53,11 @@ TEST_CASE("lateral and turning walks lead with the foot on the side of the motio
 }
 
 TEST_CASE("requests beyond the gait's limits are rejected naming the field", "[unit][footsteps]") {
-  const auto params = gs::walk::GaitParams{};
-  CHECK_THROWS_WITH(gs::walk::plan_footsteps(params, StepRequest{0.5, 0, 0}, 3), Catch::Contains("forward"));
-  CHECK_THROWS_WITH(gs::walk::plan_footsteps(params, StepRequest{0, 0.05, 0}, 3), Catch::Contains("lateral"));
-  CHECK_THROWS_WITH(gs::walk::plan_footsteps(params, StepRequest{0, 0, 0.3}, 3), Catch::Contains("turn"));
-  CHECK_THROWS_WITH(gs::walk::plan_footsteps(params, StepRequest{NAN, 0, 0}, 3), Catch::Contains("forward"));
-  CHECK_THROWS_WITH(gs::walk::plan_footsteps(params, StepRequest{}, -1), Catch::Contains("-1"));
-  CHECK(gs::walk::plan_footsteps(params, StepRequest{}, 0).steps.empty());
+  const auto params = gs::agent::walk::GaitParams{};
+  CHECK_THROWS_WITH(gs::agent::walk::plan_footsteps(params, StepRequest{0.5, 0, 0}, 3), Catch::Contains("forward"));
+  CHECK_THROWS_WITH(gs::agent::walk::plan_footsteps(params, StepRequest{0, 0.05, 0}, 3), Catch::Contains("lateral"));
+  CHECK_THROWS_WITH(gs::agent::walk::plan_footsteps(params, StepRequest{0, 0, 0.3}, 3), Catch::Contains("turn"));
+  CHECK_THROWS_WITH(gs::agent::walk::plan_footsteps(params, StepRequest{NAN, 0, 0}, 3), Catch::Contains("forward"));
+  CHECK_THROWS_WITH(gs::agent::walk::plan_footsteps(params, StepRequest{}, -1), Catch::Contains("-1"));
+  CHECK(gs::agent::walk::plan_footsteps(params, StepRequest{}, 0).steps.empty());
 }

@@ -6,10 +6,10 @@
 #include <numbers>
 #include <nlohmann/json.hpp>
 
-using gs::walk::GaitParams;
+using gs::agent::walk::GaitParams;
 
 TEST_CASE("the presets carry Table 2 and the constant-height variant", "[unit][params]") {
-  const GaitParams t2 = gs::walk::gait_preset("table2");
+  const GaitParams t2 = gs::agent::walk::gait_preset("table2");
   CHECK(t2.a0 == 0.1954);
   CHECK(t2.a4 == -293.648);
   CHECK(t2.step_length == 0.141);
@@ -20,7 +20,7 @@ TEST_CASE("the presets carry Table 2 and the constant-height variant", "[unit][p
   CHECK(t2.height(0.168) == Approx(0.1954).margin(5e-4));
   CHECK(t2.height_rate(0.168) == Approx(-0.082).margin(1e-3));
   CHECK(t2.height_accel(0.0) == Approx(-17.58).margin(1e-2));
-  const GaitParams ch = gs::walk::gait_preset("constant-height");
+  const GaitParams ch = gs::agent::walk::gait_preset("constant-height");
   CHECK(ch.a1 == 0.0);
   CHECK(ch.a4 == 0.0);
   CHECK(ch.height(0.1) == ch.a0);
@@ -28,7 +28,7 @@ TEST_CASE("the presets carry Table 2 and the constant-height variant", "[unit][p
   CHECK_NOTHROW(t2.validate());
   CHECK_NOTHROW(ch.validate());
   CHECK_NOTHROW(GaitParams{}.validate());
-  CHECK_THROWS_WITH(gs::walk::gait_preset("fast"), Catch::Contains("fast"));
+  CHECK_THROWS_WITH(gs::agent::walk::gait_preset("fast"), Catch::Contains("fast"));
 }
 
 TEST_CASE("parameters are reachable by name with their bounds", "[unit][params]") {
@@ -78,22 +78,22 @@ TEST_CASE("bad gait parameters are rejected naming the parameter, value and rang
 }
 
 TEST_CASE("JSON round trip and layered JSON input", "[unit][params]") {
-  GaitParams p = gs::walk::gait_preset("table2");
+  GaitParams p = gs::agent::walk::gait_preset("table2");
   p.zmp_offset = 0.0123456789;
   p.com_offset = -0.004;
-  const nlohmann::json j = gs::walk::to_json(p);
+  const nlohmann::json j = gs::agent::walk::to_json(p);
   CHECK(j.size() == 34);
-  const GaitParams q = gs::walk::gait_from_json(nlohmann::json::parse(j.dump()));
+  const GaitParams q = gs::agent::walk::gait_from_json(nlohmann::json::parse(j.dump()));
   for (const auto& name : GaitParams::names()) {
     INFO(name);
     CHECK(q.get(name) == p.get(name));
   }
   // only what differs
-  const GaitParams r = gs::walk::gait_from_json(nlohmann::json{{"Ts", 0.25}});
+  const GaitParams r = gs::agent::walk::gait_from_json(nlohmann::json{{"Ts", 0.25}});
   CHECK(r.step_period == 0.25);
   CHECK(r.a0 == GaitParams{}.a0);
-  CHECK_THROWS_WITH(gs::walk::gait_from_json(nlohmann::json{{"Tss", 0.25}}), Catch::Contains("Tss"));
-  CHECK_THROWS_WITH(gs::walk::gait_from_json(nlohmann::json{{"Ts", "fast"}}), Catch::Contains("Ts"));
-  CHECK_THROWS_WITH(gs::walk::gait_from_json(nlohmann::json{{"Ts", 5.0}}), Catch::Contains("Ts = 5"));
-  CHECK_THROWS(gs::walk::gait_from_json(nlohmann::json::array()));
+  CHECK_THROWS_WITH(gs::agent::walk::gait_from_json(nlohmann::json{{"Tss", 0.25}}), Catch::Contains("Tss"));
+  CHECK_THROWS_WITH(gs::agent::walk::gait_from_json(nlohmann::json{{"Ts", "fast"}}), Catch::Contains("Ts"));
+  CHECK_THROWS_WITH(gs::agent::walk::gait_from_json(nlohmann::json{{"Ts", 5.0}}), Catch::Contains("Ts = 5"));
+  CHECK_THROWS(gs::agent::walk::gait_from_json(nlohmann::json::array()));
 }

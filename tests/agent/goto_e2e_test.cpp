@@ -18,14 +18,14 @@ using gs::testing::session_to;
 
 TEST_CASE("goto walks the default gait to a point 1.5 m ahead and 0.5 m to the left", "[e2e][goto]") {
   SimFixture sim(gs::testing::training_server(), gs::testing::training_world());
-  gs::agent::AgentSession session(session_to(sim));
-  gs::agent::Trainer trainer("127.0.0.1", sim.monitor_port(), 2s);
-  gs::agent::GotoOptions o;
+  gs::agent::runtime::AgentSession session(session_to(sim));
+  gs::agent::runtime::Trainer trainer("127.0.0.1", sim.monitor_port(), 2s);
+  gs::agent::runtime::GotoOptions o;
   o.start_x = -5.0;
   o.start_y = 0.0;
   o.target = {-3.5, 0.5};
   o.max_time = 30.0;
-  const auto r = gs::agent::walk_to(session, &trainer, gs::walk::gait_preset("default"), o);
+  const auto r = gs::agent::runtime::walk_to(session, &trainer, gs::agent::walk::gait_preset("default"), o);
   REQUIRE(r.error.empty());
   CHECK_FALSE(r.fell);
   REQUIRE(r.reached);
@@ -50,7 +50,7 @@ TEST_CASE("goto walks the default gait to a point 1.5 m ahead and 0.5 m to the l
   // turned left toward it at some point, never beyond the gait's limits
   bool turned_left = false;
   for (const auto& s : r.path) {
-    CHECK(std::abs(s.request.turn) <= gs::walk::gait_preset("default").turn_angle + 1e-12);
+    CHECK(std::abs(s.request.turn) <= gs::agent::walk::gait_preset("default").turn_angle + 1e-12);
     CHECK(std::abs(s.request.lateral) <= 0.04 + 1e-12);
     turned_left = turned_left || s.request.turn > 0.0;
   }
@@ -61,47 +61,47 @@ TEST_CASE("goto walks the default gait to a point 1.5 m ahead and 0.5 m to the l
 
 TEST_CASE("goto reports a target it cannot reach in time and rejects a target off the field", "[e2e][goto]") {
   SimFixture sim(gs::testing::training_server(), gs::testing::training_world());
-  gs::agent::AgentSession session(session_to(sim));
-  gs::agent::Trainer trainer("127.0.0.1", sim.monitor_port(), 2s);
-  gs::agent::GotoOptions o;
+  gs::agent::runtime::AgentSession session(session_to(sim));
+  gs::agent::runtime::Trainer trainer("127.0.0.1", sim.monitor_port(), 2s);
+  gs::agent::runtime::GotoOptions o;
   o.start_x = -5.0;
   o.target = {5.0, 0.0};
   o.max_time = 2.0;
-  const auto r = gs::agent::walk_to(session, &trainer, gs::walk::gait_preset("default"), o);
+  const auto r = gs::agent::runtime::walk_to(session, &trainer, gs::agent::walk::gait_preset("default"), o);
   CHECK_FALSE(r.reached);
   CHECK(r.time >= 2.0);
   CHECK(r.time < 4.0);
   CHECK(r.speed() == 0.0);
   o.target = {20.0, 0.0};
-  CHECK_THROWS_WITH(gs::agent::walk_to(session, &trainer, gs::walk::gait_preset("default"), o),
+  CHECK_THROWS_WITH(gs::agent::runtime::walk_to(session, &trainer, gs::agent::walk::gait_preset("default"), o),
                     Catch::Contains("off the 30 m x 20 m field"));
 }
 
 TEST_CASE("goto walks a fast gait as its trial does: the shipped fast gait 14.5 m ahead, at the trial's speed", "[e2e][goto]") {
   std::ifstream in(std::string(GS_GAITS_DIR) + "/forward_fast.json");
   REQUIRE(in);
-  const auto gait = gs::walk::gait_from_json(nlohmann::json::parse(in)["gait"]);
+  const auto gait = gs::agent::walk::gait_from_json(nlohmann::json::parse(in)["gait"]);
   SimFixture sim(gs::testing::training_server(), gs::testing::training_world());
-  gs::agent::AgentSession session(session_to(sim));
-  gs::agent::Trainer trainer("127.0.0.1", sim.monitor_port(), 2s);
+  gs::agent::runtime::AgentSession session(session_to(sim));
+  gs::agent::runtime::Trainer trainer("127.0.0.1", sim.monitor_port(), 2s);
   // goto to a point 14.5 m ahead: steered every step, it must not fall (the walk is the trial's:
   // the gait's kp, lead, prediction, arm posture and feedback)
   // NOTE: 1 m beside the centre spot, where the ball stays in BeforeKickOff (as on rcssserver3d)
-  gs::agent::GotoOptions o;
+  gs::agent::runtime::GotoOptions o;
   o.start_x = -7.5;
   o.start_y = 1.0;
   o.target = {7.0, 1.0};
   o.max_time = 30.0;
-  const auto r = gs::agent::walk_to(session, &trainer, gait, o);
+  const auto r = gs::agent::runtime::walk_to(session, &trainer, gait, o);
   REQUIRE(r.error.empty());
   CHECK_FALSE(r.fell);
   REQUIRE(r.reached);
   // and keeps most of the speed of the same gait's 10 s trial (the start phase and the stop
   // before the target cost time a trial does not have)
-  gs::agent::TrialOptions t;
+  gs::agent::runtime::TrialOptions t;
   t.start_x = -7.5;
   t.start_y = 1.0;
-  const auto trial = gs::agent::run_trial(session, &trainer, gait, t);
+  const auto trial = gs::agent::runtime::run_trial(session, &trainer, gait, t);
   REQUIRE_FALSE(trial.fell);
   REQUIRE(trial.speed > 0.9);
   CHECK(r.speed() > 0.85 * trial.speed);

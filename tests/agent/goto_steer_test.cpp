@@ -4,17 +4,17 @@
 #include <cmath>
 #include <numbers>
 
-using gs::agent::predict_pose;
-using gs::agent::steer;
-using gs::agent::SteerOptions;
-using gs::walk::Pose2;
+using gs::agent::runtime::predict_pose;
+using gs::agent::runtime::steer;
+using gs::agent::runtime::SteerOptions;
+using gs::agent::walk::Pose2;
 
 namespace {
 
 constexpr double kDeg = std::numbers::pi / 180.0;
 
 // the default gait's limits: Ds 0.08 m, D_lat 0.04 m, S_theta 15 deg
-const gs::walk::GaitParams gait = gs::walk::gait_preset("default");
+const gs::agent::walk::GaitParams gait = gs::agent::walk::gait_preset("default");
 
 }  // namespace
 
@@ -148,20 +148,20 @@ TEST_CASE("predict_pose applies the plan's own motion to the measured pose", "[u
 }
 
 TEST_CASE("body_after_step: midpoint and mean heading of the feet after a landing", "[unit][goto]") {
-  gs::walk::FootstepPlan plan;
-  gs::walk::Footstep st;
+  gs::agent::walk::FootstepPlan plan;
+  gs::agent::walk::Footstep st;
   st.support = Pose2{0, -0.055, 0};
   st.to = Pose2{0.08, 0.055, 0.2};
   plan.steps.push_back(st);
-  const Pose2 b = gs::agent::body_after_step(plan, 0);
+  const Pose2 b = gs::agent::runtime::body_after_step(plan, 0);
   CHECK(b.x == Approx(0.04));
   CHECK(b.y == Approx(0.0).margin(1e-12));
   CHECK(b.theta == Approx(0.1));
-  CHECK_THROWS_AS(gs::agent::body_after_step(plan, 1), std::out_of_range);
+  CHECK_THROWS_AS(gs::agent::runtime::body_after_step(plan, 1), std::out_of_range);
 
   // the planner's turning walk: the body turns by the request at every step
-  const gs::walk::StepRequest turn{0.04, 0.0, 10 * kDeg};
-  const auto walk = gs::walk::plan_footsteps(gait, turn, 6);
+  const gs::agent::walk::StepRequest turn{0.04, 0.0, 10 * kDeg};
+  const auto walk = gs::agent::walk::plan_footsteps(gait, turn, 6);
   for (std::size_t k = 0; k < 6; ++k)
-    CHECK(gs::agent::body_after_step(walk, k).theta == Approx(gs::walk::wrap_angle((k + 1) * 10 * kDeg)));
+    CHECK(gs::agent::runtime::body_after_step(walk, k).theta == Approx(gs::agent::walk::wrap_angle((k + 1) * 10 * kDeg)));
 }

@@ -20,7 +20,7 @@ struct DelayedJoint {
 const gs::model::RobotType& nao() { return gs::model::nao_models().type(0); }
 
 // one joint's command from a controller fed targets and angles for every joint of the type
-double command(gs::agent::JointController& c, std::size_t joint, double target, double measured) {
+double command(gs::agent::runtime::JointController& c, std::size_t joint, double target, double measured) {
   std::vector<double> targets(nao().joints.size(), 0.0), angles(nao().joints.size(), 0.0);
   targets[joint] = target;
   angles[joint] = measured;
@@ -32,13 +32,13 @@ double command(gs::agent::JointController& c, std::size_t joint, double target, 
 TEST_CASE("the prediction of the command in flight removes the overshoot of a step response", "[unit][control]") {
   const auto knee = static_cast<std::size_t>(nao().joint_index("llj4"));
   const double target = -0.1;
-  gs::agent::JointControlOptions o;
+  gs::agent::runtime::JointControlOptions o;
   o.kp = 20.0;
 
   // p = 1, worked by hand: the predicted error shrinks by 1 - kp dt = 0.6 each cycle:
   // v0 = 20 * -0.1 = -2, v1 = 20 * (-0.1 + 0.04) = -1.2, v2 = 20 * (-0.1 + 0.064) = -0.72
   o.predict = 1.0;
-  gs::agent::JointController with(nao(), o);
+  gs::agent::runtime::JointController with(nao(), o);
   DelayedJoint a;
   std::vector<double> v;
   for (int k = 0; k < 40; ++k) {
@@ -54,7 +54,7 @@ TEST_CASE("the prediction of the command in flight removes the overshoot of a st
 
   // p = 0 on the same joint: v0 = v1 = -2 (the first command is not seen yet), and it overshoots
   o.predict = 0.0;
-  gs::agent::JointController without(nao(), o);
+  gs::agent::runtime::JointController without(nao(), o);
   DelayedJoint b;
   double lowest = 0.0;
   for (int k = 0; k < 40; ++k) {
@@ -66,11 +66,11 @@ TEST_CASE("the prediction of the command in flight removes the overshoot of a st
 
 TEST_CASE("with the target two cycles ahead, p = 1 and kp = 1/dt the joint follows a ramp exactly", "[unit][control]") {
   const auto hip = static_cast<std::size_t>(nao().joint_index("rlj3"));
-  gs::agent::JointControlOptions o;
+  gs::agent::runtime::JointControlOptions o;
   o.kp = 50.0;
   o.predict = 1.0;
   o.feed_forward = 1.0;
-  gs::agent::JointController c(nao(), o);
+  gs::agent::runtime::JointController c(nao(), o);
   DelayedJoint j;
   const double rate = 2.0;  // rad/s, below the joint's 6.14
   for (int k = 0; k < 30; ++k) {
@@ -85,7 +85,7 @@ TEST_CASE("with the target two cycles ahead, p = 1 and kp = 1/dt the joint follo
 
 TEST_CASE("commands are clamped to the max speed and targets to the limits, and reported", "[unit][control]") {
   const auto knee = static_cast<std::size_t>(nao().joint_index("llj4"));
-  gs::agent::JointController c(nao(), gs::agent::JointControlOptions{});
+  gs::agent::runtime::JointController c(nao(), gs::agent::runtime::JointControlOptions{});
   const double v = command(c, knee, -1.0, 0.0);
   CHECK(v == Approx(-nao().joints[knee].max_speed));
   CHECK(c.saturated()[knee]);

@@ -7,10 +7,10 @@
 #include <random>
 #include <sstream>
 
-using gs::walk::IkResult;
-using gs::walk::LegAngles;
-using gs::walk::LegGeometry;
-using gs::walk::Side;
+using gs::agent::walk::IkResult;
+using gs::agent::walk::LegAngles;
+using gs::agent::walk::LegGeometry;
+using gs::agent::walk::Side;
 
 namespace {
 
@@ -36,7 +36,7 @@ LegAngles random_in_limits(const LegGeometry& g, Side side, std::mt19937_64& rng
 TEST_CASE("forward kinematics at zero angles puts the sole centre where the model data has it", "[unit][ik]") {
   const auto& type = gs::model::nao_models().type(0);
   const auto g = LegGeometry::from_model(type);
-  const Eigen::Isometry3d left = gs::walk::leg_fk(g, Side::left, LegAngles{});
+  const Eigen::Isometry3d left = gs::agent::walk::leg_fk(g, Side::left, LegAngles{});
   // lfoot centre (model -0.055, 0.025, -0.375), 0.01 half-thickness: torso frame (0.025, 0.055, -0.385)
   CHECK((left.translation() - Eigen::Vector3d(0.025, 0.055, -0.385)).norm() < 1e-12);
   CHECK(g.ankle_height() == Approx(0.05));
@@ -47,23 +47,23 @@ TEST_CASE("forward kinematics at zero angles puts the sole centre where the mode
   for (const auto& t : gs::model::nao_models().types) {
     const auto gt = LegGeometry::from_model(t);
     INFO("type " << t.id);
-    CHECK(-gs::walk::leg_fk(gt, Side::right, LegAngles{}).translation().z() == Approx(t.torso_height_standing).margin(1e-9));
+    CHECK(-gs::agent::walk::leg_fk(gt, Side::right, LegAngles{}).translation().z() == Approx(t.torso_height_standing).margin(1e-9));
   }
 }
 
 TEST_CASE("joint signs follow the simulator's conventions", "[unit][ik]") {
   const auto g = LegGeometry::from_model(gs::model::nao_models().type(0));
-  const Eigen::Vector3d sole0 = gs::walk::leg_fk(g, Side::left, LegAngles{}).translation();
+  const Eigen::Vector3d sole0 = gs::agent::walk::leg_fk(g, Side::left, LegAngles{}).translation();
   // lj3 > 0 swings the leg forward
-  CHECK(gs::walk::leg_fk(g, Side::left, LegAngles{0, 0, 0.3, 0, 0, 0}).translation().x() > sole0.x() + 0.05);
+  CHECK(gs::agent::walk::leg_fk(g, Side::left, LegAngles{0, 0, 0.3, 0, 0, 0}).translation().x() > sole0.x() + 0.05);
   // lj5 > 0 lifts the toes: the foot's x axis points up
-  CHECK(gs::walk::leg_fk(g, Side::left, LegAngles{0, 0, 0, 0, 0.3, 0}).linear()(2, 0) > 0.2);
+  CHECK(gs::agent::walk::leg_fk(g, Side::left, LegAngles{0, 0, 0, 0, 0.3, 0}).linear()(2, 0) > 0.2);
   // lj2 > 0 on the left leg moves the foot outwards (to +y)
-  CHECK(gs::walk::leg_fk(g, Side::left, LegAngles{0, 0.3, 0, 0, 0, 0}).translation().y() > sole0.y() + 0.05);
+  CHECK(gs::agent::walk::leg_fk(g, Side::left, LegAngles{0, 0.3, 0, 0, 0, 0}).translation().y() > sole0.y() + 0.05);
   // lj1 < 0 turns the left toes out (yaw to +z) and the right toes out (yaw to -z)
   const auto yaw = [](const Eigen::Isometry3d& t) { return std::atan2(t.linear()(1, 0), t.linear()(0, 0)); };
-  CHECK(yaw(gs::walk::leg_fk(g, Side::left, LegAngles{-0.4, 0, 0, 0, 0, 0})) > 0.1);
-  CHECK(yaw(gs::walk::leg_fk(g, Side::right, LegAngles{-0.4, 0, 0, 0, 0, 0})) < -0.1);
+  CHECK(yaw(gs::agent::walk::leg_fk(g, Side::left, LegAngles{-0.4, 0, 0, 0, 0, 0})) > 0.1);
+  CHECK(yaw(gs::agent::walk::leg_fk(g, Side::right, LegAngles{-0.4, 0, 0, 0, 0, 0})) < -0.1);
 }
 
 TEST_CASE("IK(FK(q)) gives back q for random in-limit angles of every robot type", "[property][ik]") {
@@ -77,7 +77,7 @@ TEST_CASE("IK(FK(q)) gives back q for random in-limit angles of every robot type
         // keep away from the knee's straight end, where two knee solutions merge
         LegAngles q = random_in_limits(g, side, rng, 1e-3);
         q[3] = std::min(q[3], -2.0 * deg);
-        const IkResult r = gs::walk::leg_ik(g, side, gs::walk::leg_fk(g, side, q));
+        const IkResult r = gs::agent::walk::leg_ik(g, side, gs::agent::walk::leg_fk(g, side, q));
         if (!r.ok()) {
           std::ostringstream m;
           for (double v : q) m << v << ' ';
@@ -101,7 +101,7 @@ TEST_CASE("FK(IK(pose)) round trips to 1e-9 over random reachable sole poses of 
     for (Side side : {Side::left, Side::right}) {
       int tried = 0, reached = 0;
       double worst = 0.0;
-      const Eigen::Isometry3d home = gs::walk::leg_fk(g, side, LegAngles{});
+      const Eigen::Isometry3d home = gs::agent::walk::leg_fk(g, side, LegAngles{});
       while (reached < 1000 && tried < 20000) {
         ++tried;
         // poses around a bent-knee stance: 2-12 cm above the straight-leg sole height
@@ -111,10 +111,10 @@ TEST_CASE("FK(IK(pose)) round trips to 1e-9 over random reachable sole poses of 
                            Eigen::AngleAxisd(0.5 * ang(rng), Eigen::Vector3d::UnitY()) *
                            Eigen::AngleAxisd(0.5 * ang(rng), Eigen::Vector3d::UnitX()))
                               .toRotationMatrix();
-        const IkResult r = gs::walk::leg_ik(g, side, target);
+        const IkResult r = gs::agent::walk::leg_ik(g, side, target);
         if (!r.reachable) continue;
         ++reached;
-        worst = std::max(worst, pose_error(gs::walk::leg_fk(g, side, r.q), target));
+        worst = std::max(worst, pose_error(gs::agent::walk::leg_fk(g, side, r.q), target));
       }
       INFO("type " << type.id << (side == Side::left ? " left" : " right") << ": " << reached << " of " << tried);
       CHECK(reached == 1000);
@@ -125,20 +125,20 @@ TEST_CASE("FK(IK(pose)) round trips to 1e-9 over random reachable sole poses of 
 
 TEST_CASE("poses out of reach are reported, not silently clipped", "[unit][ik]") {
   const auto g = LegGeometry::from_model(gs::model::nao_models().type(0));
-  Eigen::Isometry3d target = gs::walk::leg_fk(g, Side::left, LegAngles{});
+  Eigen::Isometry3d target = gs::agent::walk::leg_fk(g, Side::left, LegAngles{});
   // 3 cm below the straight leg: too far
   target.translation().z() -= 0.03;
-  const IkResult far = gs::walk::leg_ik(g, Side::left, target);
+  const IkResult far = gs::agent::walk::leg_ik(g, Side::left, target);
   CHECK_FALSE(far.reachable);
   CHECK_FALSE(far.ok());
   for (double q : far.q) CHECK(std::isfinite(q));
   // the straight leg itself is reachable but the knee (max 1 deg < the 2.39 deg thigh tilt) is out of limits
-  const IkResult straight = gs::walk::leg_ik(g, Side::left, gs::walk::leg_fk(g, Side::left, LegAngles{}));
+  const IkResult straight = gs::agent::walk::leg_ik(g, Side::left, gs::agent::walk::leg_fk(g, Side::left, LegAngles{}));
   CHECK(straight.reachable);
   // a foot turned in by 40 deg needs lj1 beyond its 1 deg limit
-  Eigen::Isometry3d turned = gs::walk::leg_fk(g, Side::left, LegAngles{0, 0, 0.4, -0.8, 0.4, 0});
+  Eigen::Isometry3d turned = gs::agent::walk::leg_fk(g, Side::left, LegAngles{0, 0, 0.4, -0.8, 0.4, 0});
   turned.linear() = Eigen::AngleAxisd(-40 * deg, Eigen::Vector3d::UnitZ()).toRotationMatrix();
-  const IkResult in = gs::walk::leg_ik(g, Side::left, turned);
+  const IkResult in = gs::agent::walk::leg_ik(g, Side::left, turned);
   CHECK(in.reachable);
   CHECK_FALSE(in.within_limits);
   CHECK(in.limit_joint == 0);
@@ -156,8 +156,8 @@ TEST_CASE("the whole-body CoM at zero angles is the model's recorded one", "[uni
 }
 
 TEST_CASE("the whole-body CoM follows the shoulder pitch of the arms", "[unit][kinematics]") {
-  const auto g = gs::walk::LegGeometry::from_model(gs::model::nao_models().type(0));
-  const gs::walk::LegAngles zero{};
+  const auto g = gs::agent::walk::LegGeometry::from_model(gs::model::nao_models().type(0));
+  const gs::agent::walk::LegAngles zero{};
   const Eigen::Vector3d forward = g.com(zero, zero);
   CHECK((g.com(zero, zero, {0.0, 0.0}) - forward).norm() == 0.0);
   // both arms down (shoulder pitch -90 degrees): each arm's parts at (forward f, up u) from the

@@ -17,7 +17,7 @@ TEST_CASE("the torso's heading is myorien less the head yaw (rcssserver3d's myor
   // while it turns its head; the real server's myorien follows the head
   std::ifstream in(std::string(GS_TEST_DATA_DIR) + "/walk_forward_rcss073.jsonl");
   REQUIRE(in.good());
-  gs::agent::StateEstimator est(gs::model::nao_models().type(0));
+  gs::agent::runtime::StateEstimator est(gs::model::nao_models().type(0));
   std::string line;
   std::getline(in, line);  // the run description
   double max_camera = 0.0, max_torso = 0.0;
@@ -70,7 +70,7 @@ TEST_CASE("the agent's clock counts cycles: the origin and the odd steps of rcss
   }
   REQUIRE(odd >= 1);  // the float clock does step off the grid
 
-  gs::agent::StateEstimator est_real(gs::model::nao_models().type(0)), est_exact(gs::model::nao_models().type(0));
+  gs::agent::runtime::StateEstimator est_real(gs::model::nao_models().type(0)), est_exact(gs::model::nao_models().type(0));
   for (std::size_t i = 0; i < real.size(); ++i) {
     est_real.update(at(real[i]));
     est_exact.update(at(1130.02 + 0.02 * static_cast<double>(i)));
@@ -84,7 +84,7 @@ TEST_CASE("the agent's clock counts cycles: the origin and the odd steps of rcss
   CHECK(est_real.state().server_time == Approx(real.back()).margin(0.006));
 
   // a real-time server that fell behind skips cycles: 0.04 s and more count as that many
-  gs::agent::StateEstimator est(gs::model::nao_models().type(0));
+  gs::agent::runtime::StateEstimator est(gs::model::nao_models().type(0));
   for (double now : {10.00, 10.02, 10.06, 10.07, 10.09, 10.15})  // +1, +2, +1 (0.01), +1, +3
     est.update(at(now));
   CHECK(est.state().cycle == 8);

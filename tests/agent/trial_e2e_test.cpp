@@ -18,15 +18,15 @@ using gs::testing::session_to;
 
 TEST_CASE("a robot holding the standing pose stands for 10 simulated seconds", "[e2e][trial]") {
   SimFixture sim(gs::testing::training_server(), gs::testing::training_world());
-  gs::agent::AgentSession session(session_to(sim));
-  gs::agent::Trainer trainer("127.0.0.1", sim.monitor_port(), 2s);
+  gs::agent::runtime::AgentSession session(session_to(sim));
+  gs::agent::runtime::Trainer trainer("127.0.0.1", sim.monitor_port(), 2s);
   CHECK(trainer.supports_reset());
 
   // placed and settled, then the standing pose held for 10 s: the torso stays put, the feet
   // carry the weight (4.607 kg * 9.81)
   std::vector<double> heights, forces;
-  const bool standing = gs::agent::stand_still(session, &trainer, gs::walk::gait_preset("default"),
-                                               gs::agent::TrialOptions{}, 10.0, [&](const gs::agent::RobotLink& a) {
+  const bool standing = gs::agent::runtime::stand_still(session, &trainer, gs::agent::walk::gait_preset("default"),
+                                               gs::agent::runtime::TrialOptions{}, 10.0, [&](const gs::agent::runtime::RobotLink& a) {
     const auto& s = a.state();
     if (a.estimator().torso_height()) heights.push_back(*a.estimator().torso_height());
     if (s.left_foot && s.right_foot) forces.push_back(s.left_foot->force.z() + s.right_foot->force.z());
@@ -43,16 +43,16 @@ TEST_CASE("a robot holding the standing pose stands for 10 simulated seconds", "
 
 TEST_CASE("the default gait walks forward without falling, f_dis agrees with ground truth", "[e2e][trial]") {
   SimFixture sim(gs::testing::training_server(), gs::testing::training_world());
-  gs::agent::AgentSession session(session_to(sim));
-  gs::agent::Trainer trainer("127.0.0.1", sim.monitor_port(), 2s);
-  const auto gait = gs::walk::gait_preset("default");
+  gs::agent::runtime::AgentSession session(session_to(sim));
+  gs::agent::runtime::Trainer trainer("127.0.0.1", sim.monitor_port(), 2s);
+  const auto gait = gs::agent::walk::gait_preset("default");
 
   // where a trial starts: place and settle (a trial that walks no time); the world waits for our
   // (syn), so the server's torso now is where the trial measured its start and end
-  gs::agent::TrialOptions still;
+  gs::agent::runtime::TrialOptions still;
   still.duration = 0.02;
-  still.request = gs::walk::StepRequest{0.0, 0.0, 0.0};
-  const auto s = gs::agent::run_trial(session, &trainer, gait, still);
+  still.request = gs::agent::walk::StepRequest{0.0, 0.0, 0.0};
+  const auto s = gs::agent::runtime::run_trial(session, &trainer, gait, still);
   const Eigen::Vector2d truth_start = server_torso(sim);
   CHECK((s.start - truth_start).norm() < 0.01);
   CHECK((s.end - truth_start).norm() < 0.01);
@@ -61,8 +61,8 @@ TEST_CASE("the default gait walks forward without falling, f_dis agrees with gro
   CHECK((s.start - Eigen::Vector2d(still.start_x, still.start_y)).norm() < 0.05);
 
   // the walk: 10 s, as the paper; the trainer's reset puts the robot back to the same start
-  gs::agent::TrialOptions options;
-  const auto r = gs::agent::run_trial(session, &trainer, gait, options);
+  gs::agent::runtime::TrialOptions options;
+  const auto r = gs::agent::runtime::run_trial(session, &trainer, gait, options);
   REQUIRE(r.error.empty());
   CHECK_FALSE(r.fell);
   CHECK(r.walked == Approx(10.0).margin(0.05));
@@ -79,15 +79,15 @@ TEST_CASE("the default gait walks forward without falling, f_dis agrees with gro
 
 TEST_CASE("trials in a row start from the same reset state", "[e2e][trial]") {
   SimFixture sim(gs::testing::training_server(), gs::testing::training_world());
-  gs::agent::AgentSession session(session_to(sim));
-  gs::agent::Trainer trainer("127.0.0.1", sim.monitor_port(), 2s);
-  gs::agent::TrialOptions options;
+  gs::agent::runtime::AgentSession session(session_to(sim));
+  gs::agent::runtime::Trainer trainer("127.0.0.1", sim.monitor_port(), 2s);
+  gs::agent::runtime::TrialOptions options;
   options.duration = 3.0;
-  const auto gait = gs::walk::gait_preset("default");
-  const auto a = gs::agent::run_trial(session, &trainer, gait, options);
+  const auto gait = gs::agent::walk::gait_preset("default");
+  const auto a = gs::agent::runtime::run_trial(session, &trainer, gait, options);
   // a fall in between must not change the next trial
-  const auto fall = gs::agent::run_trial(session, &trainer, gs::walk::gait_preset("table2"), options);
-  const auto b = gs::agent::run_trial(session, &trainer, gait, options);
+  const auto fall = gs::agent::runtime::run_trial(session, &trainer, gs::agent::walk::gait_preset("table2"), options);
+  const auto b = gs::agent::runtime::run_trial(session, &trainer, gait, options);
   CHECK(fall.fell);
   CHECK(a.terms.f_dis == Approx(b.terms.f_dis).margin(0.03));
   CHECK(a.fell == b.fell);
@@ -95,11 +95,11 @@ TEST_CASE("trials in a row start from the same reset state", "[e2e][trial]") {
 
 TEST_CASE("a fall is detected and penalised", "[e2e][trial]") {
   SimFixture sim(gs::testing::training_server(), gs::testing::training_world());
-  gs::agent::AgentSession session(session_to(sim));
-  gs::agent::Trainer trainer("127.0.0.1", sim.monitor_port(), 2s);
-  gs::agent::TrialOptions options;
+  gs::agent::runtime::AgentSession session(session_to(sim));
+  gs::agent::runtime::Trainer trainer("127.0.0.1", sim.monitor_port(), 2s);
+  gs::agent::runtime::TrialOptions options;
   // Table 2's gait is beyond the simulated NAO's joint range at our height convention: it falls
-  const auto r = gs::agent::run_trial(session, &trainer, gs::walk::gait_preset("table2"), options);
+  const auto r = gs::agent::runtime::run_trial(session, &trainer, gs::agent::walk::gait_preset("table2"), options);
   CHECK(r.fell);
   CHECK(r.walked < options.duration);
   CHECK(r.terms.f_falling == options.fitness.fall_penalty);
@@ -116,15 +116,15 @@ TEST_CASE("a server that disappears mid-trial ends the trial with an error, not 
   auto sim = std::make_unique<SimFixture>(gs::testing::training_server(), gs::testing::training_world());
   auto opts = session_to(*sim);
   opts.cycle_timeout = 1000ms;
-  gs::agent::AgentSession session(opts);
+  gs::agent::runtime::AgentSession session(opts);
   std::thread killer([&] {
     std::this_thread::sleep_for(150ms);
     sim->stop();
   });
   const auto t0 = std::chrono::steady_clock::now();
-  gs::agent::TrialOptions options;
+  gs::agent::runtime::TrialOptions options;
   options.duration = 60.0;
-  CHECK_THROWS_AS(gs::agent::run_trial(session, nullptr, gs::walk::gait_preset("default"), options), gs::net::NetError);
+  CHECK_THROWS_AS(gs::agent::runtime::run_trial(session, nullptr, gs::agent::walk::gait_preset("default"), options), gs::net::NetError);
   CHECK(std::chrono::steady_clock::now() - t0 < 5s);
   killer.join();
 }
@@ -132,17 +132,17 @@ TEST_CASE("a server that disappears mid-trial ends the trial with an error, not 
 TEST_CASE("the walk objective scores a position as -F of its gait", "[e2e][trial]") {
   SimFixture sim(gs::testing::training_server(), gs::testing::training_world());
   nlohmann::json oc = {{"gait", "default"}, {"trial", {{"duration", 2.0}, {"settle", 0.5}}}};
-  auto config = gs::agent::walk_objective_config({"Ds", "Ts"}, oc);
-  gs::agent::WalkObjective objective(session_to(sim), sim.monitor_port(), config);
+  auto config = gs::agent::runtime::walk_objective_config({"Ds", "Ts"}, oc);
+  gs::agent::runtime::WalkObjective objective(session_to(sim), sim.monitor_port(), config);
   const std::vector<double> position{0.06, 0.22};
   const auto gait = objective.gait_at(position);
   CHECK(gait.step_length == 0.06);
   CHECK(gait.step_period == 0.22);
-  CHECK(gait.swing_height == gs::walk::gait_preset("default").swing_height);
+  CHECK(gait.swing_height == gs::agent::walk::gait_preset("default").swing_height);
   const double value = objective(position);
   CHECK(value == -objective.last().terms.F);
   CHECK(objective.last().walked == Approx(2.0).margin(0.05));
-  CHECK_THROWS_WITH(gs::agent::walk_objective_config({"nope"}, oc), Catch::Contains("nope"));
+  CHECK_THROWS_WITH(gs::agent::runtime::walk_objective_config({"nope"}, oc), Catch::Contains("nope"));
 }
 
 TEST_CASE("a particle waiting for its swarm keeps the sync-mode world going", "[e2e][trial]") {
@@ -150,9 +150,9 @@ TEST_CASE("a particle waiting for its swarm keeps the sync-mode world going", "[
   server.sync_timeout = 500ms;
   SimFixture sim(server, gs::testing::training_world());
   nlohmann::json oc = {{"gait", "default"}, {"trial", {{"duration", 2.0}, {"settle", 0.5}}}};
-  auto config = gs::agent::walk_objective_config({"Ds"}, oc);
-  gs::agent::WalkObjective a(session_to(sim), sim.monitor_port(), config);
-  gs::agent::WalkObjective b(session_to(sim), sim.monitor_port(), config);
+  auto config = gs::agent::runtime::walk_objective_config({"Ds"}, oc);
+  gs::agent::runtime::WalkObjective a(session_to(sim), sim.monitor_port(), config);
+  gs::agent::runtime::WalkObjective b(session_to(sim), sim.monitor_port(), config);
   // one evaluates while the other waits; neither is silent long enough to be dropped
   const auto t0 = std::chrono::steady_clock::now();
   (void)a(std::vector<double>{0.06});
@@ -167,13 +167,13 @@ TEST_CASE("a particle waiting for its swarm keeps the sync-mode world going", "[
 
 TEST_CASE("a fall ends the trial at once: a falling gait costs a fraction of a full trial's cycles", "[e2e][trial]") {
   SimFixture sim(gs::testing::training_server(), gs::testing::training_world());
-  gs::agent::AgentSession session(session_to(sim));
-  gs::agent::Trainer trainer("127.0.0.1", sim.monitor_port(), 2s);
-  gs::agent::TrialOptions options;
+  gs::agent::runtime::AgentSession session(session_to(sim));
+  gs::agent::runtime::Trainer trainer("127.0.0.1", sim.monitor_port(), 2s);
+  gs::agent::runtime::TrialOptions options;
   options.duration = 6.0;
   options.settle = 0.5;
-  const auto walks = gs::agent::run_trial(session, &trainer, gs::walk::gait_preset("default"), options);
-  const auto falls = gs::agent::run_trial(session, &trainer, gs::walk::gait_preset("table2"), options);
+  const auto walks = gs::agent::runtime::run_trial(session, &trainer, gs::agent::walk::gait_preset("default"), options);
+  const auto falls = gs::agent::runtime::run_trial(session, &trainer, gs::agent::walk::gait_preset("table2"), options);
   REQUIRE_FALSE(walks.fell);
   REQUIRE(falls.fell);
   // the walk part of a trial is duration / 20 ms cycles; placing and settling add the rest
@@ -187,12 +187,12 @@ TEST_CASE("a fall ends the trial at once: a falling gait costs a fraction of a f
 
 TEST_CASE("a trial's diagnostics: the default gait's leg joints follow their targets, the plan's speed", "[e2e][trial]") {
   SimFixture sim(gs::testing::training_server(), gs::testing::training_world());
-  gs::agent::AgentSession session(session_to(sim));
-  gs::agent::Trainer trainer("127.0.0.1", sim.monitor_port(), 2s);
-  gs::agent::TrialOptions options;
+  gs::agent::runtime::AgentSession session(session_to(sim));
+  gs::agent::runtime::Trainer trainer("127.0.0.1", sim.monitor_port(), 2s);
+  gs::agent::runtime::TrialOptions options;
   options.duration = 3.0;
-  auto gait = gs::walk::gait_preset("default");
-  const auto plain = gs::agent::run_trial(session, &trainer, gait, options);
+  auto gait = gs::agent::walk::gait_preset("default");
+  const auto plain = gs::agent::runtime::run_trial(session, &trainer, gait, options);
   const auto& d = plain.diagnostics;
   CHECK(d.cycles == Approx(options.duration / 0.02).margin(2));
   // x_f of Eq. 21 at about one double support per step; f_shake counts those off the threshold
@@ -212,7 +212,7 @@ TEST_CASE("a trial's diagnostics: the default gait's leg joints follow their tar
   // the same gait with the targets two cycles ahead and the command in flight predicted
   gait.lead = 0.04;
   gait.predict = 1.0;
-  const auto compensated = gs::agent::run_trial(session, &trainer, gait, options);
+  const auto compensated = gs::agent::runtime::run_trial(session, &trainer, gait, options);
   CHECK_FALSE(compensated.fell);
   CHECK(compensated.diagnostics.tracking_rms < 0.6 * d.tracking_rms);
 }
@@ -222,10 +222,10 @@ TEST_CASE("an evaluation of R perturbed trials scores their mean F, the same see
   nlohmann::json oc = {{"gait", "default"},
                        {"trial", {{"duration", 1.5}, {"settle", 0.3}, {"repeats", 3},
                                   {"perturb", {{"seed", 7}, {"heading_deg", 5}, {"delay", 0.3}}}}}};
-  auto config = gs::agent::walk_objective_config({"Ds"}, oc);
+  auto config = gs::agent::runtime::walk_objective_config({"Ds"}, oc);
   CHECK(config.repeats == 3);
   CHECK(config.trial.perturb.seed == 7);
-  gs::agent::WalkObjective objective(session_to(sim), sim.monitor_port(), config);
+  gs::agent::runtime::WalkObjective objective(session_to(sim), sim.monitor_port(), config);
   const double a = objective(std::vector<double>{0.07});
   const auto scores = objective.last_scores();
   REQUIRE(scores.size() == 3);
@@ -237,13 +237,13 @@ TEST_CASE("an evaluation of R perturbed trials scores their mean F, the same see
   // bad keys are named
   nlohmann::json bad = oc;
   bad["trial"]["repeat"] = 2;
-  CHECK_THROWS_WITH(gs::agent::walk_objective_config({"Ds"}, bad), Catch::Contains("repeat"));
+  CHECK_THROWS_WITH(gs::agent::runtime::walk_objective_config({"Ds"}, bad), Catch::Contains("repeat"));
   bad = oc;
   bad["trial"]["repeats"] = 0;
-  CHECK_THROWS_WITH(gs::agent::walk_objective_config({"Ds"}, bad), Catch::Contains("repeats"));
+  CHECK_THROWS_WITH(gs::agent::runtime::walk_objective_config({"Ds"}, bad), Catch::Contains("repeats"));
   bad = oc;
   bad["trial"]["perturb"]["jolt"] = 2.0;
-  CHECK_THROWS_WITH(gs::agent::walk_objective_config({"Ds"}, bad), Catch::Contains("jolt"));
+  CHECK_THROWS_WITH(gs::agent::runtime::walk_objective_config({"Ds"}, bad), Catch::Contains("jolt"));
 }
 
 TEST_CASE("a walk-to-targets evaluation walks to each point and scores their mean speed toward them", "[e2e][trial][goto]") {
@@ -253,10 +253,10 @@ TEST_CASE("a walk-to-targets evaluation walks to each point and scores their mea
                        {"trial", {{"x", -5.0}, {"y", 0.0}, {"settle", 0.5}, {"target_time", 12.0},
                                   {"targets", {{{"distance", 1.0}, {"bearing_deg", 0.0}},
                                                {{"distance", 1.0}, {"bearing_deg", 60.0}}}}}}};
-  auto config = gs::agent::walk_objective_config({"Ds"}, oc);
+  auto config = gs::agent::runtime::walk_objective_config({"Ds"}, oc);
   REQUIRE(config.targets.size() == 2);
   CHECK(config.targets[1].bearing == Approx(60.0 * std::numbers::pi / 180.0));
-  gs::agent::WalkObjective objective(session_to(sim), sim.monitor_port(), config);
+  gs::agent::runtime::WalkObjective objective(session_to(sim), sim.monitor_port(), config);
   const double value = objective(std::vector<double>{0.08});
   const auto scores = objective.last_scores();
   REQUIRE(scores.size() == 2);
@@ -277,19 +277,19 @@ TEST_CASE("a walk-to-targets evaluation walks to each point and scores their mea
   // bad target lists are named
   nlohmann::json bad = oc;
   bad["trial"]["targets"] = nlohmann::json::array();
-  CHECK_THROWS_WITH(gs::agent::walk_objective_config({"Ds"}, bad), Catch::Contains("targets"));
+  CHECK_THROWS_WITH(gs::agent::runtime::walk_objective_config({"Ds"}, bad), Catch::Contains("targets"));
   bad = oc;
   bad["trial"]["targets"][0]["distance"] = 0.0;
-  CHECK_THROWS_WITH(gs::agent::walk_objective_config({"Ds"}, bad), Catch::Contains("targets[0].distance"));
+  CHECK_THROWS_WITH(gs::agent::runtime::walk_objective_config({"Ds"}, bad), Catch::Contains("targets[0].distance"));
   bad = oc;
   bad["trial"]["targets"][1]["bearing"] = 10.0;
-  CHECK_THROWS_WITH(gs::agent::walk_objective_config({"Ds"}, bad), Catch::Contains("targets[1].bearing"));
+  CHECK_THROWS_WITH(gs::agent::runtime::walk_objective_config({"Ds"}, bad), Catch::Contains("targets[1].bearing"));
   bad = oc;
   bad["trial"]["repeats"] = 3;
-  CHECK_THROWS_WITH(gs::agent::walk_objective_config({"Ds"}, bad), Catch::Contains("repeats must be 1"));
+  CHECK_THROWS_WITH(gs::agent::runtime::walk_objective_config({"Ds"}, bad), Catch::Contains("repeats must be 1"));
   bad = oc;
   bad["trial"]["steer"] = {{"turn_gain", 2.0}};
-  CHECK_THROWS_WITH(gs::agent::walk_objective_config({"Ds"}, bad), Catch::Contains("turn_gain"));
+  CHECK_THROWS_WITH(gs::agent::runtime::walk_objective_config({"Ds"}, bad), Catch::Contains("turn_gain"));
 }
 
 TEST_CASE("a trial on gaitswarm-sim with rcssserver3d's float clock from 1366.57 s scores as on the exact clock, bit for bit",
@@ -298,11 +298,11 @@ TEST_CASE("a trial on gaitswarm-sim with rcssserver3d's float clock from 1366.57
   // recording; the old agent, timed by it, walked another walk there
   auto trial = [](gs::sim::physics::WorldOptions world) {
     SimFixture sim(gs::testing::training_server(), world);
-    gs::agent::AgentSession session(session_to(sim));
-    gs::agent::Trainer trainer("127.0.0.1", sim.monitor_port(), 2s);
-    gs::agent::TrialOptions o;
+    gs::agent::runtime::AgentSession session(session_to(sim));
+    gs::agent::runtime::Trainer trainer("127.0.0.1", sim.monitor_port(), 2s);
+    gs::agent::runtime::TrialOptions o;
     o.duration = 10.0;  // with placing and settling over 600 cycles: at least one odd step in 512
-    const auto r = gs::agent::run_trial(session, &trainer, gs::walk::gait_preset("default"), o);
+    const auto r = gs::agent::runtime::run_trial(session, &trainer, gs::agent::walk::gait_preset("default"), o);
     REQUIRE(r.error.empty());
     return r;
   };
@@ -325,16 +325,16 @@ TEST_CASE("disturbed trials (GYR jitter, one clock step) repeat for a seed and c
   nlohmann::json oc = {{"gait", "default"},
                        {"trial", {{"duration", 3.0}, {"settle", 0.3}, {"repeats", 1},
                                   {"perturb", {{"seed", 11}, {"gyro_jitter_deg", 0.01}, {"clock_step", 0.01}}}}}};
-  auto config = gs::agent::walk_objective_config({"Ds"}, oc);
+  auto config = gs::agent::runtime::walk_objective_config({"Ds"}, oc);
   CHECK(config.trial.perturb.gyro_jitter == Approx(0.01 * std::numbers::pi / 180.0));
   CHECK(config.trial.perturb.clock_step == 0.01);
   // one trial on a fresh server and connection is deterministic (an objective's idle thread
   // between evaluations is not: it steps the world as long as the thread runs)
-  auto trial = [](const gs::agent::TrialOptions& options) {
+  auto trial = [](const gs::agent::runtime::TrialOptions& options) {
     SimFixture sim(gs::testing::training_server(), gs::testing::training_world());
-    gs::agent::AgentSession session(session_to(sim));
-    gs::agent::Trainer trainer("127.0.0.1", sim.monitor_port(), 2s);
-    const auto r = gs::agent::run_trial(session, &trainer, gs::walk::gait_preset("default"), options);
+    gs::agent::runtime::AgentSession session(session_to(sim));
+    gs::agent::runtime::Trainer trainer("127.0.0.1", sim.monitor_port(), 2s);
+    const auto r = gs::agent::runtime::run_trial(session, &trainer, gs::agent::walk::gait_preset("default"), options);
     REQUIRE(r.error.empty());
     return r;
   };
@@ -344,18 +344,18 @@ TEST_CASE("disturbed trials (GYR jitter, one clock step) repeat for a seed and c
   CHECK(again.end == a.end);
   nlohmann::json plain_oc = oc;
   plain_oc["trial"]["perturb"] = {{"seed", 11}};
-  const auto plain = trial(gs::agent::walk_objective_config({"Ds"}, plain_oc).trial);
+  const auto plain = trial(gs::agent::runtime::walk_objective_config({"Ds"}, plain_oc).trial);
   CHECK(plain.terms.F != a.terms.F);  // the disturbances reach the walk
   CHECK(plain.end != a.end);
 
   nlohmann::json bad = oc;
   bad["trial"]["perturb"]["clock_step"] = 0.5;
-  CHECK_THROWS_WITH(gs::agent::walk_objective_config({"Ds"}, bad), Catch::Contains("clock_step"));
+  CHECK_THROWS_WITH(gs::agent::runtime::walk_objective_config({"Ds"}, bad), Catch::Contains("clock_step"));
   bad = oc;
   bad["trial"]["perturb"]["gyro_jitter_deg"] = -1.0;
-  CHECK_THROWS_WITH(gs::agent::walk_objective_config({"Ds"}, bad), Catch::Contains("gyro_jitter"));
+  CHECK_THROWS_WITH(gs::agent::runtime::walk_objective_config({"Ds"}, bad), Catch::Contains("gyro_jitter"));
 
-  using gs::agent::Nudge;
+  using gs::agent::runtime::Nudge;
   const Nudge g = Nudge::parse("gyro:0.01deg@2.5");
   CHECK(g.kind == Nudge::Kind::gyro);
   CHECK(g.size == Approx(0.01 * std::numbers::pi / 180.0));

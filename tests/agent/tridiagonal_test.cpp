@@ -26,7 +26,7 @@ TEST_CASE("the Thomas solve agrees with a dense LU solve on random diagonally do
       if (i > 0) a(i, i - 1) = sub[ui];
       if (i + 1 < n) a(i, i + 1) = super[ui];
     }
-    REQUIRE(gs::walk::solve_tridiagonal(sub, diag, super, rhs, work));
+    REQUIRE(gs::agent::walk::solve_tridiagonal(sub, diag, super, rhs, work));
     const Eigen::VectorXd x = a.partialPivLu().solve(b);
     double worst = 0.0;
     for (int i = 0; i < n; ++i) worst = std::max(worst, std::abs(rhs[static_cast<std::size_t>(i)] - x(i)));
@@ -37,10 +37,10 @@ TEST_CASE("the Thomas solve agrees with a dense LU solve on random diagonally do
 
 TEST_CASE("a singular or mis-sized system is reported, not divided by zero", "[unit][solver]") {
   std::vector<double> sub{0, 1}, diag{1, 1}, super{1, 0}, rhs{1, 2}, work(2);
-  CHECK_FALSE(gs::walk::solve_tridiagonal(sub, diag, super, rhs, work));  // second pivot 1 - 1*1 = 0
+  CHECK_FALSE(gs::agent::walk::solve_tridiagonal(sub, diag, super, rhs, work));  // second pivot 1 - 1*1 = 0
   std::vector<double> small(1);
-  CHECK_FALSE(gs::walk::solve_tridiagonal(sub, diag, super, rhs, small));
+  CHECK_FALSE(gs::agent::walk::solve_tridiagonal(sub, diag, super, rhs, small));
   std::vector<double> zero{0.0}, one{1.0}, r1{1.0}, w1(1);
-  CHECK_FALSE(gs::walk::solve_tridiagonal(zero, zero, zero, r1, w1));
-  CHECK(gs::walk::solve_tridiagonal(zero, one, zero, r1, w1));
+  CHECK_FALSE(gs::agent::walk::solve_tridiagonal(zero, zero, zero, r1, w1));
+  CHECK(gs::agent::walk::solve_tridiagonal(zero, one, zero, r1, w1));
 }

@@ -16,8 +16,8 @@
 
 namespace {
 
-using gs::agent::RobotLink;
-using gs::agent::StateEstimator;
+using gs::agent::runtime::RobotLink;
+using gs::agent::runtime::StateEstimator;
 
 constexpr double kPi = std::numbers::pi;
 
@@ -29,7 +29,7 @@ class ScriptedRobot final : public RobotLink {
         ground_truth_(ground_truth), angle_(type_.joints.size(), 0.3) {
     perceive();
   }
-  const gs::agent::RobotState& state() const override { return estimator_.state(); }
+  const gs::agent::runtime::RobotState& state() const override { return estimator_.state(); }
   const StateEstimator& estimator() const override { return estimator_; }
   StateEstimator& estimator() override { return estimator_; }
   const gs::model::RobotType& robot_type() const override { return type_; }
@@ -99,7 +99,7 @@ class ScriptedRobot final : public RobotLink {
   long cycles_ = 0;
 };
 
-class RecordingTrainer final : public gs::agent::TrainerLink {
+class RecordingTrainer final : public gs::agent::runtime::TrainerLink {
  public:
   RecordingTrainer(ScriptedRobot& robot, bool reset) : robot_(robot), reset_(reset) {}
   bool supports_reset() const override { return reset_; }
@@ -123,8 +123,8 @@ class RecordingTrainer final : public gs::agent::TrainerLink {
   bool reset_;
 };
 
-gs::agent::WalkSetup setup_at(double x, double y) {
-  gs::agent::WalkSetup s;
+gs::agent::runtime::WalkSetup setup_at(double x, double y) {
+  gs::agent::runtime::WalkSetup s;
   s.start_x = x;
   s.start_y = y;
   return s;
@@ -137,7 +137,7 @@ std::size_t hinge_count(const std::vector<gs::proto::Command>& reply) {
 }
 
 // the leg joints' largest distance from the gait's standing pose, rad
-double off_stand(const ScriptedRobot& robot, const gs::agent::WalkDriver& driver) {
+double off_stand(const ScriptedRobot& robot, const gs::agent::runtime::WalkDriver& driver) {
   double worst = 0.0;
   for (std::size_t k = 0; k < 12; ++k)
     worst = std::max(worst, std::abs(robot.angle(driver.legs()[k]) - driver.stand().joints[k]));
@@ -150,10 +150,10 @@ TEST_CASE("place_robot with the reset trainer: addressed by the server's number,
           "[walk_driver]") {
   ScriptedRobot robot(3);
   RecordingTrainer trainer(robot, true);
-  const auto gait = gs::walk::gait_preset("default");
+  const auto gait = gs::agent::walk::gait_preset("default");
   const auto setup = setup_at(-4.0, 1.5);
-  gs::agent::WalkDriver driver(robot, &trainer, gait, setup);
-  const gs::agent::Placed placed = gs::agent::place_robot(driver, setup, 0.25, 2.0);
+  gs::agent::runtime::WalkDriver driver(robot, &trainer, gait, setup);
+  const gs::agent::runtime::Placed placed = gs::agent::runtime::place_robot(driver, setup, 0.25, 2.0);
   REQUIRE(placed.error.empty());
 
   // one trainer command, after the robot was named (3 empty replies first), for robot 7 of the right team
@@ -181,11 +181,11 @@ TEST_CASE("place_robot with rcssserver3d's trainer: the joints to the stand firs
           "[walk_driver]") {
   ScriptedRobot robot(1);
   RecordingTrainer trainer(robot, false);
-  const auto gait = gs::walk::gait_preset("default");
+  const auto gait = gs::agent::walk::gait_preset("default");
   const auto setup = setup_at(-10.0, 0.0);
-  gs::agent::WalkDriver driver(robot, &trainer, gait, setup);
+  gs::agent::runtime::WalkDriver driver(robot, &trainer, gait, setup);
   const double off_before = off_stand(robot, driver);
-  const gs::agent::Placed placed = gs::agent::place_robot(driver, setup, 0.0, 1.0);
+  const gs::agent::runtime::Placed placed = gs::agent::runtime::place_robot(driver, setup, 0.0, 1.0);
   REQUIRE(placed.error.empty());
   REQUIRE(trainer.sent.size() == 1);
   const auto& cmd = std::get<gs::proto::AgentCommand>(trainer.sent[0]);
@@ -205,10 +205,10 @@ TEST_CASE("place_robot with rcssserver3d's trainer: the joints to the stand firs
 
 TEST_CASE("place_robot without a trainer beams, in the same message as the hinge commands", "[walk_driver]") {
   ScriptedRobot robot(1);
-  const auto gait = gs::walk::gait_preset("default");
+  const auto gait = gs::agent::walk::gait_preset("default");
   const auto setup = setup_at(-6.0, 2.0);
-  gs::agent::WalkDriver driver(robot, nullptr, gait, setup);
-  const gs::agent::Placed placed = gs::agent::place_robot(driver, setup, 0.5, 0.4);
+  gs::agent::runtime::WalkDriver driver(robot, nullptr, gait, setup);
+  const gs::agent::runtime::Placed placed = gs::agent::runtime::place_robot(driver, setup, 0.5, 0.4);
   REQUIRE(placed.error.empty());
   std::size_t beams = 0;
   for (const auto& reply : robot.replies)
@@ -225,13 +225,13 @@ TEST_CASE("place_robot without a trainer beams, in the same message as the hinge
 }
 
 TEST_CASE("place_robot names what is missing: no number from the server, no ground truth", "[walk_driver]") {
-  const auto gait = gs::walk::gait_preset("default");
+  const auto gait = gs::agent::walk::gait_preset("default");
   const auto setup = setup_at(-10.0, 0.0);
   {
     ScriptedRobot robot(1000);  // never names itself
     RecordingTrainer trainer(robot, true);
-    gs::agent::WalkDriver driver(robot, &trainer, gait, setup);
-    const gs::agent::Placed placed = gs::agent::place_robot(driver, setup, 0.0, 1.0);
+    gs::agent::runtime::WalkDriver driver(robot, &trainer, gait, setup);
+    const gs::agent::runtime::Placed placed = gs::agent::runtime::place_robot(driver, setup, 0.0, 1.0);
     CHECK(placed.error.find("uniform number after 25 cycles") != std::string::npos);
     CHECK(trainer.sent.empty());
     CHECK(robot.replies.size() == 25);
@@ -239,17 +239,17 @@ TEST_CASE("place_robot names what is missing: no number from the server, no grou
   {
     ScriptedRobot robot(1, false);
     RecordingTrainer trainer(robot, true);
-    gs::agent::WalkDriver driver(robot, &trainer, gait, setup);
-    const gs::agent::Placed placed = gs::agent::place_robot(driver, setup, 0.0, 1.0);
+    gs::agent::runtime::WalkDriver driver(robot, &trainer, gait, setup);
+    const gs::agent::runtime::Placed placed = gs::agent::runtime::place_robot(driver, setup, 0.0, 1.0);
     CHECK(placed.error.find("--sense-mypos") != std::string::npos);
   }
 }
 
 TEST_CASE("the walk driver keeps its commands in flight for the time they are meant for", "[walk_driver]") {
   ScriptedRobot robot(1);
-  auto gait = gs::walk::gait_preset("default");
+  auto gait = gs::agent::walk::gait_preset("default");
   gait.lead = 0.04;
-  gs::agent::WalkDriver driver(robot, nullptr, gait, setup_at(-10.0, 0.0));
+  gs::agent::runtime::WalkDriver driver(robot, nullptr, gait, setup_at(-10.0, 0.0));
   const auto sent0 = driver.send(driver.stand(), 0.0);
   const auto sent1 = driver.send(driver.stand(), 0.02);
   // nothing is meant for now; what was sent at 0 is meant for 0.04, at 0.02 for 0.06

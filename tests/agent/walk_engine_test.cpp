@@ -4,11 +4,11 @@
 #include <cmath>
 #include <iostream>
 
-using gs::walk::GaitParams;
-using gs::walk::LegGeometry;
-using gs::walk::StepRequest;
-using gs::walk::WalkEngine;
-using gs::walk::WalkTargets;
+using gs::agent::walk::GaitParams;
+using gs::agent::walk::LegGeometry;
+using gs::agent::walk::StepRequest;
+using gs::agent::walk::WalkEngine;
+using gs::agent::walk::WalkTargets;
 
 namespace {
 
@@ -36,7 +36,7 @@ ZmpCheck recompute_zmp(WalkEngine& e, double from) {
     const auto& o = w[static_cast<std::size_t>(i)];
     const auto& p = w[static_cast<std::size_t>(i + 1)];
     const Eigen::Vector3d acc = (m.com - 2.0 * o.com + p.com) / (dt * dt);
-    const Eigen::Vector2d zmp = o.com.head<2>() - o.com.z() * acc.head<2>() / (gs::walk::gravity + acc.z());
+    const Eigen::Vector2d zmp = o.com.head<2>() - o.com.z() * acc.head<2>() / (gs::agent::walk::gravity + acc.z());
     const double err = (zmp - o.zmp_ref).norm();
     if (i == 0) c.first = err;
     if (i == n) c.last = err;
@@ -54,7 +54,7 @@ TEST_CASE("the ZMP recomputed from the solved CoM by Eqs. 3/4 matches the refere
   };
   for (const Case& k : {Case{"constant-height", {0.1, 0.0, 0.0}}, Case{"default", {0.08, 0.0, 0.0}},
                         Case{"default", {0.04, 0.03, 0.2}}, Case{"default", {-0.05, -0.04, -0.25}}}) {
-    WalkEngine e(gs::walk::gait_preset(k.gait), type0(), k.request, 12);
+    WalkEngine e(gs::agent::walk::gait_preset(k.gait), type0(), k.request, 12);
     const ZmpCheck c = recompute_zmp(e, 0.02);
     INFO(k.gait << " request " << k.request.forward << " " << k.request.lateral << " " << k.request.turn);
     std::cout << "walk_engine_test " << k.gait << " (" << k.request.forward << ", " << k.request.lateral << ", "
@@ -69,7 +69,7 @@ TEST_CASE("the ZMP recomputed from the solved CoM by Eqs. 3/4 matches the refere
 }
 
 TEST_CASE("the engine's own zmp column is Eqs. 3/4 of its CoM and stays finite for Table 2", "[unit][engine]") {
-  WalkEngine e(gs::walk::gait_preset("table2"), type0(), StepRequest{0.141, 0.0, 0.0}, 10);
+  WalkEngine e(gs::agent::walk::gait_preset("table2"), type0(), StepRequest{0.141, 0.0, 0.0}, 10);
   CHECK_FALSE(e.feasibility().feasible);
   CHECK_THAT(e.feasibility().reason, Catch::Contains("g + cdd_z"));
   for (double t = 0.0; t <= e.end_time(); t += 0.02) {
@@ -89,7 +89,7 @@ TEST_CASE("the engine's own zmp column is Eqs. 3/4 of its CoM and stays finite f
 
 TEST_CASE("the walk starts from and ends in the standing pose, CoM at rest over the middle of the feet", "[unit][engine]") {
   const GaitParams p;
-  const auto stand = gs::walk::standing_pose(p, type0());
+  const auto stand = gs::agent::walk::standing_pose(p, type0());
   WalkEngine e(p, type0(), StepRequest{0.06, 0.0, 0.0}, 8);
   const auto w0 = e.targets_at(0.0);
   for (std::size_t i = 0; i < 12; ++i) CHECK(w0.joints[i] == Approx(stand.joints[i]).margin(1e-12));
@@ -101,7 +101,7 @@ TEST_CASE("the walk starts from and ends in the standing pose, CoM at rest over 
   CHECK(stand.pelvis.z() == Approx(p.a0 + 0.05));
   CHECK(stand.reachable);
   CHECK(stand.within_limits);
-  CHECK(stand.phase == gs::walk::SupportPhase::stand);
+  CHECK(stand.phase == gs::agent::walk::SupportPhase::stand);
   // the pendulum height: the model's whole-body CoM above the ground in that pose
   CHECK(stand.com.z() == Approx(p.a0 + e.pendulum_offset()));
   CHECK(e.pendulum_offset() > 0.05);
@@ -121,7 +121,7 @@ TEST_CASE("feet, phases and joint angles are consistent with each other", "[unit
   REQUIRE(ds.size() == 9);
   for (double t : ds) {
     const auto w = e.targets_at(t + 1e-9);
-    CHECK(w.phase == gs::walk::SupportPhase::double_support);
+    CHECK(w.phase == gs::agent::walk::SupportPhase::double_support);
     CHECK(w.phase_start == Approx(t));
     CHECK(w.left.z == 0.0);
     CHECK(w.right.z == 0.0);
@@ -131,19 +131,19 @@ TEST_CASE("feet, phases and joint angles are consistent with each other", "[unit
     const auto w = e.targets_at(t);
     REQUIRE(w.reachable);
     REQUIRE(w.within_limits);
-    if (w.phase == gs::walk::SupportPhase::single_support) {
+    if (w.phase == gs::agent::walk::SupportPhase::single_support) {
       ++single;
-      const auto& support = w.support == gs::walk::Side::left ? w.left : w.right;
+      const auto& support = w.support == gs::agent::walk::Side::left ? w.left : w.right;
       CHECK(support.z == 0.0);
     }
     // FK of the output angles from the torso puts each sole where the plan has it
     const Eigen::Matrix3d rt = Eigen::AngleAxisd(w.torso_yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix();
-    for (gs::walk::Side side : {gs::walk::Side::left, gs::walk::Side::right}) {
-      const std::size_t base = side == gs::walk::Side::left ? 0 : 6;
-      gs::walk::LegAngles q{};
+    for (gs::agent::walk::Side side : {gs::agent::walk::Side::left, gs::agent::walk::Side::right}) {
+      const std::size_t base = side == gs::agent::walk::Side::left ? 0 : 6;
+      gs::agent::walk::LegAngles q{};
       for (std::size_t i = 0; i < 6; ++i) q[i] = w.joints[base + i];
-      const Eigen::Vector3d sole = w.torso + rt * gs::walk::leg_fk(type0(), side, q).translation();
-      const auto& f = side == gs::walk::Side::left ? w.left : w.right;
+      const Eigen::Vector3d sole = w.torso + rt * gs::agent::walk::leg_fk(type0(), side, q).translation();
+      const auto& f = side == gs::agent::walk::Side::left ? w.left : w.right;
       CHECK((sole - Eigen::Vector3d(f.x, f.y, f.z)).norm() < 1e-9);
     }
   }
@@ -154,7 +154,7 @@ TEST_CASE("the engine rejects bad parameters and options naming them", "[unit][e
   GaitParams p;
   p.step_period = -0.2;
   CHECK_THROWS_WITH(WalkEngine(p, type0(), StepRequest{}, 3), Catch::Contains("Ts"));
-  gs::walk::WalkOptions o;
+  gs::agent::walk::WalkOptions o;
   o.preview_steps = 2;
   CHECK_THROWS_WITH(WalkEngine(GaitParams{}, type0(), StepRequest{}, 3, o), Catch::Contains("preview_steps"));
   CHECK_THROWS_WITH(WalkEngine(GaitParams{}, type0(), StepRequest{0.5, 0, 0}, 3), Catch::Contains("forward"));
@@ -191,8 +191,8 @@ TEST_CASE("a new request changes only the steps not planned yet", "[unit][engine
     CHECK(again.joints == w.joints);
   }
   // the future follows the new request: 6 turning steps of 0.2 rad end with the feet at 1.2 rad
-  CHECK(plan.final_foot(gs::walk::Side::left).theta == Approx(1.2));
-  CHECK(plan.final_foot(gs::walk::Side::right).theta == Approx(1.2));
+  CHECK(plan.final_foot(gs::agent::walk::Side::left).theta == Approx(1.2));
+  CHECK(plan.final_foot(gs::agent::walk::Side::right).theta == Approx(1.2));
   // the CoM stays continuous and the ZMP tracks the reference except briefly after the change
   const double dt = e.options().plan_dt;
   double worst = 0.0, worst_late = 0.0;
@@ -213,7 +213,7 @@ TEST_CASE("a new request changes only the steps not planned yet", "[unit][engine
   CHECK(worst < 0.05);
   CHECK(worst_late < 1e-3);
   // the closing step cannot be undone
-  CHECK(e.targets_at(e.end_time()).phase == gs::walk::SupportPhase::stand);
+  CHECK(e.targets_at(e.end_time()).phase == gs::agent::walk::SupportPhase::stand);
   CHECK_FALSE(e.set_request(StepRequest{0.06, 0.0, 0.0}, 4));
   CHECK_THROWS_WITH(e.set_request(StepRequest{0.5, 0.0, 0.0}, 4), Catch::Contains("forward"));
 }

@@ -6,7 +6,7 @@
 #include <vector>
 
 #include "common/cluster/client.hpp"
-#include "common/cluster/wire.hpp"
+#include "common/cluster/messaging.hpp"
 #include "common/swarm/benchmarks.hpp"
 
 using namespace gs;

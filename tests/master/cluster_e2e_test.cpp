@@ -8,7 +8,7 @@
 #include <memory>
 #include <sstream>
 
-#include "common/cluster/wire.hpp"
+#include "common/cluster/messaging.hpp"
 #include "common/net/blocking_client.hpp"
 #include "tests/common/cluster_process.hpp"
 

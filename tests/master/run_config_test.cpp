@@ -136,7 +136,7 @@ TEST_CASE("a walk config takes gait names with default bounds and resolves a gai
   const auto dir = std::filesystem::temp_directory_path() / "gs-run-config-test";
   std::filesystem::create_directories(dir);
   // a previous run's best.json: the gait under "gait"
-  json prev_gait = gs::walk::to_json(gs::walk::gait_preset("table2"));
+  json prev_gait = gs::agent::walk::to_json(gs::agent::walk::gait_preset("table2"));
   prev_gait["Ds"] = 0.0911;
   std::ofstream(dir / "best.json") << json{{"gait", prev_gait}, {"fitness", 3.0}}.dump();
   json file = gs::master::read_config_file(GS_CONFIGS_DIR "/walk_forward.json");
@@ -151,8 +151,8 @@ TEST_CASE("a walk config takes gait names with default bounds and resolves a gai
   CHECK(rc.walk);
   REQUIRE(rc.wire.swarm.names.size() == 6);
   CHECK(rc.wire.swarm.names[4] == "a0");
-  CHECK(rc.wire.swarm.lower[4] == gs::walk::GaitParams::bounds("a0").min);
-  CHECK(rc.wire.swarm.upper[4] == gs::walk::GaitParams::bounds("a0").max);
+  CHECK(rc.wire.swarm.lower[4] == gs::agent::walk::GaitParams::bounds("a0").min);
+  CHECK(rc.wire.swarm.upper[4] == gs::agent::walk::GaitParams::bounds("a0").max);
   const json oc = json::parse(rc.wire.objective_config);
   REQUIRE(oc["gait"].is_object());
   CHECK(oc["gait"]["Ds"].get<double>() == 0.0911);

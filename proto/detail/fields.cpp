@@ -1,4 +1,4 @@
-#include "proto/detail/wire.hpp"
+#include "proto/detail/fields.hpp"
 
 #include <charconv>
 #include <stdexcept>

@@ -1,7 +1,7 @@
-// The per-cycle path from the physics' perception to the wire text: to_wire into a reused
+// The per-cycle path from the physics' perception to the wire text: to_message into a reused
 // proto::Perception (with its PerceptionSpare) and format_perception into a reused string must
 // give the bytes of the fresh path and of the real server, whatever the reused values held.
-#include "sim_server/net/perception_wire.hpp"
+#include "sim_server/net/perception_message.hpp"
 
 #include <catch2/catch.hpp>
 #include <cmath>
@@ -78,7 +78,7 @@ Rebuilt rebuild(const proto::Perception& w, const model::RobotType& type) {
   return r;
 }
 
-// Leaves stale content in every part of a reused value that to_wire must overwrite or clear.
+// Leaves stale content in every part of a reused value that to_message must overwrite or clear.
 void dirty(proto::Perception& p, sim::net::PerceptionSpare& spare) {
   const proto::SexpTree junk = proto::parse_sexp("(stale (x 1))").value();
   p.time = -1.0;
@@ -108,7 +108,7 @@ struct Reused {
 
   const std::string& send(const sim::physics::Perception& p, const sim::game::GameState& game, const model::RobotType& type,
                           const std::optional<sim::net::Identity>& announce, std::vector<proto::Hear> hears = {}) {
-    sim::net::to_wire(p, game, type, announce, kTeams, wire, &spare);
+    sim::net::to_message(p, game, type, announce, kTeams, wire, &spare);
     wire.hears.swap(hears);
     out.clear();
     proto::format_perception(wire, out);
@@ -118,7 +118,7 @@ struct Reused {
 
 std::string fresh(const sim::physics::Perception& p, const sim::game::GameState& game, const model::RobotType& type,
                   const std::optional<sim::net::Identity>& announce, std::vector<proto::Hear> hears = {}) {
-  proto::Perception w = sim::net::to_wire(p, game, type, announce, kTeams);
+  proto::Perception w = sim::net::to_message(p, game, type, announce, kTeams);
   w.hears = std::move(hears);
   return proto::format_perception(w);
 }
@@ -166,8 +166,8 @@ TEST_CASE("recorded perceptions, rebuilt as the physics', give the real server's
       const Message& m = all[pass == 1 ? all.size() - 1 - k : k];
       INFO("pass " << pass << " message " << k);
       if (pass == 2) dirty(agent.wire, agent.spare);
-      sim::net::to_wire(m.rebuilt.perception, m.rebuilt.game, *m.type, m.rebuilt.announce, kTeams, agent.wire, &agent.spare);
-      REQUIRE(agent.wire == sim::net::to_wire(m.rebuilt.perception, m.rebuilt.game, *m.type, m.rebuilt.announce, kTeams));
+      sim::net::to_message(m.rebuilt.perception, m.rebuilt.game, *m.type, m.rebuilt.announce, kTeams, agent.wire, &agent.spare);
+      REQUIRE(agent.wire == sim::net::to_message(m.rebuilt.perception, m.rebuilt.game, *m.type, m.rebuilt.announce, kTeams));
       agent.out.clear();
       proto::format_perception(agent.wire, agent.out);
       REQUIRE(agent.out == m.text);
@@ -272,7 +272,7 @@ TEST_CASE("a reused value follows a See that shrinks, loses its ground truth, go
     const std::optional<sim::net::Identity> a = announced ? announce : std::nullopt;
     const std::string expected = fresh(*p, game_of(p), type, a);
     CHECK(agent.send(*p, game_of(p), type, a) == expected);
-    sim::net::to_wire(*p, game_of(p), type, a, kTeams, without_spare.wire);
+    sim::net::to_message(*p, game_of(p), type, a, kTeams, without_spare.wire);
     CHECK(proto::format_perception(without_spare.wire) == expected);
     CHECK(agent.spare.vision.has_value() == !p->vision.has_value());  // a See's memory waits between two
   }

@@ -19,7 +19,7 @@ namespace gs::sim::net {
 using Identity = game::Identity;
 
 /// Memory of a See kept between two cycles with one (a See comes every third cycle), so that
-/// to_wire into a reused Perception allocates nothing once the sizes have settled.
+/// to_message into a reused Perception allocates nothing once the sizes have settled.
 struct PerceptionSpare {
   std::optional<proto::Vision> vision;
 };
@@ -29,7 +29,7 @@ struct PerceptionSpare {
 /// real server's), FRP of the feet in contact and See when the physics produced one; no hears
 /// (the caller adds them). `type` names the joints; `team_names` gives the names of the left
 /// and right teams, which See uses for other players (as the real server does).
-[[nodiscard]] proto::Perception to_wire(const physics::Perception& p, const game::GameState& game,
+[[nodiscard]] proto::Perception to_message(const physics::Perception& p, const game::GameState& game,
                                         const model::RobotType& type,
                                         const std::optional<Identity>& announce,
                                         const std::array<std::string, 2>& team_names);
@@ -38,10 +38,10 @@ struct PerceptionSpare {
 /// unknown items are cleared), but its vectors and strings keep their memory. With `spare`, a
 /// See's memory is also kept over the cycles without one (keep one spare per `out`). The result
 /// equals the returned value of the overload above, whatever `out` held before.
-void to_wire(const physics::Perception& p, const game::GameState& game, const model::RobotType& type,
+void to_message(const physics::Perception& p, const game::GameState& game, const model::RobotType& type,
              const std::optional<Identity>& announce, const std::array<std::string, 2>& team_names, proto::Perception& out, PerceptionSpare* spare = nullptr);
 
 /// The wire's side of a team.
-[[nodiscard]] proto::Side to_wire(physics::Team team);
+[[nodiscard]] proto::Side to_message(physics::Team team);
 
 }  // namespace gs::sim::net

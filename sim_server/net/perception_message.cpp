@@ -1,4 +1,4 @@
-#include "sim_server/net/perception_wire.hpp"
+#include "sim_server/net/perception_message.hpp"
 
 #include <algorithm>
 #include <string_view>
@@ -47,9 +47,9 @@ void assign_vision(const physics::VisionSense& v, const std::array<std::string, 
 
 }  // namespace
 
-proto::Side to_wire(physics::Team team) { return team == physics::Team::left ? proto::Side::left : proto::Side::right; }
+proto::Side to_message(physics::Team team) { return team == physics::Team::left ? proto::Side::left : proto::Side::right; }
 
-void to_wire(const physics::Perception& p, const game::GameState& game, const model::RobotType& type,
+void to_message(const physics::Perception& p, const game::GameState& game, const model::RobotType& type,
              const std::optional<Identity>& announce, const std::array<std::string, 2>& team_names,
              proto::Perception& out, PerceptionSpare* spare) {
   out.time = p.time;
@@ -64,7 +64,7 @@ void to_wire(const physics::Perception& p, const game::GameState& game, const mo
   gs.team.reset();
   if (announce) {
     gs.unum = announce->unum;
-    gs.team = to_wire(announce->team);
+    gs.team = to_message(announce->team);
   }
 
   out.hears.clear();
@@ -112,10 +112,10 @@ void to_wire(const physics::Perception& p, const game::GameState& game, const mo
   out.unknown.clear();
 }
 
-proto::Perception to_wire(const physics::Perception& p, const game::GameState& game, const model::RobotType& type,
+proto::Perception to_message(const physics::Perception& p, const game::GameState& game, const model::RobotType& type,
                           const std::optional<Identity>& announce, const std::array<std::string, 2>& team_names) {
   proto::Perception out;
-  to_wire(p, game, type, announce, team_names, out);
+  to_message(p, game, type, announce, team_names, out);
   return out;
 }
 

@@ -1,4 +1,4 @@
-#include "common/cluster/wire.hpp"
+#include "common/cluster/messaging.hpp"
 
 #include <catch2/catch.hpp>
 #include <cstdlib>
