@@ -14,7 +14,7 @@
 //   gs-bench-perception [CPU_SECONDS_PER_PATH]   (default 1)
 //
 // The baseline, kept as recorded figures (no copy of old library code): until e30ef8b this
-// program also timed `legacy`, a verbatim copy of to_message and format_perception as they were
+// program also timed `legacy`, a verbatim copy of to_wire (now to_message) and format_perception as they were
 // at 41229fb (before feef6ef, the reuse path: a fresh proto::Perception per message and
 // std::to_chars for every number). Its figures, us per message, in one run with the others:
 //   feef6ef's run (its commit message):        legacy 8.4                      reused+spare 1.8
