@@ -295,6 +295,7 @@ Result<ClusterBody> read_body(const json& j, std::string_view type) {
     GS_TRY(b.index, get_int32(j, type, "index"));
     GS_TRY(b.fitness, get_fitness(j, type, "fitness"));
     if (j.contains("seconds")) GS_TRY(b.seconds, get_double(j, type, "seconds"));
+    if (j.contains("failure")) GS_TRY(b.failure, get_string(j, type, "failure"));
     return ClusterBody{std::move(b)};
   }
   if (type == "local_pool") {
@@ -494,6 +495,7 @@ std::optional<Error> check_body(const ClusterBody& body, std::size_t dim) {
     if (auto e = check_at_least(b->iteration, 0, "fitness.iteration")) return e;
     if (auto e = check_at_least(b->index, 0, "fitness.index")) return e;
     if (auto e = check_seconds(b->seconds, "fitness.seconds")) return e;
+    if (b->failure.size() > 64) return field_error("fitness.failure", "longer than 64 characters");
     return check_fitness(b->fitness, "fitness.fitness");
   }
   return std::nullopt;
@@ -593,6 +595,7 @@ std::string to_json(const ClusterMessage& message) {
       j["index"] = b.index;
       j["fitness"] = fitness_json(b.fitness);
       j["seconds"] = b.seconds;
+      if (!b.failure.empty()) j["failure"] = b.failure;
     }
     void operator()(const Hello& h) const {
       j["role"] = h.role == Role::master ? "master" : h.role == Role::swap ? "swap" : "client";

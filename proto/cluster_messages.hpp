@@ -214,6 +214,9 @@ struct Fitness {
   int index = 0;
   double fitness = 0.0;   ///< finite, or +inf (null on the wire)
   double seconds = 0.0;   ///< >= 0, time spent in the objective, s
+  /// Why the evaluation failed (as PBest::failure: "exit", "timeout", "no_fitness", ...; then
+  /// `fitness` is +inf, the worst value); empty when it did not. Optional on the wire (empty).
+  std::string failure = {};
   bool operator==(const Fitness&) const = default;
 };
 

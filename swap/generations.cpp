@@ -26,6 +26,7 @@ int Swap::run_generations() {
     round_ = resume_->iteration;
     evaluations_ = resume_->evaluations;
     out_of_range_ = resume_->out_of_range;
+    failed_ = resume_->failed;
     if (resume_->gbest && swarm::is_migration_round(params(), round_))
       (void)generation_->accept_migrant(swarm::PoolEntry{resume_->gbest->position, resume_->gbest->fitness});
     log_->info("swarm {}: the run is at round {}: joining it (restarted swap) with the {} state of round {}",
@@ -36,6 +37,7 @@ int Swap::run_generations() {
       round_ = resume_->iteration;
       evaluations_ = resume_->evaluations;
       out_of_range_ = resume_->out_of_range;
+      failed_ = resume_->failed;
       log_->warn("swarm {}: the run is at round {} but the master holds no state of this swarm: its {} starts afresh",
                  options_.swarm_id, round_, swarm::to_string(params().algorithm));
     }
@@ -123,8 +125,15 @@ void Swap::on_fitness(const std::shared_ptr<net::FramedSession>& s, int index, c
   if (f.iteration > round_ || (f.iteration == round_ && f.index >= static_cast<int>(items_.size())))
     return peers_.refuse(s, "fitness of individual " + std::to_string(f.index) + " of round " +
                                 std::to_string(f.iteration) + " while gathering round " + std::to_string(round_));
-  // every value is an evaluation; one of this round that is still missing is taken
+  // every value is an evaluation (a failed one too, counted as such); one of this round that is
+  // still missing is taken
   ++evaluations_;
+  if (!f.failure.empty()) {
+    ++failed_;
+    log_->info("swarm {}: client {}'s evaluation of individual {} of round {} failed ({}); the algorithm is told the "
+               "worst value",
+               options_.swarm_id, index, f.index, f.iteration, f.failure);
+  }
   auto& slot = slots_[static_cast<std::size_t>(index)];
   slot.lagging = false;
   if (f.iteration == round_) {

@@ -53,9 +53,11 @@ LinkEnd evaluate_for_swap(net::BlockingClient& link, const ClientOptions& o, Cli
     // algorithm the worst value
     const auto start = clock::now();
     double value = std::numeric_limits<double>::infinity();
+    std::string failure;
     try {
       value = st.objective(e->position);
     } catch (const EvaluationFailed& f) {
+      failure = f.kind();
       ++st.result.failed;
       log->warn("client {}/{} round {}: the evaluation failed ({}): {}", w.swarm_id, w.client_id, e->iteration,
                 f.kind(), f.what());
@@ -63,7 +65,8 @@ LinkEnd evaluate_for_swap(net::BlockingClient& link, const ClientOptions& o, Cli
     const double spent = std::chrono::duration<double>(clock::now() - start).count();
     if (std::isnan(value)) value = std::numeric_limits<double>::infinity();
     ++st.result.evaluations;
-    send(link, o.token, proto::Fitness{w.client_id, e->iteration, e->index, value, spent}, seconds(o.connect_seconds));
+    send(link, o.token, proto::Fitness{w.client_id, e->iteration, e->index, value, spent, failure},
+         seconds(o.connect_seconds));
     ++st.result.rounds;
     if (st.result.rounds == 1 || value < st.result.best_fitness) st.result.best_fitness = value;
   }

@@ -105,13 +105,21 @@ TEST_CASE("a fake agent's benchmark value through the command objective: the in-
 
 TEST_CASE("failed evaluations are counted once each with their reason, the run completes, nothing is left running",
           "[e2e][cluster]") {
+  // CLPSO (the clients' pbests) and CMA-ES (the swap's generations: a failure is the worst value)
+  const std::string algorithm = GENERATE(std::string("clpso"), std::string("cmaes"));
+  CAPTURE(algorithm);
   // by the evaluation's {seed}: exit 1, hang past the limit, garbage, NaN, or the value
   const std::string flaky = std::string(
                                 "case $$(( {seed} % 5 )) in 0) exit 1;; 1) sleep 30.125;; 2) echo garbage > {out};; "
                                 "3) echo nan > {out};; *) ") +
                             kSphere + " > {out};; esac";
-  auto c = command_run("command-flaky", 3, {{"command", flaky}, {"time_limit_s", 1.0}, {"sense", "minimised"}});
-  c.particles = 3;
+  auto c = command_run("command-flaky-" + algorithm, 3, {{"command", flaky}, {"time_limit_s", 1.0}, {"sense", "minimised"}});
+  if (algorithm != "clpso") {
+    json config = gs::master::read_config_file(c.extra_master[1]);
+    config["algorithm"] = algorithm;
+    std::ofstream(c.extra_master[1]) << config.dump();
+  }
+  c.particles = algorithm == "clpso" ? 3 : 5;  // pagmo's CMA-ES wants a population of 5 or more
   c.period = 3;
   c.iterations = 8;
   c.start_all();
