@@ -148,8 +148,7 @@ def write_readme(results):
               "evaluation of a run (trials.jsonl, in time order) whose last trial (of its 3) walked that fast "
               "without falling. The figure's x is evaluations: CLPSO does not evaluate positions outside the "
               "search range, so its curves end before 488. "
-              "Measured 2026-12-20 (full budget; seeds 1-3 of pclpso and cmaes, 1-2 of clpso and cmaes2, 1 of "
-              "xnes and sade, for want of machine time): CMA-ES 1 x 8 wins, gBest F 6.547 (6.445-6.727) against "
+              "Measured 2026-12-20 (full budget, seeds 1-3 of every arm): CMA-ES 1 x 8 wins, gBest F 6.547 (6.445-6.727) against "
               "PCLPSO's 6.122 (6.008-6.248), +6.9 % at equal positions, and 0.690 against 0.646 m/s replayed "
               "(+6.7 %; rcssserver3d 0.693 against 0.646); its worst seed beats PCLPSO's best. At equal "
               "evaluations (PCLPSO's 356-396) the lead is smaller: CMA-ES's mean gBest F at 392 evaluations is "
@@ -157,8 +156,10 @@ def write_readme(results):
               "experiment 1's pclpso-s2, the same config as here, ended at 5.925 against 6.248, so one seed's "
               "difference of 5 % is within the noise, and three seeds each are a small sample. No arm reached "
               "0.74 m/s in any evaluation (the fastest: CMA-ES seed 1, 0.715). Two CMA-ES swarms of 8 for 30 "
-              "iterations (cmaes2, 5.995), xNES (5.971) and SaDE (5.902) did worse than one CMA-ES of 60 "
-              "generations, and worse than PCLPSO; single-swarm CLPSO 1 x 8 was last (5.370).",
+              "iterations (cmaes2, 6.089), SaDE (5.874) and xNES (5.862) did worse than one CMA-ES of 60 "
+              "generations, and worse than PCLPSO; single-swarm CLPSO 1 x 8 was last (5.385). So for a walk: "
+              "CMA-ES 1 x 8 (\"algorithm\": \"cmaes\", README), by about 7 % in F over PCLPSO at equal "
+              "positions, 3 % at equal evaluations.",
         "1": "Both arms: the same walk, parameters, bounds, CLPSO/PSO coefficients of the swarm core and the same "
            "budget of positions (8 particles per iteration: PSO 1 x 8, PCLPSO 2 x 4, migration every 5 "
            "iterations). Positions outside the search range are counted but not evaluated (as in CLPSO), "
