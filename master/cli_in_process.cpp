@@ -64,14 +64,13 @@ nlohmann::json config_with_flags(nlohmann::json file, const po::variables_map& v
   using nlohmann::json;
   json f = file.is_null() ? json::object() : std::move(file);
   if (!f.is_object()) throw std::invalid_argument("run config: (top): expected a JSON object");
-  // CLPSO's flags with another algorithm (an unknown one is make_run_config's to name)
-  const json& in_file = f.contains("algorithm") ? f["algorithm"] : json("clpso");
-  const std::string algorithm = vm.count("algorithm") ? vm["algorithm"].as<std::string>()
-                                                      : (in_file.is_string() ? in_file.get<std::string>() : "clpso");
+  // CLPSO's flags with another algorithm (an unknown name, or one of the wrong type, is
+  // make_run_config's to report)
+  std::string algorithm = "clpso";
+  if (vm.count("algorithm")) algorithm = vm["algorithm"].as<std::string>();
+  else if (f.contains("algorithm") && f["algorithm"].is_string()) algorithm = f["algorithm"].get<std::string>();
   const auto known = swarm::algorithm_names();
-  const bool generational = std::find(known.begin(), known.end(), algorithm) != known.end() &&
-                            swarm::is_generational(swarm::parse_algorithm(algorithm));
-  if (generational)
+  if (std::ranges::find(known, algorithm) != known.end() && swarm::is_generational(swarm::parse_algorithm(algorithm)))
     for (const char* flag : {"variant", "refresh-gap", "w0", "w1", "c1", "c2", "vmax-fraction", "no-adopt-migrant"})
       if (vm.count(flag))
         throw std::invalid_argument(std::string("--") + flag + " is a setting of clpso and pso; " + algorithm +
