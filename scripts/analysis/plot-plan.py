@@ -54,33 +54,23 @@ def main():
     os.makedirs(out, exist_ok=True)
     t = c["t"]
 
-    # Fig. 6: swing foot height
-    fig, ax = plt.subplots(figsize=(8, 3.5))
-    ax.plot(t, c["lfoot_z"], label="left foot z")
-    ax.plot(t, c["rfoot_z"], label="right foot z")
-    ax.set(xlabel="t (s)", ylabel="z (m)", title="Fig. 6: swing foot trajectory in z")
-    ax.grid(True, alpha=0.3)
-    ax.legend()
-    save(fig, os.path.join(out, f"{stem}-fig6-swing-z.png"))
+    # Figs. 6-8: the swing feet in z and x, the vertical CoM, over time
+    def over_time(series, ylabel, title, name):
+        fig, ax = plt.subplots(figsize=(8, 3.5))
+        for key, label, style in series:
+            if key in c:
+                ax.plot(t, c[key], label=label, **style)
+        ax.set(xlabel="t (s)", ylabel=ylabel, title=title)
+        ax.grid(True, alpha=0.3)
+        ax.legend()
+        save(fig, os.path.join(out, f"{stem}-{name}.png"))
 
-    # Fig. 7: swing foot forward position
-    fig, ax = plt.subplots(figsize=(8, 3.5))
-    ax.plot(t, c["lfoot_x"], label="left foot x")
-    ax.plot(t, c["rfoot_x"], label="right foot x")
-    ax.set(xlabel="t (s)", ylabel="x (m)", title="Fig. 7: swing foot trajectory in x")
-    ax.grid(True, alpha=0.3)
-    ax.legend()
-    save(fig, os.path.join(out, f"{stem}-fig7-swing-x.png"))
-
-    # Fig. 8: vertical CoM
-    fig, ax = plt.subplots(figsize=(8, 3.5))
-    ax.plot(t, c["com_z"], label="CoM z (pendulum, above ground)")
-    if "pelvis_z" in c:
-        ax.plot(t, c["pelvis_z"], label="pelvis z", alpha=0.7)
-    ax.set(xlabel="t (s)", ylabel="z (m)", title="Fig. 8: vertical CoM trajectory")
-    ax.grid(True, alpha=0.3)
-    ax.legend()
-    save(fig, os.path.join(out, f"{stem}-fig8-com-z.png"))
+    over_time([("lfoot_z", "left foot z", {}), ("rfoot_z", "right foot z", {})], "z (m)",
+              "Fig. 6: swing foot trajectory in z", "fig6-swing-z")
+    over_time([("lfoot_x", "left foot x", {}), ("rfoot_x", "right foot x", {})], "x (m)",
+              "Fig. 7: swing foot trajectory in x", "fig7-swing-x")
+    over_time([("com_z", "CoM z (pendulum, above ground)", {}), ("pelvis_z", "pelvis z", {"alpha": 0.7})], "z (m)",
+              "Fig. 8: vertical CoM trajectory", "fig8-com-z")
 
     # Fig. 9: CoM and ZMP in x (and y below)
     fig, (ax, ay) = plt.subplots(2, 1, figsize=(8, 6), sharex=True)

@@ -21,6 +21,16 @@ def save(fig, path):
 
 
 
+def finish(fig, ax, xlabel, ylabel, title, path, legend_size=None):
+    """Labels, a light grid and the legend on `ax`, then `fig` saved to `path` (save)."""
+    ax.set_xlabel(xlabel)
+    ax.set_ylabel(ylabel)
+    ax.set_title(title)
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=legend_size)
+    save(fig, path)
+
+
 def best_so_far(run):
     """(evaluations, best F so far) after every trial of a run, from its trials.jsonl."""
     xs, ys, best = [], [], -math.inf

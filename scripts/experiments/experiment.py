@@ -29,7 +29,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 
 from exp_common import EXPERIMENTS, PAPER_SPEEDS, PAPER_TABLE2, ROOT, best_of, read_history, read_json, say, walk_config, write_json  # noqa: E402
 from exp_runner import Sim, arm_config, evaluations_to_speed, plan_csv, real_server_trial, run_optimisation  # noqa: E402
-from exp_figures import convergence_by_evaluations, convergence_figure, save, swing_of  # noqa: E402
+from exp_figures import convergence_by_evaluations, convergence_figure, finish, swing_of  # noqa: E402
 from exp_tables import write_readme, write_table  # noqa: E402
 
 
@@ -107,23 +107,13 @@ def experiment1(cfg, cfg_path, out, quick, build):
         ax.plot(range(1, len(v) + 1), v, marker=".", label=f"{arm} best gait ({t['speed']:.2f} m/s{fell})")
     ax.axhline(0.03, color="grey", ls=":", lw=1)
     ax.axhline(-0.03, color="grey", ls=":", lw=1, label="th of Eq. 22")
-    ax.set_xlabel("double support")
-    ax.set_ylabel("x_f (Eq. 21), m")
-    ax.set_title("Fig. 5: x_f over a 10 s walk")
-    ax.grid(alpha=0.3)
-    ax.legend()
-    save(fig, os.path.join(out, "fig5-xf.png"))
+    finish(fig, ax, "double support", "x_f (Eq. 21), m", "Fig. 5: x_f over a 10 s walk", os.path.join(out, "fig5-xf.png"))
     for fig_no, axis, label in ((6, "z", "height"), (7, "x", "forward position")):
         fig, ax = plt.subplots(figsize=(6.4, 3.6))
         for arm, cols_ in plans.items():
             t, x, z = swing_of(cols_)
             ax.plot(t, z if axis == "z" else x, ".", ms=2, label=f"{arm} best gait")
-        ax.set_xlabel("t, s")
-        ax.set_ylabel(f"swing foot {axis}, m")
-        ax.set_title(f"Fig. {fig_no}: swing foot {label} (planned, 8 steps)")
-        ax.grid(alpha=0.3)
-        ax.legend()
-        save(fig, os.path.join(out, f"fig{fig_no}-swing-{axis}.png"))
+        finish(fig, ax, "t, s", f"swing foot {axis}, m", f"Fig. {fig_no}: swing foot {label} (planned, 8 steps)", os.path.join(out, f"fig{fig_no}-swing-{axis}.png"))
     write_json(os.path.join(out, "meta.json"), {"experiment": 1, "quick": quick, "walk_config": os.path.relpath(walk_path, ROOT),
                                                 "iterations": iterations, "seeds": cfg["seeds"]})
 
@@ -332,23 +322,13 @@ def experiment2(cfg, cfg_path, out, quick, build, results):
     fig, ax = plt.subplots(figsize=(6.4, 3.6))
     for arm, c in plans.items():
         ax.plot(c["t"], c["com_z"], label=f"{arm} best gait")
-    ax.set_xlabel("t, s")
-    ax.set_ylabel("pendulum CoM height, m")
-    ax.set_title("Fig. 8: vertical CoM (planned)")
-    ax.grid(alpha=0.3)
-    ax.legend()
-    save(fig, os.path.join(out, "fig8-com-z.png"))
+    finish(fig, ax, "t, s", "pendulum CoM height, m", "Fig. 8: vertical CoM (planned)", os.path.join(out, "fig8-com-z.png"))
     fig, ax = plt.subplots(figsize=(6.4, 3.6))
     c = plans["variable"]
     ax.plot(c["t"], c["com_x"], label="CoM x")
     ax.plot(c["t"], c["zmp_ref_x"], label="ZMP reference x")
     ax.plot(c["t"], c["zmp_x"], ":", label="ZMP of the CoM (Eq. 3)")
-    ax.set_xlabel("t, s")
-    ax.set_ylabel("x, m")
-    ax.set_title("Fig. 9: CoM and ZMP in x, best variable gait (planned)")
-    ax.grid(alpha=0.3)
-    ax.legend()
-    save(fig, os.path.join(out, "fig9-com-zmp-x.png"))
+    finish(fig, ax, "t, s", "x, m", "Fig. 9: CoM and ZMP in x, best variable gait (planned)", os.path.join(out, "fig9-com-zmp-x.png"))
     write_json(os.path.join(out, "meta.json"), {"experiment": 2, "quick": quick, "walk_config": os.path.relpath(walk_path, ROOT),
                                                 "iterations": iterations, "seeds": seeds,
                                                 "base_gait_from": os.path.relpath(base_run, ROOT) if base_run else base})
@@ -428,12 +408,7 @@ def experiment3(cfg, cfg_path, out, quick, build, results):
     for angle, p in paths.items():
         ax.plot([q["x"] for q in p], [q["y"] for q in p], label=f"{angle} deg")
     ax.plot([target[0]], [target[1]], "k*", ms=12, label="target")
-    ax.set_xlabel("x, m")
-    ax.set_ylabel("y, m (not to the scale of x)")
-    ax.set_title("Turning test: paths to a target 15 m away")
-    ax.grid(alpha=0.3)
-    ax.legend(fontsize=8)
-    save(fig, os.path.join(out, "fig-turning-paths.png"))
+    finish(fig, ax, "x, m", "y, m (not to the scale of x)", "Turning test: paths to a target 15 m away", os.path.join(out, "fig-turning-paths.png"), legend_size=8)
     write_json(os.path.join(out, "meta.json"), {"experiment": 3, "quick": quick, "walk_config": os.path.relpath(walk_path, ROOT),
                                                 "iterations": iterations,
                                                 "base_gait_from": os.path.relpath(base_run, ROOT) if base_run else "walk config"})
