@@ -133,7 +133,9 @@ int run_client(const std::vector<std::string>& args) {
         return value;
       };
     };
-    const cluster::ClientResult r = cluster::run_client(o, factory);
+    // a walk's speed and falls go with its pbests, so that the master can say how fast gBest walks
+    const cluster::MeasuresOf measures = [&walk]() { return walk ? walk->last_measures() : proto::Measures{}; };
+    const cluster::ClientResult r = cluster::run_client(o, factory, measures);
     log->info("client {}/{} done ({}): {} evaluations ({} failed), pbest {} {:.9e} ({})", r.swarm_id, r.client_id,
               r.stop_reason, r.evaluations, r.failed, r.sense.quantity, r.sense.report(r.best_fitness), r.sense.word());
     return 0;

@@ -33,6 +33,8 @@ po::options_description in_process_options() {
     ("iterations", po::value<std::int64_t>(),
      "stop after this many moves (0: no limit; default 30 when no evaluation budget is given)")
     ("target", po::value<double>(), "stop once the best fitness is at or below this value")
+    ("wall-seconds", po::value<double>(),
+     "distributed mode: stop after the first round that ends this many seconds after the start (stop.wall_seconds)")
     ("seed", po::value<std::uint64_t>(), "run seed (default 1)")
     ("algorithm", po::value<std::string>(),
      "clpso (default), pso (particles), or pagmo2's cmaes, xnes, sade, pso_gen (one generation per round)")
@@ -102,11 +104,12 @@ nlohmann::json config_with_flags(nlohmann::json file, const po::variables_map& v
       throw std::invalid_argument("--algorithm-config: expected a JSON object, got " + vm["algorithm-config"].as<std::string>());
     f["algorithm_config"] = settings;
   }
-  if (vm.count("evaluations") || vm.count("target")) {
+  if (vm.count("evaluations") || vm.count("target") || vm.count("wall-seconds")) {
     if (!f.contains("stop") || f["stop"].is_null()) f["stop"] = json::object();
     if (!f["stop"].is_object()) throw std::invalid_argument("run config: stop: expected an object");
     if (vm.count("evaluations")) f["stop"]["max_evaluations"] = vm["evaluations"].as<std::int64_t>();
     if (vm.count("target")) f["stop"]["target_fitness"] = vm["target"].as<double>();
+    if (vm.count("wall-seconds")) f["stop"]["wall_seconds"] = vm["wall-seconds"].as<double>();
   }
   return f;
 }

@@ -249,8 +249,11 @@ int Master::run() {
     ++round_;
     if (best_.position.empty() || gbest.fitness < best_.fitness) {
       best_ = gbest;
+      best_measures_ = measures_at(lbests, best_.position);
       best_round_ = round_;
       best_iteration_ = collecting_;
+    } else if (best_measures_.empty()) {
+      best_measures_ = measures_at(lbests, best_.position);
     }
     const std::int64_t evaluations_before = evaluations_;
     evaluations_ = 0;
@@ -283,6 +286,7 @@ int Master::run() {
     record.failed = failed_ - failed_before;
     record.failed_total = failed_;
     record.best = best_;
+    record.best_measures = best_measures_;
     record.previous_best = previous;
     record.lbests = lbests;
     record.seconds = elapsed();
@@ -312,10 +316,12 @@ int Master::run() {
     }
     std::string evaluations = evaluations_text(evaluations_, out_of_range_);
     if (failed_ > 0) evaluations += fmt::format(" ({} failed, {} in this round)", failed_, record.failed);
-    log_->info("round {} ({}): {}, lbest {} [{}], gbest {} {:.6g} ({}), {:.0f} evaluations/min", round_,
-               iterations_text(first_iteration, collecting_, params().max_iterations),
+    std::string progress = iterations_text(first_iteration, collecting_, params().max_iterations);
+    if (wire_.wall_seconds) progress += fmt::format(", {:.1f} of {:.4g} min", elapsed() / 60.0, *wire_.wall_seconds / 60.0);
+    log_->info("round {} ({}): {}, lbest {} [{}], gbest {} {:.6g}{} ({}), {:.0f} evaluations/min", round_, progress,
                evaluations, sense_.quantity, lbest_text, sense_.quantity,
-               sense_.report(best_.fitness), change_text(previous, best_.fitness), record.rate_per_minute);
+               sense_.report(best_.fitness), speed_text(best_measures_), change_text(previous, best_.fitness),
+               record.rate_per_minute);
 
     // answers: gBest, or stop
     for (auto& l : swaps_) {
@@ -330,8 +336,8 @@ int Master::run() {
   }
 
   // let the stop messages go out
-  log_->info("run stopped ({}) after round {} (iteration {}): best {} {:.9g} ({}), {}, {:.1f} s", stop_reason_,
-             round_, last_iteration_, sense_.quantity, sense_.report(best_.fitness), sense_.word(),
+  log_->info("run stopped ({}) after round {} (iteration {}): best {} {:.9g}{} ({}), {}, {:.1f} s", stop_reason_,
+             round_, last_iteration_, sense_.quantity, sense_.report(best_.fitness), speed_text(best_measures_), sense_.word(),
              evaluations_text(evaluations_, out_of_range_), elapsed());
   for (auto& l : swaps_)
     if (l.session) l.session->close("stopped", true);
@@ -361,7 +367,10 @@ void Master::write_best() const {
   b["fitness"] = reported(best_.fitness, sense_);
   b["out_of_range"] = out_of_range_;
   b["failed"] = failed_;
+  if (!best_measures_.empty()) b["measures"] = best_measures_;
   if (walk_) {
+    const auto speed = speed_of(best_measures_);
+    b["speed"] = speed ? json(*speed) : json(nullptr);
     try {
       b["gait"] = gait_json_at(wire_, best_.position);
     } catch (const std::exception& e) {
@@ -383,6 +392,7 @@ void Master::write_checkpoint(const json& history_line) const {
                 {"fitness", reported(last_gbest_->fitness, sense_)}};
   c["best"] = {{"position", best_.position}, {"fitness", reported(best_.fitness, sense_)}, {"round", best_round_},
                {"iteration", best_iteration_}};
+  if (!best_measures_.empty()) c["best"]["measures"] = best_measures_;
   json evals = json::array(), skipped = json::array(), failed = json::array();
   for (const auto& l : swaps_) {
     evals.push_back(l.evaluations);
@@ -432,6 +442,7 @@ void Master::load_checkpoint() {
   best_ = swarm::PoolEntry{c["best"]["position"].get<std::vector<double>>(), fitness_of(c["best"]["fitness"])};
   best_round_ = c["best"]["round"].get<std::int64_t>();
   best_iteration_ = c["best"]["iteration"].get<std::int64_t>();
+  if (c["best"].contains("measures")) best_measures_ = c["best"]["measures"].get<proto::Measures>();
   seconds_before_ = c["seconds"].get<double>();
   if (c.contains("history_line") && c["history_line"].contains("wall_time"))
     last_line_wall_ = c["history_line"]["wall_time"].get<double>();

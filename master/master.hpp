@@ -25,11 +25,13 @@
 //                   master_work_seconds (the exchange and the files), swap_wait_seconds and
 //                   swap_fitness_seconds per swarm (time the swap waited for pbests, and the
 //                   slowest client's objective time summed over the rounds), stop (the reason
-//                   or null); for a walk run also gbest_F, the same F as gbest_fitness (the key
-//                   of the first runs' history).
+//                   or null); gbest_measures (the objective's figures at gBest, as the swap that
+//                   found it sent them, when known); for a walk run also gbest_F, the same F as
+//                   gbest_fitness (the key of the first runs' history), and gbest_speed (m/s, the
+//                   mean over gBest's evaluation's trials; null when unknown).
 //   best.json       the best found so far: objective, names, position, quantity, sense,
-//                   fitness, round, iteration, evaluations, out_of_range, failed, seed, and for a walk
-//                   the full "gait".
+//                   fitness, round, iteration, evaluations, out_of_range, failed, seed, measures
+//                   (when known), and for a walk the full "gait" and "speed" (m/s or null).
 //   checkpoint.json everything a resumed master needs (--resume DIR); version 2, its fitness
 //                   values in the same sense (a version 1 checkpoint, minimised, still reads);
 //                   for a generational algorithm also "states", each swarm's algorithm and
@@ -132,6 +134,7 @@ class Master {
   std::int64_t round_ = 0;            // report rounds closed
   std::optional<proto::GBest> last_gbest_;
   swarm::PoolEntry best_;
+  proto::Measures best_measures_;  // best_'s measures (a walk's speed), when a swap sent them
   std::int64_t best_round_ = 0;
   std::int64_t best_iteration_ = 0;
   std::int64_t evaluations_ = 0;

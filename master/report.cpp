@@ -33,6 +33,11 @@ nlohmann::json history_line(const RoundRecord& r, const cluster::Sense& sense, b
   h["gbest_fitness"] = reported(r.best.fitness, sense);
   if (walk) h["gbest_F"] = h["gbest_fitness"];
   h["gbest_position"] = r.best.position;
+  if (!r.best_measures.empty()) h["gbest_measures"] = r.best_measures;
+  if (walk) {
+    const auto speed = speed_of(r.best_measures);
+    h["gbest_speed"] = speed ? json(*speed) : json(nullptr);
+  }
   h["gbest_change"] = std::isfinite(r.previous_best) ? json(r.previous_best - r.best.fitness) : json(nullptr);
   // per swarm, null where no lBest came
   json fitness = json::array(), position = json::array(), wait = json::array(), spent = json::array();
@@ -58,6 +63,23 @@ nlohmann::json history_line(const RoundRecord& r, const cluster::Sense& sense, b
   h["wall_time"] = r.wall_time;
   h["stop"] = r.stop ? json(*r.stop) : json(nullptr);
   return h;
+}
+
+std::optional<double> speed_of(const proto::Measures& measures) {
+  const auto it = measures.find("speed");
+  if (it == measures.end()) return std::nullopt;
+  return it->second;
+}
+
+std::string speed_text(const proto::Measures& measures) {
+  const auto speed = speed_of(measures);
+  return speed ? fmt::format(" ({:.3f} m/s)", *speed) : std::string();
+}
+
+proto::Measures measures_at(const std::vector<const proto::LBest*>& lbests, const std::vector<double>& position) {
+  for (const proto::LBest* l : lbests)
+    if (l != nullptr && !l->measures.empty() && l->position == position) return l->measures;
+  return {};
 }
 
 double rate_per_minute(std::int64_t evaluations, double period_s) {

@@ -45,6 +45,7 @@ struct RoundRecord {
   std::int64_t failed = 0;        ///< evaluations that failed in this round
   std::int64_t failed_total = 0;  ///< ... and so far
   swarm::PoolEntry best;          ///< gBest after the round
+  proto::Measures best_measures;  ///< its measures (a walk's speed, m/s), when known
   /// gBest's value before the round (+inf: this is the first report)
   double previous_best = std::numeric_limits<double>::infinity();
   std::vector<const proto::LBest*> lbests;  ///< per swarm, its lBest of the round (nullptr: none came)
@@ -63,8 +64,19 @@ struct RoundRecord {
 /// null on the first report), lbest_fitness, lbest_position, swap_wait_seconds,
 /// swap_fitness_seconds (per swarm, null for one that did not report), swarms_reporting,
 /// seconds, round_seconds, master_wait_seconds, master_work_seconds, rate_per_minute,
-/// wall_time, stop (null while the run goes on).
+/// wall_time, stop (null while the run goes on); gbest_measures when gBest's are known, and for a
+/// walk gbest_speed (m/s, null when unknown).
 [[nodiscard]] nlohmann::json history_line(const RoundRecord& record, const cluster::Sense& sense, bool walk);
+
+/// A walk's speed among `measures` ("speed", m/s), if there.
+[[nodiscard]] std::optional<double> speed_of(const proto::Measures& measures);
+
+/// " (0.823 m/s)" when `measures` hold a speed, else "": what a log line adds after gBest's F.
+[[nodiscard]] std::string speed_text(const proto::Measures& measures);
+
+/// The measures of `position` among the round's lBests (the first that carries some), or none.
+[[nodiscard]] proto::Measures measures_at(const std::vector<const proto::LBest*>& lbests,
+                                          const std::vector<double>& position);
 
 /// Evaluations a minute: `evaluations` computed in `period_s` seconds (0 when the period is not positive).
 [[nodiscard]] double rate_per_minute(std::int64_t evaluations, double period_s);

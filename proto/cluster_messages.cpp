@@ -213,6 +213,19 @@ Result<ClusterBody> read_params(const json& j) {
   return ClusterBody{std::move(p)};
 }
 
+Result<Measures> get_measures(const json& obj, std::string_view type, std::string_view key) {
+  const auto it = obj.find(key);
+  if (it == obj.end() || !it->is_object())
+    return field_error(std::string(type) + "." + std::string(key), "expected an object of numbers");
+  Measures m;
+  for (const auto& [name, value] : it->items()) {
+    if (!value.is_number())
+      return field_error(std::string(type) + "." + std::string(key) + "." + name, "expected a number");
+    m[name] = value.get<double>();
+  }
+  return m;
+}
+
 Result<PoolEntry> read_entry(const json& e, const std::string& name) {
   if (!e.is_object()) return field_error(name, "expected an object, got " + shown(e));
   PoolEntry pe;
@@ -265,6 +278,7 @@ Result<ClusterBody> read_body(const json& j, std::string_view type) {
     if (j.contains("seconds")) GS_TRY(b.seconds, get_double(j, type, "seconds"));
     if (j.contains("held")) GS_TRY(b.held, get_bool(j, type, "held"));
     if (j.contains("failure")) GS_TRY(b.failure, get_string(j, type, "failure"));
+    if (j.contains("measures")) GS_TRY(b.measures, get_measures(j, type, "measures"));
     return ClusterBody{std::move(b)};
   }
   if (type == "resume") {
@@ -296,6 +310,7 @@ Result<ClusterBody> read_body(const json& j, std::string_view type) {
     GS_TRY(b.fitness, get_fitness(j, type, "fitness"));
     if (j.contains("seconds")) GS_TRY(b.seconds, get_double(j, type, "seconds"));
     if (j.contains("failure")) GS_TRY(b.failure, get_string(j, type, "failure"));
+    if (j.contains("measures")) GS_TRY(b.measures, get_measures(j, type, "measures"));
     return ClusterBody{std::move(b)};
   }
   if (type == "local_pool") {
@@ -316,6 +331,7 @@ Result<ClusterBody> read_body(const json& j, std::string_view type) {
     if (j.contains("out_of_range")) GS_TRY(b.out_of_range, get_int(j, type, "out_of_range"));
     if (j.contains("failed")) GS_TRY(b.failed, get_int(j, type, "failed"));
     if (j.contains("state")) GS_TRY(b.state, get_string(j, type, "state"));
+    if (j.contains("measures")) GS_TRY(b.measures, get_measures(j, type, "measures"));
     return ClusterBody{std::move(b)};
   }
   if (type == "welcome") return read_welcome(j);
@@ -350,6 +366,16 @@ std::string num(double v) {
 }
 
 // +inf is allowed (it is "not evaluated yet" and goes on the wire as null)
+std::optional<Error> check_measures(const Measures& m, const std::string& field) {
+  if (m.size() > kMaxMeasures)
+    return field_error(field, "more than " + std::to_string(kMaxMeasures) + " names (" + std::to_string(m.size()) + ")");
+  for (const auto& [name, value] : m) {
+    if (name.empty() || name.size() > 32) return field_error(field, "a name of 1 to 32 characters expected, got '" + name + "'");
+    if (!std::isfinite(value)) return field_error(field + "." + name, "not a finite number");
+  }
+  return std::nullopt;
+}
+
 std::optional<Error> check_fitness(double f, const std::string& field) {
   if (std::isnan(f) || (std::isinf(f) && f < 0)) return field_error(field, "expected a finite number or +inf, got " + num(f));
   return std::nullopt;
@@ -433,6 +459,7 @@ std::optional<Error> check_body(const ClusterBody& body, std::size_t dim) {
     if (auto e = check_position(b->position, "pbest.position", dim)) return e;
     if (auto e = check_seconds(b->seconds, "pbest.seconds")) return e;
     if (b->failure.size() > 64) return field_error("pbest.failure", "longer than 64 characters");
+    if (auto e = check_measures(b->measures, "pbest.measures")) return e;
     return check_fitness(b->fitness, "pbest.fitness");
   }
   if (const auto* b = std::get_if<LBest>(&body)) {
@@ -442,6 +469,7 @@ std::optional<Error> check_body(const ClusterBody& body, std::size_t dim) {
     if (auto e = check_at_least(b->failed, 0, "lbest.failed")) return e;
     if (auto e = check_seconds(b->wait_seconds, "lbest.wait_seconds")) return e;
     if (auto e = check_seconds(b->fitness_seconds, "lbest.fitness_seconds")) return e;
+    if (auto e = check_measures(b->measures, "lbest.measures")) return e;
     return check_fitness(b->fitness, "lbest.fitness");
   }
   if (const auto* b = std::get_if<Welcome>(&body)) {
@@ -496,6 +524,7 @@ std::optional<Error> check_body(const ClusterBody& body, std::size_t dim) {
     if (auto e = check_at_least(b->index, 0, "fitness.index")) return e;
     if (auto e = check_seconds(b->seconds, "fitness.seconds")) return e;
     if (b->failure.size() > 64) return field_error("fitness.failure", "longer than 64 characters");
+    if (auto e = check_measures(b->measures, "fitness.measures")) return e;
     return check_fitness(b->fitness, "fitness.fitness");
   }
   return std::nullopt;
@@ -596,6 +625,7 @@ std::string to_json(const ClusterMessage& message) {
       j["fitness"] = fitness_json(b.fitness);
       j["seconds"] = b.seconds;
       if (!b.failure.empty()) j["failure"] = b.failure;
+      if (!b.measures.empty()) j["measures"] = b.measures;
     }
     void operator()(const Hello& h) const {
       j["role"] = h.role == Role::master ? "master" : h.role == Role::swap ? "swap" : "client";
@@ -612,6 +642,7 @@ std::string to_json(const ClusterMessage& message) {
       j["seconds"] = b.seconds;
       if (b.held) j["held"] = true;
       if (!b.failure.empty()) j["failure"] = b.failure;
+      if (!b.measures.empty()) j["measures"] = b.measures;
     }
     void operator()(const LocalPool& b) const {
       j["iteration"] = b.iteration;
@@ -628,6 +659,7 @@ std::string to_json(const ClusterMessage& message) {
       j["out_of_range"] = b.out_of_range;
       if (b.failed != 0) j["failed"] = b.failed;
       if (!b.state.empty()) j["state"] = b.state;
+      if (!b.measures.empty()) j["measures"] = b.measures;
     }
     void operator()(const GBest& b) const {
       j["round"] = b.round;

@@ -27,6 +27,10 @@
 // evaluate, fitness, lbest.state, resume.state and resume.gbest). A peer of another version is
 // refused with both numbers.
 //
+// Optional on the wire in version 2 (older peers leave them out): pbest, lbest and fitness carry
+// "measures", figures of the objective at that position besides its fitness (a walk's "speed" in
+// m/s and "falls"), so that the master can say what its gBest does and not only its F.
+//
 // NOTE: +inf (a pbest never evaluated yet) cannot be written in JSON; a fitness of +inf goes on
 // the wire as null and null reads back as +inf ("not yet"). NaN and -inf are refused.
 // NOTE: every double is written with the shortest text that reads back to the same bits, so a
@@ -34,6 +38,7 @@
 #pragma once
 
 #include <cstdint>
+#include <map>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -84,6 +89,12 @@ struct Params {
   bool operator==(const Params&) const = default;
 };
 
+/// Figures of an objective at one position besides its fitness, by name (a walk: "speed", m/s, the
+/// mean over the evaluation's trials; "falls", trials that fell). SI units; finite values; at most
+/// kMaxMeasures names of 1 to 32 characters. Empty when the objective has none or they are unknown.
+using Measures = std::map<std::string, double>;
+inline constexpr std::size_t kMaxMeasures = 16;
+
 /// A client's personal best after round `iteration`, client -> swap. "pbest".
 struct PBest {
   int client_id = 0;
@@ -100,6 +111,9 @@ struct PBest {
   /// it did not. A failed evaluation counts as evaluated and leaves the pbest as it was.
   /// Optional on the wire (empty).
   std::string failure = {};
+  /// The objective's measures at `position` (the evaluation that made it the pbest); empty when
+  /// unknown (an adopted migrant, an objective without measures). Optional on the wire (empty).
+  Measures measures = {};
   bool operator==(const PBest&) const = default;
 };
 
@@ -136,6 +150,8 @@ struct LBest {
   /// A generational swarm's whole state after round `round` (Generational::save's text), for
   /// the master's checkpoint; empty for CLPSO and PSO (then absent on the wire).
   std::string state{};
+  /// The measures of `position`, when the swap knows them (Measures). Optional on the wire (empty).
+  Measures measures = {};
   bool operator==(const LBest&) const = default;
 };
 
@@ -217,6 +233,8 @@ struct Fitness {
   /// Why the evaluation failed (as PBest::failure: "exit", "timeout", "no_fitness", ...; then
   /// `fitness` is +inf, the worst value); empty when it did not. Optional on the wire (empty).
   std::string failure = {};
+  /// The objective's measures at the position (Measures). Optional on the wire (empty).
+  Measures measures = {};
   bool operator==(const Fitness&) const = default;
 };
 

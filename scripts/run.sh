@@ -1,13 +1,16 @@
 #!/usr/bin/env bash
-# The main job: a small local PCLPSO optimisation of the forward walk. Installs what is missing,
-# builds, starts one gaitswarm-sim (sync mode, robot collisions off, ground truth on), one master,
-# 2 swaps and 2 x 4 particle clients on loopback, shows the master's progress, and ends by saying
-# where the logs, the best gait and the convergence plot are.
+# The main job: a small local PCLPSO search of the fast forward walk (5 minutes by default).
+# Installs what is missing, builds, starts one gaitswarm-sim (sync mode, robot collisions off,
+# ground truth on), one master, 2 swaps and 2 x 4 particle clients on loopback, shows the master's
+# round lines (gBest's F and its speed in m/s), and ends with gBest's figures, where the logs, the
+# best gait and the convergence plot are, and the command that shows the gait walking.
 #
-#   scripts/run.sh [--config FILE] [--algorithm NAME] [--iterations N] [--out DIR] [--swarms N --particles K] [--view]
+#   scripts/run.sh [--config FILE] [--minutes M] [--algorithm NAME] [--iterations N] [--out DIR] [--swarms N --particles K] [--view]
 #
-#   --config FILE     run config (default configs/walk_forward.json; configs/command/*.json: any agent's
-#                     skill through the command objective, docs/command-objective.md)
+#   --config FILE     run config (default configs/walk_fast.json, for 5 minutes; configs/command/*.json:
+#                     any agent's skill through the command objective, docs/command-objective.md)
+#   --minutes M       stop after the first round that ends M minutes after the start (default 5 with
+#                     the default config; with --config, the file's stop.wall_seconds if it has one)
 #   --algorithm NAME  the config's optimizer instead: clpso, pso, or pagmo2's cmaes, xnes, sade, pso_gen
 #                     (CLPSO's keys are dropped for pagmo's; the config used is kept as DIR/input_config.json)
 #   --iterations N    override the config's iterations
@@ -23,25 +26,34 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
-config=configs/walk_forward.json
+config=configs/walk_fast.json
+default_config=1
+minutes=""
 out=""
 overrides=()
 swarms="" particles="" algorithm=""
 view=0
 while [[ $# -gt 0 ]]; do
   case "$1" in
-    --config) config=$2; shift 2 ;;
+    --config) config=$2; default_config=0; shift 2 ;;
+    --minutes) minutes=$2; shift 2 ;;
     --algorithm) algorithm=$2; shift 2 ;;
     --iterations) overrides+=(--iterations "$2"); shift 2 ;;
     --swarms) swarms=$2; overrides+=(--swarms "$2"); shift 2 ;;
     --particles) particles=$2; overrides+=(--particles "$2"); shift 2 ;;
     --out) out=$2; shift 2 ;;
     --view) view=1; shift ;;
-    -h|--help) sed -n '2,22p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
+    -h|--help) sed -n '2,25p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
     *) echo "run.sh: unknown option '$1' (see --help)" >&2; exit 2 ;;
   esac
 done
 [[ -f $config ]] || { echo "run.sh: no config file '$config'" >&2; exit 2; }
+if [[ -z $minutes && $default_config -eq 1 ]]; then minutes=5; fi
+if [[ -n $minutes ]]; then
+  [[ $minutes =~ ^[0-9]+([.][0-9]+)?$ && $minutes != 0 && ! $minutes =~ ^0+([.]0*)?$ ]] ||
+    { echo "run.sh: --minutes expects a number of minutes > 0, got '$minutes'" >&2; exit 2; }
+  overrides+=(--wall-seconds "$(/usr/bin/python3 -c "import sys; print(float(sys.argv[1]) * 60)" "$minutes")")
+fi
 read_key() { /usr/bin/python3 -c "import json,sys; print(json.load(open(sys.argv[1]))[sys.argv[2]])" "$config" "$1"; }
 # a command objective with a server of its own per client or evaluation needs no shared simulator
 own_server=$(/usr/bin/python3 -c "import json,sys; c=json.load(open(sys.argv[1])); \
@@ -188,8 +200,24 @@ if [[ $status -ne 0 || ! -f $out/best.json ]]; then
 fi
 /usr/bin/python3 scripts/analysis/plot-run.py "$out" >/dev/null 2>&1 || echo "run.sh: the plot failed (python3-matplotlib?)"
 echo "run.sh: done."
+# gBest's figures, from best.json (the master's last round line says the same)
+/usr/bin/python3 - "$out/best.json" <<'PY' || true
+import json, sys
+b = json.load(open(sys.argv[1]))
+q = b.get("quantity", "F")
+speed = b.get("speed")
+line = f"  gBest:       {q} {b['fitness']:.4g}"
+if isinstance(speed, (int, float)):
+    line += f", {speed:.3f} m/s in its trials"
+line += f" (round {b.get('round')}, {b.get('evaluations')} evaluations)"
+print(line)
+PY
 echo "  logs:        $out/logs/ (master.log, swap*.log, client-*.log, sim.log)"
 echo "  history:     $out/history.jsonl"
 echo "  best gait:   $out/best.json"
 ls "$out"/*.png >/dev/null 2>&1 && echo "  plot:        $(ls "$out"/*.png | head -n1)"
 echo "  replay it:   $bin/agent/gaitswarm-agent trial --gait $out/best.json   (against a running gaitswarm-sim --sync --sense-mypos)"
+if grep -q '"gait"' "$out/best.json"; then
+  echo "  watch it walk (a simulator and an agent of its own, in a loop; open the address it prints in a browser):"
+  echo "    $bin/view/gaitswarm-view --gait $out/best.json"
+fi

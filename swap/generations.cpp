@@ -141,6 +141,7 @@ void Swap::on_fitness(const std::shared_ptr<net::FramedSession>& s, int index, c
     if (!item.done) {
       item.done = true;
       item.value = f.fitness;
+      remember_measures(item.position, f.measures);
       round_fitness_s_ = std::max(round_fitness_s_, f.seconds);
       last_value_ = clock::now();
     }

@@ -155,6 +155,7 @@ void Swap::on_message(const std::shared_ptr<net::FramedSession>& s, int& peer_in
     log_->info("swarm {}: client {}'s evaluation of round {} failed ({}); its pbest stays", options_.swarm_id, index,
                pb->iteration, pb->failure);
   }
+  remember_measures(pb->position, pb->measures);
   if (pb->iteration == round_) {
     held = swarm::PoolEntry{pb->position, pb->fitness};
     slot.delivered = round_;
@@ -370,6 +371,10 @@ int Swap::run() {
   }
 }
 
+void Swap::remember_measures(const std::vector<double>& position, const proto::Measures& measures) {
+  if (!measures.empty()) measures_[position] = measures;
+}
+
 bool Swap::report_round(const swarm::PoolEntry& lbest, std::string state, std::optional<proto::GBest>& gbest) {
   // the round's line; on a report round lBest to the master and gBest (or stop) back
   int connected = 0;
@@ -383,6 +388,11 @@ bool Swap::report_round(const swarm::PoolEntry& lbest, std::string state, std::o
   if (!report) return true;
   proto::LBest lb{options_.swarm_id, static_cast<int>(round_), lbest.position, lbest.fitness,   evaluations_,
                   period_wait_s_,    period_fitness_s_,        out_of_range_,  failed_,      std::move(state)};
+  if (auto it = measures_.find(lbest.position); it != measures_.end()) lb.measures = it->second;
+  std::erase_if(measures_, [&](const auto& kv) {
+    return kv.first != lbest.position &&
+           std::none_of(pool_.begin(), pool_.end(), [&](const swarm::PoolEntry& e) { return e.position == kv.first; });
+  });
   period_wait_s_ = period_fitness_s_ = 0.0;
   proto::ClusterBody reply = exchange(lb);
   if (auto* s = std::get_if<proto::Stop>(&reply)) {

@@ -161,6 +161,10 @@ class Swap {
   std::vector<Slot> slots_;
   swarm::LocalPool pool_;       // the pbests held, being updated in the current round
   swarm::LocalPool sent_pool_;  // the LocalPool last sent to the clients
+  // the objective's measures by position (pbests and fitness values that carried some), for the
+  // lbest's; after each round only those of the pool and of the lbest are kept
+  std::map<std::vector<double>, proto::Measures> measures_;
+  void remember_measures(const std::vector<double>& position, const proto::Measures& measures);
   std::int64_t round_ = 0;
   std::int64_t evaluations_ = 0;
   std::int64_t out_of_range_ = 0;  // pbests of positions outside the search range (not evaluated)

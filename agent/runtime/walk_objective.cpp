@@ -251,7 +251,15 @@ double WalkObjective::operator()(std::span<const double> position) {
   stop_idling();
   const walk::GaitParams gait = gait_at(position);
   scores_.clear();
-  const double F = config_.targets.empty() ? run_trials(gait) : (last_ = walk_to_targets(gait)).terms.F;
+  measures_.clear();
+  double F = 0.0;
+  if (config_.targets.empty()) {
+    F = run_trials(gait);
+  } else {
+    last_ = walk_to_targets(gait);
+    F = last_.terms.F;
+    measures_ = {{"speed", last_.speed}, {"falls", last_.fell ? 1.0 : 0.0}};
+  }
   // a sync-mode server names the robot a cycle or two after the init
   if (!unum_) unum_ = session_->state().unum;
   if (!side_) side_ = session_->state().side;
@@ -261,7 +269,7 @@ double WalkObjective::operator()(std::span<const double> position) {
 }
 
 double WalkObjective::run_trials(const walk::GaitParams& gait) {
-  double sum = 0.0;
+  double sum = 0.0, speed = 0.0, falls = 0.0;
   for (int r = 0; r < config_.repeats; ++r) {
     // trial r of every evaluation draws the same perturbation
     TrialOptions options = config_.trial;
@@ -269,9 +277,12 @@ double WalkObjective::run_trials(const walk::GaitParams& gait) {
     last_ = run_trial(*session_, trainer_.get(), gait, options);
     scores_.push_back(last_.terms.F);
     sum += last_.terms.F;
-    // a gait the engine rejects fails every trial alike
+    // a gait the engine rejects fails every trial alike (and walks none: no measures)
     if (!last_.error.empty()) return last_.terms.F;
+    speed += last_.speed;
+    falls += last_.fell ? 1.0 : 0.0;
   }
+  measures_ = {{"speed", speed / config_.repeats}, {"falls", falls}};
   return sum / config_.repeats;
 }
 

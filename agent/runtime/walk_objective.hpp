@@ -21,11 +21,9 @@
 #include "agent/runtime/goto_walk.hpp"
 #include "agent/runtime/session.hpp"
 #include "agent/runtime/trainer.hpp"
-#include "agent/runtime/session.hpp"
-#include "agent/runtime/trainer.hpp"
-#include "agent/runtime/trainer.hpp"
 #include "agent/runtime/trial.hpp"
 #include "agent/walk/gait_params.hpp"
+#include "proto/cluster_messages.hpp"
 
 namespace gs::agent::runtime {
 
@@ -84,6 +82,10 @@ class WalkObjective {
   [[nodiscard]] const TrialResult& last() const { return last_; }
   /// The F of each trial of the last evaluation.
   [[nodiscard]] const std::vector<double>& last_scores() const { return scores_; }
+  /// The last evaluation's figures for the optimizer's records (proto::Measures): "speed", the mean
+  /// over its trials of each trial's speed (f_dis over the time walked, m/s; of a walk to targets,
+  /// distance made good per second), and "falls", the trials that fell.
+  [[nodiscard]] const proto::Measures& last_measures() const { return measures_; }
 
   /// The gait a position stands for (the base with the optimized values set).
   [[nodiscard]] walk::GaitParams gait_at(std::span<const double> position) const;
@@ -106,6 +108,7 @@ class WalkObjective {
   std::unique_ptr<Trainer> trainer_;
   TrialResult last_;
   std::vector<double> scores_;
+  proto::Measures measures_;
   std::thread idler_;
   std::atomic<bool> idle_{false};
   std::exception_ptr idle_error_;

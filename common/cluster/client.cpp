@@ -30,7 +30,14 @@ struct ClientState {
   ClientResult result;
   bool connected = false;  // the last link got as far as a welcome
   std::optional<swarm::Particle> particle;  // this client's particle after its last recorded round
+  MeasuresOf measures_of;                   // may be empty
+  // the measures of the position they were measured at (the pbest's, once it is the pbest)
+  std::vector<double> measured_position;
+  proto::Measures measures;
 };
+
+// the measures of the last evaluation, or none
+proto::Measures last_measures(const ClientState& st) { return st.measures_of ? st.measures_of() : proto::Measures{}; }
 
 // a generational swarm's client: evaluates every position the swap sends, until stop
 LinkEnd evaluate_for_swap(net::BlockingClient& link, const ClientOptions& o, ClientState& st, const proto::Welcome& w,
@@ -65,8 +72,9 @@ LinkEnd evaluate_for_swap(net::BlockingClient& link, const ClientOptions& o, Cli
     const double spent = std::chrono::duration<double>(clock::now() - start).count();
     if (std::isnan(value)) value = std::numeric_limits<double>::infinity();
     ++st.result.evaluations;
-    send(link, o.token, proto::Fitness{w.client_id, e->iteration, e->index, value, spent, failure},
-         seconds(o.connect_seconds));
+    proto::Fitness f{w.client_id, e->iteration, e->index, value, spent, failure};
+    if (failure.empty()) f.measures = last_measures(st);
+    send(link, o.token, f, seconds(o.connect_seconds));
     ++st.result.rounds;
     if (st.result.rounds == 1 || value < st.result.best_fitness) st.result.best_fitness = value;
   }
@@ -172,12 +180,18 @@ LinkEnd serve(const ClientOptions& o, const ObjectiveFactory& make_objective, Cl
       evaluated = true;
       ++st.result.evaluations;
     }
-    particle.record(st.wire->swarm, value);
+    const proto::Measures measured = value ? last_measures(st) : proto::Measures{};
+    const bool improved = particle.record(st.wire->swarm, value);
     st.particle = particle;
     const auto& pb = particle.pbest();
-    send(link, o.token,
-         proto::PBest{w->client_id, static_cast<int>(t), pb.position, pb.fitness, evaluated, spent, false, failure},
-         io_timeout);
+    // this evaluation made the pbest: its measures are the pbest's (an adopted migrant has none)
+    if (improved) {
+      st.measured_position = pb.position;
+      st.measures = measured;
+    }
+    proto::PBest sent{w->client_id, static_cast<int>(t), pb.position, pb.fitness, evaluated, spent, false, failure};
+    if (pb.position == st.measured_position) sent.measures = st.measures;
+    send(link, o.token, sent, io_timeout);
     ++st.result.rounds;
     st.result.best_fitness = pb.fitness;
 
@@ -190,9 +204,11 @@ LinkEnd serve(const ClientOptions& o, const ObjectiveFactory& make_objective, Cl
 
 }  // namespace
 
-ClientResult run_client(const ClientOptions& options, const ObjectiveFactory& make_objective) {
+ClientResult run_client(const ClientOptions& options, const ObjectiveFactory& make_objective,
+                        const MeasuresOf& measures_of) {
   auto log = gs::log::get("client");
   ClientState st;
+  st.measures_of = measures_of;
   st.result.client_id = options.client_id;
   bool rejoining = false;
   auto lost_since = clock::now();

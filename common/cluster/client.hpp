@@ -37,6 +37,11 @@ using Objective = std::function<double(std::span<const double>)>;
 /// objective_config); called once, when the first welcome arrives. It may throw to refuse.
 using ObjectiveFactory = std::function<Objective(const proto::Params&)>;
 
+/// The measures of the objective's last successful evaluation (proto::Measures: a walk's speed and
+/// falls), asked right after it returned; the client sends them with the pbest they belong to (or
+/// with the fitness, for a generational swarm). May be empty: then none are sent.
+using MeasuresOf = std::function<proto::Measures()>;
+
 /// Where the client connects and how long it waits.
 struct ClientOptions {
   std::string host = "127.0.0.1";  ///< the swap's address
@@ -66,7 +71,8 @@ struct ClientResult {
 /// connection event, never per round at info), fitness values in the objective's sense (F or f). Throws std::runtime_error when the swap refuses
 /// it (an error message) or cannot be reached again within reconnect_seconds, and whatever the
 /// objective factory or objective throws.
-ClientResult run_client(const ClientOptions& options, const ObjectiveFactory& make_objective);
+ClientResult run_client(const ClientOptions& options, const ObjectiveFactory& make_objective,
+                        const MeasuresOf& measures_of = {});
 
 /// The objective factory of the CLPSO benchmark functions: the objective named in the params,
 /// in as many dimensions as the params have; objective_config may hold "rotation_seed". A

@@ -255,7 +255,7 @@ TEST_CASE("a walk run speaks of F, maximised, in every record and log line, also
   const std::string dir = gs::test::fresh_dir("cluster-walk-sense");
   const std::string out = dir + "/out";
   std::ofstream(dir + "/walk.json") << R"({"objective": "walk_forward", "swarms": 2, "particles": 4,
-    "migration_period": 5, "iterations": 9,
+    "migration_period": 5, "iterations": 9, "stop": {"wall_seconds": 1000},
     "parameters": [{"name": "Ds", "lower": 0.04, "upper": 0.12}, {"name": "Ts", "lower": 0.15, "upper": 0.3}]})";
   const std::string token = "walk-token";
   auto start = [&](const std::string& listen, bool resume, int n) {
@@ -282,7 +282,8 @@ TEST_CASE("a walk run speaks of F, maximised, in every record and log line, also
 
   // round 1 covers rounds 0-4 of 2 swarms x 4 particles: 40 positions, 37 evaluated. The wire
   // carries the core's values, -F
-  swaps[0].report(LBest{0, 4, x, -1.75, 18, 0.1, 0.2, 2});
+  // swarm 0's lBest carries its walk's measures (its client's trial walked 0.71 m/s)
+  swaps[0].report(LBest{0, 4, x, -1.75, 18, 0.1, 0.2, 2, 0, "", {{"speed", 0.71}, {"falls", 0.0}}});
   swaps[1].report(LBest{1, 4, x, -1.5, 19, 0.1, 0.2, 1});
   auto g0 = swaps[0].next();
   auto g1 = swaps[1].next();
@@ -322,6 +323,8 @@ TEST_CASE("a walk run speaks of F, maximised, in every record and log line, also
     CHECK(r["sense"] == "maximised");
     CHECK(r["gbest_fitness"] == 1.75);
     CHECK(r["gbest_F"] == 1.75);
+    // gBest's speed, kept over the resume (the checkpoint holds it; round 2's lBests carry none)
+    CHECK(r["gbest_speed"] == 0.71);
   }
   CHECK(h[0]["lbest_fitness"] == json::array({1.75, 1.5}));
   CHECK(h[0]["evaluations"] == 37);
@@ -339,6 +342,8 @@ TEST_CASE("a walk run speaks of F, maximised, in every record and log line, also
   CHECK(best["fitness"] == 1.75);
   CHECK_FALSE(best.contains("minimised"));
   CHECK(best["gait"]["Ds"] == 0.08);
+  CHECK(best["speed"] == 0.71);
+  CHECK(best["measures"] == json{{"falls", 0.0}, {"speed", 0.71}});
   const json checkpoint = json::parse(gs::test::read_text(out + "/checkpoint.json"));
   CHECK(checkpoint["sense"] == "maximised");
   CHECK(checkpoint["best"]["fitness"] == 1.75);
@@ -347,11 +352,14 @@ TEST_CASE("a walk run speaks of F, maximised, in every record and log line, also
   const std::string log0 = gs::test::read_text(dir + "/master0.log");
   const std::string log1 = gs::test::read_text(dir + "/master1.log");
   CHECK_THAT(log0, Catch::Contains("objective walk_forward: F, maximised"));
-  CHECK_THAT(log0, Catch::Contains("round 1 (iterations 0-4 of 9): 37 evaluations of 40 positions (3 out of the search "
-                                   "range, not evaluated, as in CLPSO), lbest F [1.75 1.5], gbest F 1.75 (first report)"));
+  // the round line: the rounds and the minutes of the wall-time budget, gBest's F and speed
+  CHECK_THAT(log0, Catch::Contains("round 1 (iterations 0-4 of 9, "));
+  CHECK_THAT(log0, Catch::Contains(" of 16.67 min): 37 evaluations of 40 positions (3 out of the search "
+                                   "range, not evaluated, as in CLPSO), lbest F [1.75 1.5], gbest F 1.75 (0.710 m/s) (first report)"));
   CHECK_THAT(log1, Catch::Contains("best F 1.75"));
-  CHECK_THAT(log1, Catch::Contains("round 2 (iterations 5-9 of 9): 74 evaluations of 80 positions"));
-  CHECK_THAT(log1, Catch::Contains("gbest F 1.75 (no improvement)"));
+  CHECK_THAT(log1, Catch::Contains("round 2 (iterations 5-9 of 9, "));
+  CHECK_THAT(log1, Catch::Contains(" of 16.67 min): 74 evaluations of 80 positions"));
+  CHECK_THAT(log1, Catch::Contains("gbest F 1.75 (0.710 m/s) (no improvement)"));
   CHECK_THAT(log0 + log1, !Catch::Contains("-1.75") && !Catch::Contains("-1.6"));
 }
 

@@ -181,7 +181,49 @@ TEST_CASE("our walk through the command objective finds what the built-in walk o
   builtin.extra_client = {"--sim", std::string("127.0.0.1:") + agent_port, "--monitor-port", monitor_port};
   builtin.start_all();
   REQUIRE(builtin.wait_all(300.0) == 0);
+  const json a0 = json::parse(gs::test::read_text(builtin.out() + "/best.json"));
+  // the built-in walk's clients send each pbest's speed: gBest's is one its client's trials walked
+  // (walk_forward: one trial an evaluation), as its client logged it
+  REQUIRE(a0["speed"].is_number());
+  const double speed = a0["speed"].get<double>();
+  CHECK(speed > 0.05);
+  CHECK(speed < 1.5);
+  std::string client_logs;
+  for (const auto& e : std::filesystem::directory_iterator(builtin.dir))
+    if (e.path().filename().string().rfind("client", 0) == 0) client_logs += gs::test::read_text(e.path().string());
+  char logged[64];
+  std::snprintf(logged, sizeof logged, "speed %.4f m/s", speed);
+  CHECK_THAT(client_logs, Catch::Contains(logged));
+
+  // a CMA-ES swarm's clients send each fitness's measures, and the swap keeps its champion's
+  // (5 clients on the same simulator, 3 generations)
+  ClusterRun cmaes;
+  cmaes.dir = gs::test::fresh_dir("command-walk-cmaes");
+  cmaes.objective = "walk_forward";
+  cmaes.algorithm = "cmaes";
+  {
+    // the shipped walk config with CMA-ES instead (CLPSO's own keys out, as run.sh --algorithm does)
+    json config = json::parse(gs::test::read_text(GS_CONFIGS_DIR "/walk_forward.json"));
+    for (const char* key : {"variant", "c2"}) config.erase(key);
+    config["algorithm"] = "cmaes";
+    std::ofstream(cmaes.dir + "/walk_cmaes.json") << config.dump();
+  }
+  cmaes.extra_master = {"--config", cmaes.dir + "/walk_cmaes.json"};
+  cmaes.extra_client = builtin.extra_client;
+  shorten(cmaes);
+  cmaes.particles = 5;  // CMA-ES's smallest population
+  cmaes.start_all();
+  REQUIRE(cmaes.wait_all(300.0) == 0);
   gs::test::kill_process(sim, SIGINT);
+  CHECK(cmaes.logged_errors().empty());
+  const json c = json::parse(gs::test::read_text(cmaes.out() + "/best.json"));
+  REQUIRE(c["speed"].is_number());
+  std::snprintf(logged, sizeof logged, "speed %.4f m/s", c["speed"].get<double>());
+  std::string cmaes_logs;
+  for (const auto& e : std::filesystem::directory_iterator(cmaes.dir))
+    if (e.path().filename().string().rfind("client", 0) == 0) cmaes_logs += gs::test::read_text(e.path().string());
+  CHECK_THAT(cmaes_logs, Catch::Contains(logged));
+  for (const json& line : cmaes.history()) CHECK(line["gbest_speed"].is_number());
 
   ClusterRun command;
   command.dir = gs::test::fresh_dir("command-walk-command");

@@ -66,6 +66,20 @@ TEST_CASE("gBest of a round: the ElitePool's best, or the best so far when a los
   CHECK_THROWS_AS(gs::swarm::choose_gbest({}), std::invalid_argument);
 }
 
+TEST_CASE("gBest's measures come from the lBest at its position, none when no swap sent them", "[unit][master]") {
+  gs::proto::LBest a, b;
+  a.position = {0.1, 0.2};
+  a.measures = {{"speed", 0.5}};
+  b.position = {0.3, 0.4};  // no measures: a migrant, or an objective without them
+  const std::vector<const gs::proto::LBest*> lbests{&a, nullptr, &b};
+  CHECK(gs::master::measures_at(lbests, {0.1, 0.2}) == a.measures);
+  CHECK(gs::master::measures_at(lbests, {0.3, 0.4}).empty());
+  CHECK(gs::master::measures_at(lbests, {0.1, 0.25}).empty());
+  CHECK(gs::master::speed_of(a.measures) == 0.5);
+  CHECK_FALSE(gs::master::speed_of({{"falls", 1.0}}).has_value());
+  CHECK(gs::master::speed_text({}).empty());
+}
+
 TEST_CASE("the history line of a walk round, with one swarm silent, key by key", "[unit][master]") {
   // round 3 of a 3-swarm walk run, reported at swap round 14; swarm 1 sent nothing
   gs::proto::LBest s0, s2;
@@ -97,19 +111,29 @@ TEST_CASE("the history line of a walk round, with one swarm silent, key by key",
   const json expected = {
       {"round", 3}, {"iteration", 14}, {"quantity", "F"}, {"sense", "maximised"},
       {"evaluations", 110}, {"out_of_range", 10}, {"positions", 120}, {"failed", 1}, {"failed_total", 2},
-      {"gbest_fitness", 9.0}, {"gbest_F", 9.0}, {"gbest_position", {0.08, 0.25}},
+      {"gbest_fitness", 9.0}, {"gbest_F", 9.0}, {"gbest_position", {0.08, 0.25}}, {"gbest_speed", nullptr},
       {"gbest_change", 1.0},  // -8 - (-9): F went from 8 to 9
       {"lbest_fitness", {8.5, nullptr, 9.0}}, {"lbest_position", {{0.07, 0.2}, nullptr, {0.08, 0.25}}},
       {"swap_wait_seconds", {1.5, nullptr, 0.5}}, {"swap_fitness_seconds", {12.0, nullptr, 11.0}},
       {"swarms_reporting", {0, 2}}, {"seconds", 300.0}, {"round_seconds", 14.0}, {"master_wait_seconds", 13.5},
       {"master_work_seconds", 0.5}, {"rate_per_minute", 100.0}, {"wall_time", 1.8e9}, {"stop", nullptr}};
-  CHECK(h.size() == 25);
+  CHECK(h.size() == 26);
   CHECK(h == expected);
+  // with gBest's measures (the swap of swarm 2 sent them with its lBest): its speed beside F
+  s2.measures = {{"speed", 0.8125}, {"falls", 0.0}};
+  r.best_measures = gs::master::measures_at(r.lbests, r.best.position);
+  CHECK(r.best_measures == s2.measures);
+  const json m = gs::master::history_line(r, gs::cluster::sense_of("walk_forward"), true);
+  CHECK(m["gbest_speed"] == 0.8125);
+  CHECK(m["gbest_measures"] == json{{"falls", 0.0}, {"speed", 0.8125}});
+  CHECK(gs::master::speed_text(r.best_measures) == " (0.812 m/s)");
+  r.best_measures.clear();
   // a benchmark's first line: f minimised, no gbest_F, no change yet; and the last line's stop
   r.previous_best = std::numeric_limits<double>::infinity();
   r.stop = "max_iterations";
   const json b = gs::master::history_line(r, gs::cluster::sense_of("rastrigin"), false);
   CHECK(b.size() == 24);
+  CHECK_FALSE(b.contains("gbest_speed"));
   CHECK_FALSE(b.contains("gbest_F"));
   CHECK(b["gbest_fitness"] == -9.0);
   CHECK(b["lbest_fitness"] == json{-8.5, nullptr, -9.0});

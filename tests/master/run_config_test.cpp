@@ -55,6 +55,13 @@ TEST_CASE("the example configs read, and flags override the file", "[unit][clust
   CHECK_FALSE(rc.wire.swarm.adopt_migrant);
   CHECK(rc.wire.swarm.c2 == 0.5);
   CHECK(rc.wire.swarm.upper[0] == 5.12);
+  CHECK_FALSE(rc.wire.wall_seconds.has_value());
+  // a wall-time budget over the file's (scripts/run.sh's few minutes of the fast walk)
+  const json fast = gs::master::read_config_file(GS_CONFIGS_DIR "/walk_fast.json");
+  CHECK(make_run_config(fast).wire.wall_seconds == 1680.0);
+  CHECK(make_run_config(gs::master::config_with_flags(fast, flags({"--wall-seconds", "300"}))).wire.wall_seconds == 300.0);
+  CHECK_THROWS_WITH(make_run_config(gs::master::config_with_flags(file, flags({"--wall-seconds", "-1"}))),
+                    Catch::Contains("wall_seconds"));
   CHECK_THROWS_WITH(gs::master::config_with_flags(file, flags({"--algorithm", "sade", "--c1", "1"})),
                     Catch::Contains("--c1 is a setting of clpso and pso; sade takes its settings in --algorithm-config"));
   CHECK_THROWS_WITH(gs::master::config_with_flags(file, flags({"--algorithm-config", "[1]"})),

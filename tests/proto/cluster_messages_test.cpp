@@ -89,6 +89,10 @@ TEST_CASE("every message kind survives to_json then parse", "[unit][cluster]") {
       msg(Fitness{2, 4, 3, std::numeric_limits<double>::infinity(), 0.0}),
       msg(generational_params()),
       msg(Welcome{1, 2, 7, generational_params(), std::nullopt, {}}),
+      // a walk's measures ride with the pbest, the lbest and a generational fitness
+      msg(PBest{3, 7, {0.05, 0.02, 0.5}, -1.0, true, 1.5, false, "", {{"speed", 0.8125}, {"falls", 0.0}}}),
+      msg(LBest{1, 9, {0.05, 0.02, 0.5}, -3.5, 297, 1.5, 1.25, 23, 0, "", {{"speed", 0.1 + 0.2}}}),
+      msg(Fitness{2, 4, 3, -1.5, 0.25, "", {{"speed", 0.75}, {"falls", 2.0}}}),
   };
   for (const auto& m : all) {
     const std::string text = to_json(m);
@@ -169,6 +173,12 @@ TEST_CASE("bad messages name the field and the value", "[unit][cluster]") {
       {R"({"type":"fitness","version":2,"token":"t","client":0,"iteration":1,"fitness":1})", "fitness.index", "missing"},
       {R"({"type":"resume","version":2,"token":"t","iteration":1,"evaluations":0,"out_of_range":0,"state":5})",
        "resume.state", "expected a string"},
+      {R"({"type":"pbest","version":2,"token":"t","client":4,"iteration":1,"position":[1,2,3],"fitness":1,"measures":{"speed":"fast"}})",
+       "pbest.measures.speed", "expected a number"},
+      {R"({"type":"lbest","version":2,"token":"t","swarm":1,"round":1,"position":[1,2,3],"fitness":1,"measures":[0.8]})",
+       "lbest.measures", "expected an object of numbers"},
+      {R"({"type":"fitness","version":2,"token":"t","client":0,"iteration":1,"index":0,"fitness":1,"measures":{"":1}})",
+       "fitness.measures", "a name of 1 to 32 characters"},
       {R"({"type":"dance","version":2,"token":"t"})", "type", "unknown message type \"dance\""},
       {R"({"version":2,"token":"t"})", ".type", "missing"},
       {R"({"type":"stop","version":1,"token":"t","reason":"x"})", "version", "expected 2, got 1"},
@@ -255,6 +265,21 @@ TEST_CASE("params are validated field by field", "[unit][cluster]") {
     CHECK(r.error().field == field);
     CHECK_THAT(r.error().reason, Catch::Contains(says));
   }
+}
+
+TEST_CASE("measures: at most 16 names, finite values, and a message without them reads as before", "[unit][cluster]") {
+  PBest many{1, 2, {0.05, 0.02, 0.5}, -1.0};
+  for (int i = 0; i < 17; ++i) many.measures[std::string(1, static_cast<char>('a' + i))] = i;
+  CHECK_THROWS_WITH(to_json(msg(many)), Catch::Contains("pbest.measures") && Catch::Contains("more than 16"));
+  PBest nan{1, 2, {0.05, 0.02, 0.5}, -1.0};
+  nan.measures["speed"] = std::numeric_limits<double>::quiet_NaN();
+  CHECK_THROWS_WITH(to_json(msg(nan)), Catch::Contains("pbest.measures.speed"));
+  // an older peer's pbest (no measures key) parses with none
+  auto old = parse_cluster_message(
+      R"({"type":"pbest","version":2,"token":"t","client":4,"iteration":1,"position":[1,2,3],"fitness":1})", 3);
+  REQUIRE(old.ok());
+  CHECK(std::get<PBest>(old.value().body).measures.empty());
+  CHECK_THAT(to_json(msg(PBest{1, 2, {0.05, 0.02, 0.5}, -1.0})), !Catch::Contains("measures"));
 }
 
 TEST_CASE("a NaN fitness cannot be sent", "[unit][cluster]") {
