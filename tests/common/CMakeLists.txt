@@ -1,5 +1,6 @@
 gs_add_test(robot_model_test SOURCES robot_model_test.cpp DEPS gs::robot_model LABELS unit)
 gs_add_test(files_test SOURCES files_test.cpp DEPS gs::files LABELS unit)
+gs_add_test(formats_test SOURCES formats_test.cpp DEPS gs::formats LABELS unit)
 gs_add_test(swarm_benchmarks_test SOURCES swarm_benchmarks_test.cpp DEPS gs::swarm LABELS unit)
 gs_add_test(swarm_params_test SOURCES swarm_params_test.cpp DEPS gs::swarm LABELS unit)
 gs_add_test(swarm_particle_test SOURCES swarm_particle_test.cpp DEPS gs::swarm LABELS unit)
