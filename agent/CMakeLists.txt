@@ -32,4 +32,4 @@ gs_library(agent_objective SOURCES runtime/walk_objective.cpp DEPS gs::agent_got
 gs_executable(gaitswarm-agent
   SOURCES main.cpp cli_common.cpp cli_plan.cpp cli_trial.cpp cli_client.cpp cli_goto.cpp
   DEPS gs::agent_runtime gs::agent_goto gs::agent_objective gs::walk gs::log gs::cluster_client gs::command
-       Boost::program_options)
+       gs::formats Boost::program_options)

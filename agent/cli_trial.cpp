@@ -10,6 +10,7 @@
 #include "agent/cli_common.hpp"
 #include "agent/runtime/session.hpp"
 #include "agent/runtime/trainer.hpp"
+#include "common/formats.hpp"
 #include "common/log.hpp"
 
 namespace gs::agent {
@@ -33,6 +34,7 @@ nlohmann::json to_json(const runtime::TrialResult& r) {
   j["server_clock"] = {{"start", r.server_clock}, {"irregular_steps", r.clock_irregular}};
   j["x_f"] = r.x_f;
   j["diagnostics"] = to_json(r.diagnostics);
+  formats::stamp(j, formats::Kind::trial);
   return j;
 }
 
@@ -119,7 +121,8 @@ int run_trial_command(const std::vector<std::string>& args) {
       "usage: gaitswarm-agent trial --gait FILE|table2|constant-height|default [options]\n\n"
       "Runs walk trials on a server: place the robot, stand --settle s, walk --duration s, and score the walk\n"
       "with the fitness of Eq. 19-23 (f_dis, f_zmp, f_shake, f_falling, F). The server must send ground truth\n"
-      "(gaitswarm-sim --sense-mypos). With --json the last line is one JSON object per trial.\n\noptions");
+      "(gaitswarm-sim --sense-mypos). With --json the last line is one JSON object per trial (format\n"
+      "gaitswarm.trial, docs/formats.md).\n\noptions");
   opts.add_options()("help,h", "show this help")
       ("gait", po::value<std::string>()->required(), "gait parameters: a preset or a JSON file (a best.json works)")
       ("trials", po::value<int>()->default_value(1), "trials in a row on one connection")

@@ -2,6 +2,7 @@
 
 #include "common/cluster/messaging.hpp"
 #include "common/files.hpp"
+#include "common/formats.hpp"
 #include "common/log.hpp"
 #include "common/swarm/exchange.hpp"
 #include "common/swarm/runner.hpp"
@@ -349,6 +350,7 @@ int Master::run() {
 
 void Master::write_best() const {
   json b;
+  formats::stamp(b, formats::Kind::best);
   b["objective"] = wire_.objective;
   b["algorithm"] = swarm::to_string(wire_.swarm.algorithm);
   b["names"] = wire_.swarm.names;
@@ -373,7 +375,7 @@ void Master::write_best() const {
 
 void Master::write_checkpoint(const json& history_line) const {
   json c;
-  c["version"] = 2;
+  formats::stamp(c, formats::Kind::checkpoint);
   name_sense(c, sense_);
   c["params"] = json::parse(proto::to_json(proto::ClusterMessage{proto::kClusterProtocolVersion, "checkpoint", wire_}));
   c["walk"] = walk_;
@@ -408,10 +410,17 @@ void Master::load_checkpoint() {
   const auto dir = std::filesystem::path(options_.out_dir);
   std::ifstream in(dir / "checkpoint.json");
   if (!in) throw std::runtime_error("--resume: no checkpoint.json in " + options_.out_dir);
-  const json c = json::parse(in, nullptr, false);
-  const int version = c.is_object() ? c.value("version", 0) : 0;
-  if (c.is_discarded() || (version != 1 && version != 2))
-    throw std::runtime_error("--resume: " + (dir / "checkpoint.json").string() + " is not a checkpoint");
+  const std::string path = (dir / "checkpoint.json").string();
+  const json read = json::parse(in, nullptr, false);
+  if (read.is_discarded()) throw std::runtime_error("--resume: " + path + " is not JSON");
+  // an older version is converted (versions 1 and 2 held the same keys; version 1 its fitness
+  // values minimised), a newer one or another file refused, naming both (common/formats.hpp)
+  json c;
+  try {
+    c = formats::upgrade(read, formats::Kind::checkpoint, path);
+  } catch (const formats::FormatError& e) {
+    throw std::runtime_error(std::string("--resume: ") + e.what());
+  }
   // NOTE: the params message of a checkpoint of protocol version 1 reads as version 2 (every key
   // version 2 added is optional), so a run checkpointed by an older master resumes
   json params_message = c["params"];
@@ -422,9 +431,7 @@ void Master::load_checkpoint() {
   wire_ = std::get<proto::Params>(parsed.value().body);
   walk_ = c.value("walk", false);
   sense_ = cluster::sense_of(wire_);
-  // version 1 held the core's minimised values, version 2 holds them in the objective's sense
-  const cluster::Sense stored = version == 1 ? cluster::Sense{} : sense_;
-  auto fitness_of = [&stored](const json& j) { return core_of(j, stored); };
+  auto fitness_of = [this](const json& j) { return core_of(j, sense_); };
   round_ = c["round"].get<std::int64_t>();
   last_iteration_ = c["iteration"].get<std::int64_t>();
   last_gbest_ = proto::GBest{c["gbest"]["round"].get<int>(), c["gbest"]["position"].get<std::vector<double>>(),
@@ -457,19 +464,27 @@ void Master::load_checkpoint() {
     }
   }
 
-  // the history ends exactly at the checkpoint's round: later or repeated lines go, a missing last one comes back
+  // the history ends exactly at the checkpoint's round: later or repeated lines go, a missing last
+  // one comes back; older lines are rewritten in today's version (the run goes on in it)
   std::vector<std::string> kept;
   std::set<std::int64_t> seen;
   {
     std::ifstream h(dir / "history.jsonl");
     std::string line;
-    while (std::getline(h, line)) {
-      const json j = json::parse(line, nullptr, false);
-      if (j.is_discarded() || !j.is_object() || !j.contains("round")) continue;
+    for (int number = 1; std::getline(h, line); ++number) {
+      const json read_line = json::parse(line, nullptr, false);
+      if (read_line.is_discarded() || !read_line.is_object() || !read_line.contains("round")) continue;
+      json j;
+      try {
+        j = formats::upgrade(read_line, formats::Kind::history,
+                             (dir / "history.jsonl").string() + " line " + std::to_string(number));
+      } catch (const formats::FormatError& e) {
+        throw std::runtime_error(std::string("--resume: ") + e.what());
+      }
       const auto r = j["round"].get<std::int64_t>();
       if (r > round_ || seen.count(r)) continue;
       seen.insert(r);
-      kept.push_back(line);
+      kept.push_back(j.dump());
     }
   }
   if (!seen.count(round_)) kept.push_back(c["history_line"].dump());

@@ -7,8 +7,10 @@
 // Files in the output folder (written after every report round, each atomically by a temporary
 // file and a rename, except the history which is appended). Every fitness in them is in the
 // objective's own sense, named in the record by "quantity" and "sense" (cluster::Sense): a walk's
-// F, maximised, or a benchmark's f, minimised; the wire and the swarm core minimise (-F).
-//   history.jsonl   one JSON line per report round: round (1, 2, ...), iteration (the swaps'
+// F, maximised, or a benchmark's f, minimised; the wire and the swarm core minimise (-F). Every
+// record carries "format" (its name and version, common/formats.hpp; docs/formats.md has every
+// version of each file and what converts them).
+//   history.jsonl   one JSON line per report round (gaitswarm.history 3): round (1, 2, ...), iteration (the swaps'
 //                   round t), quantity, sense, evaluations, out_of_range (positions not
 //                   evaluated because they lay outside the search range, as CLPSO does),
 //                   positions (evaluations + out_of_range: the pbests the swaps received),
@@ -27,11 +29,12 @@
 //                   slowest client's objective time summed over the rounds), stop (the reason
 //                   or null); for a walk run also gbest_F, the same F as gbest_fitness (the key
 //                   of the first runs' history).
-//   best.json       the best found so far: objective, names, position, quantity, sense,
+//   best.json       (gaitswarm.best 3) the best found so far: objective, names, position, quantity, sense,
 //                   fitness, round, iteration, evaluations, out_of_range, failed, seed, and for a walk
 //                   the full "gait".
-//   checkpoint.json everything a resumed master needs (--resume DIR); version 2, its fitness
-//                   values in the same sense (a version 1 checkpoint, minimised, still reads);
+//   checkpoint.json (gaitswarm.checkpoint 3) everything a resumed master needs (--resume DIR),
+//                   its fitness values in the same sense; older versions are converted on read
+//                   (version 1 held them minimised), a newer one is refused;
 //                   for a generational algorithm also "states", each swarm's algorithm and
 //                   population after the round (what its lBest carried), which a restarted swap
 //                   gets back in resume with the round's gBest.
@@ -43,7 +46,8 @@
 // master goes on with the others. An lBest of the round the master already closed (a swap that
 // missed the answer because the master died) is answered with that round's gBest again. On
 // --resume the master reads checkpoint.json, repairs history.jsonl to end exactly at the
-// checkpoint's round (no round lost, none twice) and continues with the next one.
+// checkpoint's round (no round lost, none twice; older lines rewritten in today's version) and
+// continues with the next one.
 #pragma once
 
 #include "common/cluster/peers.hpp"

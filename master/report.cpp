@@ -1,5 +1,7 @@
 #include "master/report.hpp"
 
+#include "common/formats.hpp"
+
 #include <cmath>
 #include <limits>
 #include <spdlog/fmt/fmt.h>
@@ -22,6 +24,7 @@ void name_sense(nlohmann::json& record, const cluster::Sense& sense) {
 nlohmann::json history_line(const RoundRecord& r, const cluster::Sense& sense, bool walk) {
   using nlohmann::json;
   json h;
+  formats::stamp(h, formats::Kind::history);
   h["round"] = r.round;
   h["iteration"] = r.iteration;
   name_sense(h, sense);

@@ -57,7 +57,8 @@ struct RoundRecord {
   std::optional<std::string> stop;  ///< why the run stops after this round (none: it goes on)
 };
 
-/// The history line of a round, in `sense`: round, iteration, quantity, sense, evaluations,
+/// The history line of a round, in `sense`: format (gaitswarm.history, its current version;
+/// common/formats.hpp), round, iteration, quantity, sense, evaluations,
 /// out_of_range, positions, failed, failed_total, gbest_fitness (and gbest_F for a walk),
 /// gbest_position, gbest_change (previous minus best in core values, positive when better;
 /// null on the first report), lbest_fitness, lbest_position, swap_wait_seconds,

@@ -10,7 +10,7 @@ endforeach()
 
 # pure: monitor messages and run files in, scene and frames out (no sockets)
 gs_library(view_core SOURCES scene.cpp run_watch.cpp frames.cpp
-  DEPS gs::proto gs::robot_model Eigen3::Eigen PRIVATE_DEPS nlohmann_json::nlohmann_json)
+  DEPS gs::proto gs::robot_model Eigen3::Eigen PRIVATE_DEPS gs::formats nlohmann_json::nlohmann_json)
 
 # the network half: the monitor link, the web server (Boost.Beast), the page, the wiring
 gs_library(view_net SOURCES monitor_link.cpp web_server.cpp assets.cpp app.cpp ${view_assets}

@@ -148,6 +148,9 @@ void App::poll_run() {
     const bool reset = run_->restarted() || rows_sent_ > state.rounds.size();
     web_.send_all(std::make_shared<const std::string>(run_frame(state, run_->dir().string(), rows_sent_, reset)));
     if (reset) log_->info("run: history.jsonl started over ({} rounds)", state.rounds.size());
+    // a record of a format this program does not read: said once per new reason
+    if (state.refused && state.refused != refused_logged_) log_->error("run: not shown: {}", *state.refused);
+    refused_logged_ = state.refused;
     rows_sent_ = state.rounds.size();
   }
   run_timer_.expires_after(options_.run_poll);

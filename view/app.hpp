@@ -65,6 +65,7 @@ class App {
   std::uint64_t seq_ = 0;
   std::uint64_t sent_messages_ = ~std::uint64_t{0};
   std::size_t rows_sent_ = 0;
+  std::optional<std::string> refused_logged_;  // the run's refusal last logged (RunState::refused)
   bool asked_full_ = false;
   std::uint64_t bad_frames_ = 0;
   std::uint64_t skipped_frames_ = 0;  // stale updates not parsed (see on_frames)

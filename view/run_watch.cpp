@@ -1,5 +1,7 @@
 #include "view/run_watch.hpp"
 
+#include "common/formats.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -87,8 +89,18 @@ bool RunWatcher::read_history() {
   }
   for (const auto& line : lines) {
     if (line.empty()) continue;
-    const json h = json::parse(line, nullptr, false);
-    if (h.is_discarded() || !h.is_object() || !h.contains("round") || !h["round"].is_number_integer()) {
+    const json read = json::parse(line, nullptr, false);
+    if (read.is_discarded() || !read.is_object() || !read.contains("round") || !read["round"].is_number_integer()) {
+      ++state_.bad_lines;
+      continue;
+    }
+    // in today's version, whatever version wrote it
+    json h;
+    try {
+      h = formats::upgrade(read, formats::Kind::history, (dir_ / "history.jsonl").string() + " round " +
+                                                             std::to_string(read["round"].get<long long>()));
+    } catch (const formats::FormatError& e) {
+      state_.refused = e.what();
       ++state_.bad_lines;
       continue;
     }
@@ -97,8 +109,8 @@ bool RunWatcher::read_history() {
     r.evaluations = h.value("evaluations", std::int64_t{0});
     r.seconds = h.contains("seconds") && h["seconds"].is_number() ? h["seconds"].get<double>() : 0.0;
     // every record names its quantity and sense and holds its values in that sense; a walk
-    // run's quantity is F (maximised), which it also writes as gbest_F
-    state_.walk = state_.walk || h.value("quantity", json()) == "F" || h.contains("gbest_F");
+    // run's quantity is F (maximised)
+    state_.walk = state_.walk || h.value("quantity", json()) == "F";
     r.gbest = number_of(h.value("gbest_fitness", json()));
     if (h.contains("lbest_fitness") && h["lbest_fitness"].is_array())
       for (const auto& f : h["lbest_fitness"]) r.lbest.push_back(number_of(f));
@@ -119,11 +131,18 @@ bool RunWatcher::read_best() {
   const auto size = fs::file_size(path, ec);
   if (ec || (time == best_time_ && size == best_size_)) return false;
   std::ifstream in(path);
-  const json b = json::parse(in, nullptr, false);
+  const json read = json::parse(in, nullptr, false);
   // best.json is replaced atomically; a file that does not parse is not a best.json
-  if (b.is_discarded() || !b.is_object()) return false;
+  if (read.is_discarded() || !read.is_object()) return false;
   best_time_ = time;
   best_size_ = size;
+  json b;
+  try {
+    b = formats::upgrade(read, formats::Kind::best, path.string());
+  } catch (const formats::FormatError& e) {
+    state_.refused = e.what();
+    return true;
+  }
   BestGait g;
   if (b.contains("names") && b["names"].is_array())
     for (const auto& n : b["names"]) g.names.push_back(n.is_string() ? n.get<std::string>() : "?");

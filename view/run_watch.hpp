@@ -3,8 +3,10 @@
 // the particle clients' logs in logs/client-*.log (which robot each particle drives, its latest
 // fitness and speed; the best gait's speed is the speed of the trial that scored it).
 //
-// Values are shown as the run speaks of them: a walk run (history lines with gbest_F) in the walk
-// fitness F (maximised), any other run in the core's minimised fitness.
+// Values are shown as the run speaks of them: a walk run in the walk fitness F (maximised), any
+// other run in its quantity and sense. Files of older versions are converted as they are read
+// (common/formats.hpp: version 1 history held a walk's -F); a newer version or another file is
+// not shown, and RunState::refused says why.
 #pragma once
 
 #include <cstdint>
@@ -57,7 +59,10 @@ struct RunState {
   std::optional<BestGait> best;
   std::vector<ParticleStatus> particles;  ///< by log file name
   std::optional<std::string> stop;  ///< the stop reason once the master stopped
-  std::int64_t bad_lines = 0;       ///< history lines that did not parse (skipped)
+  std::int64_t bad_lines = 0;       ///< history lines that did not parse or were refused (skipped)
+  /// why the last refused record was not shown (a newer format version, another kind of file):
+  /// names the file, its version and the versions read
+  std::optional<std::string> refused;
 };
 
 /// Follows one run folder. Files that do not exist yet are simply not there yet.

@@ -250,8 +250,42 @@ struct Reaper {
 
 }  // namespace
 
+namespace {
+
+// a history line as the first master wrote it (format version 1, 2026-12-13): the core's values
+// (-F) in gbest_fitness and lbest_fitness, gbest_F = F beside them, no sense, no counts of
+// positions out of range or failed
+json history_line_v1(json h) {
+  for (const char* key : {"format", "quantity", "sense", "out_of_range", "positions", "failed", "failed_total"}) h.erase(key);
+  h["gbest_F"] = h["gbest_fitness"];
+  h["gbest_fitness"] = -h["gbest_fitness"].get<double>();
+  for (auto& f : h["lbest_fitness"]) f = -f.get<double>();
+  return h;
+}
+
+// run_dir's checkpoint.json and history.jsonl written back as the first master's (version 1)
+void write_back_as_version_1(const std::string& out) {
+  json c = json::parse(gs::test::read_text(out + "/checkpoint.json"));
+  for (const char* key : {"format", "quantity", "sense", "out_of_range", "failed"}) c.erase(key);
+  c["version"] = 1;
+  c["gbest"]["fitness"] = -c["gbest"]["fitness"].get<double>();
+  c["best"]["fitness"] = -c["best"]["fitness"].get<double>();
+  c["history_line"] = history_line_v1(c["history_line"]);
+  std::ofstream(out + "/checkpoint.json") << c.dump() << "\n";
+  std::istringstream in(gs::test::read_text(out + "/history.jsonl"));
+  std::string text;
+  for (std::string line; std::getline(in, line);) text += history_line_v1(json::parse(line)).dump() + "\n";
+  std::ofstream(out + "/history.jsonl") << text;
+}
+
+}  // namespace
+
 TEST_CASE("a walk run speaks of F, maximised, in every record and log line, also after a resume", "[e2e][cluster]") {
   using namespace gs::proto;
+  // resumed from today's checkpoint, or from one of format version 1 (its values minimised), which
+  // the master converts: the same run, F 1.75, with what version 1 did not count unknown
+  const bool from_version_1 = GENERATE(false, true);
+  CAPTURE(from_version_1);
   const std::string dir = gs::test::fresh_dir("cluster-walk-sense");
   const std::string out = dir + "/out";
   std::ofstream(dir + "/walk.json") << R"({"objective": "walk_forward", "swarms": 2, "particles": 4,
@@ -292,6 +326,7 @@ TEST_CASE("a walk run speaks of F, maximised, in every record and log line, also
 
   // the master dies and is resumed on the same port; the swaps say hello again
   gs::test::kill_process(master);
+  if (from_version_1) write_back_as_version_1(out);
   auto [resumed, port2] = start(port, true, 1);
   reaper.held.push_back(&resumed);
   CHECK(port2 == port);
@@ -301,7 +336,9 @@ TEST_CASE("a walk run speaks of F, maximised, in every record and log line, also
     // after round 1 (iterations 0-4): the next round is 5, with each swarm's counts of round 1
     const auto r = swaps[s].next();
     REQUIRE(std::holds_alternative<Resume>(r));
-    CHECK(std::get<Resume>(r) == (s == 0 ? Resume{5, 18, 2} : Resume{5, 19, 1}));
+    // (a version 1 checkpoint counted no positions out of range: they start again from 0)
+    if (from_version_1) CHECK(std::get<Resume>(r) == (s == 0 ? Resume{5, 18, 0} : Resume{5, 19, 0}));
+    else CHECK(std::get<Resume>(r) == (s == 0 ? Resume{5, 18, 2} : Resume{5, 19, 1}));
   }
   // the last round (9) is worse: gBest stays the checkpoint's F = 1.75
   swaps[0].report(LBest{0, 9, x, -1.6, 36, 0.1, 0.2, 4});
@@ -318,6 +355,8 @@ TEST_CASE("a walk run speaks of F, maximised, in every record and log line, also
   }
   REQUIRE(h.size() == 2);
   for (const auto& r : h) {
+    // the resumed master rewrote the older lines in today's version
+    CHECK(r["format"] == json{{"name", "gaitswarm.history"}, {"version", 3}});
     CHECK(r["quantity"] == "F");
     CHECK(r["sense"] == "maximised");
     CHECK(r["gbest_fitness"] == 1.75);
@@ -325,8 +364,13 @@ TEST_CASE("a walk run speaks of F, maximised, in every record and log line, also
   }
   CHECK(h[0]["lbest_fitness"] == json::array({1.75, 1.5}));
   CHECK(h[0]["evaluations"] == 37);
-  CHECK(h[0]["out_of_range"] == 3);
-  CHECK(h[0]["positions"] == 40);
+  if (from_version_1) {
+    CHECK(h[0]["out_of_range"].is_null());  // not counted by version 1
+    CHECK(h[0]["positions"].is_null());
+  } else {
+    CHECK(h[0]["out_of_range"] == 3);
+    CHECK(h[0]["positions"] == 40);
+  }
   CHECK(h[0]["gbest_change"].is_null());
   CHECK(h[1]["lbest_fitness"] == json::array({1.6, 1.5}));
   CHECK(h[1]["evaluations"] == 74);
@@ -339,7 +383,9 @@ TEST_CASE("a walk run speaks of F, maximised, in every record and log line, also
   CHECK(best["fitness"] == 1.75);
   CHECK_FALSE(best.contains("minimised"));
   CHECK(best["gait"]["Ds"] == 0.08);
+  CHECK(best["format"] == json{{"name", "gaitswarm.best"}, {"version", 3}});
   const json checkpoint = json::parse(gs::test::read_text(out + "/checkpoint.json"));
+  CHECK(checkpoint["format"] == json{{"name", "gaitswarm.checkpoint"}, {"version", 3}});
   CHECK(checkpoint["sense"] == "maximised");
   CHECK(checkpoint["best"]["fitness"] == 1.75);
 
@@ -370,4 +416,24 @@ TEST_CASE("30-D Rastrigin, 2 swarms x 10 clients, 200 rounds: still the runner's
   CHECK(best["fitness"].get<double>() == ref.best.fitness);
   CHECK(best["position"].get<std::vector<double>>() == ref.best.position);
   check_history(c, c.history());
+}
+
+TEST_CASE("--resume refuses a checkpoint of a newer format version, or a file that is no checkpoint, naming both", "[unit]") {
+  const std::string dir = gs::test::fresh_dir("resume-refused");
+  gs::master::MasterOptions options;
+  options.out_dir = dir;
+  options.token = "t";
+  options.resume = true;
+  const std::string path = dir + "/checkpoint.json";
+  std::ofstream(path) << R"({"format": {"name": "gaitswarm.checkpoint", "version": 4}, "round": 3})";
+  CHECK_THROWS_WITH(gs::master::Master(options),
+                    "--resume: " + path + ": gaitswarm.checkpoint version 4 is newer than this program reads "
+                    "gaitswarm.checkpoint versions 1-3 (written by a newer gaitswarm?)");
+  // a best.json copied over the checkpoint
+  std::ofstream(path, std::ios::trunc) << R"({"format": {"name": "gaitswarm.best", "version": 3}, "position": []})";
+  CHECK_THROWS_WITH(gs::master::Master(options), Catch::Contains(path + ": a gaitswarm.best record, not gaitswarm.checkpoint"));
+  // an unversioned file that is no checkpoint
+  std::ofstream(path, std::ios::trunc) << R"({"round": 3})";
+  CHECK_THROWS_WITH(gs::master::Master(options), Catch::Contains("not a gaitswarm.checkpoint record"));
+  std::filesystem::remove_all(dir);
 }

@@ -95,6 +95,7 @@ TEST_CASE("the history line of a walk round, with one swarm silent, key by key",
   r.wall_time = 1.8e9;
   const json h = gs::master::history_line(r, gs::cluster::sense_of("walk_forward"), true);
   const json expected = {
+      {"format", {{"name", "gaitswarm.history"}, {"version", 3}}},  // common/formats.hpp
       {"round", 3}, {"iteration", 14}, {"quantity", "F"}, {"sense", "maximised"},
       {"evaluations", 110}, {"out_of_range", 10}, {"positions", 120}, {"failed", 1}, {"failed_total", 2},
       {"gbest_fitness", 9.0}, {"gbest_F", 9.0}, {"gbest_position", {0.08, 0.25}},
@@ -103,13 +104,13 @@ TEST_CASE("the history line of a walk round, with one swarm silent, key by key",
       {"swap_wait_seconds", {1.5, nullptr, 0.5}}, {"swap_fitness_seconds", {12.0, nullptr, 11.0}},
       {"swarms_reporting", {0, 2}}, {"seconds", 300.0}, {"round_seconds", 14.0}, {"master_wait_seconds", 13.5},
       {"master_work_seconds", 0.5}, {"rate_per_minute", 100.0}, {"wall_time", 1.8e9}, {"stop", nullptr}};
-  CHECK(h.size() == 25);
+  CHECK(h.size() == 26);
   CHECK(h == expected);
   // a benchmark's first line: f minimised, no gbest_F, no change yet; and the last line's stop
   r.previous_best = std::numeric_limits<double>::infinity();
   r.stop = "max_iterations";
   const json b = gs::master::history_line(r, gs::cluster::sense_of("rastrigin"), false);
-  CHECK(b.size() == 24);
+  CHECK(b.size() == 25);
   CHECK_FALSE(b.contains("gbest_F"));
   CHECK(b["gbest_fitness"] == -9.0);
   CHECK(b["lbest_fitness"] == json{-8.5, nullptr, -9.0});

@@ -98,6 +98,35 @@ TEST_CASE("RunWatcher: a benchmark run keeps the core's minimised values", "[uni
   fs::remove_all(dir);
 }
 
+TEST_CASE("RunWatcher: results/walk_fast of format version 1 shows F as its panel does, a newer line is refused", "[unit]") {
+  // rounds 1-3 and 134 of results/walk_fast/history.jsonl and its best.json: the core's -F in the
+  // history (the view showed gBest -9.3207 while the panel said F 9.3207)
+  const fs::path dir = fresh_dir("version1");
+  fs::copy_file(std::string(GS_TEST_DATA_DIR) + "/formats/history_v1_walk.jsonl", dir / "history.jsonl");
+  fs::copy_file(std::string(GS_TEST_DATA_DIR) + "/formats/best_v1_walk.json", dir / "best.json");
+  view::RunWatcher w(dir);
+  REQUIRE(w.poll());
+  const auto& s = w.state();
+  CHECK(s.walk);
+  REQUIRE(s.rounds.size() == 4);
+  CHECK(*s.rounds[0].gbest == -1.3536263748002735);
+  CHECK(*s.rounds[0].lbest[0] == -5.470345416993301);
+  CHECK(*s.rounds[1].gbest == 5.154991077331481);
+  CHECK(*s.rounds[3].gbest == 9.320728058240853);
+  REQUIRE(s.best.has_value());
+  CHECK(*s.best->fitness == *s.rounds[3].gbest);
+  CHECK(!s.refused);
+
+  // a line a newer master wrote: not shown, and said why
+  append(dir / "history.jsonl", R"({"format": {"name": "gaitswarm.history", "version": 4}, "round": 135})" "\n");
+  w.poll();
+  CHECK(s.rounds.size() == 4);
+  REQUIRE(s.refused.has_value());
+  CHECK_THAT(*s.refused, Catch::Contains((dir / "history.jsonl").string() + " round 135: gaitswarm.history version 4 is newer") &&
+                             Catch::Contains("versions 1-3"));
+  fs::remove_all(dir);
+}
+
 TEST_CASE("RunWatcher: best.json and the clients' logs name each robot's particle and the best gait's speed", "[unit]") {
   const fs::path dir = fresh_dir("logs");
   append(dir / "history.jsonl", walk_line(1, 8, 14.123456789, 14.123456789, 9.0));
