@@ -6,12 +6,12 @@ usage: scripts/analysis/plot-run.py DIR [--out FILE.png] [--log]
 One line per swarm (its lBest at each report round) and the gBest, against the number of
 evaluations, in the objective's own sense as each history line names it ("quantity", "sense"):
 a walk's fitness F, maximised (higher is better), or a benchmark's f, minimised (with --log on a
-log scale). History written before lines named their sense (a walk's lines had gbest_F beside a
-minimised gbest_fitness) is read too. Writes DIR/convergence.png unless --out says otherwise.
+log scale). Older versions of the history are converted as they are read (scripts/lib/gs_formats.py:
+version 1 held a walk's -F); a newer one is refused, naming its version. Writes DIR/convergence.png
+unless --out says otherwise.
 Uses Debian's matplotlib (/usr/bin/python3).
 """
 import argparse
-import json
 import os
 import sys
 
@@ -19,6 +19,9 @@ import matplotlib
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
+
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "lib"))
+import gs_formats  # noqa: E402  (scripts/lib: the run files' versions)
 
 
 def main():
@@ -30,21 +33,16 @@ def main():
 
     path = os.path.join(args.dir, "history.jsonl")
     try:
-        with open(path) as f:
-            rows = [json.loads(line) for line in f if line.strip()]
+        rows = gs_formats.read_history(path)
     except OSError as e:
         sys.exit(f"plot-run: cannot read {path}: {e}")
+    except ValueError as e:  # gs_formats.FormatError too: it names the line, its version and what is read
+        sys.exit(f"plot-run: {e}")
     if not rows:
         sys.exit(f"plot-run: {path} has no rounds")
 
-    # the values as the lines give them; older walk lines held -F beside gbest_F
-    first = rows[0]
-    if "sense" in first:
-        quantity, maximised, sign = first["quantity"], first["sense"] == "maximised", 1.0
-    elif "gbest_F" in first:
-        quantity, maximised, sign = "F", True, -1.0
-    else:
-        quantity, maximised, sign = "f", False, 1.0
+    # the values in the sense the lines name (today's version: the objective's own)
+    quantity, maximised = rows[0]["quantity"], rows[0]["sense"] == "maximised"
     evals = [r["evaluations"] for r in rows]
     n = len(rows[0]["lbest_fitness"])
     fig, ax = plt.subplots(figsize=(7, 4.5))
@@ -54,9 +52,9 @@ def main():
             v = r["lbest_fitness"][s]
             if v is not None:
                 xs.append(r["evaluations"])
-                ys.append(sign * v)
+                ys.append(v)
         ax.plot(xs, ys, lw=1, alpha=0.7, label=f"swarm {s} lBest")
-    ax.plot(evals, [sign * r["gbest_fitness"] for r in rows], "k-", lw=2, label="gBest")
+    ax.plot(evals, [r["gbest_fitness"] for r in rows], "k-", lw=2, label="gBest")
     ax.set_xlabel("evaluations")
     ax.set_ylabel("walk fitness F (maximised)" if maximised else f"{quantity} (minimised)")
     if args.log and not maximised:

@@ -13,12 +13,12 @@ and the replayed speed, and at the end the first round whose replayed gait walks
 without falling.
 """
 import argparse
-import json
 import os
 import sys
 
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), '..', 'lib'))  # gs_agent, servers
 from gs_agent import trial_rows
+import gs_formats
 
 
 def replay(args, agent, gait):
@@ -37,13 +37,14 @@ def main():
     ap.add_argument("--markdown", action="store_true", help="print a Markdown table")
     args = ap.parse_args()
     agent = os.path.join(args.build, "agent", "gaitswarm-agent")
-    with open(os.path.join(args.run, "best.json")) as f:
-        best = json.load(f)
+    try:
+        best = gs_formats.read_best(args.run)
+        history = gs_formats.read_history(args.run)
+    except (OSError, ValueError) as e:
+        sys.exit(f"walk-run-replay: {e}")
     if not isinstance(best.get("gait"), dict) or not isinstance(best.get("names"), list):
         sys.exit("walk-run-replay: best.json has no 'gait' and 'names' (not a walk run?)")
     names = best["names"]
-    with open(os.path.join(args.run, "history.jsonl")) as f:
-        history = [json.loads(l) for l in f if l.strip()]
     if not history:
         sys.exit("walk-run-replay: history.jsonl is empty")
 
@@ -64,7 +65,7 @@ def main():
         gait.update(dict(zip(names, pos)))
         r = replay(args, agent, gait)
         secs = h.get("seconds", float("nan"))
-        F = h.get("gbest_F", -h.get("gbest_fitness", float("nan")))
+        F = h["gbest_fitness"] if h["gbest_fitness"] is not None else float("nan")
         if args.markdown:
             print(f"| {h.get('round', i + 1)} | {h['evaluations']} | {secs:.0f} | {F:.3f} | {r['speed']:.3f} | {r['fell']} |")
         else:

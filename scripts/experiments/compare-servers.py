@@ -31,6 +31,7 @@ import time
 
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), '..', 'lib'))  # gs_agent, servers
 import servers
+import gs_formats
 
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 
@@ -42,7 +43,7 @@ def one_trial(agent, gait, server, duration, timeout):
         out = subprocess.run(cmd, capture_output=True, text=True, timeout=timeout, check=False)
     except subprocess.TimeoutExpired:
         return {"error": f"no result within {timeout:.0f} s"}
-    rows = [json.loads(l) for l in out.stdout.splitlines() if l.startswith("{")]
+    rows = [gs_formats.trial(json.loads(l)) for l in out.stdout.splitlines() if l.startswith("{")]
     if not rows:
         return {"error": (out.stderr.strip().splitlines() or ["no output"])[-1][:300]}
     return rows[-1]

@@ -1,8 +1,12 @@
-"""What the experiment scripts share: paths, the paper's figures, reading and writing run files."""
+"""What the experiment scripts share: paths, the paper's figures, reading and writing run files
+(history.jsonl and best.json through scripts/lib/gs_formats.py, in today's version whatever wrote them)."""
 import json
 import os
 import re
 import sys
+
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(__file__))), "lib"))
+import gs_formats  # noqa: E402  (scripts/lib: the run files' versions)
 
 
 
@@ -46,13 +50,19 @@ def write_json(path, obj):
 
 
 def read_history(run_dir):
-    rows = []
-    with open(os.path.join(run_dir, "history.jsonl")) as f:
-        for line in f:
-            line = line.strip()
-            if line:
-                rows.append(json.loads(line))
-    return rows
+    """The rounds of run_dir/history.jsonl in today's version (exits naming the file for one it cannot read)."""
+    try:
+        return gs_formats.read_history(os.path.join(run_dir, "history.jsonl"))
+    except gs_formats.FormatError as e:
+        sys.exit(f"experiment: {e}")
+
+
+def read_best(run_dir):
+    """run_dir/best.json in today's version (exits naming the file for one it cannot read)."""
+    try:
+        return gs_formats.read_best(os.path.join(run_dir, "best.json"))
+    except gs_formats.FormatError as e:
+        sys.exit(f"experiment: {e}")
 
 
 # ---- the cluster: one optimisation through scripts/run.sh ---------------------------------------
@@ -73,5 +83,4 @@ def walk_config(exp_cfg, cfg_path):
 # ---- experiment 1 -------------------------------------------------------------------------------
 
 def best_of(runs):
-    return max(runs, key=lambda r: read_json(os.path.join(r, "best.json")).get("gbest_fitness",
-                                                                               read_history(r)[-1]["gbest_fitness"]))
+    return max(runs, key=lambda r: read_history(r)[-1]["gbest_fitness"])

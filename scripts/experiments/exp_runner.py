@@ -15,6 +15,7 @@ from exp_common import ROOT, TRIAL_LINE, read_history, read_json, say, write_jso
 
 sys.path.insert(0, os.path.join(ROOT, "scripts", "lib"))
 import gs_agent  # noqa: E402  (scripts/lib: the agent's JSON lines)
+import gs_formats  # noqa: E402  (scripts/lib: the trial result's versions)
 import servers  # noqa: E402  (scripts/lib: a real rcssserver3d per trial)
 
 
@@ -133,7 +134,7 @@ class Sim:
         return gs_agent.json_lines(self.agent, sub, extra + self.args(), "experiment", ok=ok)[0]
 
     def trial(self, gait):
-        return self.json_lines("trial", ["--gait", gait])[-1]
+        return gs_formats.trial(self.json_lines("trial", ["--gait", gait])[-1])
 
     def goto(self, gait, target, start, heading_deg, max_time, turn_gain=0.5, lateral_range=0.5):
         lines = self.json_lines("goto", ["--gait", gait, "--target", str(target[0]), str(target[1]),
@@ -193,6 +194,6 @@ def real_server_trial(build, gait, rdir):
                *server.agent_flags()]
         p = subprocess.run(cmd, capture_output=True, text=True, timeout=300)
         rows = [json.loads(x) for x in p.stdout.splitlines() if x.startswith("{")]
-        return rows[-1] if rows else {"error": (p.stderr.strip().splitlines() or ["no output"])[-1][:200]}
+        return gs_formats.trial(rows[-1]) if rows else {"error": (p.stderr.strip().splitlines() or ["no output"])[-1][:200]}
     finally:
         server.stop()

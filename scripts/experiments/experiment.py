@@ -17,6 +17,7 @@ exp_common.py (paths, the paper's figures, run files), over scripts/lib/ (gs_age
 import argparse
 import copy
 import csv
+import json
 import math
 import os
 import sys
@@ -27,7 +28,7 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
-from exp_common import EXPERIMENTS, PAPER_SPEEDS, PAPER_TABLE2, ROOT, best_of, read_history, read_json, say, walk_config, write_json  # noqa: E402
+from exp_common import EXPERIMENTS, PAPER_SPEEDS, PAPER_TABLE2, ROOT, best_of, gs_formats, read_best, read_history, read_json, say, walk_config, write_json  # noqa: E402
 from exp_runner import Sim, arm_config, evaluations_to_speed, plan_csv, real_server_trial, run_optimisation  # noqa: E402
 from exp_figures import convergence_by_evaluations, convergence_figure, finish, swing_of  # noqa: E402
 from exp_tables import write_readme, write_table  # noqa: E402
@@ -172,11 +173,14 @@ def experiment1b(cfg, cfg_path, out, quick, build, only_arms=None, no_run=False)
                 h = read_history(r)[-1]
                 rc = read_json(os.path.join(r, "run_config.json"))
                 gait = os.path.join(r, "best.json")
-                # a run's replays are kept beside it (replays.json) and reused while its best.json is the same
+                # a run's replays are kept beside it (replays.json) and reused while its best.json is the
+                # same (compared in today's version: a file only rewritten in a newer format is the same)
                 cache = os.path.join(r, "replays.json")
                 best_text = open(gait).read()
                 kept = read_json(cache) if os.path.exists(cache) else {}
-                if kept.get("best") == best_text and (kept.get("rcss") is not None or rdir is None):
+                same = "best" in kept and (gs_formats.upgrade(json.loads(kept["best"]), gs_formats.BEST, cache)
+                                           == gs_formats.upgrade(json.loads(best_text), gs_formats.BEST, gait))
+                if same and (kept.get("rcss") is not None or rdir is None):
                     t, real = kept["sim"], kept["rcss"]
                 else:
                     t = sim.trial(gait)
@@ -273,7 +277,7 @@ def experiment2(cfg, cfg_path, out, quick, build, results):
     base_run = layered_base(cfg.get("base_gait_from"), results)
     base = walk["objective_config"].get("gait", "default")
     if base_run:
-        base = read_json(os.path.join(base_run, "best.json"))["gait"]
+        base = read_best(base_run)["gait"]
         say(f"exp2: base gait = the best of {os.path.relpath(base_run, ROOT)}")
     else:
         say(f"exp2: base gait = {base} (no {cfg.get('base_gait_from')} results found)")
@@ -313,7 +317,7 @@ def experiment2(cfg, cfg_path, out, quick, build, results):
                  ("replay_fell", "replay fell"), ("paper_speed", "paper m/s"), ("run", "run folder")],
                 "Experiment 2: constant against variable CoM height and ZMP ramp",
                 "Paper: 0.65 m/s (constant, from experiment 1) and 0.74 m/s (variable).")
-    best_var = read_json(os.path.join(best_of(arms["variable"]), "best.json"))["gait"]
+    best_var = read_best(best_of(arms["variable"]))["gait"]
     t2 = [{"parameter": k, "ours": best_var.get(k), "paper": v} for k, v in PAPER_TABLE2.items()]
     t2 += [{"parameter": k, "ours": best_var.get(k), "paper": None} for k in ("Dw", "x_f", "p_xmin", "p_xmax", "Zmp_off")]
     write_table(out, "table2", t2, [("parameter", "parameter"), ("ours", "ours (best variable gait)"), ("paper", "paper Table 2")],
@@ -342,7 +346,7 @@ def experiment3(cfg, cfg_path, out, quick, build, results):
     base_run = layered_base(cfg.get("base_gait_from"), results)
     gait = walk["objective_config"].get("gait", "default")
     if base_run:
-        gait = read_json(os.path.join(base_run, "best.json"))["gait"]
+        gait = read_best(base_run)["gait"]
         say(f"exp3: layer 1 starts from the best of {os.path.relpath(base_run, ROOT)}")
     layer_runs = []
     for layer in cfg["layers"]:
@@ -357,7 +361,7 @@ def experiment3(cfg, cfg_path, out, quick, build, results):
         c = arm_config(walk, over, cfg["seed"], iterations)
         r = run_optimisation(f"exp3 layer {layer['name']}", c, os.path.join(out, "runs", f"layer-{layer['name']}"), build)
         layer_runs.append((layer["name"], r))
-        gait = read_json(os.path.join(r, "best.json"))["gait"]
+        gait = read_best(r)["gait"]
     final = os.path.join(layer_runs[-1][1], "best.json")
 
     # the turning test: a target 15 m away, the robot turned away from it by each initial angle

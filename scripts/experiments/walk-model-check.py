@@ -28,6 +28,7 @@ import sys
 
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), '..', 'lib'))  # gs_agent, servers
 import servers
+import gs_formats
 
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 DISTURB = ["--perturb-heading", "3", "--perturb-delay", "0.3", "--perturb-gyro-jitter", "0.01",
@@ -42,8 +43,7 @@ def run_gaits(spec):
     names = [p["name"] for p in cfg["parameters"]]
     base = dict(cfg.get("objective_config", {}).get("gait", {}))
     seen, out = set(), []
-    for line in open(os.path.join(history_dir, "history.jsonl")):
-        h = json.loads(line)
+    for h in gs_formats.read_history(history_dir):
         pos = tuple(h.get("gbest_position") or ())
         if not pos or pos in seen:
             continue

@@ -8,6 +8,8 @@ import subprocess
 import sys
 import tempfile
 
+import gs_formats
+
 
 def json_lines(agent, subcommand, args, who, ok=None, timeout=None):
     """Runs `agent subcommand args... --json` and returns (its JSON lines as objects, its stderr).
@@ -21,7 +23,7 @@ def json_lines(agent, subcommand, args, who, ok=None, timeout=None):
 
 def trial_rows(agent, gait, port, monitor_port, who, host=None, trials=1, seed=0, extra=(), expect=None, timeout=None):
     """Runs `trials` trials of `gait` (a file, a preset name, or a gait dict) on the server at
-    host:port (trainer on monitor_port) and returns their JSON objects. `seed` (when not 0) is the
+    host:port (trainer on monitor_port) and returns their JSON objects (in today's trial format, gs_formats). `seed` (when not 0) is the
     perturbation seed, `extra` more trial flags. Exits naming `who` when the agent gave no result,
     or not `expect` of them when that is set."""
     path = None
@@ -41,7 +43,10 @@ def trial_rows(agent, gait, port, monitor_port, who, host=None, trials=1, seed=0
             sys.exit(f"{who}: expected {expect} results, got {len(rows)}: {err.strip()[-2000:]}")
         if not rows:
             sys.exit(f"{who}: the agent gave no result: {err.strip()[-2000:]}")
-        return rows
+        try:
+            return [gs_formats.trial(r) for r in rows]
+        except gs_formats.FormatError as e:
+            sys.exit(f"{who}: {e}")
     finally:
         if path:
             os.unlink(path)
