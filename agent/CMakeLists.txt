@@ -26,7 +26,7 @@ gs_library(agent_runtime
 gs_library(agent_goto SOURCES runtime/goto_steer.cpp runtime/goto_walk.cpp DEPS gs::agent_runtime gs::walk)
 
 # the walk as an optimizer objective: straight trials or walks to target points
-gs_library(agent_objective SOURCES runtime/walk_objective.cpp DEPS gs::agent_goto gs::agent_runtime
+gs_library(agent_objective SOURCES runtime/walk_objective.cpp DEPS gs::formats gs::agent_goto gs::agent_runtime
   nlohmann_json::nlohmann_json)
 
 gs_executable(gaitswarm-agent

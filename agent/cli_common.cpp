@@ -5,6 +5,7 @@
 #include <nlohmann/json.hpp>
 #include <numbers>
 
+#include "common/formats.hpp"
 #include "common/log.hpp"
 #include "common/units.hpp"
 
@@ -25,8 +26,15 @@ walk::GaitParams load_gait(const std::string& what) {
   } catch (const nlohmann::json::exception& e) {
     throw std::invalid_argument("--gait '" + what + "' is not valid JSON: " + e.what());
   }
+  // a best.json of the optimizer (any version it converts; a newer one refused) holds the gait under "gait"
+  if (j.is_object() && (j.contains("format") || (j.contains("gait") && j.contains("position")))) {
+    try {
+      j = formats::upgrade(std::move(j), formats::Kind::best, what);
+    } catch (const formats::FormatError& e) {
+      throw std::invalid_argument(std::string("--gait ") + e.what());
+    }
+  }
   try {
-    // a best.json of the optimizer holds the gait under "gait"
     if (j.is_object() && j.contains("gait") && j["gait"].is_object()) return walk::gait_from_json(j["gait"]);
     return walk::gait_from_json(j);
   } catch (const std::invalid_argument& e) {

@@ -1,4 +1,5 @@
 #include "agent/runtime/walk_objective.hpp"
+#include "common/formats.hpp"
 #include "common/units.hpp"
 
 #include <algorithm>
@@ -45,6 +46,14 @@ walk::GaitParams base_gait(const json& g) {
       in >> j;
     } catch (const json::exception& e) {
       throw std::invalid_argument("objective_config.gait '" + name + "' is not JSON: " + e.what());
+    }
+    // a best.json (any version it converts; a newer one refused)
+    if (j.is_object() && (j.contains("format") || (j.contains("gait") && j.contains("position")))) {
+      try {
+        j = formats::upgrade(std::move(j), formats::Kind::best, name);
+      } catch (const formats::FormatError& e) {
+        throw std::invalid_argument(std::string("objective_config.gait ") + e.what());
+      }
     }
     return base_gait(j.is_object() && j.contains("gait") ? j["gait"] : j);
   }

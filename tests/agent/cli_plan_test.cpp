@@ -74,3 +74,17 @@ TEST_CASE("plan names the gait's limit when --forward exceeds it", "[e2e][plan]"
   CHECK(plan("--gait default --forward " + forward + " --out " + dir + "/plan.csv", dir + "/plan.log") == 1);
   CHECK_THAT(read_text(dir + "/plan.log"), Catch::Contains("--forward") && Catch::Contains("(the gait's Ds)"));
 }
+
+TEST_CASE("--gait takes a best.json of any version it converts, and refuses a newer one, naming it", "[e2e][plan]") {
+  const std::string dir = fresh_dir("plan-best");
+  // results/walk_fast's best.json, format version 1: its gait as it was written
+  const std::string old = std::string(GS_TEST_DATA_DIR) + "/formats/best_v1_walk.json";
+  CHECK(plan("--gait " + old + " --steps 2 --out " + dir + "/plan.csv", dir + "/old.log") == 0);
+  // a best.json of a newer master
+  const std::string newer = dir + "/best.json";
+  std::ofstream(newer) << R"({"format": {"name": "gaitswarm.best", "version": 9}, "position": [], "gait": {}})";
+  CHECK(plan("--gait " + newer + " --steps 2 --out " + dir + "/plan2.csv", dir + "/new.log") != 0);
+  CHECK_THAT(read_text(dir + "/new.log"), Catch::Contains(newer + ": gaitswarm.best version 9 is newer than this program "
+                                                                  "reads gaitswarm.best versions 1-3"));
+  std::filesystem::remove_all(dir);
+}

@@ -4,8 +4,11 @@
 
 #include <catch2/catch.hpp>
 #include <algorithm>
+#include <filesystem>
+#include <fstream>
 #include <numbers>
 #include <thread>
+#include <unistd.h>
 
 #include "../support/sim_fixture.hpp"
 #include "agent_e2e_support.hpp"
@@ -365,4 +368,16 @@ TEST_CASE("disturbed trials (GYR jitter, one clock step) repeat for a seed and c
   CHECK_THROWS_WITH(Nudge::parse("gyro:0.01"), Catch::Contains("KIND:SIZE@TIME"));
   CHECK_THROWS_WITH(Nudge::parse("push:1@2"), Catch::Contains("'push'"));
   CHECK_THROWS_WITH(Nudge::parse("gyro:abc@2"), Catch::Contains("'abc'"));
+}
+
+TEST_CASE("a run config's base gait may be a best.json of an older format version; a newer one is refused", "[unit]") {
+  // results/walk_fast's best.json (format version 1): its gait's Ds is 0.1243536327902078
+  const std::string old = std::string(GS_TEST_DATA_DIR) + "/formats/best_v1_walk.json";
+  const auto config = gs::agent::runtime::walk_objective_config({"Ts"}, {{"gait", old}});
+  CHECK(config.base.step_length == 0.1243536327902078);
+  const std::string newer = std::filesystem::temp_directory_path() / ("gs-best-newer-" + std::to_string(::getpid()) + ".json");
+  std::ofstream(newer) << R"({"format": {"name": "gaitswarm.best", "version": 4}, "position": [], "gait": {}})";
+  CHECK_THROWS_WITH(gs::agent::runtime::walk_objective_config({"Ts"}, {{"gait", newer}}),
+                    Catch::Contains(newer + ": gaitswarm.best version 4 is newer"));
+  std::filesystem::remove(newer);
 }
