@@ -370,7 +370,7 @@ TEST_CASE("disturbed trials (GYR jitter, one clock step) repeat for a seed and c
   CHECK_THROWS_WITH(Nudge::parse("gyro:abc@2"), Catch::Contains("'abc'"));
 }
 
-TEST_CASE("a run config's base gait may be a best.json of an older format version; a newer one is refused", "[unit]") {
+TEST_CASE("a run config's base gait may be a best.json of an older format version, a newer one is refused", "[unit]") {
   // results/walk_fast's best.json (format version 1): its gait's Ds is 0.1243536327902078
   const std::string old = std::string(GS_TEST_DATA_DIR) + "/formats/best_v1_walk.json";
   const auto config = gs::agent::runtime::walk_objective_config({"Ts"}, {{"gait", old}});
