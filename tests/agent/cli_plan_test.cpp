@@ -75,7 +75,7 @@ TEST_CASE("plan names the gait's limit when --forward exceeds it", "[e2e][plan]"
   CHECK_THAT(read_text(dir + "/plan.log"), Catch::Contains("--forward") && Catch::Contains("(the gait's Ds)"));
 }
 
-TEST_CASE("--gait takes a best.json of any version it converts, and refuses a newer one, naming it", "[e2e][plan]") {
+TEST_CASE("plan --gait takes a best.json of any version it converts, and refuses a newer one, naming it", "[e2e][plan]") {
   const std::string dir = fresh_dir("plan-best");
   // results/walk_fast's best.json, format version 1: its gait as it was written
   const std::string old = std::string(GS_TEST_DATA_DIR) + "/formats/best_v1_walk.json";

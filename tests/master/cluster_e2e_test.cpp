@@ -418,7 +418,7 @@ TEST_CASE("30-D Rastrigin, 2 swarms x 10 clients, 200 rounds: still the runner's
   check_history(c, c.history());
 }
 
-TEST_CASE("--resume refuses a checkpoint of a newer format version, or a file that is no checkpoint, naming both", "[unit]") {
+TEST_CASE("the master's --resume refuses a checkpoint of a newer format version, or a file that is no checkpoint, naming both", "[unit]") {
   const std::string dir = gs::test::fresh_dir("resume-refused");
   gs::master::MasterOptions options;
   options.out_dir = dir;
