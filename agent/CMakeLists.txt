@@ -26,10 +26,10 @@ gs_library(agent_runtime
 gs_library(agent_goto SOURCES runtime/goto_steer.cpp runtime/goto_walk.cpp DEPS gs::agent_runtime gs::walk)
 
 # the walk as an optimizer objective: straight trials or walks to target points
-gs_library(agent_objective SOURCES runtime/walk_objective.cpp DEPS gs::agent_goto gs::agent_runtime
+gs_library(agent_objective SOURCES runtime/walk_objective.cpp DEPS gs::formats gs::agent_goto gs::agent_runtime
   nlohmann_json::nlohmann_json)
 
 gs_executable(gaitswarm-agent
   SOURCES main.cpp cli_common.cpp cli_plan.cpp cli_trial.cpp cli_client.cpp cli_goto.cpp
   DEPS gs::agent_runtime gs::agent_goto gs::agent_objective gs::walk gs::log gs::cluster_client gs::command
-       Boost::program_options)
+       gs::formats Boost::program_options)
