@@ -71,6 +71,9 @@ void read_parameters(const json& f, swarm::Params& p, const std::string& what,
   p.lower.clear();
   p.upper.clear();
   p.names.clear();
+  p.init_lower.clear();
+  p.init_upper.clear();
+  std::vector<std::optional<double>> init_lower, init_upper;
   for (std::size_t i = 0; i < params.size(); ++i) {
     const std::string key = "parameters[" + std::to_string(i) + "]";
     const json& e = params[i];
@@ -85,6 +88,21 @@ void read_parameters(const json& f, swarm::Params& p, const std::string& what,
     p.names.push_back(*name);
     p.lower.push_back(lower ? *lower : b->min);
     p.upper.push_back(upper ? *upper : b->max);
+    for (const auto& k : e.items())
+      if (k.key() != "name" && k.key() != "lower" && k.key() != "upper" && k.key() != "init_lower" &&
+          k.key() != "init_upper" && k.key() != "comment")
+        bad(key + "." + k.key(), "unknown key (name, lower, upper, init_lower, init_upper, comment)");
+    init_lower.push_back(get<double>(e, "init_lower"));
+    init_upper.push_back(get<double>(e, "init_upper"));
+  }
+  // an initialisation range where any parameter gives one (the others: their whole range);
+  // swarm::validate checks that it lies inside the bounds
+  const bool any = std::ranges::any_of(init_lower, [](const auto& v) { return v.has_value(); }) ||
+                   std::ranges::any_of(init_upper, [](const auto& v) { return v.has_value(); });
+  if (!any) return;
+  for (std::size_t i = 0; i < params.size(); ++i) {
+    p.init_lower.push_back(init_lower[i].value_or(p.lower[i]));
+    p.init_upper.push_back(init_upper[i].value_or(p.upper[i]));
   }
 }
 

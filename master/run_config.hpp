@@ -14,7 +14,9 @@
 //                  (walk objectives only: names of gs::agent::walk::GaitParams; lower and upper default
 //                   to GaitParams::bounds(name)),
 //                  (command: every parameter with its name, lower and upper; the names go into
-//                   the params file),
+//                   the params file); either may add "init_lower" and "init_upper", the range the
+//                   first positions are drawn from (default: lower and upper; inside them), e.g.
+//                   to start near a released parameter set,
 //    "objective_config": {"gait": "default" | "runs/prev/best.json" | {gait json}, "trial": {...}}
 //                  (walks), or the command objective's (common/command/command_config.hpp:
 //                   command, workdir, env, time_limit_s, params, fitness, sense, server),

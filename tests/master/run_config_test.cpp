@@ -1,4 +1,5 @@
 #include "master/run_config.hpp"
+#include "common/swarm/particle.hpp"
 
 #include "master/cli_in_process.hpp"
 
@@ -112,7 +113,9 @@ TEST_CASE("a config accepted by the in-process runner is accepted by the distrib
   };
   for (std::size_t i = 0; i < configs.size(); ++i) {
     CAPTURE(configs[i].dump());
-    const std::string path = (dir / ("c" + std::to_string(i) + ".json")).string();
+    std::string file = "c";
+    file += std::to_string(i);  // (not "c" + to_string: GCC 12's -Wrestrict misfires on it here)
+    const std::string path = (dir / (file + ".json")).string();
     std::ofstream(path) << configs[i].dump();
     std::string distributed_error, in_process_error;
     std::optional<gs::master::RunConfig> distributed;
@@ -232,6 +235,30 @@ TEST_CASE("a command config names and bounds every parameter, and the shipped on
   CHECK_THAT(refused(R"({"objective": "command", "parameters": [{"name": "a", "lower": 0, "upper": 1}],
                          "objective_config": {"command": "a {param}"}})"),
              Catch::Contains("objective_config.command: unknown placeholder {param}"));
+
+  // an initialisation range: where given, the first positions' range; elsewhere the bounds
+  const auto init = make_run_config(json::parse(R"({"objective": "command", "objective_config": {"command": "a"},
+    "parameters": [{"name": "a", "lower": 0, "upper": 2, "init_lower": 0.9, "init_upper": 1.1},
+                   {"name": "b", "lower": -1, "upper": 1}]})"));
+  CHECK(init.wire.swarm.init_lower == std::vector<double>{0.9, -1.0});
+  CHECK(init.wire.swarm.init_upper == std::vector<double>{1.1, 1.0});
+  CHECK(rc.wire.swarm.init_lower.empty());
+  // and the particles start inside it (the first position of every particle of both swarms)
+  for (int s = 0; s < 2; ++s)
+    for (int j = 0; j < 4; ++j) {
+      auto params = init.wire.swarm;
+      params.swarms = 2;
+      params.particles = 4;
+      const gs::swarm::Particle particle(params, gs::swarm::ParticleId{s, j});
+      CHECK(particle.position()[0] >= 0.9);
+      CHECK(particle.position()[0] <= 1.1);
+    }
+  CHECK_THAT(refused(R"({"objective": "command", "objective_config": {"command": "a"},
+                         "parameters": [{"name": "a", "lower": 0, "upper": 1, "init_upper": 1.5}]})"),
+             Catch::Contains("init_upper"));
+  CHECK_THAT(refused(R"({"objective": "command", "objective_config": {"command": "a"},
+                         "parameters": [{"name": "a", "lower": 0, "upper": 1, "init": 0.5}]})"),
+             Catch::Contains("parameters[0].init: unknown key"));
 
   // the shipped examples (UT Austin Villa's need its folder in UTAV_DIR, here any folder)
   ::setenv("GAITSWARM_BIN", "/tmp", 0);
