@@ -22,4 +22,8 @@ int run_client(const std::vector<std::string>& args);
 /// `gaitswarm-agent goto ...`: walks to a target point, prints time and path (agent/cli_goto.cpp).
 int run_goto(const std::vector<std::string>& args);
 
+/// `gaitswarm-agent evaluate ...`: scores one position of a command-objective run config again
+/// (agent/cli_evaluate.cpp).
+int run_evaluate(const std::vector<std::string>& args);
+
 }  // namespace gs::agent

@@ -24,6 +24,7 @@ constexpr Subcommand subcommands[] = {
     {"trial", "run walk trials on a server and print their fitness (Eq. 19-23)", gs::agent::run_trial_command},
     {"client", "one particle of the distributed optimisation (Algorithm 3)", gs::agent::run_client},
     {"goto", "walk to a target point with the omnidirectional walk; prints time and path", gs::agent::run_goto},
+    {"evaluate", "score one position of a command-objective run config again (e.g. a run's best)", gs::agent::run_evaluate},
 };
 
 void usage(std::ostream& out) {

@@ -216,7 +216,12 @@ echo "  logs:        $out/logs/ (master.log, swap*.log, client-*.log, sim.log)"
 echo "  history:     $out/history.jsonl"
 echo "  best gait:   $out/best.json"
 ls "$out"/*.png >/dev/null 2>&1 && echo "  plot:        $(ls "$out"/*.png | head -n1)"
-echo "  replay it:   $bin/agent/gaitswarm-agent trial --gait $out/best.json   (against a running gaitswarm-sim --sync --sense-mypos)"
+if grep -q '"objective": "command"' "$out/best.json"; then
+  echo "  score it again: $bin/agent/gaitswarm-agent evaluate --config $config --position $out/best.json --repeats 3"
+  echo "                  (a real rcssserver3d instead: its --help)"
+else
+  echo "  replay it:   $bin/agent/gaitswarm-agent trial --gait $out/best.json   (against a running gaitswarm-sim --sync --sense-mypos)"
+fi
 if grep -q '"gait"' "$out/best.json"; then
   echo "  watch it walk (a simulator and an agent of its own, in a loop; open the address it prints in a browser):"
   echo "    $bin/view/gaitswarm-view --gait $out/best.json"
