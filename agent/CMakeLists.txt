@@ -30,6 +30,6 @@ gs_library(agent_objective SOURCES runtime/walk_objective.cpp DEPS gs::agent_got
   nlohmann_json::nlohmann_json)
 
 gs_executable(gaitswarm-agent
-  SOURCES main.cpp cli_common.cpp cli_plan.cpp cli_trial.cpp cli_client.cpp cli_goto.cpp
+  SOURCES main.cpp cli_common.cpp cli_plan.cpp cli_trial.cpp cli_client.cpp cli_goto.cpp cli_publish.cpp
   DEPS gs::agent_runtime gs::agent_goto gs::agent_objective gs::walk gs::log gs::cluster_client gs::command
        Boost::program_options)

@@ -8,6 +8,7 @@
 
 #include "agent/cli.hpp"
 #include "agent/cli_common.hpp"
+#include "agent/cli_publish.hpp"
 #include "agent/runtime/session.hpp"
 #include "agent/runtime/trainer.hpp"
 #include "common/log.hpp"
@@ -125,6 +126,11 @@ int run_trial_command(const std::vector<std::string>& args) {
       ("trials", po::value<int>()->default_value(1), "trials in a row on one connection")
       ("json", "print each result as one JSON object (with the walk's diagnostics)")
       ("trace", po::value<std::string>(), "write the last trial's walk, cycle by cycle, as CSV to this file")
+      ("publish", po::value<std::string>(),
+       "append JSON lines to this file as the trials run: each trial's footstep plan on the field and the "
+       "clocks every 5 walk cycles (agent/cli_publish.hpp; gaitswarm-view --gait reads them)")
+      ("pace", po::value<double>()->default_value(0.0),
+       "with --publish: hold the walk to this many times real time (sync mode runs as fast as the agent; 0: free)")
       ("log-level", po::value<std::string>()->default_value("info"), "trace, debug, info, warn, error, off");
   add_session_options(opts);
   add_trial_options(opts);
@@ -143,7 +149,21 @@ int run_trial_command(const std::vector<std::string>& args) {
     SessionNotes notes;
     auto run_options = options;
     run_options.keep_trace = vm.count("trace") > 0;
+    // the watcher's side channel: the plan once per trial, the clocks as the walk goes
+    std::optional<Publisher> publisher;
+    walk::FootstepPlan plan;
+    if (vm.count("publish")) {
+      publisher.emplace(vm["publish"].as<std::string>(), vm["pace"].as<double>());
+      run_options.on_plan = [&](const walk::FootstepPlan& p, const Eigen::Vector2d& start, double heading) {
+        plan = p;
+        publisher->plan(p, start, heading, session.state().server_time);
+      };
+      run_options.observer = [&](const runtime::RobotLink& robot, double walk_time) {
+        publisher->cycle(robot.state().server_time, walk_time, plan.step_at(walk_time));
+      };
+    }
     for (int i = 0; i < trials; ++i) {
+      if (publisher) publisher->begin_trial(i + 1);
       // trial i of a perturbed series draws from seed + i
       if (options.perturb.seed != 0) run_options.perturb.seed = options.perturb.seed + static_cast<std::uint64_t>(i);
       const runtime::TrialResult r = runtime::run_trial(session, trainer ? &*trainer : nullptr, gait, run_options);

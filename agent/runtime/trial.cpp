@@ -145,6 +145,7 @@ TrialResult run_trial(RobotLink& robot, TrainerLink* trainer, const walk::GaitPa
     return result;
   }
   result.start = placed.start;
+  if (options.on_plan) options.on_plan(engine->footsteps(), placed.start, heading);
 
   // walk: the driver steps the robot, the measurements observe each cycle
   const auto& idx = driver->legs();

@@ -91,6 +91,10 @@ struct TrialOptions : WalkSetup {
   bool keep_trace = false;      ///< keep every walk cycle in TrialResult::trace
   /// Called with the robot after every perception of the walk (before the reply), when set.
   std::function<void(const RobotLink&, double walk_time)> observer;
+  /// Called once before the walk, when set, with its footstep plan (the walk's own frame: x
+  /// forward at the start, origin midway between the starting feet), the ground-truth torso
+  /// (x, y) on the field after the settle, m, and the start heading, rad.
+  std::function<void(const walk::FootstepPlan&, const Eigen::Vector2d& start, double heading)> on_plan;
   FitnessOptions fitness;
 
   /// Throws std::invalid_argument naming the field when a value is out of range.
