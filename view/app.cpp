@@ -15,7 +15,8 @@ namespace gs::view {
 void AppOptions::validate() const {
   if (!(fps >= 1.0 && fps <= 120.0)) throw std::invalid_argument("--fps " + std::to_string(fps) + " must be in 1..120");
   if (run_poll.count() < 10) throw std::invalid_argument("run poll period under 10 ms");
-  monitor.validate();
+  if (monitor_enabled) monitor.validate();
+  if (own) own->validate();
   web.validate();
 }
 
@@ -26,8 +27,11 @@ App::App(asio::io_context& io, AppOptions options, std::shared_ptr<spdlog::logge
       web_(io, options_.web, load_assets(options_.three_dir, options_.web_dir)),
       link_(std::make_shared<MonitorLink>(io, options_.monitor)),
       frame_timer_(io),
-      run_timer_(io) {
-  if (!options_.run_dir.empty()) run_.emplace(options_.run_dir);
+      run_timer_(io),
+      own_timer_(io) {
+  if (!options_.run_dir.empty() && options_.compare.empty()) run_.emplace(options_.run_dir);
+  if (options_.compare.size() >= 2) compare_.emplace(options_.compare);
+  if (options_.own) own_ = std::make_unique<OwnSim>(*options_.own);
   last_status_ = std::make_shared<const std::string>(status_frame("connecting", "", 0));
 }
 
@@ -37,15 +41,20 @@ void App::start() {
   link_->on_frames([this](const std::vector<std::string_view>& frames) { on_frames(frames); });
   link_->on_state([this](LinkState s, const std::string& detail) { on_link(s, detail); });
   web_.start();
-  link_->start();
+  if (options_.monitor_enabled) link_->start();
   if (!options_.port_file.empty()) {
     // written whole, then renamed, so a reader never sees half a number
     files::write_atomically(options_.port_file, std::to_string(web_.port()) + '\n');
   }
-  log_->info("serving http://{}:{}/ (scene from the monitor at {}:{}{}{})", options_.web.bind, web_.port(),
-             options_.monitor.host, options_.monitor.port, run_ ? ", run " : "", run_ ? run_->dir().string() : "");
+  if (compare_)
+    log_->info("serving http://{}:{}/ (comparing {} runs)", options_.web.bind, web_.port(), options_.compare.size());
+  else
+    log_->info("serving http://{}:{}/ (scene from the monitor at {}:{}{}{}{})", options_.web.bind, web_.port(),
+               options_.monitor.host, options_.monitor.port, run_ ? ", run " : "", run_ ? run_->dir().string() : "",
+               own_ ? ", walking " + own_->state().gait + " on the view's own simulator" : "");
   tick();
-  if (run_) poll_run();
+  if (run_ || compare_) poll_run();
+  if (own_) poll_own();
 }
 
 void App::stop() {
@@ -55,6 +64,8 @@ void App::stop() {
              link_->frames(), link_->connections(), skipped_frames_, bad_frames_, seq_);
   frame_timer_.cancel();
   run_timer_.cancel();
+  own_timer_.cancel();
+  if (own_) own_->stop();
   link_->stop();
   web_.stop();
 }
@@ -63,9 +74,12 @@ std::vector<Frame> App::welcome() {
   std::vector<Frame> frames;
   HelloInfo info{options_.monitor.host + ":" + std::to_string(options_.monitor.port),
                  run_ ? run_->dir().string() : ""};
+  info.mode = compare_ ? "compare" : own_ ? "gait" : "sim";
   frames.push_back(std::make_shared<const std::string>(hello_frame(model::nao_models(), info)));
-  frames.push_back(last_status_);
+  if (options_.monitor_enabled) frames.push_back(last_status_);
   if (run_) frames.push_back(std::make_shared<const std::string>(run_frame(run_->state(), info.run, 0, true)));
+  if (last_own_) frames.push_back(last_own_);
+  if (last_compare_) frames.push_back(last_compare_);
   if (last_scene_) frames.push_back(last_scene_);
   return frames;
 }
@@ -141,9 +155,33 @@ void App::tick() {
   });
 }
 
+void App::poll_own() {
+  if (stopped_ || !own_) return;
+  const std::string phase = own_->state().phase, detail = own_->state().detail;
+  if (own_->poll() || !last_own_) {
+    const OwnState& s = own_->state();
+    // a child that died or a gait that changed is news for the log too
+    if (s.detail != detail && !s.detail.empty()) {
+      if (s.phase == "stopped") log_->error("own simulator: {}", s.detail);
+      else if (s.phase == "restarting") log_->warn("own simulator: {}", s.detail);
+      else log_->info("own simulator: {}", s.detail);
+    }
+    last_own_ = std::make_shared<const std::string>(own_frame(s));
+    web_.send_all(last_own_);
+  }
+  own_timer_.expires_after(std::chrono::milliseconds(100));
+  own_timer_.async_wait([this](const boost::system::error_code& ec) {
+    if (!ec) poll_own();
+  });
+}
+
 void App::poll_run() {
-  if (stopped_ || !run_) return;
-  if (run_->poll()) {
+  if (stopped_ || !(run_ || compare_)) return;
+  if (compare_ && compare_->poll()) {
+    last_compare_ = std::make_shared<const std::string>(compare_->frame());
+    web_.send_all(last_compare_);
+  }
+  if (run_ && run_->poll()) {
     const auto& state = run_->state();
     const bool reset = run_->restarted() || rows_sent_ > state.rounds.size();
     web_.send_all(std::make_shared<const std::string>(run_frame(state, run_->dir().string(), rows_sent_, reset)));

@@ -12,6 +12,8 @@
 #include <string>
 
 #include "view/monitor_link.hpp"
+#include "view/own_sim.hpp"
+#include "view/run_compare.hpp"
 #include "view/run_watch.hpp"
 #include "view/scene.hpp"
 #include "view/web_server.hpp"
@@ -28,6 +30,9 @@ struct AppOptions {
   std::filesystem::path three_dir;  ///< libjs-three's folder
   std::filesystem::path web_dir;    ///< empty: the page compiled in
   std::string port_file;            ///< when set, the HTTP port is written there once listening
+  bool monitor_enabled = true;      ///< false: no simulator to watch (runs compared only)
+  std::optional<OwnSimOptions> own;  ///< --gait / --run alone: a simulator and an agent of the view's own
+  std::vector<std::filesystem::path> compare;  ///< --run more than once: the runs side by side
 
   /// Throws std::invalid_argument naming the option when a value is out of range.
   void validate() const;
@@ -50,6 +55,7 @@ class App {
   void on_link(LinkState state, const std::string& detail);
   void tick();
   void poll_run();
+  void poll_own();
   std::vector<Frame> welcome();
 
   asio::io_context& io_;
@@ -59,8 +65,12 @@ class App {
   std::shared_ptr<MonitorLink> link_;
   SceneTracker tracker_;
   std::optional<RunWatcher> run_;
+  std::unique_ptr<OwnSim> own_;
+  std::optional<RunCompare> compare_;
+  Frame last_own_, last_compare_;
   asio::steady_timer frame_timer_;
   asio::steady_timer run_timer_;
+  asio::steady_timer own_timer_;
   Frame last_scene_, last_status_;
   std::uint64_t seq_ = 0;
   std::uint64_t sent_messages_ = ~std::uint64_t{0};

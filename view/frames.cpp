@@ -57,7 +57,7 @@ std::string hello_frame(const model::RobotModels& models, const HelloInfo& info)
     }
     types[std::to_string(t.id)] = std::move(bodies);
   }
-  json h = {{"type", "hello"}, {"version", 1}, {"sim", info.sim}, {"models", std::move(types)}};
+  json h = {{"type", "hello"}, {"version", 1}, {"mode", info.mode}, {"sim", info.sim}, {"models", std::move(types)}};
   h["run"] = info.run.empty() ? json(nullptr) : json(info.run);
   return h.dump();
 }

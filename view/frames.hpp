@@ -1,7 +1,7 @@
 // The messages the view sends to a browser over its WebSocket, one JSON object per text frame,
 // told apart by "type":
 //
-//   hello   first, once: {"type":"hello","version":1,"sim":"HOST:PORT","run":DIR|null,
+//   hello   first, once: {"type":"hello","version":1,"mode":"sim"|"gait"|"compare","sim":"HOST:PORT","run":DIR|null,
 //           "models":{"0":{"torso":{"shape":"box","size":[x,y,z]},"head":{"shape":"sphere",
 //           "radius":r},...},...}}: every robot type's body shapes (m, body frame)
 //   status  the monitor link: {"type":"status","monitor":"connected"|"connecting"|"lost",
@@ -17,6 +17,16 @@
 //           "speed":V|null,"gait":{..}|null}|null,"particles":[{"log":..,"swarm":..,"client":..,
 //           "side":..,"unum":..,"trials":..,"F":..,"speed":..,"fell":..},..]}
 //           rows holds only the rounds the browser has not had yet, unless reset is true.
+//   own     the view's own simulator and agent (--gait, or --run alone; view/own_sim.hpp):
+//           {"type":"own","gait":FILE,"phase":"starting"|"walking"|"restarting"|"waiting"|"stopped",
+//           "detail":TEXT,"trial":N,"finished":N,"falls":N,"sim_time":T|null,"trials":[{"trial":N,
+//           "F":F,"speed":V,"walked":T,"fell":BOOL},..] (the last 20),"plan":{"trial":N,
+//           "steps":[["left"|"right",x,y,yaw,land],..]}}
+//   compare the runs side by side (--run more than once; view/run_compare.hpp): {"type":"compare",
+//           "runs":[{"dir":DIR,"label":NAME,"walk":BOOL,"rows":[[evaluations,gbest,seconds,round],..],
+//           "best":{"fitness":F,"round":R}|null,"config":FILE|WHY,"problem":TEXT|null,"stop":TEXT|null},..],
+//           "differences":[{"key":"parameters.Ds.upper","values":[V,..]},..],
+//           "at_equal":{"evaluations":{"x":E,"values":[gbest,..]},"seconds":{"x":S,"values":[..]}}}
 //
 // Lengths in m, times in s, speeds in m/s; numbers that are not finite are null.
 #pragma once
@@ -35,6 +45,7 @@ namespace gs::view {
 struct HelloInfo {
   std::string sim;  ///< the simulator's monitor HOST:PORT
   std::string run;  ///< the run folder, or "" without --run
+  std::string mode = "sim";  ///< "sim" (--sim), "gait" (the view's own simulator), "compare" (runs only)
 };
 
 /// The hello frame: the body shapes of every robot type in `models`.
