@@ -159,7 +159,9 @@ bool apply_publish_line(OwnState& s, const std::string& line) {
   }
   if (j["type"] != "plan" || !j.contains("steps") || !j["steps"].is_array()) return false;
   s.plan.clear();
-  s.plan_trial = j.value("trial", 0);
+  // NOTE: the view starts one agent per trial, each of which numbers its trial 1: the view's own
+  // count, when it has one, tells the plans apart
+  s.plan_trial = s.trial > 0 ? s.trial : j.value("trial", 0);
   if (j.contains("sim_time") && j["sim_time"].is_number()) s.sim_time = j["sim_time"].get<double>();
   for (const auto& st : j["steps"]) {
     if (!st.is_object()) continue;

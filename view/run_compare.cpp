@@ -69,8 +69,9 @@ std::vector<std::string> labels_of(const std::vector<fs::path>& dirs) {
     const fs::path p = d.has_filename() ? d : d.parent_path();
     labels.push_back(p.filename().string());
   }
+  const std::vector<std::string> names = labels;
   for (std::size_t i = 0; i < dirs.size(); ++i) {
-    if (std::count(labels.begin(), labels.end(), labels[i]) < 2) continue;
+    if (std::count(names.begin(), names.end(), names[i]) < 2) continue;
     const fs::path p = dirs[i].has_filename() ? dirs[i] : dirs[i].parent_path();
     fs::path two = p.parent_path().filename();
     if (two == "runs") two = p.parent_path().parent_path().filename() / two;  // results/exp1/runs/x -> exp1/runs/x

@@ -2,6 +2,8 @@
 # server in-process and the program against a recorded monitor stream, a running gaitswarm-sim
 # and Debian's chromium headless (e2e).
 gs_add_test(view_run_watch_test SOURCES run_watch_test.cpp DEPS gs::view_core nlohmann_json::nlohmann_json LABELS unit)
+gs_add_test(view_run_compare_test SOURCES run_compare_test.cpp DEPS gs::view_core nlohmann_json::nlohmann_json LABELS unit)
+gs_add_test(view_own_sim_test SOURCES own_sim_test.cpp DEPS gs::view_net nlohmann_json::nlohmann_json LABELS unit)
 gs_add_test(view_web_server_test SOURCES web_server_test.cpp DEPS gs::view_net nlohmann_json::nlohmann_json LABELS e2e)
 if(TARGET gs::sim_net)
   gs_add_test(view_scene_test SOURCES scene_test.cpp DEPS gs::view_core gs::sim_net LABELS unit)
@@ -15,4 +17,12 @@ if(TARGET gaitswarm-sim AND TARGET gaitswarm-agent AND TARGET gaitswarm-master A
     GS_SIM_EXE="$<TARGET_FILE:gaitswarm-sim>" GS_AGENT_EXE="$<TARGET_FILE:gaitswarm-agent>"
     GS_MASTER_EXE="$<TARGET_FILE:gaitswarm-master>" GS_SWAP_EXE="$<TARGET_FILE:gaitswarm-swap>")
   add_dependencies(view_e2e_test gaitswarm-view gaitswarm-sim gaitswarm-agent)
+  # the view's own simulator and agent (--gait), and runs compared (--run twice)
+  gs_add_test(view_gait_e2e_test SOURCES view_gait_e2e_test.cpp
+    DEPS gs::proto gs::swarm Boost::headers nlohmann_json::nlohmann_json LABELS e2e)
+  target_compile_definitions(view_gait_e2e_test PRIVATE GS_VIEW_EXE="$<TARGET_FILE:gaitswarm-view>"
+    GS_SIM_EXE="$<TARGET_FILE:gaitswarm-sim>" GS_AGENT_EXE="$<TARGET_FILE:gaitswarm-agent>"
+    GS_MASTER_EXE="$<TARGET_FILE:gaitswarm-master>" GS_SWAP_EXE="$<TARGET_FILE:gaitswarm-swap>"
+    GS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  add_dependencies(view_gait_e2e_test gaitswarm-view gaitswarm-sim gaitswarm-agent)
 endif()

@@ -11,10 +11,15 @@
   const pauseBtn = document.getElementById("pause");
 
   const state = {
-    webgl: false, error: "", frames: { hello: 0, status: 0, scene: 0, run: 0 }, seq: 0,
-    robots: 0, bodies: 0, rendered: 0, rows: 0, link: "connecting", paused: false,
+    webgl: false, error: "", frames: { hello: 0, status: 0, scene: 0, run: 0, own: 0, compare: 0 }, seq: 0,
+    robots: 0, bodies: 0, rendered: 0, rows: 0, link: "connecting", paused: false, mode: "sim",
+    game_time: null, sim_time: null, torso: null, trail: 0, planned: 0, footprints: 0, camera: null,
+    own: null,
   };
-  window.gsView = { state: () => JSON.parse(JSON.stringify(state)) };
+  window.gsView = {
+    state: () => JSON.parse(JSON.stringify(state)),
+    compare: () => (window.gsCompare ? window.gsCompare.state() : null),
+  };
   window.addEventListener("error", ev => { state.error = String(ev.message); });
   let dirty = true;  // whether the next animation frame must render
 
@@ -50,7 +55,7 @@
     controls.update();
   }
   home();
-  document.getElementById("home").onclick = () => { followSel.value = ""; home(); };
+  document.getElementById("home").onclick = () => { followSel.value = ""; wantFollow = ""; home(); };
 
   scene.add(new THREE.HemisphereLight(0xeef4ff, 0x304020, 0.75));
   const sun = new THREE.DirectionalLight(0xffffff, 0.7);
@@ -212,8 +217,11 @@
     state.robots = robots.size;
     state.bodies = bodies;
     updateFollowList();
-    document.getElementById("clock").textContent = "t " + f.time.toFixed(2) + " s · " + (f.play_mode || "?") +
-      " · " + f.robots.length + " robot" + (f.robots.length === 1 ? "" : "s") + " · score " + f.score[0] + ":" + f.score[1];
+    state.game_time = f.time;
+    showClock();
+    document.getElementById("scene-info").textContent = f.robots.length + " robot" + (f.robots.length === 1 ? "" : "s") +
+      " · score " + f.score[0] + ":" + f.score[1];
+    watchRobots(f);
     dirty = true;
   }
 
@@ -224,43 +232,57 @@
     robots.delete(key);
   }
 
-  let followAsked = false;
+  // the robot to follow, kept while it is away (the view's own agent rejoins for every trial)
+  let wantFollow = params.get("follow") || "";
   function updateFollowList() {
     const keys = Array.from(robots.keys()).sort();
     const have = Array.from(followSel.options).slice(1).map(o => o.value);
-    if (keys.join() === have.join()) return;
     const current = followSel.value;
-    while (followSel.options.length > 1) followSel.remove(1);
-    for (const k of keys) {
-      const o = document.createElement("option");
-      o.value = k;
-      o.textContent = robotName(robots.get(k).data) + " " + (robots.get(k).data.team || "");
-      followSel.appendChild(o);
+    if (keys.join() !== have.join()) {
+      while (followSel.options.length > 1) followSel.remove(1);
+      for (const k of keys) {
+        const o = document.createElement("option");
+        o.value = k;
+        o.textContent = robotName(robots.get(k).data) + " " + (robots.get(k).data.team || "");
+        followSel.appendChild(o);
+      }
     }
-    // ?follow=left:1 follows that robot from the start (once it is there)
-    let wanted = current;
-    if (!followAsked && params.get("follow") && keys.includes(params.get("follow"))) {
-      wanted = params.get("follow");
-      followAsked = true;
-    }
+    // ?follow=left:1 (or the own agent's robot) is followed once it is there, and again when it comes back
+    const wanted = wantFollow || current;
+    if (keys.includes(wanted) && current !== wanted) chaseSnap = true;
     followSel.value = keys.includes(wanted) ? wanted : "";
   }
 
-  // follow: the orbit centre moves with the robot's torso, the camera keeps its offset
-  const torsoPos = new THREE.Vector3();
+  // follow: a chase view, CHASE_BACK m behind the torso along its heading and CHASE_UP m above,
+  // looking at it; the camera eases towards that place, so a robot's sway does not shake it
+  const CHASE_BACK = 1.6, CHASE_SIDE = 0.9, CHASE_UP = 0.8;
+  const torsoPos = new THREE.Vector3(), chaseGoal = new THREE.Vector3(), fwd = new THREE.Vector3();
+  let chaseHeading = null, chaseSnap = true;
   function follow() {
     const rob = robots.get(followSel.value);
     if (!rob) return;
     const torso = rob.bodies.get("torso");
     if (!torso) return;
     torsoPos.copy(torso.position);
-    const delta = torsoPos.clone().sub(controls.target);
-    if (delta.lengthSq() < 1e-8) return;
-    controls.target.add(delta);
-    camera.position.add(delta);
+    // the heading: the torso's forward axis in the ground plane (the NAO model's y: x right, y forward)
+    fwd.set(0, 1, 0).applyQuaternion(torso.quaternion);
+    fwd.z = 0;
+    if (fwd.lengthSq() > 1e-6) {
+      const h = Math.atan2(fwd.y, fwd.x);
+      if (chaseHeading === null || chaseSnap) chaseHeading = h;
+      else chaseHeading += 0.05 * Math.atan2(Math.sin(h - chaseHeading), Math.cos(h - chaseHeading));
+    }
+    const c = Math.cos(chaseHeading || 0), s = Math.sin(chaseHeading || 0);
+    chaseGoal.set(torsoPos.x - CHASE_BACK * c + CHASE_SIDE * s, torsoPos.y - CHASE_BACK * s - CHASE_SIDE * c,
+      torsoPos.z + CHASE_UP);
+    const jump = camera.position.distanceTo(chaseGoal) > 3;  // a new trial put the robot back at its start
+    if (chaseSnap || jump) camera.position.copy(chaseGoal); else camera.position.lerp(chaseGoal, 0.15);
+    controls.target.copy(torsoPos);
     controls.update();
+    chaseSnap = false;
+    dirty = true;
   }
-  followSel.onchange = () => { dirty = true; };
+  followSel.onchange = () => { wantFollow = followSel.value; chaseSnap = true; dirty = true; };
 
   // labels above the heads; robots that stand in one place (the training scene starts every
   // particle's robot at the same spot, each in a world of its own) get their labels stacked
@@ -304,6 +326,7 @@
     if (!dirty) return;
     dirty = false;
     renderer.render(scene, camera);
+    state.camera = [camera.position.x, camera.position.y, camera.position.z];
     placeLabels();
     ++state.rendered;
   }
@@ -395,6 +418,154 @@
     document.getElementById("legend").innerHTML = legend;
   }
 
+  // ---- clocks, trail, footsteps (view/frames.hpp: scene, own) --------------------------------
+  // the game time is the monitor's (it stands at 0 outside PlayOn); the simulation time is the
+  // server's clock, which the view's own agent reports (the monitor stream does not carry it)
+  function showClock() {
+    const g = state.game_time === null ? "—" : state.game_time.toFixed(2) + " s";
+    const sim = state.sim_time === null ? "" : "sim " + state.sim_time.toFixed(2) + " s · ";
+    document.getElementById("clock").textContent = sim + "game " + g + " (" + (lastPlayMode || "?") + ")";
+  }
+  let lastPlayMode = "";
+  const trailMat = new THREE.LineBasicMaterial({ color: 0xffe066 });
+  const TRAIL_MAX = 4000;
+  const trails = new Map();  // robot key -> {points: [Vector3], line, last}
+  const planMat = new THREE.LineBasicMaterial({ color: 0x7fdcff });
+  const printMat = new THREE.MeshBasicMaterial({ color: 0x20262a, transparent: true, opacity: 0.75 });
+  const footGroup = new THREE.Group(), planGroup = new THREE.Group();
+  scene.add(footGroup);
+  scene.add(planGroup);
+  const SOLE = [0.16, 0.08];  // a NAO sole's length and width, m (the model's foot box)
+  const feet = new Map();      // "key/lfoot" -> {down, since, pos}
+  let footprints = 0;
+
+  function trailOf(key) {
+    let t = trails.get(key);
+    if (!t) {
+      const geom = new THREE.BufferGeometry();
+      geom.setAttribute("position", new THREE.BufferAttribute(new Float32Array(TRAIL_MAX * 3), 3));
+      geom.setDrawRange(0, 0);
+      t = { n: 0, line: new THREE.Line(geom, trailMat), last: null };
+      t.line.frustumCulled = false;
+      scene.add(t.line);
+      trails.set(key, t);
+    }
+    return t;
+  }
+  function clearTrails() {
+    for (const t of trails.values()) { t.n = 0; t.last = null; t.line.geometry.setDrawRange(0, 0); }
+    while (footGroup.children.length) footGroup.remove(footGroup.children[0]);
+    footprints = 0;
+    feet.clear();
+  }
+  // every robot's torso path on the ground, and a footprint where a foot came to rest on it
+  function watchRobots(f) {
+    lastPlayMode = f.play_mode;
+    f.robots.forEach((r, i) => {
+      const key = robotKey(r, i);
+      const torso = r.bodies.find(b => b[0] === "torso");
+      if (!torso) return;
+      if (i === 0 || key === followSel.value) state.torso = [torso[1], torso[2], torso[3]];
+      const t = trailOf(key);
+      // a jump of more than 0.5 m between frames is a new placement: the old path is done
+      if (t.last && Math.hypot(torso[1] - t.last[0], torso[2] - t.last[1]) > 0.5) clearTrails();
+      if (!t.last || Math.hypot(torso[1] - t.last[0], torso[2] - t.last[1]) > 0.02) {
+        if (t.n < TRAIL_MAX) {
+          t.line.geometry.attributes.position.setXYZ(t.n++, torso[1], torso[2], 0.01);
+          t.line.geometry.attributes.position.needsUpdate = true;
+          t.line.geometry.setDrawRange(0, t.n);
+        }
+        t.last = [torso[1], torso[2]];
+      }
+      for (const name of ["lfoot", "rfoot"]) {
+        const b = r.bodies.find(x => x[0] === name);
+        if (!b) continue;
+        const fk = key + "/" + name;
+        let ft = feet.get(fk);
+        if (!ft) { ft = { down: false, pos: null, still: 0 }; feet.set(fk, ft); }
+        // down: the foot box's centre near its standing height and no longer moving
+        const moved = ft.pos ? Math.hypot(b[1] - ft.pos[0], b[2] - ft.pos[1], b[3] - ft.pos[2]) : 1;
+        ft.pos = [b[1], b[2], b[3]];
+        // NOTE: a frame holds 1-2 cycles at real time: a swinging foot moves centimetres in one
+        const low = b[3] < 0.03;
+        ft.still = low && moved < 0.004 ? ft.still + 1 : 0;
+        if (!low || moved > 0.01) ft.down = false;
+        if (!ft.down && ft.still >= 1) {
+          ft.down = true;
+          const q = new THREE.Quaternion(b[4], b[5], b[6], b[7]);
+          // the sole's width along the foot's x (right), its length along its y (forward)
+          const ax = new THREE.Vector3(1, 0, 0).applyQuaternion(q);
+          const m = new THREE.Mesh(new THREE.PlaneBufferGeometry(SOLE[1], SOLE[0]), printMat);
+          m.position.set(b[1], b[2], 0.006);
+          m.rotation.z = Math.atan2(ax.y, ax.x);
+          footGroup.add(m);
+          if (footGroup.children.length > 400) footGroup.remove(footGroup.children[0]);
+          ++footprints;
+        }
+      }
+    });
+    state.trail = Array.from(trails.values()).reduce((a, t) => a + t.n, 0);
+    state.footprints = footprints;
+  }
+  // the plan: an outline per planned landing, left blue, right red
+  let planKey = "";
+  function showPlan(plan) {
+    const key = plan.trial + ":" + plan.steps.length;
+    if (key === planKey) return;
+    planKey = key;
+    while (planGroup.children.length) planGroup.remove(planGroup.children[0]);
+    const hl = SOLE[0] / 2, hw = SOLE[1] / 2;
+    for (const [foot, x, y, yaw] of plan.steps) {
+      const c = Math.cos(yaw), s = Math.sin(yaw);
+      const pts = [[hl, hw], [-hl, hw], [-hl, -hw], [hl, -hw], [hl, hw]].map(([a, b]) =>
+        new THREE.Vector3(x + c * a - s * b, y + s * a + c * b, 0.008));
+      const line = new THREE.Line(new THREE.BufferGeometry().setFromPoints(pts),
+        new THREE.LineBasicMaterial({ color: foot === "left" ? 0x7fb2ff : 0xff8f7f }));
+      planGroup.add(line);
+    }
+    state.planned = plan.steps.length;
+    dirty = true;
+  }
+
+  // ---- the own simulator's gait: its figures -------------------------------------------------
+  function applyHello(f) {
+    models = f.models;
+    state.mode = f.mode || "sim";
+    document.body.classList.toggle("compare-mode", state.mode === "compare");
+    if (state.mode === "gait") document.getElementById("own").classList.remove("hidden");
+  }
+  let ownFollowed = false;
+  function applyOwn(f) {
+    document.getElementById("own").classList.remove("hidden");
+    state.sim_time = f.sim_time;
+    showClock();
+    if (f.plan && f.plan.steps.length) showPlan(f.plan);
+    const done = f.trials;
+    const speeds = done.map(t => t.speed);
+    const mean = speeds.length ? speeds.reduce((a, b) => a + b, 0) / speeds.length : null;
+    state.own = { phase: f.phase, trial: f.trial, finished: f.finished, falls: f.falls, mean_speed: mean,
+      last_speed: done.length ? done[done.length - 1].speed : null };
+    document.getElementById("own-gait").textContent = f.gait;
+    document.getElementById("own-phase").textContent = f.phase + (f.phase === "walking" ? " trial " + f.trial : "") +
+      (f.detail ? " · " + f.detail : "");
+    document.getElementById("own-phase").className = f.phase === "stopped" || f.phase === "restarting" ? "bad" : "";
+    if (f.phase === "stopped") showBanner("stopped: " + f.detail);
+    let html = "<tr><td>speed, last " + done.length + " trials</td><td>" + (mean === null ? "—" : mean.toFixed(3) + " m/s") + "</td></tr>";
+    html += "<tr><td>falls</td><td>" + f.falls + " of " + f.finished + "</td></tr>";
+    html += "<tr><th>trial</th><th>m/s</th><th>F</th><th>walked</th></tr>";
+    for (const t of done.slice(-8).reverse()) {
+      html += "<tr><td>" + t.trial + "</td><td>" + t.speed.toFixed(3) + "</td><td>" + fmt(t.F) + "</td><td>" +
+        t.walked.toFixed(1) + " s" + (t.fell ? " (fell)" : "") + "</td></tr>";
+    }
+    document.getElementById("own-trials").innerHTML = html;
+    // the robot it walks: followed from the start unless the address says otherwise
+    if (!ownFollowed && !params.get("follow")) {
+      wantFollow = "left:1";
+      ownFollowed = true;
+      updateFollowList();
+    }
+  }
+
   // ---- the WebSocket -------------------------------------------------------------------------
   let ws = null;
   function connect() {
@@ -405,9 +576,11 @@
       try { f = JSON.parse(ev.data); } catch (e) { return; }
       if (!(f.type in state.frames)) return;
       ++state.frames[f.type];
-      if (f.type === "hello") models = f.models;
+      if (f.type === "hello") applyHello(f);
       else if (f.type === "status") applyStatus(f);
       else if (f.type === "run") applyRun(f);
+      else if (f.type === "own") applyOwn(f);
+      else if (f.type === "compare" && window.gsCompare) window.gsCompare.apply(f);
       else if (f.type === "scene" && !state.paused) { state.seq = f.seq; applyScene(f); }
     };
     ws.onclose = () => {
