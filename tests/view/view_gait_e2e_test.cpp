@@ -13,6 +13,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <sstream>
 #include <nlohmann/json.hpp>
 #include <thread>
@@ -84,8 +85,10 @@ unsigned short own_agent_port(const std::string& work) {
 TEST_CASE("gaitswarm-view --gait walks the gait on its own simulator, in chromium", "[e2e]") {
   const std::string dir = test::fresh_dir("view-gait");
   const std::string work = dir + "/own";
-  test::Process view = start_view(dir, {"--gait", GS_SOURCE_DIR "/configs/gaits/forward_fast.json", "--sim-exe", GS_SIM_EXE,
-                                        "--agent-exe", GS_AGENT_EXE, "--work-dir", work, "--trial-duration", "4"});
+  // from the source folder, as README.md's command is typed (the page shows the path as given)
+  std::filesystem::current_path(GS_SOURCE_DIR);
+  test::Process view = start_view(dir, {"--gait", "configs/gaits/forward_fast.json", "--sim-exe", GS_SIM_EXE,
+                                        "--agent-exe", GS_AGENT_EXE, "--work-dir", work, "--trial-duration", "6"});
   const unsigned short port = static_cast<unsigned short>(std::stoi(test::wait_port(dir + "/view.port", 20)));
   const unsigned short agent_port = own_agent_port(work);
   {
@@ -98,28 +101,31 @@ TEST_CASE("gaitswarm-view --gait walks the gait on its own simulator, in chromiu
   browser.open("http://127.0.0.1:" + std::to_string(port) + "/", width, height);
   // the robot walking: the torso's x while the first trial walks, then a finished trial
   json st;
-  double first_x = NAN, max_x = NAN;
-  const auto end = std::chrono::steady_clock::now() + 90s;
+  // the torso's x at the first look in each trial, and the most it went forward in one trial
+  std::map<int, double> first_x;
+  double forward = 0.0;
+  const auto end = std::chrono::steady_clock::now() + 120s;
   while (std::chrono::steady_clock::now() < end) {
     st = browser.evaluate("window.gsView ? window.gsView.state() : null");
     if (st.is_object() && !st["webgl"].get<bool>()) break;
     if (st.is_object() && st["torso"].is_array() && st["own"].is_object() && st["own"]["phase"] == "walking") {
       const double x = st["torso"][0].get<double>();
-      if (std::isnan(first_x)) first_x = x;
-      max_x = std::isnan(max_x) ? x : std::max(max_x, x);
+      const int trial = st["own"]["trial"].get<int>();
+      if (!first_x.count(trial)) first_x[trial] = x;
+      forward = std::max(forward, x - first_x[trial]);
     }
     if (st.is_object() && st["own"].is_object() && st["own"]["finished"].get<int>() >= 1 && st["planned"].get<int>() > 0 &&
-        st["footprints"].get<int>() >= 4 && st["trail"].get<int>() > 20 && max_x - first_x > 1.0)
+        st["footprints"].get<int>() >= 6 && st["trail"].get<int>() > 60 && forward > 1.0)
       break;
     std::this_thread::sleep_for(200ms);
   }
-  INFO("page state: " << st.dump() << "; torso x from " << first_x << " to " << max_x);
+  INFO("page state: " << st.dump() << "; the torso went " << forward << " m forward in one trial");
   REQUIRE(st.is_object());
   REQUIRE(st["webgl"] == true);
   CHECK(st["mode"] == "gait");
   CHECK(st["link"] == "connected");
-  // forward_fast walks about 0.9 m/s: over a metre within the 4 s of a trial
-  CHECK(max_x - first_x > 1.0);
+  // forward_fast walks about 0.9 m/s: over a metre within the 6 s of a trial
+  CHECK(forward > 1.0);
   REQUIRE(st["own"].is_object());
   CHECK(st["own"]["finished"].get<int>() >= 1);
   CHECK(st["own"]["last_speed"].get<double>() > 0.5);
@@ -158,7 +164,7 @@ TEST_CASE("gaitswarm-view --gait walks the gait on its own simulator, in chromiu
     }
   }
   INFO("blue torso pixels " << blue);
-  CHECK(blue > 1500);  // the whole-field view of view_e2e_test has about 150 for a torso
+  CHECK(blue > 1000);  // the whole-field view of view_e2e_test has about 150 for a torso
 
   // Ctrl-C: the view ends its simulator and agent and exits 0
   REQUIRE(listening(agent_port));

@@ -467,8 +467,10 @@
       if (!torso) return;
       if (i === 0 || key === followSel.value) state.torso = [torso[1], torso[2], torso[3]];
       const t = trailOf(key);
-      // a jump of more than 0.5 m between frames is a new placement: the old path is done
-      if (t.last && Math.hypot(torso[1] - t.last[0], torso[2] - t.last[1]) > 0.5) clearTrails();
+      // a jump of more than 1.5 m between frames is a new placement: the old path is done
+      // NOTE: a busy browser loses scene frames (view/web_server.hpp), so a walk can move a
+      // few decimetres from one frame it draws to the next
+      if (t.last && Math.hypot(torso[1] - t.last[0], torso[2] - t.last[1]) > 1.5) clearTrails();
       if (!t.last || Math.hypot(torso[1] - t.last[0], torso[2] - t.last[1]) > 0.02) {
         if (t.n < TRAIL_MAX) {
           t.line.geometry.attributes.position.setXYZ(t.n++, torso[1], torso[2], 0.01);
@@ -532,6 +534,7 @@
     models = f.models;
     state.mode = f.mode || "sim";
     document.body.classList.toggle("compare-mode", state.mode === "compare");
+    if (state.mode === "compare") document.getElementById("link").textContent = "runs compared (no simulator)";
     if (state.mode === "gait") document.getElementById("own").classList.remove("hidden");
   }
   let ownFollowed = false;
