@@ -41,7 +41,10 @@ void App::start() {
   link_->on_frames([this](const std::vector<std::string_view>& frames) { on_frames(frames); });
   link_->on_state([this](LinkState s, const std::string& detail) { on_link(s, detail); });
   web_.start();
-  if (options_.monitor_enabled) link_->start();
+  if (options_.monitor_enabled && !own_) {
+    link_->start();
+    link_started_ = true;
+  }
   if (!options_.port_file.empty()) {
     // written whole, then renamed, so a reader never sees half a number
     files::write_atomically(options_.port_file, std::to_string(web_.port()) + '\n');
@@ -157,8 +160,13 @@ void App::tick() {
 
 void App::poll_own() {
   if (stopped_ || !own_) return;
-  const std::string phase = own_->state().phase, detail = own_->state().detail;
-  if (own_->poll() || !last_own_) {
+  const std::string detail = own_->state().detail;
+  const bool changed = own_->poll();
+  if (!link_started_ && own_->sim_up()) {
+    link_->start();
+    link_started_ = true;
+  }
+  if (changed || !last_own_) {
     const OwnState& s = own_->state();
     // a child that died or a gait that changed is news for the log too
     if (s.detail != detail && !s.detail.empty()) {

@@ -80,6 +80,7 @@ class App {
   std::uint64_t skipped_frames_ = 0;  // stale updates not parsed (see on_frames)
   std::string last_failure_;
   bool stopped_ = false;
+  bool link_started_ = false;  // the own simulator's monitor is read once it listens
 };
 
 }  // namespace gs::view

@@ -107,6 +107,8 @@ class OwnSim {
   void stop();
 
   [[nodiscard]] const OwnState& state() const { return state_; }
+  /// Whether the simulator has opened its ports (its monitor can be read).
+  [[nodiscard]] bool sim_up() const { return sim_up_; }
   [[nodiscard]] const OwnSimOptions& options() const { return options_; }
 
  private:

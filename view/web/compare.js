@@ -99,9 +99,12 @@
     }
     for (let k = 0; k <= 4; ++k) {
       const x = x1 * k / 4;
-      g.fillText(byTime ? seconds(x) : String(Math.round(x)), px(x) - 12, H - bottom + 18);
+      g.textAlign = k === 0 ? "left" : k === 4 ? "right" : "center";
+      g.fillText(byTime ? seconds(x) : String(Math.round(x)), px(x), H - bottom + 18);
     }
-    g.fillText(byTime ? "wall time" : "evaluations", W - right - 80, H - 6);
+    g.textAlign = "center";
+    g.fillText(byTime ? "wall time" : "evaluations", left + (W - left - right) / 2, H - 6);
+    g.textAlign = "left";
     g.strokeStyle = "#3b4f42";
     g.strokeRect(left, top, W - left - right, H - top - bottom);
     runs.forEach((r, i) => {
