@@ -3,7 +3,7 @@
 # cluster's params message carries.
 gs_library(proto
   SOURCES sexp.cpp framing.cpp detail/fields.cpp agent_messages.cpp perception_format.cpp agent_commands.cpp
-          monitor_messages.cpp scene_graph.cpp cluster_messages.cpp
+          monitor_messages.cpp scene_graph.cpp monitor_log.cpp cluster_messages.cpp
   DEPS gs::swarm_params PRIVATE_DEPS nlohmann_json::nlohmann_json)
 
 gs_executable(gs-bench-proto SOURCES bench/bench_proto.cpp DEPS gs::proto)

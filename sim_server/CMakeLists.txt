@@ -15,7 +15,7 @@ gs_library(sim_game SOURCES game/play_mode.cpp game/teams.cpp game/say.cpp game/
   DEPS gs::sim_physics gs::proto)
 
 # the network half: the rcssserver3d agent and monitor ports over Asio
-gs_library(sim_net SOURCES net/perception_message.cpp net/monitor_view.cpp net/server.cpp serve.cpp
+gs_library(sim_net SOURCES net/perception_message.cpp net/monitor_view.cpp net/monitor_log_file.cpp net/server.cpp serve.cpp
   DEPS gs::sim_game gs::sim_physics gs::proto gs::net gs::files gs::log)
 target_link_libraries(gaitswarm-sim PRIVATE gs::sim_net)
 

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "common/log.hpp"
+#include "proto/monitor_log.hpp"
 #include "sim_server/bench.hpp"
 #include "sim_server/serve.hpp"
 
@@ -57,6 +58,13 @@ int main(int argc, char** argv) {
         ("sync-timeout-ms", po::value<int>()->default_value(2000), "sync mode: how long to wait for an agent's (syn)")
         ("port-file", po::value<std::string>()->default_value(""), "write the bound ports (\"AGENT MONITOR\") to this file")
         ("monitor-interval", po::value<int>()->default_value(1), "a monitor update every this many cycles")
+        ("monitor-log", po::value<std::string>()->default_value(""),
+         "write the monitor stream to this file as rcssserver3d's sparkmonitor.log ($recordLogfile): one message a "
+         "line, a full state first, when robots join or leave and every 3 s, an update otherwise (gaitswarm-view --log "
+         "and RoboViz play it)")
+        ("monitor-log-step", po::value<double>()->default_value(gs::proto::kMonitorLogStep),
+         "seconds of simulation time between two --monitor-log lines, a multiple of the 0.02 s cycle "
+         "(rcssserver3d's $monitorLoggerStep)")
         ("no-robot-collisions", "robots touch only the field and the ball (swarm training side by side)")
         ("sense-mypos", "send ground truth in See: mypos and myorien, the camera's (head's) position and heading "
                         "(rcssserver3d's SenseMyPos and SenseMyOrien)")
@@ -134,6 +142,13 @@ int main(int argc, char** argv) {
     server.sync = vm.count("sync") > 0;
     server.sync_timeout = std::chrono::milliseconds(vm["sync-timeout-ms"].as<int>());
     server.monitor_interval = vm["monitor-interval"].as<int>();
+    server.monitor_log = vm["monitor-log"].as<std::string>();
+    const double log_step = vm["monitor-log-step"].as<double>();
+    const double log_cycles = std::round(log_step / 0.02);
+    if (!(log_cycles >= 1.0 && log_cycles <= 100000.0 && std::abs(log_cycles * 0.02 - log_step) < 1e-9))
+      throw std::invalid_argument("--monitor-log-step " + std::to_string(log_step) +
+                                  " must be a multiple of the 0.02 s cycle, 0.02..2000 s");
+    server.monitor_log_interval = static_cast<int>(log_cycles);
     return gs::sim::serve(model, world, server, vm["port-file"].as<std::string>());
   } catch (const std::exception& e) {
     std::cerr << "gaitswarm-sim: " << e.what() << "\n";

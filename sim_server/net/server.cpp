@@ -55,6 +55,8 @@ void ServerOptions::validate() const {
     bad("monitor interval " + std::to_string(monitor_interval) + " must be in 1..1000");
   if (max_messages_per_cycle < 2) bad("max messages per cycle must be at least 2");
   if (max_frame < 1024) bad("max frame must be at least 1024 bytes");
+  if (monitor_log_interval < 1 || monitor_log_interval > 100000)
+    bad("--monitor-log-step: " + std::to_string(monitor_log_interval) + " cycles between log lines must be in 1..100000");
   if (max_agents < 1 || max_agents > 1000) bad("max agents " + std::to_string(max_agents) + " must be in 1..1000");
   if (agent_port != 0 && agent_port == monitor_port)
     bad("agent port and monitor port are both " + std::to_string(agent_port));
@@ -96,6 +98,7 @@ Server::Server(asio::io_context& io, const physics::SimModel& model, const physi
       sync_timer_(io),
       realtime_timer_(io) {
   on_killsim_ = [this] { stop(); };
+  if (!options_.monitor_log.empty()) monitor_log_ = std::make_unique<MonitorLogFile>(options_.monitor_log);
 }
 
 Server::~Server() = default;
@@ -124,6 +127,7 @@ void Server::stop() {
   for (auto& [id, a] : agents_) sessions.push_back(a->session);
   for (auto& [id, m] : monitors_) sessions.push_back(m->session);
   for (auto& s : sessions) s->close("server stopping");
+  if (monitor_log_) log_->info("monitor log {}: {} lines", monitor_log_->path(), monitor_log_->lines());
   log_->info("stopped after {} cycles", stats_.cycles);
 }
 
@@ -326,6 +330,7 @@ void Server::run_cycle() {
   }
   for (auto& [id, m] : monitors_) m->messages_this_cycle = 0;
   if (stats_.cycles % static_cast<std::uint64_t>(options_.monitor_interval) == 0) send_monitors();
+  if (monitor_log_ && stats_.cycles % static_cast<std::uint64_t>(options_.monitor_log_interval) == 0) write_monitor_log();
   if (options_.sync) arm_sync_timer();
   stats_.step_seconds += std::chrono::duration<double>(t1 - t0).count();
   stats_.cycle_seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -447,6 +452,14 @@ void Server::send_monitors() {
       m->session->send(*update);
     }
   }
+}
+
+void Server::write_monitor_log() {
+  const double now = static_cast<double>(stats_.cycles) * std::chrono::duration<double>(kCycle).count();
+  if (monitor_log_->write(world_, model_, game_.state(), game_.teams().names(), now, robots_version_)) return;
+  log_->error("--monitor-log: writing {} failed after {} lines; the log stops here", monitor_log_->path(),
+              monitor_log_->lines());
+  monitor_log_.reset();
 }
 
 void Server::on_monitor_message(std::uint64_t id, std::string_view text) {

@@ -19,6 +19,9 @@
 // `(agent (unum N) (team Left) (reset X Y ROT))` puts the robot back standing at (X, Y), all
 // joints at zero angle and velocity, facing ROT degrees (the monitor's convention: 0 faces +y).
 //
+// With monitor_log set, the stream is also written to that file as rcssserver3d's
+// sparkmonitor.log (monitor_log_file.hpp), one line every monitor_log_interval cycles.
+//
 // Bad input costs only its session: a message that does not parse is skipped (and logged with
 // the peer and the reason), an unknown effector is skipped, a framing error, a half frame that
 // stalls, a peer that floods (more than max_messages_per_cycle in one cycle) or does not read
@@ -37,6 +40,7 @@
 #include "common/net/framed_session.hpp"
 #include "proto/monitor_messages.hpp"
 #include "sim_server/game/game.hpp"
+#include "sim_server/net/monitor_log_file.hpp"
 #include "sim_server/physics/world.hpp"
 
 namespace gs::sim::net {
@@ -53,6 +57,8 @@ struct ServerOptions {
   std::size_t max_frame = 256 * 1024;     ///< largest message accepted, bytes
   std::chrono::milliseconds stall_timeout{3000};  ///< a frame begun must complete within this
   int max_agents = 44;
+  std::string monitor_log;                ///< when set, the monitor stream is written there (--monitor-log)
+  int monitor_log_interval = 10;          ///< cycles between two log lines ($monitorLoggerStep 0.2 s)
 
   /// Throws std::invalid_argument naming the option when a value is out of range.
   void validate() const;
@@ -113,6 +119,7 @@ class Server {
   void arm_realtime_timer();
   void send_perception(Agent& agent);
   void send_monitors();
+  void write_monitor_log();
   void send_hears();
 
   gs::net::asio::io_context& io_;
@@ -143,6 +150,7 @@ class Server {
   bool sync_timer_armed_ = false;
   std::chrono::steady_clock::time_point wait_started_{};  // of the current wait for (syn)s
   std::function<void()> on_killsim_;
+  std::unique_ptr<MonitorLogFile> monitor_log_;
 };
 
 }  // namespace gs::sim::net
