@@ -20,6 +20,7 @@ gs_library(agent_runtime
   SOURCES runtime/fitness.cpp runtime/robot_state.cpp runtime/joint_control.cpp runtime/session.cpp
           runtime/walk_diagnostics.cpp
           runtime/trainer.cpp runtime/walk_driver.cpp runtime/walk_measures.cpp runtime/trial.cpp
+          runtime/monitor_recorder.cpp
   DEPS gs::walk gs::proto gs::net gs::robot_model Eigen3::Eigen nlohmann_json::nlohmann_json)
 
 # walking to a target point (goto): steering and the walk loop

@@ -3,6 +3,7 @@
 #include <fstream>
 #include <iostream>
 #include <nlohmann/json.hpp>
+#include <cmath>
 #include <numbers>
 
 #include "common/log.hpp"
@@ -66,6 +67,39 @@ runtime::SessionOptions session_options(const po::variables_map& vm) {
 
 unsigned short monitor_port(const po::variables_map& vm) {
   return vm.count("no-trainer") ? 0 : vm["monitor-port"].as<unsigned short>();
+}
+
+void add_monitor_log_options(po::options_description& opts) {
+  opts.add_options()
+      ("monitor-log", po::value<std::string>(),
+       "record the server's monitor stream (its --monitor-port) to this file as rcssserver3d's sparkmonitor.log: "
+       "watch it again with gaitswarm-view --log FILE (or RoboViz)")
+      ("monitor-log-step", po::value<double>()->default_value(proto::kMonitorLogStep),
+       "simulated seconds between two --monitor-log lines, a multiple of the 0.02 s cycle (rcssserver3d's "
+       "$monitorLoggerStep)");
+}
+
+std::unique_ptr<runtime::MonitorRecorder> monitor_recorder(const po::variables_map& vm, runtime::RobotLink& robot) {
+  if (!vm.count("monitor-log")) return nullptr;
+  runtime::RecorderOptions o;
+  o.host = vm["host"].as<std::string>();
+  o.monitor_port = vm["monitor-port"].as<unsigned short>();
+  o.path = vm["monitor-log"].as<std::string>();
+  const double step = vm["monitor-log-step"].as<double>();
+  const double cycles = std::round(step / 0.02);
+  if (!(cycles >= 1.0 && cycles <= 100000.0 && std::abs(cycles * 0.02 - step) < 1e-9))
+    throw std::invalid_argument("--monitor-log-step " + std::to_string(step) +
+                                " must be a multiple of the 0.02 s cycle, 0.02..2000 s");
+  o.interval_cycles = static_cast<int>(cycles);
+  o.connect_timeout = std::chrono::milliseconds(vm["timeout-ms"].as<int>());
+  return std::make_unique<runtime::MonitorRecorder>(robot, o);
+}
+
+void log_recording(spdlog::logger& log, const runtime::MonitorRecorder& recorder, const std::string& path) {
+  log.info("monitor log {}: {} lines (gaitswarm-view --log {})", path, recorder.lines(), path);
+  if (recorder.skipped() > 0)
+    log.warn("monitor log {}: skipped {} monitor messages; the first: {}", path, recorder.skipped(),
+             recorder.first_error());
 }
 
 void add_trial_options(po::options_description& opts) {

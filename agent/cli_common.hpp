@@ -1,12 +1,14 @@
 // What the gaitswarm-agent subcommands share: the gait argument and the flags of a session
 // with a server (--host --port --monitor-port --team --unum --type) and of a walk trial.
 #pragma once
+#include <memory>
 #include <vector>
 
 #include <boost/program_options.hpp>
 #include <spdlog/spdlog.h>
 #include <string>
 
+#include "agent/runtime/monitor_recorder.hpp"
 #include "agent/runtime/session.hpp"
 #include "agent/runtime/trial.hpp"
 #include "agent/walk/gait_params.hpp"
@@ -30,6 +32,18 @@ int parse_subcommand(const char* name, const boost::program_options::options_des
 
 /// The monitor port, or 0 when --no-trainer was given.
 [[nodiscard]] unsigned short monitor_port(const boost::program_options::variables_map& vm);
+
+/// Adds --monitor-log FILE and --monitor-log-step S (trial, goto).
+void add_monitor_log_options(boost::program_options::options_description& opts);
+
+/// A recorder of the server's monitor stream around `robot` when --monitor-log was given (its
+/// own connection to --host and --monitor-port), else null. Throws std::invalid_argument naming
+/// the flag, net::NetError when the monitor port does not answer.
+[[nodiscard]] std::unique_ptr<runtime::MonitorRecorder> monitor_recorder(const boost::program_options::variables_map& vm,
+                                                                         runtime::RobotLink& robot);
+
+/// Says what the recorder wrote (info) and what it skipped (a warning).
+void log_recording(spdlog::logger& log, const runtime::MonitorRecorder& recorder, const std::string& path);
 
 /// Adds the walk-trial flags: --duration --settle --x --y --heading --forward --lateral --turn
 /// --gamma1 --gamma2 --gamma3 --shake-threshold --shake-penalty --fall-penalty --kp --no-trainer.

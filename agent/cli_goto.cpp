@@ -87,6 +87,7 @@ int run_goto(const std::vector<std::string>& args) {
       ("no-trainer", "place the robot with beam instead of the monitor port's trainer commands")
       ("log-level", po::value<std::string>()->default_value("info"), "trace, debug, info, warn, error, off");
   add_session_options(opts);
+  add_monitor_log_options(opts);
   po::variables_map vm;
   if (int rc = parse_subcommand("goto", opts, args, vm); rc >= 0) return rc;
   if (vm["target"].as<std::vector<double>>().size() != 2) {
@@ -122,8 +123,11 @@ int run_goto(const std::vector<std::string>& args) {
     runtime::AgentSession session(session_options(vm));
     std::optional<runtime::Trainer> trainer;
     if (monitor_port(vm)) trainer.emplace(vm["host"].as<std::string>(), monitor_port(vm), std::chrono::seconds(3));
+    // the walk goes through the recorder when --monitor-log is given
+    const auto recorder = monitor_recorder(vm, session);
+    runtime::RobotLink& robot = recorder ? static_cast<runtime::RobotLink&>(*recorder) : session;
     double next_line = 0.0;
-    const runtime::GotoResult r = runtime::walk_to(session, trainer ? &*trainer : nullptr, gait, o, [&](const runtime::GotoSample& s) {
+    const runtime::GotoResult r = runtime::walk_to(robot, trainer ? &*trainer : nullptr, gait, o, [&](const runtime::GotoSample& s) {
       if (csv.is_open())
         csv << s.t << ',' << s.xy.x() << ',' << s.xy.y() << ',' << s.heading / kDeg << ',' << s.distance << ','
             << s.request.forward << ',' << s.request.lateral << ',' << s.request.turn / kDeg << '\n';
@@ -137,6 +141,7 @@ int run_goto(const std::vector<std::string>& args) {
       }
     });
     SessionNotes().log(*log, session.notes());
+    if (recorder) log_recording(*log, *recorder, vm["monitor-log"].as<std::string>());
     if (!r.error.empty()) {
       log->error("goto: {}", r.error);
       if (json) std::cout << summary_json(r, o).dump() << std::endl;

@@ -128,6 +128,7 @@ int run_trial_command(const std::vector<std::string>& args) {
       ("log-level", po::value<std::string>()->default_value("info"), "trace, debug, info, warn, error, off");
   add_session_options(opts);
   add_trial_options(opts);
+  add_monitor_log_options(opts);
   po::variables_map vm;
   if (int rc = parse_subcommand("trial", opts, args, vm); rc >= 0) return rc;
   auto log = gs::log::get("agent");
@@ -139,6 +140,9 @@ int run_trial_command(const std::vector<std::string>& args) {
     runtime::AgentSession session(session_options(vm));
     std::optional<runtime::Trainer> trainer;
     if (monitor_port(vm)) trainer.emplace(vm["host"].as<std::string>(), monitor_port(vm), std::chrono::seconds(3));
+    // the trials walk through the recorder when --monitor-log is given
+    const auto recorder = monitor_recorder(vm, session);
+    runtime::RobotLink& robot = recorder ? static_cast<runtime::RobotLink&>(*recorder) : session;
     int failed = 0;
     SessionNotes notes;
     auto run_options = options;
@@ -146,7 +150,7 @@ int run_trial_command(const std::vector<std::string>& args) {
     for (int i = 0; i < trials; ++i) {
       // trial i of a perturbed series draws from seed + i
       if (options.perturb.seed != 0) run_options.perturb.seed = options.perturb.seed + static_cast<std::uint64_t>(i);
-      const runtime::TrialResult r = runtime::run_trial(session, trainer ? &*trainer : nullptr, gait, run_options);
+      const runtime::TrialResult r = runtime::run_trial(robot, trainer ? &*trainer : nullptr, gait, run_options);
       notes.log(*log, session.notes());
       if (vm.count("trace") && i + 1 == trials) write_trace(vm["trace"].as<std::string>(), r.trace);
       if (!r.error.empty()) {
@@ -161,6 +165,7 @@ int run_trial_command(const std::vector<std::string>& args) {
                     r.steps, r.fell ? "  FELL" : "");
       }
     }
+    if (recorder) log_recording(*log, *recorder, vm["monitor-log"].as<std::string>());
     return failed ? 2 : 0;
   } catch (const std::exception& e) {
     log->error("trial: {}", e.what());
