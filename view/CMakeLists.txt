@@ -1,7 +1,7 @@
 # view/: gaitswarm-view, a browser view of a simulator's scene and of a run's progress.
 # The page (web/) is compiled into the program, so a build tree and an install find it alike;
 # Three.js is read at run time from Debian's libjs-three.
-foreach(asset IN ITEMS index.html view.js view.css)
+foreach(asset IN ITEMS index.html view.js view.css log_bar.js)
   string(MAKE_C_IDENTIFIER "view_${asset}" symbol)
   string(REPLACE "view_view_" "view_" symbol "${symbol}")
   gs_embed_text(${CMAKE_CURRENT_SOURCE_DIR}/web/${asset} ${symbol} ${PROJECT_BINARY_DIR}/generated/${symbol}.cpp)
@@ -9,7 +9,7 @@ foreach(asset IN ITEMS index.html view.js view.css)
 endforeach()
 
 # pure: monitor messages and run files in, scene and frames out (no sockets)
-gs_library(view_core SOURCES scene.cpp run_watch.cpp frames.cpp
+gs_library(view_core SOURCES scene.cpp run_watch.cpp frames.cpp log_player.cpp
   DEPS gs::proto gs::robot_model Eigen3::Eigen PRIVATE_DEPS nlohmann_json::nlohmann_json)
 
 # the network half: the monitor link, the web server (Boost.Beast), the page, the wiring

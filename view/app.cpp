@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <fstream>
+#include <nlohmann/json.hpp>
 #include <stdexcept>
 
 #include "common/robot_model.hpp"
@@ -29,6 +30,19 @@ App::App(asio::io_context& io, AppOptions options, std::shared_ptr<spdlog::logge
       run_timer_(io) {
   if (!options_.run_dir.empty()) run_.emplace(options_.run_dir);
   last_status_ = std::make_shared<const std::string>(status_frame("connecting", "", 0));
+  if (!options_.log_file.empty()) {
+    playback_.emplace(LogPlayer::load(options_.log_file, options_.log_step), options_.log_file.string());
+    const LogPlayer& p = playback_->player();
+    log_->info("log {}: {} frames, {:.3f} s apart ({}), {:.1f} s", options_.log_file.string(), p.frames(), p.step(),
+               p.step_source() == StepSource::flag ? "--log-step" : p.step_source() == StepSource::game_time
+                                                                      ? "from the game clock"
+                                                                      : "rcssserver3d's $monitorLoggerStep",
+               p.duration());
+    for (const auto& problem : p.problems())
+      log_->warn("log {}: line {} left out: {}", options_.log_file.string(), problem.line, problem.reason);
+    last_status_ = std::make_shared<const std::string>(
+        status_frame("connected", "log " + options_.log_file.string(), p.frames()));
+  }
 }
 
 void App::start() {
@@ -36,14 +50,20 @@ void App::start() {
   web_.on_event([this](const std::string& e) { log_->info("{}", e); });
   link_->on_frames([this](const std::vector<std::string_view>& frames) { on_frames(frames); });
   link_->on_state([this](LinkState s, const std::string& detail) { on_link(s, detail); });
+  web_.on_message([this](const std::string& m) { on_log_control(m); });
   web_.start();
-  link_->start();
+  if (!playback_) link_->start();
   if (!options_.port_file.empty()) {
     // written whole, then renamed, so a reader never sees half a number
     files::write_atomically(options_.port_file, std::to_string(web_.port()) + '\n');
   }
-  log_->info("serving http://{}:{}/ (scene from the monitor at {}:{}{}{})", options_.web.bind, web_.port(),
-             options_.monitor.host, options_.monitor.port, run_ ? ", run " : "", run_ ? run_->dir().string() : "");
+  if (playback_)
+    log_->info("serving http://{}:{}/ (playing the log {}{}{})", options_.web.bind, web_.port(),
+               options_.log_file.string(), run_ ? ", run " : "", run_ ? run_->dir().string() : "");
+  else
+    log_->info("serving http://{}:{}/ (scene from the monitor at {}:{}{}{})", options_.web.bind, web_.port(),
+               options_.monitor.host, options_.monitor.port, run_ ? ", run " : "", run_ ? run_->dir().string() : "");
+  last_tick_ = std::chrono::steady_clock::now();
   tick();
   if (run_) poll_run();
 }
@@ -61,11 +81,17 @@ void App::stop() {
 
 std::vector<Frame> App::welcome() {
   std::vector<Frame> frames;
-  HelloInfo info{options_.monitor.host + ":" + std::to_string(options_.monitor.port),
+  HelloInfo info{playback_ ? "log " + options_.log_file.string()
+                           : options_.monitor.host + ":" + std::to_string(options_.monitor.port),
                  run_ ? run_->dir().string() : ""};
   frames.push_back(std::make_shared<const std::string>(hello_frame(model::nao_models(), info)));
   frames.push_back(last_status_);
   if (run_) frames.push_back(std::make_shared<const std::string>(run_frame(run_->state(), info.run, 0, true)));
+  if (playback_ && !log_started_) {
+    log_started_ = true;
+    (void)playback_->control(R"({"play":true})");
+  }
+  if (playback_) frames.push_back(std::make_shared<const std::string>(playback_->frame_json()));
   if (last_scene_) frames.push_back(last_scene_);
   return frames;
 }
@@ -127,8 +153,9 @@ void App::on_frames(const std::vector<std::string_view>& frames) {
 
 void App::tick() {
   if (stopped_) return;
+  if (playback_) tick_log();
   // a scene frame when messages came since the last one
-  if (tracker_.has_graph() && tracker_.messages() != sent_messages_) {
+  if (!playback_ && tracker_.has_graph() && tracker_.messages() != sent_messages_) {
     sent_messages_ = tracker_.messages();
     ParticleLookup lookup;
     if (run_) lookup = [this](const std::string& side, int unum) { return run_->particle_of(side, unum); };
@@ -139,6 +166,35 @@ void App::tick() {
   frame_timer_.async_wait([this](const boost::system::error_code& ec) {
     if (!ec) tick();
   });
+}
+
+void App::tick_log() {
+  // playback moves on by the wall time since the last tick; a log frame 4 times a second while playing
+  const auto now = std::chrono::steady_clock::now();
+  const double dt = std::chrono::duration<double>(now - last_tick_).count();
+  last_tick_ = now;
+  const bool was_playing = playback_->playing();
+  playback_->advance(dt);
+  LogPlayer& p = playback_->player();
+  if (p.version() != sent_version_ && p.tracker().has_graph()) {
+    sent_version_ = p.version();
+    ParticleLookup lookup;
+    if (run_) lookup = [this](const std::string& side, int unum) { return run_->particle_of(side, unum); };
+    last_scene_ = std::make_shared<const std::string>(scene_frame(p.tracker().view(), ++seq_, lookup));
+    web_.send_scene(last_scene_);
+  }
+  if ((playback_->playing() && --log_frames_due_ <= 0) || was_playing != playback_->playing()) {
+    log_frames_due_ = std::max(1, static_cast<int>(options_.fps / 4.0));
+    web_.send_all(std::make_shared<const std::string>(playback_->frame_json()));
+  }
+}
+
+void App::on_log_control(const std::string& message) {
+  if (!playback_) return;
+  const auto j = nlohmann::json::parse(message, nullptr, false);
+  if (!j.is_object() || !j.contains("log")) return;
+  if (const std::string why = playback_->control(j["log"].dump()); !why.empty()) log_->warn("log control {}: {}", message, why);
+  web_.send_all(std::make_shared<const std::string>(playback_->frame_json()));
 }
 
 void App::poll_run() {

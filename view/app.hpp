@@ -1,4 +1,4 @@
-// gaitswarm-view's wiring: the monitor link feeds a SceneTracker, a timer sends the scene to the
+// gaitswarm-view's wiring: the monitor link (or, with --log, the log player) feeds a SceneTracker, a timer sends the scene to the
 // browsers at the frame rate, another polls the run folder, and the web server serves the page.
 // One io_context thread runs it all; the simulator is only ever read from, so the view cannot
 // hold it back (a view that falls behind is the one that loses frames, see MonitorLink).
@@ -11,6 +11,7 @@
 #include <spdlog/spdlog.h>
 #include <string>
 
+#include "view/log_player.hpp"
 #include "view/monitor_link.hpp"
 #include "view/run_watch.hpp"
 #include "view/scene.hpp"
@@ -28,6 +29,8 @@ struct AppOptions {
   std::filesystem::path three_dir;  ///< libjs-three's folder
   std::filesystem::path web_dir;    ///< empty: the page compiled in
   std::string port_file;            ///< when set, the HTTP port is written there once listening
+  std::filesystem::path log_file;   ///< --log: play this monitor log instead of a simulator's stream
+  std::optional<double> log_step;   ///< --log-step, s (default: inferred, see view/log_player.hpp)
 
   /// Throws std::invalid_argument naming the option when a value is out of range.
   void validate() const;
@@ -51,6 +54,9 @@ class App {
   void tick();
   void poll_run();
   std::vector<Frame> welcome();
+  // --log: the player instead of the monitor link (see view/log_player.hpp)
+  void tick_log();
+  void on_log_control(const std::string& message);
 
   asio::io_context& io_;
   AppOptions options_;
@@ -70,6 +76,11 @@ class App {
   std::uint64_t skipped_frames_ = 0;  // stale updates not parsed (see on_frames)
   std::string last_failure_;
   bool stopped_ = false;
+  std::optional<LogPlayback> playback_;
+  std::chrono::steady_clock::time_point last_tick_{};
+  std::uint64_t sent_version_ = ~std::uint64_t{0};
+  int log_frames_due_ = 0;
+  bool log_started_ = false;  // playback starts when the first browser comes  // ticks until the next log frame while playing
 };
 
 }  // namespace gs::view

@@ -9,6 +9,7 @@ namespace gs::embedded {
 extern const char* const view_index_html;
 extern const char* const view_js;
 extern const char* const view_css;
+extern const char* const view_log_bar_js;
 }  // namespace gs::embedded
 
 namespace gs::view {
@@ -44,10 +45,12 @@ Assets load_assets(const fs::path& three_dir, const fs::path& web_dir) {
     a["/"] = {"text/html; charset=utf-8", embedded::view_index_html};
     a["/view.js"] = {js, embedded::view_js};
     a["/view.css"] = {"text/css; charset=utf-8", embedded::view_css};
+    a["/log_bar.js"] = {js, embedded::view_log_bar_js};
   } else {
     a["/"] = {"text/html; charset=utf-8", read_file(web_dir / "index.html", "")};
     a["/view.js"] = {js, read_file(web_dir / "view.js", "")};
     a["/view.css"] = {"text/css; charset=utf-8", read_file(web_dir / "view.css", "")};
+    a["/log_bar.js"] = {js, read_file(web_dir / "log_bar.js", "")};
   }
   a["/index.html"] = a["/"];
   return a;

@@ -93,12 +93,15 @@ class WebServer::Client : public std::enable_shared_from_this<WebServer::Client>
     auto self = shared_from_this();
     ws_.async_read(in_, [this, self](const beast::error_code& ec, std::size_t) {
       if (ec) return close(ec == websocket::error::closed ? "closed by the browser" : ec.message());
-      // {"pause": true|false}; anything else is ignored
-      const auto msg = nlohmann::json::parse(beast::buffers_to_string(in_.data()), nullptr, false);
+      // {"pause": true|false}; other objects go to the message handler, anything else is ignored
+      const std::string text = beast::buffers_to_string(in_.data());
+      const auto msg = nlohmann::json::parse(text, nullptr, false);
       in_.consume(in_.size());
       if (msg.is_object() && msg.contains("pause") && msg["pause"].is_boolean()) {
         paused_ = msg["pause"].get<bool>();
         if (paused_) scene_.reset();
+      } else if (msg.is_object() && server_.on_message_) {
+        server_.on_message_(text);
       }
       read();
     });

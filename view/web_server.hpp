@@ -76,6 +76,10 @@ class WebServer {
 
   void on_welcome(Welcome welcome) { welcome_ = std::move(welcome); }
   void on_event(EventHandler handler) { on_event_ = std::move(handler); }
+  /// Called with every JSON object a browser sends other than {"pause":..} (e.g. the log
+  /// player's controls), as text.
+  using MessageHandler = std::function<void(const std::string& message)>;
+  void on_message(MessageHandler handler) { on_message_ = std::move(handler); }
 
   /// Starts accepting.
   void start();
@@ -110,6 +114,7 @@ class WebServer {
   WebStats stats_;
   Welcome welcome_;
   EventHandler on_event_;
+  MessageHandler on_message_;
   bool stopped_ = false;
 };
 

@@ -11,7 +11,7 @@
   const pauseBtn = document.getElementById("pause");
 
   const state = {
-    webgl: false, error: "", frames: { hello: 0, status: 0, scene: 0, run: 0 }, seq: 0,
+    webgl: false, error: "", frames: { hello: 0, status: 0, scene: 0, run: 0, log: 0 }, seq: 0,
     robots: 0, bodies: 0, rendered: 0, rows: 0, link: "connecting", paused: false,
   };
   window.gsView = { state: () => JSON.parse(JSON.stringify(state)) };
@@ -409,12 +409,16 @@
       else if (f.type === "status") applyStatus(f);
       else if (f.type === "run") applyRun(f);
       else if (f.type === "scene" && !state.paused) { state.seq = f.seq; applyScene(f); }
+      else if (f.type === "log" && window.gsLogBar) gsLogBar.apply(f, sendLog);  // --log: log_bar.js
     };
     ws.onclose = () => {
       state.link = "view closed";
       setLink("the view is not reachable; trying again", true);
       setTimeout(connect, 1000);
     };
+  }
+  function sendLog(control) {
+    if (ws && ws.readyState === WebSocket.OPEN) ws.send(JSON.stringify({ log: control }));
   }
   function applyStatus(f) {
     state.link = f.monitor;
