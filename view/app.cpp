@@ -71,8 +71,12 @@ void App::start() {
 void App::stop() {
   if (stopped_) return;
   stopped_ = true;
-  log_->info("monitor: {} messages on {} connections, {} stale updates skipped, {} that did not parse; {} scene frames sent",
-             link_->frames(), link_->connections(), skipped_frames_, bad_frames_, seq_);
+  if (playback_)
+    log_->info("log: at frame {} of {}, {} lines left out; {} scene frames sent", playback_->player().frame() + 1,
+               playback_->player().frames(), playback_->player().problems().size(), seq_);
+  else
+    log_->info("monitor: {} messages on {} connections, {} stale updates skipped, {} that did not parse; {} scene frames sent",
+               link_->frames(), link_->connections(), skipped_frames_, bad_frames_, seq_);
   frame_timer_.cancel();
   run_timer_.cancel();
   link_->stop();
@@ -169,24 +173,24 @@ void App::tick() {
 }
 
 void App::tick_log() {
-  // playback moves on by the wall time since the last tick; a log frame 4 times a second while playing
+  // playback moves on by the wall time since the last tick; the log frame goes with every new
+  // scene frame, so that the time bar shows the scene's time
   const auto now = std::chrono::steady_clock::now();
   const double dt = std::chrono::duration<double>(now - last_tick_).count();
   last_tick_ = now;
   const bool was_playing = playback_->playing();
   playback_->advance(dt);
   LogPlayer& p = playback_->player();
-  if (p.version() != sent_version_ && p.tracker().has_graph()) {
-    sent_version_ = p.version();
+  const bool moved = p.version() != sent_version_;
+  if (moved && p.tracker().has_graph()) {
     ParticleLookup lookup;
     if (run_) lookup = [this](const std::string& side, int unum) { return run_->particle_of(side, unum); };
     last_scene_ = std::make_shared<const std::string>(scene_frame(p.tracker().view(), ++seq_, lookup));
     web_.send_scene(last_scene_);
   }
-  if ((playback_->playing() && --log_frames_due_ <= 0) || was_playing != playback_->playing()) {
-    log_frames_due_ = std::max(1, static_cast<int>(options_.fps / 4.0));
+  sent_version_ = p.version();
+  if (moved || was_playing != playback_->playing())
     web_.send_all(std::make_shared<const std::string>(playback_->frame_json()));
-  }
 }
 
 void App::on_log_control(const std::string& message) {

@@ -79,8 +79,7 @@ class App {
   std::optional<LogPlayback> playback_;
   std::chrono::steady_clock::time_point last_tick_{};
   std::uint64_t sent_version_ = ~std::uint64_t{0};
-  int log_frames_due_ = 0;
-  bool log_started_ = false;  // playback starts when the first browser comes  // ticks until the next log frame while playing
+  bool log_started_ = false;  // playback starts when the first browser comes
 };
 
 }  // namespace gs::view

@@ -37,7 +37,7 @@ MonitorMessage parsed(std::string_view text) {
 
 }  // namespace
 
-TEST_CASE("log lines keep their numbers in the file; empty lines and CR are dropped", "[unit]") {
+TEST_CASE("log lines keep their numbers in the file, without empty lines and CRs", "[unit]") {
   const auto lines = split_log_lines("((time 0))(RSG 0 1)()\r\n\n((time 0.2))\nlast without a break");
   REQUIRE(lines.size() == 3);
   CHECK(lines[0].number == 1);
