@@ -74,13 +74,13 @@ void add_monitor_log_options(po::options_description& opts) {
       ("monitor-log", po::value<std::string>(),
        "record the server's monitor stream (its --monitor-port) to this file as rcssserver3d's sparkmonitor.log: "
        "watch it again with gaitswarm-view --log FILE (or RoboViz)")
-      ("monitor-log-step", po::value<double>()->default_value(proto::kMonitorLogStep),
+      ("monitor-log-step", po::value<double>()->default_value(proto::kMonitorLogStep, "0.2"),
        "simulated seconds between two --monitor-log lines, a multiple of the 0.02 s cycle (rcssserver3d's "
        "$monitorLoggerStep)");
 }
 
-std::unique_ptr<runtime::MonitorRecorder> monitor_recorder(const po::variables_map& vm, runtime::RobotLink& robot) {
-  if (!vm.count("monitor-log")) return nullptr;
+std::optional<runtime::RecorderOptions> recorder_options(const po::variables_map& vm) {
+  if (!vm.count("monitor-log")) return std::nullopt;
   runtime::RecorderOptions o;
   o.host = vm["host"].as<std::string>();
   o.monitor_port = vm["monitor-port"].as<unsigned short>();
@@ -92,7 +92,8 @@ std::unique_ptr<runtime::MonitorRecorder> monitor_recorder(const po::variables_m
                                 " must be a multiple of the 0.02 s cycle, 0.02..2000 s");
   o.interval_cycles = static_cast<int>(cycles);
   o.connect_timeout = std::chrono::milliseconds(vm["timeout-ms"].as<int>());
-  return std::make_unique<runtime::MonitorRecorder>(robot, o);
+  o.validate();
+  return o;
 }
 
 void log_recording(spdlog::logger& log, const runtime::MonitorRecorder& recorder, const std::string& path) {

@@ -1,7 +1,7 @@
 // What the gaitswarm-agent subcommands share: the gait argument and the flags of a session
 // with a server (--host --port --monitor-port --team --unum --type) and of a walk trial.
 #pragma once
-#include <memory>
+#include <optional>
 #include <vector>
 
 #include <boost/program_options.hpp>
@@ -36,11 +36,9 @@ int parse_subcommand(const char* name, const boost::program_options::options_des
 /// Adds --monitor-log FILE and --monitor-log-step S (trial, goto).
 void add_monitor_log_options(boost::program_options::options_description& opts);
 
-/// A recorder of the server's monitor stream around `robot` when --monitor-log was given (its
-/// own connection to --host and --monitor-port), else null. Throws std::invalid_argument naming
-/// the flag, net::NetError when the monitor port does not answer.
-[[nodiscard]] std::unique_ptr<runtime::MonitorRecorder> monitor_recorder(const boost::program_options::variables_map& vm,
-                                                                         runtime::RobotLink& robot);
+/// What to record when --monitor-log was given (a monitor connection of its own to --host and
+/// --monitor-port), else nothing. Throws std::invalid_argument naming the flag.
+[[nodiscard]] std::optional<runtime::RecorderOptions> recorder_options(const boost::program_options::variables_map& vm);
 
 /// Says what the recorder wrote (info) and what it skipped (a warning).
 void log_recording(spdlog::logger& log, const runtime::MonitorRecorder& recorder, const std::string& path);

@@ -119,12 +119,14 @@ int run_goto(const std::vector<std::string>& args) {
       csv << "t,x,y,heading_deg,distance,forward,lateral,turn_deg\n";
     }
     const bool json = vm.count("json") > 0;
+    const auto record = recorder_options(vm);  // before connecting: a bad flag is said at once
 
     runtime::AgentSession session(session_options(vm));
     std::optional<runtime::Trainer> trainer;
     if (monitor_port(vm)) trainer.emplace(vm["host"].as<std::string>(), monitor_port(vm), std::chrono::seconds(3));
     // the walk goes through the recorder when --monitor-log is given
-    const auto recorder = monitor_recorder(vm, session);
+    std::optional<runtime::MonitorRecorder> recorder;
+    if (record) recorder.emplace(session, *record);
     runtime::RobotLink& robot = recorder ? static_cast<runtime::RobotLink&>(*recorder) : session;
     double next_line = 0.0;
     const runtime::GotoResult r = runtime::walk_to(robot, trainer ? &*trainer : nullptr, gait, o, [&](const runtime::GotoSample& s) {

@@ -137,11 +137,13 @@ int run_trial_command(const std::vector<std::string>& args) {
     const auto options = trial_options(vm);
     const int trials = vm["trials"].as<int>();
     if (trials < 1) throw std::invalid_argument("--trials must be at least 1");
+    const auto record = recorder_options(vm);  // before connecting: a bad flag is said at once
     runtime::AgentSession session(session_options(vm));
     std::optional<runtime::Trainer> trainer;
     if (monitor_port(vm)) trainer.emplace(vm["host"].as<std::string>(), monitor_port(vm), std::chrono::seconds(3));
     // the trials walk through the recorder when --monitor-log is given
-    const auto recorder = monitor_recorder(vm, session);
+    std::optional<runtime::MonitorRecorder> recorder;
+    if (record) recorder.emplace(session, *record);
     runtime::RobotLink& robot = recorder ? static_cast<runtime::RobotLink&>(*recorder) : session;
     int failed = 0;
     SessionNotes notes;

@@ -62,7 +62,7 @@ int main(int argc, char** argv) {
          "write the monitor stream to this file as rcssserver3d's sparkmonitor.log ($recordLogfile): one message a "
          "line, a full state first, when robots join or leave and every 3 s, an update otherwise (gaitswarm-view --log "
          "and RoboViz play it)")
-        ("monitor-log-step", po::value<double>()->default_value(gs::proto::kMonitorLogStep),
+        ("monitor-log-step", po::value<double>()->default_value(gs::proto::kMonitorLogStep, "0.2"),
          "seconds of simulation time between two --monitor-log lines, a multiple of the 0.02 s cycle "
          "(rcssserver3d's $monitorLoggerStep)")
         ("no-robot-collisions", "robots touch only the field and the ball (swarm training side by side)")

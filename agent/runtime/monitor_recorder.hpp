@@ -3,7 +3,10 @@
 // and a line written to a file every few cycles as rcssserver3d writes sparkmonitor.log
 // (proto/monitor_log.hpp), so that a trial on either server can be watched again
 // (gaitswarm-view --log, RoboViz). It wraps the robot's link: the trial or goto walks through
-// it as through the session, and each step also reads the monitor stream.
+// it as through the session, and each step also reads the monitor stream. A line holds the
+// newest state that had come when the robot's cycle ended (that cycle's or, when its monitor
+// message was still on the way, the one before), as a full state or an update of every
+// transform, whatever the server streams (the real server's updates carry only what changed).
 #pragma once
 
 #include <chrono>
