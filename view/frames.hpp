@@ -17,6 +17,7 @@
 //           "speed":V|null,"gait":{..}|null}|null,"particles":[{"log":..,"swarm":..,"client":..,
 //           "side":..,"unum":..,"trials":..,"F":..,"speed":..,"fell":..},..]}
 //           rows holds only the rounds the browser has not had yet, unless reset is true.
+//   log     with --log, the playback's state: see LogPlayback::frame_json (view/log_player.hpp)
 //
 // Lengths in m, times in s, speeds in m/s; numbers that are not finite are null.
 #pragma once
