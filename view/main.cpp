@@ -29,7 +29,7 @@ int main(int argc, char** argv) {
       ("fps", po::value<double>()->default_value(30.0), "scene frames per second sent to each browser, 1..120")
       ("three-dir", po::value<std::string>()->default_value(gs::view::default_three_dir().string()),
        "the folder of Debian's libjs-three (build/three.min.js, examples/js/controls/OrbitControls.js)")
-      ("web-dir", po::value<std::string>()->default_value(""), "serve index.html, view.js, view.css from this folder (default: compiled in)")
+      ("web-dir", po::value<std::string>()->default_value(""), "serve index.html, view.js, view.css, log_bar.js from this folder (default: compiled in)")
       ("port-file", po::value<std::string>()->default_value(""), "write the HTTP port to this file once listening")
       ("log-level", po::value<std::string>()->default_value("info"), "trace, debug, info, warn, error, off");
   auto log = gs::log::get("view");
