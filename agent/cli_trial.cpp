@@ -137,6 +137,7 @@ int run_trial_command(const std::vector<std::string>& args) {
       ("log-level", po::value<std::string>()->default_value("info"), "trace, debug, info, warn, error, off");
   add_session_options(opts);
   add_trial_options(opts);
+  add_monitor_log_options(opts);
   po::variables_map vm;
   if (int rc = parse_subcommand("trial", opts, args, vm); rc >= 0) return rc;
   auto log = gs::log::get("agent");
@@ -145,9 +146,14 @@ int run_trial_command(const std::vector<std::string>& args) {
     const auto options = trial_options(vm);
     const int trials = vm["trials"].as<int>();
     if (trials < 1) throw std::invalid_argument("--trials must be at least 1");
+    const auto record = recorder_options(vm);  // before connecting: a bad flag is said at once
     runtime::AgentSession session(session_options(vm));
     std::optional<runtime::Trainer> trainer;
     if (monitor_port(vm)) trainer.emplace(vm["host"].as<std::string>(), monitor_port(vm), std::chrono::seconds(3));
+    // the trials walk through the recorder when --monitor-log is given
+    std::optional<runtime::MonitorRecorder> recorder;
+    if (record) recorder.emplace(session, *record);
+    runtime::RobotLink& robot = recorder ? static_cast<runtime::RobotLink&>(*recorder) : session;
     int failed = 0;
     SessionNotes notes;
     auto run_options = options;
@@ -169,7 +175,7 @@ int run_trial_command(const std::vector<std::string>& args) {
       if (publisher) publisher->begin_trial(i + 1);
       // trial i of a perturbed series draws from seed + i
       if (options.perturb.seed != 0) run_options.perturb.seed = options.perturb.seed + static_cast<std::uint64_t>(i);
-      const runtime::TrialResult r = runtime::run_trial(session, trainer ? &*trainer : nullptr, gait, run_options);
+      const runtime::TrialResult r = runtime::run_trial(robot, trainer ? &*trainer : nullptr, gait, run_options);
       notes.log(*log, session.notes());
       if (vm.count("trace") && i + 1 == trials) write_trace(vm["trace"].as<std::string>(), r.trace);
       if (!r.error.empty()) {
@@ -184,6 +190,7 @@ int run_trial_command(const std::vector<std::string>& args) {
                     r.steps, r.fell ? "  FELL" : "");
       }
     }
+    if (recorder) log_recording(*log, *recorder, vm["monitor-log"].as<std::string>());
     return failed ? 2 : 0;
   } catch (const std::exception& e) {
     log->error("trial: {}", e.what());

@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <fstream>
+#include <nlohmann/json.hpp>
 #include <stdexcept>
 
 #include "common/robot_model.hpp"
@@ -33,6 +34,19 @@ App::App(asio::io_context& io, AppOptions options, std::shared_ptr<spdlog::logge
   if (options_.compare.size() >= 2) compare_.emplace(options_.compare);
   if (options_.own) own_ = std::make_unique<OwnSim>(*options_.own);
   last_status_ = std::make_shared<const std::string>(status_frame("connecting", "", 0));
+  if (!options_.log_file.empty()) {
+    playback_.emplace(LogPlayer::load(options_.log_file, options_.log_step), options_.log_file.string());
+    const LogPlayer& p = playback_->player();
+    log_->info("log {}: {} frames, {:.3f} s apart ({}), {:.1f} s", options_.log_file.string(), p.frames(), p.step(),
+               p.step_source() == StepSource::flag ? "--log-step" : p.step_source() == StepSource::game_time
+                                                                      ? "from the game clock"
+                                                                      : "rcssserver3d's $monitorLoggerStep",
+               p.duration());
+    for (const auto& problem : p.problems())
+      log_->warn("log {}: line {} left out: {}", options_.log_file.string(), problem.line, problem.reason);
+    last_status_ = std::make_shared<const std::string>(
+        status_frame("connected", "log " + options_.log_file.string(), p.frames()));
+  }
 }
 
 void App::start() {
@@ -40,8 +54,9 @@ void App::start() {
   web_.on_event([this](const std::string& e) { log_->info("{}", e); });
   link_->on_frames([this](const std::vector<std::string_view>& frames) { on_frames(frames); });
   link_->on_state([this](LinkState s, const std::string& detail) { on_link(s, detail); });
+  web_.on_message([this](const std::string& m) { on_log_control(m); });
   web_.start();
-  if (options_.monitor_enabled && !own_) {
+  if (options_.monitor_enabled && !own_ && !playback_) {
     link_->start();
     link_started_ = true;
   }
@@ -51,10 +66,14 @@ void App::start() {
   }
   if (compare_)
     log_->info("serving http://{}:{}/ (comparing {} runs)", options_.web.bind, web_.port(), options_.compare.size());
+  else if (playback_)
+    log_->info("serving http://{}:{}/ (playing the log {}{}{})", options_.web.bind, web_.port(),
+               options_.log_file.string(), run_ ? ", run " : "", run_ ? run_->dir().string() : "");
   else
     log_->info("serving http://{}:{}/ (scene from the monitor at {}:{}{}{}{})", options_.web.bind, web_.port(),
                options_.monitor.host, options_.monitor.port, run_ ? ", run " : "", run_ ? run_->dir().string() : "",
                own_ ? ", walking " + own_->state().gait + " on the view's own simulator" : "");
+  last_tick_ = std::chrono::steady_clock::now();
   tick();
   if (run_ || compare_) poll_run();
   if (own_) poll_own();
@@ -63,8 +82,12 @@ void App::start() {
 void App::stop() {
   if (stopped_) return;
   stopped_ = true;
-  log_->info("monitor: {} messages on {} connections, {} stale updates skipped, {} that did not parse; {} scene frames sent",
-             link_->frames(), link_->connections(), skipped_frames_, bad_frames_, seq_);
+  if (playback_)
+    log_->info("log: at frame {} of {}, {} lines left out; {} scene frames sent", playback_->player().frame() + 1,
+               playback_->player().frames(), playback_->player().problems().size(), seq_);
+  else
+    log_->info("monitor: {} messages on {} connections, {} stale updates skipped, {} that did not parse; {} scene frames sent",
+               link_->frames(), link_->connections(), skipped_frames_, bad_frames_, seq_);
   frame_timer_.cancel();
   run_timer_.cancel();
   own_timer_.cancel();
@@ -75,7 +98,8 @@ void App::stop() {
 
 std::vector<Frame> App::welcome() {
   std::vector<Frame> frames;
-  HelloInfo info{options_.monitor.host + ":" + std::to_string(options_.monitor.port),
+  HelloInfo info{playback_ ? "log " + options_.log_file.string()
+                           : options_.monitor.host + ":" + std::to_string(options_.monitor.port),
                  run_ ? run_->dir().string() : ""};
   info.mode = compare_ ? "compare" : own_ ? "gait" : "sim";
   frames.push_back(std::make_shared<const std::string>(hello_frame(model::nao_models(), info)));
@@ -83,6 +107,11 @@ std::vector<Frame> App::welcome() {
   if (run_) frames.push_back(std::make_shared<const std::string>(run_frame(run_->state(), info.run, 0, true)));
   if (last_own_) frames.push_back(last_own_);
   if (last_compare_) frames.push_back(last_compare_);
+  if (playback_ && !log_started_) {
+    log_started_ = true;
+    (void)playback_->control(R"({"play":true})");
+  }
+  if (playback_) frames.push_back(std::make_shared<const std::string>(playback_->frame_json()));
   if (last_scene_) frames.push_back(last_scene_);
   return frames;
 }
@@ -144,8 +173,9 @@ void App::on_frames(const std::vector<std::string_view>& frames) {
 
 void App::tick() {
   if (stopped_) return;
+  if (playback_) tick_log();
   // a scene frame when messages came since the last one
-  if (tracker_.has_graph() && tracker_.messages() != sent_messages_) {
+  if (!playback_ && tracker_.has_graph() && tracker_.messages() != sent_messages_) {
     sent_messages_ = tracker_.messages();
     ParticleLookup lookup;
     if (run_) lookup = [this](const std::string& side, int unum) { return run_->particle_of(side, unum); };
@@ -181,6 +211,35 @@ void App::poll_own() {
   own_timer_.async_wait([this](const boost::system::error_code& ec) {
     if (!ec) poll_own();
   });
+}
+
+void App::tick_log() {
+  // playback moves on by the wall time since the last tick; the log frame goes with every new
+  // scene frame, so that the time bar shows the scene's time
+  const auto now = std::chrono::steady_clock::now();
+  const double dt = std::chrono::duration<double>(now - last_tick_).count();
+  last_tick_ = now;
+  const bool was_playing = playback_->playing();
+  playback_->advance(dt);
+  LogPlayer& p = playback_->player();
+  const bool moved = p.version() != sent_version_;
+  if (moved && p.tracker().has_graph()) {
+    ParticleLookup lookup;
+    if (run_) lookup = [this](const std::string& side, int unum) { return run_->particle_of(side, unum); };
+    last_scene_ = std::make_shared<const std::string>(scene_frame(p.tracker().view(), ++seq_, lookup));
+    web_.send_scene(last_scene_);
+  }
+  sent_version_ = p.version();
+  if (moved || was_playing != playback_->playing())
+    web_.send_all(std::make_shared<const std::string>(playback_->frame_json()));
+}
+
+void App::on_log_control(const std::string& message) {
+  if (!playback_) return;
+  const auto j = nlohmann::json::parse(message, nullptr, false);
+  if (!j.is_object() || !j.contains("log")) return;
+  if (const std::string why = playback_->control(j["log"].dump()); !why.empty()) log_->warn("log control {}: {}", message, why);
+  web_.send_all(std::make_shared<const std::string>(playback_->frame_json()));
 }
 
 void App::poll_run() {

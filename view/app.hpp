@@ -1,4 +1,4 @@
-// gaitswarm-view's wiring: the monitor link feeds a SceneTracker, a timer sends the scene to the
+// gaitswarm-view's wiring: the monitor link (or, with --log, the log player) feeds a SceneTracker, a timer sends the scene to the
 // browsers at the frame rate, another polls the run folder, and the web server serves the page.
 // One io_context thread runs it all; the simulator is only ever read from, so the view cannot
 // hold it back (a view that falls behind is the one that loses frames, see MonitorLink).
@@ -11,6 +11,7 @@
 #include <spdlog/spdlog.h>
 #include <string>
 
+#include "view/log_player.hpp"
 #include "view/monitor_link.hpp"
 #include "view/own_sim.hpp"
 #include "view/run_compare.hpp"
@@ -33,6 +34,8 @@ struct AppOptions {
   bool monitor_enabled = true;      ///< false: no simulator to watch (runs compared only)
   std::optional<OwnSimOptions> own;  ///< --gait / --run alone: a simulator and an agent of the view's own
   std::vector<std::filesystem::path> compare;  ///< --run more than once: the runs side by side
+  std::filesystem::path log_file;   ///< --log: play this monitor log instead of a simulator's stream
+  std::optional<double> log_step;   ///< --log-step, s (default: inferred, see view/log_player.hpp)
 
   /// Throws std::invalid_argument naming the option when a value is out of range.
   void validate() const;
@@ -57,6 +60,9 @@ class App {
   void poll_run();
   void poll_own();
   std::vector<Frame> welcome();
+  // --log: the player instead of the monitor link (see view/log_player.hpp)
+  void tick_log();
+  void on_log_control(const std::string& message);
 
   asio::io_context& io_;
   AppOptions options_;
@@ -82,6 +88,10 @@ class App {
   std::string last_failure_;
   bool stopped_ = false;
   bool link_started_ = false;  // the own simulator's monitor is read once it listens
+  std::optional<LogPlayback> playback_;
+  std::chrono::steady_clock::time_point last_tick_{};
+  std::uint64_t sent_version_ = ~std::uint64_t{0};
+  bool log_started_ = false;  // playback starts when the first browser comes
 };
 
 }  // namespace gs::view

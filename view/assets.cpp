@@ -10,6 +10,7 @@ extern const char* const view_index_html;
 extern const char* const view_js;
 extern const char* const view_css;
 extern const char* const view_compare_js;
+extern const char* const view_log_bar_js;
 }  // namespace gs::embedded
 
 namespace gs::view {
@@ -46,11 +47,13 @@ Assets load_assets(const fs::path& three_dir, const fs::path& web_dir) {
     a["/view.js"] = {js, embedded::view_js};
     a["/view.css"] = {"text/css; charset=utf-8", embedded::view_css};
     a["/compare.js"] = {js, embedded::view_compare_js};
+    a["/log_bar.js"] = {js, embedded::view_log_bar_js};
   } else {
     a["/"] = {"text/html; charset=utf-8", read_file(web_dir / "index.html", "")};
     a["/view.js"] = {js, read_file(web_dir / "view.js", "")};
     a["/view.css"] = {"text/css; charset=utf-8", read_file(web_dir / "view.css", "")};
     a["/compare.js"] = {js, read_file(web_dir / "compare.js", "")};
+    a["/log_bar.js"] = {js, read_file(web_dir / "log_bar.js", "")};
   }
   a["/index.html"] = a["/"];
   return a;

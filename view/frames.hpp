@@ -27,6 +27,7 @@
 //           "best":{"fitness":F,"round":R}|null,"config":FILE|WHY,"problem":TEXT|null,"stop":TEXT|null},..],
 //           "differences":[{"key":"parameters.Ds.upper","values":[V,..]},..],
 //           "at_equal":{"evaluations":{"x":E,"values":[gbest,..]},"seconds":{"x":S,"values":[..]}}}
+//   log     with --log, the playback's state: see LogPlayback::frame_json (view/log_player.hpp)
 //
 // Lengths in m, times in s, speeds in m/s; numbers that are not finite are null.
 #pragma once

@@ -53,11 +53,17 @@ int main(int argc, char** argv) {
       "evaluations, the best gait and each robot's particle. Without --sim, --gait FILE (or one --run DIR)\n"
       "starts a simulator and an agent of the view's own and walks that gait (the run's best.json) trial after\n"
       "trial; --run given more than once puts the runs' gBest curves side by side with their config differences.\n"
+      "--log FILE plays a recorded monitor log (rcssserver3d's sparkmonitor.log, or --monitor-log of ours).\n"
       "usage: gaitswarm-view --sim HOST:PORT [--run DIR] [--http 127.0.0.1:8080]\n"
       "       gaitswarm-view --gait FILE | --run DIR        (own simulator)\n"
-      "       gaitswarm-view --run DIR --run DIR [...]      (runs compared)\n\noptions");
+      "       gaitswarm-view --run DIR --run DIR [...]      (runs compared)\n"
+      "       gaitswarm-view --log FILE [--run DIR]          (a monitor log played)\n\noptions");
   desc.add_options()("help,h", "show this help")
       ("sim", po::value<std::string>(), "the simulator's monitor port HOST:PORT (gaitswarm-sim --monitor-port)")
+      ("log", po::value<std::string>(), "play this monitor log instead (rcssserver3d's sparkmonitor.log, gaitswarm-sim or "
+       "gaitswarm-agent --monitor-log): play, pause, speed 0.25-8x and seek on the page's time bar; --sim is then not needed")
+      ("log-step", po::value<double>(), "seconds between two lines of the --log (default: from the game clock when it "
+       "runs, else 0.2 s, rcssserver3d's $monitorLoggerStep)")
       ("run", po::value<std::vector<std::string>>(), "a run folder (gaitswarm-master --out): history.jsonl, best.json, logs/; more than once: compare them")
       ("gait", po::value<std::string>(), "without --sim: walk this gait (a gait JSON or a best.json) on the view's own simulator")
       ("sim-exe", po::value<std::string>(), "the own simulator's program (default: gaitswarm-sim next to this program in the build tree)")
@@ -69,7 +75,7 @@ int main(int argc, char** argv) {
       ("fps", po::value<double>()->default_value(30.0), "scene frames per second sent to each browser, 1..120")
       ("three-dir", po::value<std::string>()->default_value(gs::view::default_three_dir().string()),
        "the folder of Debian's libjs-three (build/three.min.js, examples/js/controls/OrbitControls.js)")
-      ("web-dir", po::value<std::string>()->default_value(""), "serve index.html, view.js, view.css from this folder (default: compiled in)")
+      ("web-dir", po::value<std::string>()->default_value(""), "serve index.html, view.js, view.css, log_bar.js from this folder (default: compiled in)")
       ("port-file", po::value<std::string>()->default_value(""), "write the HTTP port to this file once listening")
       ("log-level", po::value<std::string>()->default_value("info"), "trace, debug, info, warn, error, off");
   auto log = gs::log::get("view");
@@ -81,20 +87,25 @@ int main(int argc, char** argv) {
       return 0;
     }
     const auto runs = vm.count("run") ? vm["run"].as<std::vector<std::string>>() : std::vector<std::string>{};
-    if (!vm.count("sim") && !vm.count("gait") && runs.empty())
-      throw std::invalid_argument("--sim HOST:PORT is required (the simulator's monitor port), or --gait FILE or --run DIR");
+    if (!vm.count("sim") && !vm.count("gait") && !vm.count("log") && runs.empty())
+      throw std::invalid_argument("--sim HOST:PORT is required (the simulator's monitor port), or --gait FILE, --run DIR or --log FILE");
     if (vm.count("sim") && vm.count("gait"))
       throw std::invalid_argument("--gait walks on the view's own simulator: give it without --sim");
+    if (vm.count("log") && (vm.count("sim") || vm.count("gait")))
+      throw std::invalid_argument("--log plays a recording: give it without --sim and --gait");
+    if (vm.count("log") && runs.size() > 1) throw std::invalid_argument("--log with more than one --run: choose one");
     if (vm.count("gait") && runs.size() > 1) throw std::invalid_argument("--gait with more than one --run: choose one");
     gs::log::set_level(vm["log-level"].as<std::string>());
     gs::view::AppOptions o;
+    if (vm.count("log")) o.log_file = vm["log"].as<std::string>();
+    if (vm.count("log-step")) o.log_step = vm["log-step"].as<double>();
     std::tie(o.web.bind, o.web.port) = gs::net::split_host_port(vm["http"].as<std::string>(), "--http");
     if (!runs.empty()) o.run_dir = runs.front();
     if (runs.size() > 1) o.compare.assign(runs.begin(), runs.end());
     if (vm.count("sim")) {
       std::tie(o.monitor.host, o.monitor.port) = gs::net::split_host_port(vm["sim"].as<std::string>(), "--sim");
-    } else if (runs.size() > 1) {
-      o.monitor_enabled = false;  // runs compared only
+    } else if (runs.size() > 1 || vm.count("log")) {
+      o.monitor_enabled = false;  // runs compared only, or a log played
     } else {
       o.own = own_sim_options(vm, runs.empty() ? "" : runs.front());
       o.monitor.port = o.own->monitor_port;
