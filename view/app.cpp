@@ -101,9 +101,9 @@ std::vector<Frame> App::welcome() {
   HelloInfo info{playback_ ? "log " + options_.log_file.string()
                            : options_.monitor.host + ":" + std::to_string(options_.monitor.port),
                  run_ ? run_->dir().string() : ""};
-  info.mode = compare_ ? "compare" : own_ ? "gait" : "sim";
+  info.mode = compare_ ? "compare" : own_ ? "gait" : playback_ ? "log" : "sim";
   frames.push_back(std::make_shared<const std::string>(hello_frame(model::nao_models(), info)));
-  if (options_.monitor_enabled) frames.push_back(last_status_);
+  if (options_.monitor_enabled || playback_) frames.push_back(last_status_);
   if (run_) frames.push_back(std::make_shared<const std::string>(run_frame(run_->state(), info.run, 0, true)));
   if (last_own_) frames.push_back(last_own_);
   if (last_compare_) frames.push_back(last_compare_);

@@ -1,7 +1,7 @@
 // The messages the view sends to a browser over its WebSocket, one JSON object per text frame,
 // told apart by "type":
 //
-//   hello   first, once: {"type":"hello","version":1,"mode":"sim"|"gait"|"compare","sim":"HOST:PORT","run":DIR|null,
+//   hello   first, once: {"type":"hello","version":1,"mode":"sim"|"gait"|"compare"|"log","sim":"HOST:PORT","run":DIR|null,
 //           "models":{"0":{"torso":{"shape":"box","size":[x,y,z]},"head":{"shape":"sphere",
 //           "radius":r},...},...}}: every robot type's body shapes (m, body frame)
 //   status  the monitor link: {"type":"status","monitor":"connected"|"connecting"|"lost",
@@ -46,7 +46,7 @@ namespace gs::view {
 struct HelloInfo {
   std::string sim;  ///< the simulator's monitor HOST:PORT
   std::string run;  ///< the run folder, or "" without --run
-  std::string mode = "sim";  ///< "sim" (--sim), "gait" (the view's own simulator), "compare" (runs only)
+  std::string mode = "sim";  ///< "sim" (--sim), "gait" (the view's own simulator), "compare" (runs only), "log" (--log)
 };
 
 /// The hello frame: the body shapes of every robot type in `models`.

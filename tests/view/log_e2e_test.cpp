@@ -88,6 +88,10 @@ TEST_CASE("gaitswarm-view --log plays the real server's log in chromium: pause, 
   CHECK(page["webgl"] == true);
   CHECK(page["robots"] == 1);
   CHECK(page["bodies"] == 12);
+  // the page knows it plays a log, and says which (not "connecting...")
+  CHECK(page["mode"] == "log");
+  CHECK_THAT(browser.evaluate("document.getElementById('link').textContent").get<std::string>(),
+             Catch::Contains("sparkmonitor_rcss073.log"));
 
   // pause: the time stands
   browser.evaluate("document.getElementById('log-play').click(); true");

@@ -598,7 +598,8 @@
   }
   function applyStatus(f) {
     state.link = f.monitor;
-    if (f.monitor === "connected") setLink("simulator: " + f.detail, false);
+    if (state.mode === "log") setLink("playing the " + f.detail, false);  // --log: "log FILE"
+    else if (f.monitor === "connected") setLink("simulator: " + f.detail, false);
     else setLink("simulator " + f.monitor + (f.detail ? ": " + f.detail : ""), true);
   }
   function setLink(text, bad) {
