@@ -1,4 +1,5 @@
 #include "agent/cli_common.hpp"
+#include "proto/monitor_log.hpp"
 
 #include <fstream>
 #include <iostream>
@@ -93,12 +94,7 @@ std::optional<runtime::RecorderOptions> recorder_options(const po::variables_map
   o.host = vm["host"].as<std::string>();
   o.monitor_port = vm["monitor-port"].as<unsigned short>();
   o.path = vm["monitor-log"].as<std::string>();
-  const double step = vm["monitor-log-step"].as<double>();
-  const double cycles = std::round(step / 0.02);
-  if (!(cycles >= 1.0 && cycles <= 100000.0 && std::abs(cycles * 0.02 - step) < 1e-9))
-    throw std::invalid_argument("--monitor-log-step " + std::to_string(step) +
-                                " must be a multiple of the 0.02 s cycle, 0.02..2000 s");
-  o.interval_cycles = static_cast<int>(cycles);
+  o.interval_cycles = proto::monitor_log_cycles(vm["monitor-log-step"].as<double>());
   o.connect_timeout = std::chrono::milliseconds(vm["timeout-ms"].as<int>());
   o.validate();
   return o;

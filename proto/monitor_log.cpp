@@ -1,6 +1,17 @@
 #include "proto/monitor_log.hpp"
 
+#include <cmath>
+#include <stdexcept>
+
 namespace gs::proto {
+
+int monitor_log_cycles(double step_s) {
+  const double cycles = std::round(step_s / 0.02);
+  if (!(cycles >= 1.0 && cycles <= 100000.0 && std::abs(cycles * 0.02 - step_s) < 1e-9))
+    throw std::invalid_argument("--monitor-log-step " + std::to_string(step_s) +
+                                " must be a multiple of the 0.02 s cycle, 0.02..2000 s");
+  return static_cast<int>(cycles);
+}
 
 namespace {
 

@@ -25,6 +25,11 @@ inline constexpr double kMonitorLogStep = 0.2;
 /// A full state at least this often, s of simulation time (MonitorLogger::EndCycle).
 inline constexpr double kMonitorLogFullEvery = 3.0;
 
+/// The cycles (0.02 s each) between two log lines of `step_s` seconds (a --monitor-log-step).
+/// Throws std::invalid_argument naming the flag when it is not a multiple of the cycle in
+/// 0.02..2000 s.
+[[nodiscard]] int monitor_log_cycles(double step_s);
+
 /// One line of a log: its number in the file (1-based) and its text without the line break
 /// (a trailing '\r' removed).
 struct LogLine {

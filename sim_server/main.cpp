@@ -143,12 +143,7 @@ int main(int argc, char** argv) {
     server.sync_timeout = std::chrono::milliseconds(vm["sync-timeout-ms"].as<int>());
     server.monitor_interval = vm["monitor-interval"].as<int>();
     server.monitor_log = vm["monitor-log"].as<std::string>();
-    const double log_step = vm["monitor-log-step"].as<double>();
-    const double log_cycles = std::round(log_step / 0.02);
-    if (!(log_cycles >= 1.0 && log_cycles <= 100000.0 && std::abs(log_cycles * 0.02 - log_step) < 1e-9))
-      throw std::invalid_argument("--monitor-log-step " + std::to_string(log_step) +
-                                  " must be a multiple of the 0.02 s cycle, 0.02..2000 s");
-    server.monitor_log_interval = static_cast<int>(log_cycles);
+    server.monitor_log_interval = gs::proto::monitor_log_cycles(vm["monitor-log-step"].as<double>());
     return gs::sim::serve(model, world, server, vm["port-file"].as<std::string>());
   } catch (const std::exception& e) {
     std::cerr << "gaitswarm-sim: " << e.what() << "\n";

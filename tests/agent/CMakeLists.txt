@@ -42,5 +42,6 @@ if(TARGET gaitswarm-agent)
   add_dependencies(cli_plan_test gaitswarm-agent)
   gs_add_test(cli_evaluate_test SOURCES cli_evaluate_test.cpp DEPS nlohmann_json::nlohmann_json LABELS e2e)
   target_compile_definitions(cli_evaluate_test PRIVATE GS_AGENT_EXE="$<TARGET_FILE:gaitswarm-agent>")
+  target_include_directories(cli_evaluate_test PRIVATE ${PROJECT_SOURCE_DIR})  # tests/support/process.hpp
   add_dependencies(cli_evaluate_test gaitswarm-agent)
 endif()

@@ -2,6 +2,8 @@
 // middle of the bounds, or a best.json's, matched by name) scored by a command whose fitness is
 // worked out by hand: the sum of the params file's values.
 #include <catch2/catch.hpp>
+
+#include "tests/support/process.hpp"
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -13,19 +15,8 @@
 
 namespace {
 
-std::string fresh_dir(const std::string& name) {
-  const auto dir = std::filesystem::temp_directory_path() / ("gs-" + name + "-" + std::to_string(::getpid()));
-  std::filesystem::remove_all(dir);
-  std::filesystem::create_directories(dir);
-  return dir.string();
-}
-
-std::string read_text(const std::string& path) {
-  std::ifstream in(path);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
+using gs::test::fresh_dir;
+using gs::test::read_text;
 
 int evaluate(const std::string& args, const std::string& log) {
   const std::string command = std::string(GS_AGENT_EXE) + " evaluate " + args + " > " + log + " 2>&1";

@@ -5,6 +5,7 @@
 #include "proto/monitor_log.hpp"
 
 #include <catch2/catch.hpp>
+#include <cmath>
 
 #include "tests/proto/transcript.hpp"
 
@@ -105,4 +106,13 @@ TEST_CASE("a stream log reports an update before any full state and garbage, and
   REQUIRE_FALSE(log.feed(stream[0].message).has_value());
   CHECK(log.ready());
   CHECK(parsed(log.line(0.2)).scene->full);
+}
+
+TEST_CASE("a --monitor-log-step is a whole number of 0.02 s cycles", "[unit][monitor]") {
+  CHECK(gs::proto::monitor_log_cycles(gs::proto::kMonitorLogStep) == 10);  // rcssserver3d's 0.2 s
+  CHECK(gs::proto::monitor_log_cycles(0.02) == 1);
+  CHECK(gs::proto::monitor_log_cycles(2000.0) == 100000);
+  CHECK_THROWS_WITH(gs::proto::monitor_log_cycles(0.03), Catch::Contains("multiple of the 0.02 s cycle"));
+  CHECK_THROWS_WITH(gs::proto::monitor_log_cycles(0.0), Catch::Contains("--monitor-log-step"));
+  CHECK_THROWS(gs::proto::monitor_log_cycles(std::nan("")));
 }

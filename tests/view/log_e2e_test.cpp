@@ -27,21 +27,7 @@ using namespace std::chrono_literals;
 namespace {
 
 // a child process ended (SIGTERM, then SIGKILL after 5 s) when it goes out of scope
-class Child {
- public:
-  Child(const std::vector<std::string>& args, const std::string& log) : p_(test::spawn(args, log)) {}
-  ~Child() { stop(); }
-  Child(const Child&) = delete;
-  Child& operator=(const Child&) = delete;
-  void stop() {
-    if (p_.pid <= 0) return;
-    ::kill(p_.pid, SIGTERM);
-    test::wait_exit(p_, 5.0);
-  }
-
- private:
-  test::Process p_;
-};
+using gs::test::Child;
 
 // gaitswarm-view --log FILE on port 0; returns the HTTP port
 unsigned short start_view(std::unique_ptr<Child>& view, const std::string& dir, const std::string& log_file) {

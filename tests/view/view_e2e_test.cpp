@@ -101,21 +101,7 @@ class FakeMonitor {
 
 // a child process that is ended when it goes out of scope, also when a check fails: SIGTERM,
 // then SIGKILL after 5 s
-class Child {
- public:
-  Child(const std::vector<std::string>& args, const std::string& log) : p_(test::spawn(args, log)) {}
-  ~Child() { stop(); }
-  Child(const Child&) = delete;
-  Child& operator=(const Child&) = delete;
-  void stop() {
-    if (p_.pid <= 0) return;
-    ::kill(p_.pid, SIGTERM);
-    test::wait_exit(p_, 5.0);
-  }
-
- private:
-  test::Process p_;
-};
+using gs::test::Child;
 
 // gaitswarm-view on port 0 with its log in `dir`
 std::unique_ptr<Child> start_view(const std::string& dir, unsigned short monitor_port, const std::string& run_dir = "") {

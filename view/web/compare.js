@@ -11,13 +11,7 @@
   let last = null;
   const drawn = { runs: [], differences: 0, problems: 0, x: "evaluations" };
 
-  function fmt(x) {
-    if (x === null || x === undefined || !isFinite(x)) return "—";
-    const a = Math.abs(x);
-    if (a !== 0 && (a < 1e-3 || a >= 1e5)) return x.toExponential(3);
-    const s = x.toPrecision(5);
-    return s.includes(".") ? s.replace(/\.?0+$/, "") : s;
-  }
+  const fmt = x => window.gsFormat(x);  // view.js's number format
   function esc(s) { return String(s).replace(/[&<>"']/g, c => "&#" + c.charCodeAt(0) + ";"); }
   function value(v) { return typeof v === "string" ? v : typeof v === "number" ? fmt(v) : JSON.stringify(v); }
   function seconds(s) { return s >= 120 ? (s / 60).toFixed(1) + " min" : s.toFixed(0) + " s"; }

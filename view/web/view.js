@@ -20,6 +20,7 @@
     state: () => JSON.parse(JSON.stringify(state)),
     compare: () => (window.gsCompare ? window.gsCompare.state() : null),
   };
+  window.gsFormat = fmt;  // the page's number format, for compare.js too
   window.addEventListener("error", ev => { state.error = String(ev.message); });
   let dirty = true;  // whether the next animation frame must render
 
