@@ -114,8 +114,13 @@ TEST_CASE("gaitswarm-view --gait walks the gait on its own simulator, in chromiu
       if (!first_x.count(trial)) first_x[trial] = x;
       forward = std::max(forward, x - first_x[trial]);
     }
+    // NOTE: between two trials the robot leaves and comes back, and the chase camera takes it up
+    // again a moment later: the camera is checked on a state where the page follows it
+    const bool following = st.is_object() && st["camera"].is_array() && st["torso"].is_array() &&
+                           std::hypot(st["camera"][0].get<double>() - st["torso"][0].get<double>(),
+                                      st["camera"][1].get<double>() - st["torso"][1].get<double>()) < 3.0;
     if (st.is_object() && st["own"].is_object() && st["own"]["finished"].get<int>() >= 1 && st["planned"].get<int>() > 0 &&
-        st["footprints"].get<int>() >= 6 && st["trail"].get<int>() > 60 && forward > 1.0)
+        st["footprints"].get<int>() >= 6 && st["trail"].get<int>() > 60 && forward > 1.0 && following)
       break;
     std::this_thread::sleep_for(200ms);
   }
