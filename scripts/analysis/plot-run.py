@@ -56,7 +56,17 @@ def main():
         ax.plot(xs, ys, lw=1, alpha=0.7, label=f"swarm {s} lBest")
     ax.plot(evals, [r["gbest_fitness"] for r in rows], "k-", lw=2, label="gBest")
     ax.set_xlabel("evaluations")
-    ax.set_ylabel("walk fitness F (maximised)" if maximised else f"{quantity} (minimised)")
+    sense = "maximised" if maximised else "minimised"
+    ax.set_ylabel(f"walk fitness F ({sense})" if quantity == "F" else f"{quantity} ({sense})")
+    # a walk's gBest speed (history version 3 with gbest_speed), on an axis of its own
+    speeds = [(r["evaluations"], r.get("gbest_speed")) for r in rows]
+    speeds = [(e, v) for e, v in speeds if isinstance(v, (int, float))]
+    if speeds:
+        sx = ax.twinx()
+        sx.plot([e for e, _ in speeds], [v for _, v in speeds], "--", color="tab:green", lw=1.2,
+                label="gBest speed")
+        sx.set_ylabel("gBest speed in its trials, m/s", color="tab:green")
+        sx.tick_params(axis="y", colors="tab:green")
     if args.log and not maximised:
         ax.set_yscale("log")
     ax.set_title(f"{os.path.basename(os.path.normpath(args.dir))}: {rows[-1]['round']} rounds, "
