@@ -13,6 +13,7 @@
 #include <stdexcept>
 
 #include "agent/cli.hpp"
+#include "agent/cli_common.hpp"
 #include "common/cluster/evaluation_failed.hpp"
 #include "common/command/command_objective.hpp"
 #include "common/log.hpp"
@@ -76,15 +77,9 @@ int run_evaluate(const std::vector<std::string>& args) {
       ("json", "print one JSON object at the end: fitness values, mean, position")
       ("log-level", po::value<std::string>()->default_value("info"), "trace, debug, info, warn, error, off");
   auto log = gs::log::get("evaluate");
+  po::variables_map vm;
+  if (int rc = parse_subcommand("evaluate", opts, args, vm); rc >= 0) return rc;
   try {
-    po::variables_map vm;
-    po::store(po::command_line_parser(args).options(opts).run(), vm);
-    if (vm.count("help")) {
-      std::cout << opts << "\n";
-      return 0;
-    }
-    po::notify(vm);
-    gs::log::set_level(vm["log-level"].as<std::string>());
     if (!vm.count("config")) throw std::invalid_argument("--config RUN.json is required");
     if (vm.count("position") == vm.count("center")) throw std::invalid_argument("give one of --position FILE and --center");
     const int repeats = vm["repeats"].as<int>();

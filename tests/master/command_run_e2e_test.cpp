@@ -172,9 +172,10 @@ TEST_CASE("our walk through the command objective finds what the built-in walk o
   shorten(builtin);
   // its clients share one gaitswarm-sim, as scripts/run.sh starts it
   const std::string ports = builtin.dir + "/sim.port";
-  gs::test::Process sim = gs::test::spawn({GS_SIM_EXE, "--sync", "--no-robot-collisions", "--sense-mypos",
-                                           "--agent-port", "0", "--monitor-port", "0", "--port-file", ports},
-                                          builtin.dir + "/sim.log");
+  // stopped when the case ends, also when a REQUIRE ends it early
+  gs::test::Child sim({GS_SIM_EXE, "--sync", "--no-robot-collisions", "--sense-mypos", "--agent-port", "0",
+                       "--monitor-port", "0", "--port-file", ports},
+                      builtin.dir + "/sim.log");
   std::istringstream p(gs::test::wait_port(ports));
   std::string agent_port, monitor_port;
   p >> agent_port >> monitor_port;
@@ -214,7 +215,7 @@ TEST_CASE("our walk through the command objective finds what the built-in walk o
   cmaes.particles = 5;  // CMA-ES's smallest population
   cmaes.start_all();
   REQUIRE(cmaes.wait_all(300.0) == 0);
-  gs::test::kill_process(sim, SIGINT);
+  sim.stop();
   CHECK(cmaes.logged_errors().empty());
   const json c = json::parse(gs::test::read_text(cmaes.out() + "/best.json"));
   REQUIRE(c["speed"].is_number());
