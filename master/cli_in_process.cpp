@@ -53,6 +53,9 @@ po::options_description in_process_options() {
     ("c2", po::value<double>(),
      "coefficient of the term toward the swarm's best (default 0 for clpso, 1.49445 for pso)")
     ("vmax-fraction", po::value<double>(), "Vmax as a fraction of the range (default 0.2)")
+    ("boundary", po::value<std::string>(),
+     "a move out of the search range: skip (CLPSO's rule: not evaluated, the default) or clamp (put on the "
+     "bound, that velocity 0, evaluated)")
     ("no-adopt-migrant", "the particle whose pool entry gBest replaced keeps its own pbest")
     ("rotation-seed", po::value<std::uint64_t>(),
      "seed of the rotation matrix of the rot_* functions (default 2006, made as the released CLPSO code makes it)")
@@ -73,7 +76,7 @@ nlohmann::json config_with_flags(nlohmann::json file, const po::variables_map& v
   else if (f.contains("algorithm") && f["algorithm"].is_string()) algorithm = f["algorithm"].get<std::string>();
   const auto known = swarm::algorithm_names();
   if (std::ranges::find(known, algorithm) != known.end() && swarm::is_generational(swarm::parse_algorithm(algorithm)))
-    for (const char* flag : {"variant", "refresh-gap", "w0", "w1", "c1", "c2", "vmax-fraction", "no-adopt-migrant"})
+    for (const char* flag : {"variant", "refresh-gap", "w0", "w1", "c1", "c2", "vmax-fraction", "boundary", "no-adopt-migrant"})
       if (vm.count(flag))
         throw std::invalid_argument(std::string("--") + flag + " is a setting of clpso and pso; " + algorithm +
                                     " takes its settings in --algorithm-config");
@@ -96,6 +99,7 @@ nlohmann::json config_with_flags(nlohmann::json file, const po::variables_map& v
   put("c1", "c1", 0.0);
   put("c2", "c2", 0.0);
   put("vmax-fraction", "vmax_fraction", 0.0);
+  put("boundary", "boundary", std::string());
   put("rotation-seed", "rotation_seed", std::uint64_t{});
   if (vm.count("no-adopt-migrant")) f["adopt_migrant"] = false;
   if (vm.count("algorithm-config")) {

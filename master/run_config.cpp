@@ -123,7 +123,7 @@ RunConfig make_run_config(const json& file, const std::string& config_dir) {
   if (!f.is_object()) bad("(top)", "expected a JSON object");
   static const std::set<std::string> known = {
       "swarms", "particles", "migration_period", "iterations", "seed", "algorithm", "variant", "c1", "c2", "w0", "w1",
-      "refresh_gap", "vmax_fraction", "adopt_migrant", "objective", "dim", "rotation_seed", "parameters",
+      "refresh_gap", "vmax_fraction", "adopt_migrant", "boundary", "objective", "dim", "rotation_seed", "parameters",
       "objective_config", "stop", "timeouts", "comment", "algorithm_config"};
   for (const auto& [key, value] : f.items())
     if (!known.count(key)) bad(key, "unknown key");
@@ -137,7 +137,7 @@ RunConfig make_run_config(const json& file, const std::string& config_dir) {
   }
   if (swarm::is_generational(algorithm)) {
     // CLPSO's and PSO's own keys mean nothing to pagmo's algorithms
-    for (const char* key : {"variant", "c1", "c2", "w0", "w1", "refresh_gap", "vmax_fraction", "adopt_migrant"})
+    for (const char* key : {"variant", "c1", "c2", "w0", "w1", "refresh_gap", "vmax_fraction", "adopt_migrant", "boundary"})
       if (f.contains(key))
         bad(key, std::string("a setting of clpso and pso; ") + std::string(swarm::to_string(algorithm)) +
                      " takes its settings in algorithm_config");
@@ -156,6 +156,11 @@ RunConfig make_run_config(const json& file, const std::string& config_dir) {
   p.refresh_gap = get<int>(f, "refresh_gap").value_or(p.refresh_gap);
   p.vmax_fraction = get<double>(f, "vmax_fraction").value_or(p.vmax_fraction);
   p.adopt_migrant = get<bool>(f, "adopt_migrant").value_or(p.adopt_migrant);
+  try {
+    p.boundary = swarm::parse_boundary(get<std::string>(f, "boundary").value_or("skip"));
+  } catch (const std::invalid_argument& e) {
+    bad("boundary", e.what());
+  }
   if (f.contains("algorithm_config")) {
     if (!f["algorithm_config"].is_object()) bad("algorithm_config", "expected an object");
     p.algorithm_config = f["algorithm_config"].dump();

@@ -190,6 +190,15 @@ Result<Params> read_params_object(const json& j) {
     GS_TRY(s.tournament_excludes_self, get_bool(j, "params", "tournament_excludes_self"));
   if (j.contains("adopt_migrant")) GS_TRY(s.adopt_migrant, get_bool(j, "params", "adopt_migrant"));
   if (j.contains("vmax_fraction")) GS_TRY(s.vmax_fraction, get_double(j, "params", "vmax_fraction"));
+  if (j.contains("boundary")) {
+    std::string boundary;
+    GS_TRY(boundary, get_string(j, "params", "boundary"));
+    try {
+      s.boundary = swarm::parse_boundary(boundary);
+    } catch (const std::invalid_argument& ex) {
+      return field_error("params.boundary", ex.what());
+    }
+  }
   if (j.contains("init_lower")) GS_TRY(s.init_lower, get_doubles(j, "params", "init_lower"));
   if (j.contains("init_upper")) GS_TRY(s.init_upper, get_doubles(j, "params", "init_upper"));
   if (j.contains("timeouts")) {
@@ -589,6 +598,8 @@ std::string to_json(const ClusterMessage& message) {
       j["tournament_excludes_self"] = s.tournament_excludes_self;
       j["adopt_migrant"] = s.adopt_migrant;
       j["vmax_fraction"] = s.vmax_fraction;
+      // left out when it is the default, for peers that predate it
+      if (s.boundary != swarm::Boundary::skip) j["boundary"] = swarm::to_string(s.boundary);
       if (!s.init_lower.empty()) j["init_lower"] = s.init_lower;
       if (!s.init_upper.empty()) j["init_upper"] = s.init_upper;
       j["objective_config"] = json::parse(p.objective_config);

@@ -219,4 +219,12 @@ Variant parse_variant(std::string_view name) {
   throw std::invalid_argument("variant '" + std::string(name) + "' is not one of paper, code");
 }
 
+std::string_view to_string(Boundary boundary) { return boundary == Boundary::clamp ? "clamp" : "skip"; }
+
+Boundary parse_boundary(std::string_view name) {
+  if (name == "skip") return Boundary::skip;
+  if (name == "clamp") return Boundary::clamp;
+  throw std::invalid_argument("boundary '" + std::string(name) + "' is not one of skip, clamp");
+}
+
 }  // namespace gs::swarm

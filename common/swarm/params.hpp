@@ -41,6 +41,13 @@ enum class PcFormula {
   code,   ///< released code: Pc_i = 0.5 (exp(t_i) - 1) / (exp(5) - 1), t_i = 5 (i-1)/(ps-1)
 };
 
+/// What a particle does when its move takes a coordinate outside the search range.
+enum class Boundary {
+  skip,   ///< CLPSO's rule: the position is not evaluated (its pbest stays) until it is back in range
+  clamp,  ///< absorbing wall: the coordinate is put on the bound it crossed, its velocity set to 0,
+          ///< and the position is evaluated (no client idles a round out of range)
+};
+
 /// A bundle of the settings on which the CLPSO paper text and the authors' released code differ.
 /// NOTE: measured over 30 seeds at 30-D, 200 000 evaluations (gs-table-clpso), the code variant
 /// reproduces Table IV on Rastrigin (1.7e-10 vs 4.85e-10), noncontinuous Rastrigin and Schwefel
@@ -73,6 +80,10 @@ struct Params {
   double c1 = 1.49445;        ///< c: coefficient of the exemplar term (CLPSO) or of pbest (PSO)
   double c2 = 0.0;            ///< coefficient of the term toward the LocalPool's best (0: off)
   double vmax_fraction = 0.2; ///< |V_d| <= vmax_fraction * (upper_d - lower_d)
+  /// Out-of-range moves of CLPSO and PSO particles (generational algorithms keep pagmo2's own
+  /// bounds handling). NOTE: with skip, a walk search of 16 parameters at w ~ 0.9 left 53 % of
+  /// its positions unevaluated and their clients idle (results/transfer/search, docs/transfer.md).
+  Boundary boundary = Boundary::skip;
   PcFormula pc_formula = PcFormula::code;
   /// Whether the tournament draws its two particles among the others only (paper text: yes;
   /// released code: no, either may be the particle itself, and the dimension forced to learn
@@ -147,5 +158,9 @@ void validate(const Params& params);
 [[nodiscard]] Algorithm parse_algorithm(std::string_view name);
 /// Parses "paper" or "code"; throws std::invalid_argument naming the value otherwise.
 [[nodiscard]] Variant parse_variant(std::string_view name);
+/// The name of `boundary` ("skip", "clamp").
+[[nodiscard]] std::string_view to_string(Boundary boundary);
+/// Parses "skip" or "clamp"; throws std::invalid_argument naming the value otherwise.
+[[nodiscard]] Boundary parse_boundary(std::string_view name);
 
 }  // namespace gs::swarm

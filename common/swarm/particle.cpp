@@ -141,6 +141,10 @@ void Particle::step(const Params& params, const LocalPool& pool, std::int64_t it
     const double v_max = vmax(params, static_cast<int>(d));
     velocity_[d] = std::clamp(v, -v_max, v_max);
     position_[d] = x + velocity_[d];
+    if (params.boundary == Boundary::clamp && !(position_[d] >= params.lower[d] && position_[d] <= params.upper[d])) {
+      position_[d] = std::clamp(position_[d], params.lower[d], params.upper[d]);
+      velocity_[d] = 0.0;
+    }
   }
 }
 

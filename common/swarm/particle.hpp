@@ -18,7 +18,9 @@
 //   V_d <- w V_d + c1 r1_d (pbest_i,d - X_d) + c2 r2_d (lbest_d - X_d), clamped as above.
 //
 // A particle outside the search range is not evaluated: record(std::nullopt) leaves its pbest
-// unchanged and counts as a round without improvement. Positions are never clamped.
+// unchanged and counts as a round without improvement. Positions are not clamped, unless
+// Params::boundary is clamp: then a coordinate that left the range is put on the bound it
+// crossed and its velocity set to 0 (an absorbing wall), and every position is in range.
 #pragma once
 
 #include "common/swarm/params.hpp"

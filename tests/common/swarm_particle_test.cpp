@@ -2,6 +2,7 @@
 
 #include <catch2/catch.hpp>
 #include <cmath>
+#include <optional>
 #include <set>
 #include <vector>
 
@@ -245,6 +246,53 @@ TEST_CASE("a particle outside the search range is flagged and keeps its pbest", 
   CHECK(a.pbest().position == best);
   CHECK(a.pbest().fitness == 0.5);
   CHECK(a.stall() >= 1);
+}
+
+TEST_CASE("boundary clamp: a coordinate that leaves the box lands on its bound with velocity 0",
+          "[unit][particle]") {
+  sw::Params p = box(3, 2, 1.0);
+  p.boundary = sw::Boundary::clamp;
+  sw::Params skip = p;
+  skip.boundary = sw::Boundary::skip;
+  sw::Particle a(p, {0, 0});
+  sw::Particle b(skip, {0, 0});  // the same stream: the same start, exemplars and draws
+  a.record(p, 0.5);
+  b.record(skip, 0.5);
+  // exemplars far beyond the upper bound of dimension 0: moves of up to Vmax = 0.4 toward 50
+  // take it across the bound within a few moves
+  std::vector<double> pull(a.position().begin(), a.position().end());
+  pull[0] = 50.0;
+  bool crossed = false;
+  for (int t = 1; t <= 20 && !crossed; ++t) {
+    const double x1 = a.position()[1];
+    b.step(skip, pool_at(pull, {0.9, 0.9}), t);
+    a.step(p, pool_at(pull, {0.9, 0.9}), t);
+    if (!b.in_range(skip)) {
+      crossed = true;
+      // where skip leaves it outside, clamp puts it on the bound and stops it there
+      CHECK(b.position()[0] > 1.0);
+      CHECK(a.position()[0] == 1.0);
+      CHECK(a.velocity()[0] == 0.0);
+      CHECK(a.in_range(p));
+      // the other dimensions move as under skip
+      CHECK(a.position()[1] == b.position()[1]);
+      CHECK(a.velocity()[1] == b.velocity()[1]);
+      CHECK(a.position()[1] == x1 + a.velocity()[1]);
+    } else {
+      CHECK(a.position()[0] == b.position()[0]);
+    }
+    a.record(p, 0.9);
+    b.record(skip, b.in_range(skip) ? std::optional<double>(0.9) : std::nullopt);
+  }
+  CHECK(crossed);
+}
+
+TEST_CASE("boundary names: skip and clamp, anything else refused by name", "[unit][particle]") {
+  CHECK(sw::parse_boundary("skip") == sw::Boundary::skip);
+  CHECK(sw::parse_boundary("clamp") == sw::Boundary::clamp);
+  CHECK(sw::to_string(sw::Boundary::clamp) == "clamp");
+  CHECK(sw::Params{}.boundary == sw::Boundary::skip);
+  CHECK_THROWS_WITH(sw::parse_boundary("reflect"), "boundary 'reflect' is not one of skip, clamp");
 }
 
 TEST_CASE("a migrant gBest in the particle's own pool entry becomes its pbest", "[unit][particle]") {

@@ -60,6 +60,11 @@ TEST_CASE("the example configs read, and flags override the file", "[unit][clust
   // a wall-time budget over the file's (scripts/run.sh's few minutes of the fast walk)
   const json fast = gs::master::read_config_file(GS_CONFIGS_DIR "/walk_fast.json");
   CHECK(make_run_config(fast).wire.wall_seconds == 1680.0);
+  // the fast walk's moves out of the box are clamped onto it; the in-process flag says the same
+  CHECK(make_run_config(fast).wire.swarm.boundary == gs::swarm::Boundary::clamp);
+  CHECK(rc.wire.swarm.boundary == gs::swarm::Boundary::skip);
+  CHECK(make_run_config(gs::master::config_with_flags(file, flags({"--boundary", "clamp"}))).wire.swarm.boundary ==
+        gs::swarm::Boundary::clamp);
   CHECK(make_run_config(gs::master::config_with_flags(fast, flags({"--wall-seconds", "300"}))).wire.wall_seconds == 300.0);
   CHECK_THROWS_WITH(make_run_config(gs::master::config_with_flags(file, flags({"--wall-seconds", "-1"}))),
                     Catch::Contains("wall_seconds"));
@@ -180,6 +185,10 @@ TEST_CASE("bad run configs name the key", "[unit][cluster]") {
   CHECK_THROWS_WITH(make_run_config(json{{"objective", "walk_forward"}, {"parameters", {{{"name", "Zz"}}}}}),
                     Catch::Contains("parameters[0].name"));
   CHECK_THROWS_WITH(make_run_config(json{{"particles", 1}}), Catch::Contains("particles = 1"));
+  CHECK_THROWS_WITH(make_run_config(json{{"boundary", "wrap"}}),
+                    Catch::Contains("run config: boundary: boundary 'wrap' is not one of skip, clamp"));
+  CHECK_THROWS_WITH(make_run_config(json{{"algorithm", "cmaes"}, {"boundary", "clamp"}}),
+                    Catch::Contains("boundary: a setting of clpso and pso"));
   CHECK_THROWS_WITH(make_run_config(json{{"timeouts", {{"client_s", -1}}}}), Catch::Contains("timeouts.client_s"));
 }
 

@@ -35,6 +35,7 @@ Params sample_params() {
   p.swarm.tournament_excludes_self = false;
   p.swarm.adopt_migrant = false;
   p.swarm.vmax_fraction = 0.15;
+  p.swarm.boundary = gs::swarm::Boundary::clamp;
   p.swarm.init_lower = {0.0, 0.01, 0.3};
   p.swarm.init_upper = {0.05, 0.02, 0.5};
   p.swarm.max_evaluations = 123456789012LL;
@@ -103,6 +104,23 @@ TEST_CASE("every message kind survives to_json then parse", "[unit][cluster]") {
     CHECK_THAT(text, Catch::Contains("\"type\":\"" + std::string(cluster_type(m.body)) + "\"") &&
                          Catch::Contains("\"token\":\"tok\"") && Catch::Contains("\"version\":2"));
   }
+}
+
+TEST_CASE("boundary: left off the wire when it is CLPSO's skip, and a params message without it skips", "[unit][cluster]") {
+  Params p = sample_params();
+  CHECK_THAT(to_json(msg(p)), Catch::Contains("\"boundary\":\"clamp\""));
+  p.swarm.boundary = gs::swarm::Boundary::skip;
+  const std::string text = to_json(msg(p));
+  CHECK_THAT(text, !Catch::Contains("boundary"));
+  auto back = parse_cluster_message(text, 3);
+  REQUIRE(back.ok());
+  CHECK(std::get<Params>(back.value().body).swarm.boundary == gs::swarm::Boundary::skip);
+  std::string bad = to_json(msg(sample_params()));
+  bad.replace(bad.find("\"clamp\""), 7, "\"wall\"");
+  auto refused = parse_cluster_message(bad, 3);
+  REQUIRE_FALSE(refused.ok());
+  CHECK(refused.error().field == "params.boundary");
+  CHECK_THAT(refused.error().reason, Catch::Contains("boundary 'wall' is not one of skip, clamp"));
 }
 
 TEST_CASE("random positions and fitnesses round-trip exactly through framed JSON", "[property][cluster]") {
