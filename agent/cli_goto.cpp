@@ -79,9 +79,20 @@ int run_goto(const std::vector<std::string>& args) {
       ("min-forward", po::value<double>()->default_value(runtime::SteerOptions{}.min_forward), "forward step while turning, fraction of Ds")
       ("lateral-range", po::value<double>()->default_value(runtime::SteerOptions{}.lateral_range),
        "closer than this, step onto the target without turning (lateral steps), m; 0: never")
+      ("slow-time", po::value<double>()->default_value(runtime::SteerOptions{}.slow_time),
+       "the walk slows down over its last this many seconds at full speed before the target (the forward "
+       "step shrinks with the distance, down to --slow-min of Ds), so it stops from a slow step, s; 0: never")
+      ("slow-min", po::value<double>()->default_value(runtime::SteerOptions{}.slow_min),
+       "the smallest forward step of the slow-down, fraction of Ds")
       ("steps-ahead", po::value<int>()->default_value(runtime::GotoOptions{}.steps_ahead),
        "steps of each request planned beyond the committed ones (the CoM plan's horizon)")
       ("kp", po::value<double>(), "joint controller gain, 1/s (default: the gait's kp, as in a trial)")
+      ("perturb-seed", po::value<std::uint64_t>()->default_value(0),
+       "seed of the walk's start disturbances, as a trial's (0: none)")
+      ("perturb-heading", po::value<double>()->default_value(3.0), "perturbed start heading: uniform in +-this, degrees")
+      ("perturb-delay", po::value<double>()->default_value(0.5), "perturbed start: extra standing uniform in [0, this], s")
+      ("perturb-gyro-jitter", po::value<double>()->default_value(0.0),
+       "seeded noise on the GYR read each walk cycle, uniform in +-this, deg/s (0.01: the perceptor's last digit)")
       ("json", "print the path and the summary as JSON lines")
       ("out", po::value<std::string>(), "write the path as CSV to this file")
       ("no-trainer", "place the robot with beam instead of the monitor port's trainer commands")
@@ -109,8 +120,14 @@ int run_goto(const std::vector<std::string>& args) {
     o.steer.turn_gain = vm["turn-gain"].as<double>();
     o.steer.min_forward = vm["min-forward"].as<double>();
     o.steer.lateral_range = vm["lateral-range"].as<double>();
+    o.steer.slow_time = vm["slow-time"].as<double>();
+    o.steer.slow_min = vm["slow-min"].as<double>();
     o.steps_ahead = vm["steps-ahead"].as<int>();
     if (vm.count("kp")) o.kp = vm["kp"].as<double>();
+    o.perturb.seed = vm["perturb-seed"].as<std::uint64_t>();
+    o.perturb.heading = vm["perturb-heading"].as<double>() * kDeg;
+    o.perturb.delay = vm["perturb-delay"].as<double>();
+    o.perturb.gyro_jitter = vm["perturb-gyro-jitter"].as<double>() * kDeg;
     o.validate();
     std::ofstream csv;
     if (vm.count("out")) {

@@ -15,6 +15,8 @@ void SteerOptions::validate() const {
   if (!(turn_gain > 0.0 && turn_gain <= 1.0)) bad("turn_gain", turn_gain, "in (0, 1]");
   if (!(min_forward >= 0.0 && min_forward <= 1.0)) bad("min_forward", min_forward, "in [0, 1]");
   if (!(lateral_range >= 0.0 && lateral_range <= 10.0)) bad("lateral_range", lateral_range, "in [0, 10] m");
+  if (!(slow_time >= 0.0 && slow_time <= 10.0)) bad("slow_time", slow_time, "in [0, 10] s");
+  if (!(slow_min > 0.0 && slow_min <= 1.0)) bad("slow_min", slow_min, "in (0, 1]");
 }
 
 SteerCommand steer(const walk::Pose2& pose, const Eigen::Vector2d& target, const walk::GaitParams& gait,
@@ -34,22 +36,28 @@ SteerCommand steer(const walk::Pose2& pose, const Eigen::Vector2d& target, const
     return c;
   }
 
-  // close: step onto it without turning (or close the walk when it lies behind)
+  // the forward step: Ds, less within the slow-down's range of the target
   const double e = c.bearing_error;
+  const double slow_range = options.slow_time * gait.step_length / (gait.step_period + gait.double_support);
+  const double step = slow_range > 0.0 && c.distance < slow_range
+                          ? gait.step_length * std::max(options.slow_min, c.distance / slow_range)
+                          : gait.step_length;
+
+  // close: step onto it without turning (or close the walk when it lies behind)
   if (c.distance < options.lateral_range) {
     const double ahead = c.distance * std::cos(e), aside = c.distance * std::sin(e);
     if (ahead < 0.0) {
       c.passed = true;
       return c;
     }
-    c.request.forward = std::min(ahead, gait.step_length);
+    c.request.forward = std::min(ahead, step);
     c.request.lateral = std::clamp(aside, -gait.lateral_step, gait.lateral_step);
     return c;
   }
 
   // far: turn toward it and keep walking, slower the more it lies aside
   c.request.turn = std::clamp(options.turn_gain * e, -gait.turn_angle, gait.turn_angle);
-  c.request.forward = gait.step_length * std::max(options.min_forward, std::cos(e));
+  c.request.forward = step * std::max(options.min_forward, std::cos(e));
   return c;
 }
 

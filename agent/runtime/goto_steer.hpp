@@ -6,11 +6,13 @@
 // distance to the target):
 //   arrived     d <= arrive_radius: the zero request (the walk closes)
 //   far         (d >= lateral_range) turn clamp(turn_gain * e, -S_theta, S_theta),
-//               forward Ds * max(min_forward, cos e), lateral 0
-//   close       (d < lateral_range) no turn; forward clamp(d cos e, 0, Ds), lateral
+//               forward D * max(min_forward, cos e), lateral 0
+//   close       (d < lateral_range) no turn; forward clamp(d cos e, 0, D), lateral
 //               clamp(d sin e, -D_lat, D_lat): the target's own offset in the body frame, within
 //               the gait's limits; when the target lies behind (cos e < 0) it is `passed`: the
 //               walk should close (the steps already committed carry the robot to it)
+// where D = Ds, or within R = slow_time * Ds / (Ts + Td) of the target Ds * max(slow_min, d / R):
+// the walk slows down over its last slow_time s before it stops.
 //
 // NOTE: the walk engine keeps the steps it has already committed (set_request's change_delay),
 // so a request takes effect a step or two later. Steering from the measured pose alone would
@@ -29,9 +31,24 @@ namespace gs::agent::runtime {
 /// How the walk steers to its target.
 struct SteerOptions {
   double arrive_radius = 0.2;  ///< the target is reached within this distance, m
-  double turn_gain = 0.5;      ///< fraction of the heading error turned per step (0, 1]
+  /// Fraction of the heading error turned per step (0, 1]. NOTE: 0.5 (turning at S_theta = 15
+  /// deg per step from a stand for any error above 30 deg) threw the shipped fast gait
+  /// (forward_fast_robust.json) at 85 and 90 deg of Table 3's turning test, 2.4-3.3 s into the
+  /// walk; at 0.15 it reached all 16 start angles tried (28-180 deg, either side) at 0.83-0.94
+  /// m/s, at 0.12 all 16 at 0.81-0.93 (docs/omni-walk.md).
+  double turn_gain = 0.15;
   double min_forward = 0.3;    ///< forward step while turning, as a fraction of Ds [0, 1]
   double lateral_range = 0.5;  ///< closer than this, step onto the target without turning, m (>= 0)
+  /// The walk slows down over the last slow_time s at full speed: closer than the distance the gait
+  /// walks in that time, R = slow_time * Ds / (Ts + Td), the forward step shrinks to Ds * max(slow_min,
+  /// d / R), so that it closes from a slow step, s (0: never). NOTE: without it the shipped fast
+  /// gait reached all 25 seeded turning-test walks and then fell in 6 of them in the closing step,
+  /// 0.5-0.9 s after arriving at 0.9 m/s; with R = 0.6 m (0.7 s) none fell and each arrived 0.1-0.2
+  /// s later; R = 1.0 m slowed it so early that 6 of 25 did not arrive in 40 s. A fixed 0.6 m
+  /// made the slow default gait (0.33 m/s) creep and close short of a target 1 m ahead 7 times in
+  /// 20 s; 0.7 s is 0.23 m for it (docs/omni-walk.md).
+  double slow_time = 0.7;
+  double slow_min = 0.3;       ///< the smallest forward step of the slow-down, fraction of Ds [0, 1]
 
   /// Throws std::invalid_argument naming the field, its value and the allowed range.
   void validate() const;

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <deque>
 #include <optional>
+#include <random>
 #include <stdexcept>
 
 #include "agent/runtime/walk_driver.hpp"
@@ -40,6 +41,9 @@ void GotoOptions::validate() const {
   if (!(max_time > 0.0 && max_time <= 3600.0)) bad("max_time", max_time, "in (0, 3600] s");
   if (steps_ahead < 1 || steps_ahead > 50) bad("steps_ahead", steps_ahead, "in 1..50");
   steer.validate();
+  perturb.validate();
+  if (perturb.jolt > 0.0) bad("perturb.jolt", perturb.jolt, "0 (a trial's disturbance only)");
+  if (perturb.clock_step > 0.0) bad("perturb.clock_step", perturb.clock_step, "0 (a trial's disturbance only)");
 }
 
 GotoResult walk_to(RobotLink& robot, TrainerLink* trainer, const walk::GaitParams& gait, const GotoOptions& options,
@@ -57,8 +61,13 @@ GotoResult walk_to(RobotLink& robot, TrainerLink* trainer, const walk::GaitParam
   const walk::LegGeometry& geometry = driver->geometry();
   const walk::WalkOptions& walk_options = driver->timing();
 
-  // place and settle as a trial does, then wait for ground truth of this cycle
-  const Placed placed = place_robot(*driver, options, options.start_heading, options.settle);
+  // place and settle as a trial does (with the drawn heading and extra standing), then wait for
+  // ground truth of this cycle
+  const PerturbDraws draws = draw_perturbation(options.perturb, options.max_time);
+  std::mt19937_64 jitter_rng(draws.jitter_seed);
+  std::uniform_real_distribution<double> jitter(-1.0, 1.0);
+  const Placed placed =
+      place_robot(*driver, options, options.start_heading + draws.heading, options.settle + draws.delay);
   if (!placed.error.empty()) {
     result.error = placed.error;
     return result;
@@ -192,6 +201,11 @@ GotoResult walk_to(RobotLink& robot, TrainerLink* trainer, const walk::GaitParam
 
     // the targets one latency ahead with the gait's feedback, as a trial sends them
     driver->aim(driver->command(*engine, now, tw));
+    if (options.perturb.gyro_jitter > 0.0) {
+      Eigen::Vector3d nudge;
+      for (int k = 0; k < 3; ++k) nudge[k] = options.perturb.gyro_jitter * jitter(jitter_rng);
+      robot.estimator().nudge_next_gyro(nudge);
+    }
     driver->step();
   }
   result.walked = t;

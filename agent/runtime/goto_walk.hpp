@@ -10,6 +10,9 @@
 // first cycle with the torso within the arrival radius. If the walk closes before the target is
 // reached (the closing step already planned), a new walk starts from the stand.
 //
+// With `perturb` the start heading and the settle take the seeded draws and the GYR its noise,
+// as in a perturbed trial (the heading reported as start_bearing is the one walked from).
+//
 // The walk is the trial's (walk_driver.hpp): the same placement, the targets one command latency
 // ahead with the gait's feedback, the gait's joint gain and start timing, so a gait walks here as
 // it was optimized.
@@ -40,6 +43,9 @@ struct GotoOptions : WalkSetup {
   double max_time = 120.0;           ///< give up after this much walking, s
   int steps_ahead = 4;               ///< steps of each request planned beyond the committed ones
   SteerOptions steer;
+  /// Seeded start disturbances (a drawn start heading and extra standing, GYR noise every walk
+  /// cycle), as a trial has them; the jolt and the clock step are a trial's only.
+  Perturbation perturb;
 
   /// Throws std::invalid_argument naming the field when a value is out of range.
   void validate() const;

@@ -11,41 +11,6 @@
 namespace gs::agent::runtime {
 namespace {
 
-// The seeded draws of one trial's perturbation.
-struct Draws {
-  double heading = 0.0;       // rad
-  double delay = 0.0;         // s
-  double jolt_start = -1.0;   // walk time, s (-1: none)
-  double jolt_pitch = 0.0;    // rad
-  double jolt_roll = 0.0;     // rad
-  double clock_at = -1.0;     // walk time of the clock step, s (-1: none)
-  double clock_step = 0.0;    // s
-  std::uint64_t jitter_seed = 0;  // the GYR noise's own stream
-};
-
-Draws draw(const Perturbation& p, double duration) {
-  Draws d;
-  if (p.seed == 0) return d;
-  std::mt19937_64 rng(p.seed);
-  std::uniform_real_distribution<double> u(-1.0, 1.0);
-  d.heading = p.heading * u(rng);
-  d.delay = p.delay * 0.5 * (1.0 + u(rng));
-  const double when = 0.5 * (1.0 + u(rng));
-  const double sign_pitch = u(rng) < 0.0 ? -1.0 : 1.0, sign_roll = u(rng) < 0.0 ? -1.0 : 1.0;
-  if (p.jolt > 0.0 && duration > 2.0) {
-    d.jolt_start = 1.0 + when * (duration - 2.0);
-    d.jolt_pitch = sign_pitch * p.jolt;
-    d.jolt_roll = sign_roll * 0.5 * p.jolt;
-  }
-  // drawn after the draws above, so that a configuration without them draws as before
-  if (p.clock_step > 0.0 && duration > 2.0) {
-    d.clock_at = 1.0 + 0.5 * (1.0 + u(rng)) * (duration - 2.0);
-    d.clock_step = (u(rng) < 0.0 ? -1.0 : 1.0) * p.clock_step;
-  }
-  if (p.gyro_jitter > 0.0) d.jitter_seed = rng();
-  return d;
-}
-
 }  // namespace
 
 void TrialOptions::validate() const {
@@ -90,17 +55,6 @@ Nudge Nudge::parse(const std::string& text) {
   return n;
 }
 
-void Perturbation::validate() const {
-  auto bad = [](const char* name, double v, const char* range) {
-    throw std::invalid_argument(std::string("trial perturbation ") + name + " = " + std::to_string(v) + " must be " + range);
-  };
-  if (!(heading >= 0.0 && heading <= 0.5)) bad("heading", heading, "in [0, 0.5] rad");
-  if (!(delay >= 0.0 && delay <= 5.0)) bad("delay", delay, "in [0, 5] s");
-  if (!(jolt >= 0.0 && jolt <= 0.5)) bad("jolt", jolt, "in [0, 0.5] rad");
-  if (!(jolt_length > 0.0 && jolt_length <= 1.0)) bad("jolt_length", jolt_length, "in (0, 1] s");
-  if (!(gyro_jitter >= 0.0 && gyro_jitter <= 0.2)) bad("gyro_jitter", gyro_jitter, "in [0, 0.2] rad/s");
-  if (!(clock_step >= 0.0 && clock_step <= 0.1)) bad("clock_step", clock_step, "in [0, 0.1] s");
-}
 
 TrialResult run_trial(RobotLink& robot, TrainerLink* trainer, const walk::GaitParams& gait,
                       const TrialOptions& options) {
@@ -109,7 +63,7 @@ TrialResult run_trial(RobotLink& robot, TrainerLink* trainer, const walk::GaitPa
   const long first_cycle = robot.cycles();
   const long irregular0 = robot.state().clock_irregular;
   const model::RobotType& type = robot.robot_type();
-  const Draws draws = draw(options.perturb, options.duration);
+  const PerturbDraws draws = draw_perturbation(options.perturb, options.duration);
 
   // the walk: enough steps to fill the trial, then the closing step
   walk::StepRequest request = options.request;

@@ -27,28 +27,6 @@
 
 namespace gs::agent::runtime {
 
-/// Seeded perturbations of a trial, so that a gait is not scored on one exact start alone. With
-/// seed 0 or all amplitudes 0 the trial is the plain one. The same seed gives the same draws.
-/// NOTE: neither rcssserver3d's trainer nor ours can push a robot (`move` and `pos` set every
-/// body's velocity to zero, and the one ball is shared by all robots of a run); the `jolt`
-/// disturbs the robot from inside instead: a seeded pulse on both hip pitch and roll targets.
-struct Perturbation {
-  std::uint64_t seed = 0;     ///< 0: no perturbation
-  double heading = 0.0;       ///< start heading drawn uniformly in +-heading, rad
-  double delay = 0.0;         ///< extra standing before the walk drawn uniformly in [0, delay], s
-  double jolt = 0.0;          ///< amplitude of the hip pulse, rad (signs drawn), 0: none
-  double jolt_length = 0.1;   ///< how long the pulse lasts, s
-  /// Noise on the GYR the agent reads, uniform in +-this on each axis every walk cycle, rad/s:
-  /// one unit of the perceptor's last printed digit (0.01 deg/s) is what the real server's float
-  /// arithmetic changes, and the fast gait of issue 12 grew one such unit into another walk.
-  double gyro_jitter = 0.0;
-  /// One jump of the walk's clock by this (sign drawn) at a drawn time, s, 0: none: what an odd
-  /// step of rcssserver3d's clock did to a walk timed by it, and a phase error of that size.
-  double clock_step = 0.0;
-  /// Throws std::invalid_argument naming the field when a value is out of range.
-  void validate() const;
-};
-
 /// One small difference put into one cycle of the walk, to measure whether the closed loop
 /// forgets it or grows it into another walk (scripts/experiments/walk-divergence.py runs a trial with and
 /// without it and compares the traces). None by default.

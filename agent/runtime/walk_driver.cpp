@@ -4,11 +4,47 @@
 #include <algorithm>
 #include <cmath>
 #include <numbers>
+#include <random>
 #include <stdexcept>
 
 #include "agent/walk/feedback.hpp"
 
 namespace gs::agent::runtime {
+
+void Perturbation::validate() const {
+  auto bad = [](const char* name, double v, const char* range) {
+    throw std::invalid_argument(std::string("perturbation ") + name + " = " + std::to_string(v) + " must be " + range);
+  };
+  if (!(heading >= 0.0 && heading <= 0.5)) bad("heading", heading, "in [0, 0.5] rad");
+  if (!(delay >= 0.0 && delay <= 5.0)) bad("delay", delay, "in [0, 5] s");
+  if (!(jolt >= 0.0 && jolt <= 0.5)) bad("jolt", jolt, "in [0, 0.5] rad");
+  if (!(jolt_length > 0.0 && jolt_length <= 1.0)) bad("jolt_length", jolt_length, "in (0, 1] s");
+  if (!(gyro_jitter >= 0.0 && gyro_jitter <= 0.2)) bad("gyro_jitter", gyro_jitter, "in [0, 0.2] rad/s");
+  if (!(clock_step >= 0.0 && clock_step <= 0.1)) bad("clock_step", clock_step, "in [0, 0.1] s");
+}
+
+PerturbDraws draw_perturbation(const Perturbation& p, double duration) {
+  PerturbDraws d;
+  if (p.seed == 0) return d;
+  std::mt19937_64 rng(p.seed);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  d.heading = p.heading * u(rng);
+  d.delay = p.delay * 0.5 * (1.0 + u(rng));
+  const double when = 0.5 * (1.0 + u(rng));
+  const double sign_pitch = u(rng) < 0.0 ? -1.0 : 1.0, sign_roll = u(rng) < 0.0 ? -1.0 : 1.0;
+  if (p.jolt > 0.0 && duration > 2.0) {
+    d.jolt_start = 1.0 + when * (duration - 2.0);
+    d.jolt_pitch = sign_pitch * p.jolt;
+    d.jolt_roll = sign_roll * 0.5 * p.jolt;
+  }
+  // drawn after the draws above, so that a configuration without them draws as before
+  if (p.clock_step > 0.0 && duration > 2.0) {
+    d.clock_at = 1.0 + 0.5 * (1.0 + u(rng)) * (duration - 2.0);
+    d.clock_step = (u(rng) < 0.0 ? -1.0 : 1.0) * p.clock_step;
+  }
+  if (p.gyro_jitter > 0.0) d.jitter_seed = rng();
+  return d;
+}
 
 void WalkSetup::validate(const std::string& what) const {
   auto bad = [&](const char* name, double v, const char* range) {

@@ -15,6 +15,7 @@
 
 #include <array>
 #include <cstddef>
+#include <cstdint>
 #include <deque>
 #include <functional>
 #include <optional>
@@ -34,6 +35,44 @@ namespace gs::agent::runtime {
 
 /// The server's cycle, s.
 inline constexpr double kCycle = 0.02;
+
+/// Seeded perturbations of a walk (a trial, or a walk to a target: the start heading, the extra
+/// standing and the GYR noise; the jolt and the clock step are a trial's), so that a gait is not
+/// scored on one exact start alone. With seed 0 or all amplitudes 0 the walk is the plain one. The same seed gives the same draws.
+/// NOTE: neither rcssserver3d's trainer nor ours can push a robot (`move` and `pos` set every
+/// body's velocity to zero, and the one ball is shared by all robots of a run); the `jolt`
+/// disturbs the robot from inside instead: a seeded pulse on both hip pitch and roll targets.
+struct Perturbation {
+  std::uint64_t seed = 0;     ///< 0: no perturbation
+  double heading = 0.0;       ///< start heading drawn uniformly in +-heading, rad
+  double delay = 0.0;         ///< extra standing before the walk drawn uniformly in [0, delay], s
+  double jolt = 0.0;          ///< amplitude of the hip pulse, rad (signs drawn), 0: none
+  double jolt_length = 0.1;   ///< how long the pulse lasts, s
+  /// Noise on the GYR the agent reads, uniform in +-this on each axis every walk cycle, rad/s:
+  /// one unit of the perceptor's last printed digit (0.01 deg/s) is what the real server's float
+  /// arithmetic changes, and the fast gait of issue 12 grew one such unit into another walk.
+  double gyro_jitter = 0.0;
+  /// One jump of the walk's clock by this (sign drawn) at a drawn time, s, 0: none: what an odd
+  /// step of rcssserver3d's clock did to a walk timed by it, and a phase error of that size.
+  double clock_step = 0.0;
+  /// Throws std::invalid_argument naming the field when a value is out of range.
+  void validate() const;
+};
+
+/// The seeded draws of one walk's perturbation: the same seed gives the same draws.
+struct PerturbDraws {
+  double heading = 0.0;           ///< added to the start heading, rad
+  double delay = 0.0;             ///< added to the settle, s
+  double jolt_start = -1.0;       ///< walk time of the hip pulse, s (-1: none)
+  double jolt_pitch = 0.0;        ///< rad
+  double jolt_roll = 0.0;         ///< rad
+  double clock_at = -1.0;         ///< walk time of the clock step, s (-1: none)
+  double clock_step = 0.0;        ///< s
+  std::uint64_t jitter_seed = 0;  ///< the GYR noise's own stream
+};
+
+/// The draws of `p` for a walk of `duration` s (the jolt and the clock step fall in it).
+[[nodiscard]] PerturbDraws draw_perturbation(const Perturbation& p, double duration);
 
 /// Where a walk starts and how its joints are driven: shared by TrialOptions and GotoOptions.
 struct WalkSetup {

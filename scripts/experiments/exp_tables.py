@@ -90,6 +90,18 @@ def summary_table(results, modes):
             v = [r["replay_speed"] for r in t2 if r["arm"] == arm]
             if v:
                 rows.append((f"2 ({modes['2']})", f"{arm} CoM height", f"{spread(v)}", f"{paper:.2f}"))
+    for sub, server in (("turning", "gaitswarm-sim"), ("turning-rcss", "rcssserver3d")):
+        path = os.path.join(results, "exp3", sub, "table3-repeats.json")
+        if not os.path.exists(path):
+            continue
+        rep = read_json(path)
+        for r in rep["rows"]:
+            if r.get("paper_speed") is None:
+                continue
+            ours = (f"{r['mean_speed']:.3f} ({r['mean_time_s']:.2f} s), {r['reached']}/{r['walks']} reached, {r['fell']} fell"
+                    if r.get("mean_speed") else f"0/{r['walks']} reached")
+            rows.append((f"3, omni gait, {server}", f"turning test, {r['angle_deg']} deg", ours,
+                         f"{r['paper_speed']:.3f} ({r['paper_time_s']:.2f} s)"))
     t3 = load(3, "table3")
     if t3:
         for r in t3:
@@ -105,6 +117,30 @@ def summary_table(results, modes):
     lines += [f"| {a} | {b} | {c} | {d} |" for a, b, c, d in rows]
     return "\n".join(lines)
 
+
+
+def turning_repeats(results):
+    """Table 3 with repeats (scripts/experiments/turning-test.py), on either server, when it was run."""
+    out = []
+    for sub in ("turning", "turning-rcss"):
+        d = os.path.join(results, "exp3", sub)
+        if not os.path.exists(os.path.join(d, "table3-repeats.md")):
+            continue
+        rep = read_json(os.path.join(d, "table3-repeats.json"))
+        if not out:
+            out.append("### Table 3 with repeats: the omnidirectional walk of issue 22 (`configs/gaits/omni.json`)")
+            out.append("`scripts/experiments/turning-test.py [--server rcss --rcss DIR --idle 2] --angles "
+                       "30,45,60,90,180 --repeats 5`: `gaitswarm-agent goto` with its default flags walks "
+                       "`configs/gaits/omni.json` (the shipped fast gait with the paper's step limits, docs/omni-walk.md) "
+                       "15 m from (-7.5, 3) to (7.5, 3), the robot turned away by the initial angle, 5 times per angle "
+                       "with seeded start disturbances (heading +-3 deg, up to 0.3 s more standing, GYR noise of one "
+                       "last digit), the game in PlayOn; on rcssserver3d a fresh free-running sync server per walk. "
+                       "Every walk's summary is in `turning.jsonl`, the paths in `turning-paths.png`.")
+        out.append(md_of(os.path.join(d, "table3-repeats.md")) + f"\n\n(gait `{rep['gait']}`, seed {rep['seed']}"
+                   + (f", goto {rep['goto_args']}" if rep.get("goto_args") else "") + ")")
+        if os.path.exists(os.path.join(d, "turning-paths.png")):
+            out.append(f'<img src="exp3/{sub}/turning-paths.png" width="720" alt="{sub}/turning-paths.png">')
+    return out
 
 
 def write_readme(results):
@@ -209,6 +245,8 @@ def write_readme(results):
         pngs = sorted(f for f in os.listdir(d) if f.endswith(".png"))
         if pngs:
             parts.append(" ".join(f'<img src="exp{n}/{f}" width="360" alt="{f}">' for f in pngs))
+        if n == "3":
+            parts += turning_repeats(results)
     with open(os.path.join(results, "README.md"), "w") as f:
         f.write("\n\n".join(parts) + "\n")
     say(f"wrote {os.path.join(results, 'README.md')}")

@@ -4,6 +4,9 @@
 
 #include <catch2/catch.hpp>
 #include <fstream>
+#include <numbers>
+#include <tuple>
+#include <vector>
 #include <nlohmann/json.hpp>
 
 #include "agent/runtime/trial.hpp"
@@ -107,4 +110,85 @@ TEST_CASE("goto walks a fast gait as its trial does: the shipped fast gait 14.5 
   CHECK(r.speed() > 0.85 * trial.speed);
   CHECK(r.speed() < 1.05 * trial.speed);
   CHECK(r.path_length < 1.05 * r.start_distance);
+}
+
+TEST_CASE("the omni gait walks Table 3's turning test at 90 and 180 deg with goto's defaults, disturbed, without a fall",
+          "[e2e][goto]") {
+  std::ifstream in(std::string(GS_GAITS_DIR) + "/omni.json");
+  REQUIRE(in);
+  const auto gait = gs::agent::walk::gait_from_json(nlohmann::json::parse(in)["gait"]);
+  // the paper's step limits
+  CHECK(gait.lateral_step == Approx(0.04));
+  CHECK(gait.turn_angle == Approx(15.0 * std::numbers::pi / 180.0));
+  SimFixture sim(gs::testing::training_server(), gs::testing::training_world());
+  gs::agent::runtime::AgentSession session(session_to(sim));
+  gs::agent::runtime::Trainer trainer("127.0.0.1", sim.monitor_port(), 2s);
+  // Table 3: 15 m from (-7.5, 3) to (7.5, 3), turned away by the initial angle; the disturbances
+  // of scripts/experiments/turning-test.py (heading +-3 deg, up to 0.3 s more standing, GYR noise)
+  // NOTE: measured there, 5 seeds each: 90 deg 17.11 s (0.871-0.882 m/s), 180 deg 18.20 s
+  // (0.820-0.827 m/s), none fell, on rcssserver3d the same; the paper's 90 deg: 22.42 s, 0.669 m/s
+  for (const auto& [angle, seed, slowest] : {std::tuple{90.0, 109001ull, 0.80}, std::tuple{180.0, 118001ull, 0.75}}) {
+    CAPTURE(angle);
+    gs::agent::runtime::GotoOptions o;
+    o.start_x = -7.5;
+    o.start_y = 3.0;
+    o.start_heading = angle * std::numbers::pi / 180.0;
+    o.target = {7.5, 3.0};
+    o.max_time = 40.0;
+    o.perturb.seed = seed;
+    o.perturb.heading = 3.0 * std::numbers::pi / 180.0;
+    o.perturb.delay = 0.3;
+    o.perturb.gyro_jitter = 0.01 * std::numbers::pi / 180.0;
+    const auto r = gs::agent::runtime::walk_to(session, &trainer, gait, o);
+    REQUIRE(r.error.empty());
+    CHECK_FALSE(r.fell);
+    REQUIRE(r.reached);
+    // the drawn heading is the start's: within 3 deg of the angle
+    CHECK(std::abs(std::abs(r.start_bearing) - angle * std::numbers::pi / 180.0) < 3.5 * std::numbers::pi / 180.0);
+    CHECK(15.0 / r.time > slowest);
+    CHECK(15.0 / r.time > 0.669);
+    // it turned on the way: the path is longer than the straight line, but not by much
+    CHECK(r.path_length > 15.0);
+    CHECK(r.path_length < 17.5);
+  }
+}
+
+TEST_CASE("goto's start disturbances: the drawn heading is walked from, a jolt or a clock step is refused", "[e2e][goto]") {
+  SimFixture sim(gs::testing::training_server(), gs::testing::training_world());
+  gs::agent::runtime::AgentSession session(session_to(sim));
+  gs::agent::runtime::Trainer trainer("127.0.0.1", sim.monitor_port(), 2s);
+  gs::agent::runtime::GotoOptions o;
+  o.start_x = -5.0;
+  o.target = {-4.0, 0.0};
+  o.max_time = 20.0;
+  o.perturb.heading = 0.1;
+  o.perturb.delay = 0.2;
+  o.perturb.gyro_jitter = 0.01 * std::numbers::pi / 180.0;
+  const auto gait = gs::agent::walk::gait_preset("default");
+  // the first seeds that turn the start well to the left and well to the right
+  std::vector<std::uint64_t> seeds;
+  for (int side : {1, -1})
+    for (std::uint64_t seed = 1; seed < 100; ++seed) {
+      o.perturb.seed = seed;
+      if (side * gs::agent::runtime::draw_perturbation(o.perturb, o.max_time).heading > 0.05) {
+        seeds.push_back(seed);
+        break;
+      }
+    }
+  REQUIRE(seeds.size() == 2);
+  for (std::uint64_t seed : seeds) {
+    CAPTURE(seed);
+    o.perturb.seed = seed;
+    const auto draws = gs::agent::runtime::draw_perturbation(o.perturb, o.max_time);
+    const auto r = gs::agent::runtime::walk_to(session, &trainer, gait, o);
+    REQUIRE(r.error.empty());
+    CHECK(r.reached);
+    // the target lies straight ahead of the undisturbed start: its bearing is minus the drawn heading
+    CHECK(r.start_bearing == Approx(-draws.heading).margin(0.01));
+  }
+  o.perturb.jolt = 0.1;
+  CHECK_THROWS_WITH(gs::agent::runtime::walk_to(session, &trainer, gait, o), Catch::Contains("perturb.jolt"));
+  o.perturb.jolt = 0.0;
+  o.perturb.clock_step = 0.01;
+  CHECK_THROWS_WITH(gs::agent::runtime::walk_to(session, &trainer, gait, o), Catch::Contains("perturb.clock_step"));
 }

@@ -270,3 +270,53 @@ TEST_CASE("the walk driver keeps its commands in flight for the time they are me
   CHECK(robot.replies.size() == 2);
   CHECK(hinge_count(robot.replies[0]) == robot.robot_type().joints.size());
 }
+
+TEST_CASE("draw_perturbation: seeded draws inside their ranges, the same seed the same draws, seed 0 none", "[walk_driver]") {
+  using gs::agent::runtime::draw_perturbation;
+  gs::agent::runtime::Perturbation p;
+  p.heading = 0.05;
+  p.delay = 0.3;
+  p.gyro_jitter = 1e-4;
+  // seed 0: nothing drawn
+  const auto none = draw_perturbation(p, 10.0);
+  CHECK(none.heading == 0.0);
+  CHECK(none.delay == 0.0);
+  CHECK(none.jitter_seed == 0);
+  CHECK(none.jolt_start < 0.0);
+  CHECK(none.clock_at < 0.0);
+  double lo = 1.0, hi = -1.0, dmax = 0.0;
+  for (std::uint64_t seed = 1; seed <= 200; ++seed) {
+    p.seed = seed;
+    const auto d = draw_perturbation(p, 10.0);
+    const auto again = draw_perturbation(p, 10.0);
+    REQUIRE(d.heading == again.heading);
+    REQUIRE(d.delay == again.delay);
+    REQUIRE(d.jitter_seed == again.jitter_seed);
+    REQUIRE(std::abs(d.heading) <= 0.05);
+    REQUIRE(d.delay >= 0.0);
+    REQUIRE(d.delay <= 0.3);
+    REQUIRE(d.jitter_seed != 0);
+    // no jolt and no clock step unless asked for
+    REQUIRE(d.jolt_start < 0.0);
+    REQUIRE(d.clock_at < 0.0);
+    lo = std::min(lo, d.heading);
+    hi = std::max(hi, d.heading);
+    dmax = std::max(dmax, d.delay);
+  }
+  // 200 uniform draws cover most of the range on both sides
+  CHECK(lo < -0.04);
+  CHECK(hi > 0.04);
+  CHECK(dmax > 0.25);
+  // a jolt and a clock step fall inside the walk (1 s after its start, 1 s before its end)
+  p.seed = 3;
+  p.jolt = 0.1;
+  p.clock_step = 0.01;
+  const auto j = draw_perturbation(p, 10.0);
+  CHECK(j.jolt_start >= 1.0);
+  CHECK(j.jolt_start <= 9.0);
+  CHECK(std::abs(j.jolt_pitch) == Approx(0.1));
+  CHECK(std::abs(j.jolt_roll) == Approx(0.05));
+  CHECK(j.clock_at >= 1.0);
+  CHECK(j.clock_at <= 9.0);
+  CHECK(std::abs(j.clock_step) == Approx(0.01));
+}
