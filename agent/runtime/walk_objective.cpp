@@ -155,12 +155,14 @@ WalkObjectiveConfig walk_objective_config(const std::vector<std::string>& names,
   if (t.contains("steer")) {
     const json& st = t["steer"];
     if (!st.is_object()) throw std::invalid_argument("objective_config.trial.steer must be an object");
-    reject_unknown(st, {"turn_gain", "lateral_range", "arrive_radius", "min_forward"}, "objective_config.trial.steer",
-                   "steering key");
+    reject_unknown(st, {"turn_gain", "lateral_range", "arrive_radius", "min_forward", "slow_time", "slow_min"},
+                   "objective_config.trial.steer", "steering key");
     c.steer.turn_gain = number(st, "turn_gain", c.steer.turn_gain);
     c.steer.lateral_range = number(st, "lateral_range", c.steer.lateral_range);
     c.steer.arrive_radius = number(st, "arrive_radius", c.steer.arrive_radius);
     c.steer.min_forward = number(st, "min_forward", c.steer.min_forward);
+    c.steer.slow_time = number(st, "slow_time", c.steer.slow_time);
+    c.steer.slow_min = number(st, "slow_min", c.steer.slow_min);
     c.steer.validate();
   }
   o.validate();

@@ -54,7 +54,7 @@ struct WalkObjectiveConfig {
 /// "overspeed_limit": 1.2, "kp", "start_hold", "start_shift", "ramp_steps" (when given they replace the gait's own),
 /// "repeats": 1, "perturb": {"seed": 0, "heading_deg": 0, "delay": 0, "jolt": 0,
 /// "jolt_length": 0.1}, "targets": [{"distance": m, "bearing_deg": deg}, ...], "target_time": 15,
-/// "steer": {"turn_gain", "lateral_range", "arrive_radius", "min_forward"}}}; every key is
+/// "steer": {"turn_gain", "lateral_range", "arrive_radius", "min_forward", "slow_time", "slow_min"}}}; every key is
 /// optional. With repeats R > 1 every evaluation runs R
 /// trials, trial r with perturbation seed `seed + r` (the same R draws for every position, so
 /// that positions are compared on the same perturbations), and scores their mean F. With

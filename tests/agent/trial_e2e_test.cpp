@@ -293,6 +293,15 @@ TEST_CASE("a walk-to-targets evaluation walks to each point and scores their mea
   bad = oc;
   bad["trial"]["steer"] = {{"turn_gain", 2.0}};
   CHECK_THROWS_WITH(gs::agent::runtime::walk_objective_config({"Ds"}, bad), Catch::Contains("turn_gain"));
+  // the slow-down before a target is a steering key too
+  auto slow = oc;
+  slow["trial"]["steer"] = {{"slow_time", 0.5}, {"slow_min", 0.4}};
+  const auto sc = gs::agent::runtime::walk_objective_config({"Ds"}, slow);
+  CHECK(sc.steer.slow_time == 0.5);
+  CHECK(sc.steer.slow_min == 0.4);
+  bad = oc;
+  bad["trial"]["steer"] = {{"slow_time", -1.0}};
+  CHECK_THROWS_WITH(gs::agent::runtime::walk_objective_config({"Ds"}, bad), Catch::Contains("slow_time"));
 }
 
 TEST_CASE("a trial on gaitswarm-sim with rcssserver3d's float clock from 1366.57 s scores as on the exact clock, bit for bit",
