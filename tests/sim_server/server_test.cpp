@@ -302,7 +302,15 @@ TEST_CASE("bad input costs only its own session, a good agent misses no cycle", 
   auto half = raw(std::string("\x00\x00\x00\x40(scene", 10));
   // a flood of messages within one cycle: closed
   BlockingClient flood("127.0.0.1", server.server->agent_port(), 1s);
-  for (int i = 0; i < 100; ++i) flood.send("(he1 0)", 1s);
+  // NOTE: the server may close the flood before the last of them is written (on a quiet machine it
+  // did, in 3 of 4 runs): the sender then sees a broken pipe, which is the point
+  int flooded = 0;
+  try {
+    for (; flooded < 100; ++flooded) flood.send("(he1 0)", 1s);
+  } catch (const std::exception& e) {
+    CAPTURE(flooded, e.what());
+    CHECK(flooded > 0);
+  }
 
   // the sloppy agent keeps cycling too, so that the world does not wait for it; go on until the
   // stalled peer's timeout has passed

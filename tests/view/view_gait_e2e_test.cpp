@@ -115,8 +115,11 @@ TEST_CASE("gaitswarm-view --gait walks the gait on its own simulator, in chromiu
       forward = std::max(forward, x - first_x[trial]);
     }
     // NOTE: between two trials the robot leaves and comes back, and the chase camera takes it up
-    // again a moment later: the camera is checked on a state where the page follows it
+    // again a moment later: the camera is checked on a state where the page follows it, with the
+    // robot on its feet (a clean clone's CI read it while the trainer held the torso 1.48 m up at
+    // the placement, the camera 1.8 m off at its reset pose: "following" by distance alone)
     const bool following = st.is_object() && st["camera"].is_array() && st["torso"].is_array() &&
+                           st["torso"][2].get<double>() > 0.2 && st["torso"][2].get<double>() < 0.7 &&
                            std::hypot(st["camera"][0].get<double>() - st["torso"][0].get<double>(),
                                       st["camera"][1].get<double>() - st["torso"][1].get<double>()) < 3.0;
     if (st.is_object() && st["own"].is_object() && st["own"]["finished"].get<int>() >= 1 && st["planned"].get<int>() > 0 &&
