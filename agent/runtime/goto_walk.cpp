@@ -4,7 +4,6 @@
 #include <cmath>
 #include <deque>
 #include <optional>
-#include <random>
 #include <stdexcept>
 
 #include "agent/runtime/walk_driver.hpp"
@@ -64,8 +63,7 @@ GotoResult walk_to(RobotLink& robot, TrainerLink* trainer, const walk::GaitParam
   // place and settle as a trial does (with the drawn heading and extra standing), then wait for
   // ground truth of this cycle
   const PerturbDraws draws = draw_perturbation(options.perturb, options.max_time);
-  std::mt19937_64 jitter_rng(draws.jitter_seed);
-  std::uniform_real_distribution<double> jitter(-1.0, 1.0);
+  GyroJitter jitter(options.perturb, draws);
   const Placed placed =
       place_robot(*driver, options, options.start_heading + draws.heading, options.settle + draws.delay);
   if (!placed.error.empty()) {
@@ -201,11 +199,7 @@ GotoResult walk_to(RobotLink& robot, TrainerLink* trainer, const walk::GaitParam
 
     // the targets one latency ahead with the gait's feedback, as a trial sends them
     driver->aim(driver->command(*engine, now, tw));
-    if (options.perturb.gyro_jitter > 0.0) {
-      Eigen::Vector3d nudge;
-      for (int k = 0; k < 3; ++k) nudge[k] = options.perturb.gyro_jitter * jitter(jitter_rng);
-      robot.estimator().nudge_next_gyro(nudge);
-    }
+    if (jitter.active()) robot.estimator().nudge_next_gyro(jitter.next());
     driver->step();
   }
   result.walked = t;

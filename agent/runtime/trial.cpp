@@ -2,7 +2,6 @@
 
 #include <Eigen/Geometry>
 #include <cmath>
-#include <random>
 #include <stdexcept>
 
 #include "agent/runtime/walk_measures.hpp"
@@ -122,8 +121,7 @@ TrialResult run_trial(RobotLink& robot, TrainerLink* trainer, const walk::GaitPa
   bool have_sent = false, nudged = false;
   double clock_nudge = 0.0;  // Nudge::Kind::clock and Perturbation::clock_step, s
   bool clock_stepped = false;
-  std::mt19937_64 jitter_rng(draws.jitter_seed);
-  std::uniform_real_distribution<double> jitter(-1.0, 1.0);
+  GyroJitter jitter(options.perturb, draws);
   while (t < options.duration - 1e-9) {
     const RobotState& s = robot.state();
     t = s.time - t0 + clock_nudge;
@@ -189,8 +187,7 @@ TrialResult run_trial(RobotLink& robot, TrainerLink* trainer, const walk::GaitPa
     diag.reach(cmd.reachable, cmd.within_limits);
     Eigen::Vector3d gyro_nudge = Eigen::Vector3d::Zero();
     if (nudge_now && options.nudge.kind == Nudge::Kind::gyro) gyro_nudge += Eigen::Vector3d(options.nudge.size, options.nudge.size, 0.0);
-    if (options.perturb.gyro_jitter > 0.0)
-      for (int k = 0; k < 3; ++k) gyro_nudge[k] += options.perturb.gyro_jitter * jitter(jitter_rng);
+    gyro_nudge += jitter.next();
     if (!gyro_nudge.isZero()) robot.estimator().nudge_next_gyro(gyro_nudge);
     const std::array<double, 12> clamped = driver->send(cmd, t, [&](std::vector<proto::HingeCommand>& hinges) {
       if (nudge_now && options.nudge.kind == Nudge::Kind::command)

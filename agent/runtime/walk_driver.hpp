@@ -19,6 +19,7 @@
 #include <deque>
 #include <functional>
 #include <optional>
+#include <random>
 #include <string>
 #include <utility>
 #include <vector>
@@ -73,6 +74,26 @@ struct PerturbDraws {
 
 /// The draws of `p` for a walk of `duration` s (the jolt and the clock step fall in it).
 [[nodiscard]] PerturbDraws draw_perturbation(const Perturbation& p, double duration);
+
+/// The GYR noise of a perturbation: uniform in +-gyro_jitter on each axis, one draw per walk cycle
+/// from the draws' own stream (trials and walks to a target add it alike).
+class GyroJitter {
+ public:
+  GyroJitter(const Perturbation& p, const PerturbDraws& draws) : amplitude_(p.gyro_jitter), rng_(draws.jitter_seed) {}
+  [[nodiscard]] bool active() const { return amplitude_ > 0.0; }
+  /// This cycle's noise, rad/s (zero, and nothing drawn, when off).
+  [[nodiscard]] Eigen::Vector3d next() {
+    Eigen::Vector3d v = Eigen::Vector3d::Zero();
+    if (active())
+      for (int k = 0; k < 3; ++k) v[k] = amplitude_ * unit_(rng_);
+    return v;
+  }
+
+ private:
+  double amplitude_;
+  std::mt19937_64 rng_;
+  std::uniform_real_distribution<double> unit_{-1.0, 1.0};
+};
 
 /// Where a walk starts and how its joints are driven: shared by TrialOptions and GotoOptions.
 struct WalkSetup {
