@@ -1,6 +1,7 @@
 #include "agent/cli_common.hpp"
 #include "proto/monitor_log.hpp"
 
+#include <cctype>
 #include <fstream>
 #include <iostream>
 #include <nlohmann/json.hpp>
@@ -199,10 +200,46 @@ runtime::TrialOptions trial_options(const po::variables_map& vm) {
   return o;
 }
 
+std::vector<std::string> spell_negative_values(const po::options_description& opts, const std::vector<std::string>& args) {
+  // a negative number: '-', then a digit or '.' and a digit (no option of ours is spelt so)
+  auto negative = [](const std::string& t) {
+    return t.size() > 1 && t[0] == '-' &&
+           (std::isdigit(static_cast<unsigned char>(t[1])) ||
+            (t[1] == '.' && t.size() > 2 && std::isdigit(static_cast<unsigned char>(t[2]))));
+  };
+  auto composing_multitoken = [&](const std::string& t) {
+    if (t.rfind("--", 0) != 0 || t.size() <= 2 || t.find('=') != std::string::npos) return false;
+    const auto* d = opts.find_nothrow(t.substr(2), false);
+    return d && d->semantic()->max_tokens() > 1 && d->semantic()->is_composing();
+  };
+  std::vector<std::string> out;
+  for (std::size_t i = 0; i < args.size();) {
+    if (!composing_multitoken(args[i])) {
+      out.push_back(args[i++]);
+      continue;
+    }
+    // the option's values: the tokens up to the next one that is an option and not a number
+    const std::string& option = args[i];
+    std::size_t end = i + 1;
+    bool any_negative = false;
+    while (end < args.size() && (args[end].rfind('-', 0) != 0 || negative(args[end]))) {
+      any_negative = any_negative || negative(args[end]);
+      ++end;
+    }
+    if (!any_negative || end == i + 1) {
+      out.insert(out.end(), args.begin() + static_cast<std::ptrdiff_t>(i), args.begin() + static_cast<std::ptrdiff_t>(end));
+    } else {
+      for (std::size_t k = i + 1; k < end; ++k) out.push_back(option + "=" + args[k]);  // one occurrence per value
+    }
+    i = end;
+  }
+  return out;
+}
+
 int parse_subcommand(const char* name, const po::options_description& opts, const std::vector<std::string>& args,
                      po::variables_map& vm) {
   try {
-    po::store(po::command_line_parser(args).options(opts).run(), vm);
+    po::store(po::command_line_parser(spell_negative_values(opts, args)).options(opts).run(), vm);
     if (vm.count("help")) {
       std::cout << opts << "\n";
       return 0;

@@ -22,6 +22,12 @@ namespace gs::agent {
 /// Adds the session flags: --host --port --monitor-port --team --unum --type --timeout-ms.
 void add_session_options(boost::program_options::options_description& opts);
 
+/// `args` with each negative number that follows a composing multitoken option (--target 7.5 -3)
+/// written as another occurrence of that option (--target 7.5 --target=-3): the option parser
+/// would take "-3" for a short option. parse_subcommand applies it.
+[[nodiscard]] std::vector<std::string> spell_negative_values(const boost::program_options::options_description& opts,
+                                                             const std::vector<std::string>& args);
+
 /// Parses subcommand `name`'s flags into `vm` (--help printed, the log level set); returns the
 /// exit code to stop with (0 after --help, 1 on a bad flag, said on stderr), or -1 to go on.
 int parse_subcommand(const char* name, const boost::program_options::options_description& opts,

@@ -28,9 +28,16 @@ nlohmann::json sample_json(const runtime::GotoSample& s) {
           {"y", s.xy.y()},
           {"heading_deg", s.heading / kDeg},
           {"distance", s.distance},
+          {"leg", s.leg},
           {"forward", s.request.forward},
           {"lateral", s.request.lateral},
           {"turn_deg", s.request.turn / kDeg}};
+}
+
+nlohmann::json via_json(const runtime::GotoOptions& o) {
+  nlohmann::json v = nlohmann::json::array();
+  for (const auto& p : o.via) v.push_back({p.x(), p.y()});
+  return v;
 }
 
 nlohmann::json summary_json(const runtime::GotoResult& r, const runtime::GotoOptions& o) {
@@ -43,11 +50,15 @@ nlohmann::json summary_json(const runtime::GotoResult& r, const runtime::GotoOpt
                    {"start_distance", r.start_distance},
                    {"start_bearing_deg", r.start_bearing / kDeg},
                    {"path_length", r.path_length},
+                   {"course_length", r.course_length},
+                   {"deviation", r.deviation},
+                   {"via_times", r.via_times},
                    {"steps", r.steps},
                    {"walks", r.walks},
                    {"start", {r.start.x(), r.start.y()}},
                    {"end", {r.end.x(), r.end.y()}},
                    {"target", {o.target.x(), o.target.y()}},
+                   {"via", via_json(o)},
                    {"x_f", r.x_f}};
   if (!r.error.empty()) j["error"] = r.error;
   return j;
@@ -61,13 +72,20 @@ int run_goto(const std::vector<std::string>& args) {
       "Walks one NAO to a target point with the omnidirectional walk: places it at (--x, --y) facing\n"
       "--heading, lets it settle, then steers every step (turns up to the gait's S_theta, lateral steps\n"
       "up to D_lat when close, forward up to Ds) until the torso is within --arrive-radius of the target.\n"
+      "A course: --via X Y (repeated, in order) are points walked through on the way, without slowing or\n"
+      "stopping (each is passed within --via-radius). Negative numbers work as they are: --target 7.5 -3.\n"
       "Prints the time taken and the path: a line per simulated second and a summary, or with --json one\n"
-      "JSON object per cycle and a last one with \"summary\": true (time, speed = start distance / time,\n"
-      "path length, steps, x_f of Eq. 21 at each double support). --out FILE writes the path as CSV.\n"
+      "JSON object per cycle and a last one with \"summary\": true (time, speed = the course's length /\n"
+      "time, path length, deviation = the largest distance from the course's straight legs, the time each\n"
+      "via point was passed, steps, x_f of Eq. 21 at each double support). --out FILE writes the path as CSV.\n"
       "The server must send ground truth (gaitswarm-sim --sense-mypos). Exit 3 when the target was not\n"
       "reached (fell, or --max-time ran out).\n\noptions");
   opts.add_options()("help,h", "show this help")
-      ("target", po::value<std::vector<double>>()->multitoken()->required(), "the target point X Y on the field, m")
+      ("target", po::value<std::vector<double>>()->multitoken()->composing()->required(), "the target point X Y on the field, m")
+      ("via", po::value<std::vector<double>>()->multitoken()->composing(),
+       "a point X Y walked through before the target (repeat --via for a course, in order), m")
+      ("via-radius", po::value<double>()->default_value(runtime::GotoOptions{}.via_radius),
+       "a via point is passed within this distance, m")
       ("gait", po::value<std::string>()->default_value("default"), "gait parameters: a preset or a JSON file (a best.json works)")
       ("x", po::value<double>()->default_value(-7.5), "start position x, m")
       ("y", po::value<double>()->default_value(0.0), "start position y, m")
@@ -111,6 +129,12 @@ int run_goto(const std::vector<std::string>& args) {
     runtime::GotoOptions o;
     const auto target = vm["target"].as<std::vector<double>>();
     o.target = {target[0], target[1]};
+    if (vm.count("via")) {
+      const auto via = vm["via"].as<std::vector<double>>();
+      if (via.size() % 2 != 0) throw std::invalid_argument("--via takes two numbers per point, X Y; got " + std::to_string(via.size()));
+      for (std::size_t i = 0; i < via.size(); i += 2) o.via.emplace_back(via[i], via[i + 1]);
+    }
+    o.via_radius = vm["via-radius"].as<double>();
     o.start_x = vm["x"].as<double>();
     o.start_y = vm["y"].as<double>();
     o.start_heading = vm["heading"].as<double>() * kDeg;
@@ -133,7 +157,7 @@ int run_goto(const std::vector<std::string>& args) {
     if (vm.count("out")) {
       csv.open(vm["out"].as<std::string>());
       if (!csv) throw std::invalid_argument("--out: cannot write " + vm["out"].as<std::string>());
-      csv << "t,x,y,heading_deg,distance,forward,lateral,turn_deg\n";
+      csv << "t,x,y,heading_deg,distance,leg,forward,lateral,turn_deg\n";
     }
     const bool json = vm.count("json") > 0;
     const auto record = recorder_options(vm);  // before connecting: a bad flag is said at once
@@ -149,7 +173,7 @@ int run_goto(const std::vector<std::string>& args) {
     const runtime::GotoResult r = runtime::walk_to(robot, trainer ? &*trainer : nullptr, gait, o, [&](const runtime::GotoSample& s) {
       if (csv.is_open())
         csv << s.t << ',' << s.xy.x() << ',' << s.xy.y() << ',' << s.heading / kDeg << ',' << s.distance << ','
-            << s.request.forward << ',' << s.request.lateral << ',' << s.request.turn / kDeg << '\n';
+            << s.leg << ',' << s.request.forward << ',' << s.request.lateral << ',' << s.request.turn / kDeg << '\n';
       if (json) {
         std::cout << sample_json(s).dump() << '\n';
       } else if (s.t >= next_line - 1e-9) {
@@ -169,9 +193,10 @@ int run_goto(const std::vector<std::string>& args) {
     if (json) {
       std::cout << summary_json(r, o).dump() << std::endl;
     } else if (r.reached) {
-      std::printf("reached (%.2f, %.2f) in %.2f s: %.2f m at %.3f m/s (start bearing %.1f deg), path %.2f m, %d steps\n",
-                  o.target.x(), o.target.y(), r.time, r.start_distance, r.speed(), r.start_bearing / kDeg,
-                  r.path_length, r.steps);
+      std::printf("reached (%.2f, %.2f) in %.2f s: %.2f m at %.3f m/s (start bearing %.1f deg), path %.2f m, %d steps, "
+                  "at most %.2f m off the course\n",
+                  o.target.x(), o.target.y(), r.time, r.course_length, r.speed(), r.start_bearing / kDeg,
+                  r.path_length, r.steps, r.deviation);
     } else {
       std::printf("did not reach (%.2f, %.2f): %s after %.2f s, %.2f m to go\n", o.target.x(), o.target.y(),
                   r.fell ? "fell" : "out of time", r.time, r.path.empty() ? r.start_distance : r.path.back().distance);

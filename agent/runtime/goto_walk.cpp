@@ -1,8 +1,10 @@
 #include "agent/runtime/goto_walk.hpp"
 
 #include <Eigen/Geometry>
+#include <algorithm>
 #include <cmath>
 #include <deque>
+#include <numbers>
 #include <optional>
 #include <stdexcept>
 
@@ -27,6 +29,21 @@ walk::Pose2 plan_pose_committed(const walk::WalkEngine& engine, const walk::Walk
   return body_after_step(engine.footsteps(), *last);
 }
 
+// the distance from p to the segment a-b
+double segment_distance(const Eigen::Vector2d& p, const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
+  const Eigen::Vector2d ab = b - a;
+  const double len2 = ab.squaredNorm();
+  const double u = len2 > 0.0 ? std::clamp((p - a).dot(ab) / len2, 0.0, 1.0) : 0.0;
+  return (p - (a + u * ab)).norm();
+}
+
+// the distance from p to the course: the legs start -> via... -> target
+double course_distance(const Eigen::Vector2d& p, const std::vector<Eigen::Vector2d>& course) {
+  double d = (p - course.front()).norm();
+  for (std::size_t i = 1; i < course.size(); ++i) d = std::min(d, segment_distance(p, course[i - 1], course[i]));
+  return d;
+}
+
 }  // namespace
 
 void GotoOptions::validate() const {
@@ -36,6 +53,16 @@ void GotoOptions::validate() const {
   if (!target.allFinite() || std::abs(target.x()) > 15.0 || std::abs(target.y()) > 10.0)
     throw std::invalid_argument("goto target (" + std::to_string(target.x()) + ", " + std::to_string(target.y()) +
                                 ") is off the 30 m x 20 m field");
+  for (std::size_t i = 0; i < via.size(); ++i)
+    if (!via[i].allFinite() || std::abs(via[i].x()) > 15.0 || std::abs(via[i].y()) > 10.0)
+      throw std::invalid_argument("goto via point " + std::to_string(i + 1) + " (" + std::to_string(via[i].x()) + ", " +
+                                  std::to_string(via[i].y()) + ") is off the 30 m x 20 m field");
+  if (via.size() > 1000) bad("via (points)", static_cast<double>(via.size()), "at most 1000");
+  if (!(via_radius > 0.0 && via_radius <= 5.0)) bad("via_radius", via_radius, "in (0, 5] m");
+  if (!(corner_angle >= 0.0 && corner_angle <= std::numbers::pi)) bad("corner_angle", corner_angle, "in [0, pi] rad");
+  if (!(corner_min > 0.0 && corner_min <= 1.0)) bad("corner_min", corner_min, "in (0, 1]");
+  if (!(speedup >= 0.0 && speedup <= 1.0)) bad("speedup", speedup, "in [0, 1]");
+  if (!(corner_slow_time >= 0.0 && corner_slow_time <= 10.0)) bad("corner_slow_time", corner_slow_time, "in [0, 10] s");
   WalkSetup::validate("goto");
   if (!(max_time > 0.0 && max_time <= 3600.0)) bad("max_time", max_time, "in (0, 3600] s");
   if (steps_ahead < 1 || steps_ahead > 50) bad("steps_ahead", steps_ahead, "in 1..50");
@@ -93,9 +120,40 @@ GotoResult walk_to(RobotLink& robot, TrainerLink* trainer, const walk::GaitParam
     return result;
   }
   result.start = {start->x, start->y};
-  const SteerCommand first = steer(*start, options.target, gait, options.steer);
+  // the course: its legs for the deviation; the point walked to (leg) and how it is steered to (a
+  // via point is walked through: no slow-down, no lateral stepping onto it, never closes there)
+  std::vector<Eigen::Vector2d> course{result.start};
+  course.insert(course.end(), options.via.begin(), options.via.end());
+  course.push_back(options.target);
+  std::size_t leg = 0;
+  SteerOptions through = options.steer;
+  through.slow_time = 0.0;
+  through.lateral_range = 0.0;
+  through.arrive_radius = 1e-6;
+  auto aim = [&]() -> const Eigen::Vector2d& { return course[leg + 1]; };
+  // a corner: where the course turns by more than corner_angle the walk slows down over its last
+  // corner_slow_time s before the via point, as before a stop, to corner_min of Ds
+  auto corner = [&](std::size_t k) {
+    const Eigen::Vector2d in = course[k + 1] - course[k], out = course[k + 2] - course[k + 1];
+    return std::atan2(std::abs(in.x() * out.y() - in.y() * out.x()), in.dot(out)) > options.corner_angle;
+  };
+  SteerOptions into_corner = through;
+  into_corner.slow_time = options.corner_slow_time;
+  into_corner.slow_min = options.corner_min;
+  auto steer_to = [&](const walk::Pose2& pose) {
+    if (leg < options.via.size()) return steer(pose, aim(), gait, corner(leg) ? into_corner : through);
+    return steer(pose, options.target, gait, options.steer);
+  };
+  auto pass_via = [&](const walk::Pose2& pose, double when) {
+    while (leg < options.via.size() && (Eigen::Vector2d(pose.x, pose.y) - aim()).norm() <= options.via_radius) {
+      result.via_times.push_back(when);
+      ++leg;
+    }
+  };
+  const SteerCommand first = steer(*start, options.via.empty() ? options.target : options.via.front(), gait, options.steer);
   result.start_distance = first.distance;
   result.start_bearing = first.bearing_error;
+  for (std::size_t i = 1; i < course.size(); ++i) result.course_length += (course[i] - course[i - 1]).norm();
 
   // walk: one engine per walk from a stand; each step re-steers the steps not committed yet
   const double t0 = robot.state().time;
@@ -119,7 +177,8 @@ GotoResult walk_to(RobotLink& robot, TrainerLink* trainer, const walk::GaitParam
     if (!engine) {
       if (result.reached || t >= options.max_time) break;
       // from a stand a target left behind is turned to, not passed again
-      SteerCommand c = steer(*pose, options.target, gait, options.steer);
+      pass_via(*pose, t);
+      SteerCommand c = steer_to(*pose);
       if (c.passed) {
         SteerOptions turn_to = options.steer;
         turn_to.lateral_range = 0.0;
@@ -143,8 +202,10 @@ GotoResult walk_to(RobotLink& robot, TrainerLink* trainer, const walk::GaitParam
     while (yaw_offsets.front().first < tw - stride + 1e-9) yaw_offsets.pop_front();
 
     // the sample (once per cycle: a new walk starts in the cycle the last one ended), the arrival, a fall
-    GotoSample sample{t, {pose->x, pose->y}, pose->theta, (options.target - Eigen::Vector2d(pose->x, pose->y)).norm(),
-                      request};
+    pass_via(*pose, t);
+    GotoSample sample{t, {pose->x, pose->y}, pose->theta, (aim() - Eigen::Vector2d(pose->x, pose->y)).norm(),
+                      static_cast<int>(leg), request};
+    result.deviation = std::max(result.deviation, course_distance(sample.xy, course));
     // the path's length counts moves of 25 cm or more (not the torso's sway from step to step)
     if (result.path.empty()) {
       path_mark = sample.xy;
@@ -156,7 +217,7 @@ GotoResult walk_to(RobotLink& robot, TrainerLink* trainer, const walk::GaitParam
       result.path.push_back(sample);
       if (each_sample) each_sample(sample);
     }
-    if (!result.reached && sample.distance <= options.steer.arrive_radius) {
+    if (!result.reached && leg == options.via.size() && sample.distance <= options.steer.arrive_radius) {
       result.reached = true;
       result.time = t;
     }
@@ -180,7 +241,11 @@ GotoResult walk_to(RobotLink& robot, TrainerLink* trainer, const walk::GaitParam
       }
       const walk::Pose2 steady{pose->x, pose->y, walk::wrap_angle(now.torso_yaw + std::atan2(sin_sum, cos_sum))};
       const walk::Pose2 ahead = predict_pose(steady, plan_pose(now), plan_pose_committed(*engine, now, tw));
-      const SteerCommand c = steer(ahead, options.target, gait, options.steer);
+      pass_via(ahead, t);
+      SteerCommand c = steer_to(ahead);
+      // speeding up again (after a corner or a turn) by at most speedup of Ds a step
+      if (options.speedup > 0.0)
+        c.request.forward = std::min(c.request.forward, request.forward + options.speedup * gait.step_length);
       if (c.arrived || c.passed || result.reached || t >= options.max_time) {
         (void)engine->set_request(walk::StepRequest{}, 0);  // false: the walk closes already
         stopping = true;

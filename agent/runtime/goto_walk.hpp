@@ -3,6 +3,9 @@
 // every step, change the steps not yet committed to the request the steering rule gives
 // (goto_steer.hpp: turn up to S_theta per step, lateral steps up to D_lat, forward up to Ds),
 // until the torso is within the arrival radius; the walk then closes and the robot stands.
+// A course: with via points the walk aims at each in turn and passes it without slowing or
+// stopping (the next one is aimed at once the torso, or the pose its committed steps lead to,
+// is within via_radius of it); it closes at the target, the last point.
 //
 // Pose: the torso's (x, y) and heading from ground truth (`mypos` and `myorien`: gaitswarm-sim
 // --sense-mypos, or rcssserver3d with SenseMyPos/SenseMyOrien on). World frame, SI units.
@@ -23,6 +26,7 @@
 
 #include <Eigen/Core>
 #include <functional>
+#include <numbers>
 #include <optional>
 #include <string>
 #include <vector>
@@ -40,6 +44,22 @@ namespace gs::agent::runtime {
 struct GotoOptions : WalkSetup {
   GotoOptions() { start_x = -7.5; }
   Eigen::Vector2d target{7.5, 0.0};  ///< world (x, y), m
+  /// Points walked through, in order, before the target (world x, y, m): a course.
+  std::vector<Eigen::Vector2d> via;
+  /// A via point is passed once the torso, or the pose the committed steps lead to, comes this
+  /// close, m. NOTE: the walk steers to the point it aims at with turn_gain of the bearing error
+  /// per step, so it turns late and swings wide of a corner; aiming at the next point earlier
+  /// evens that out: the shipped omni gait on the 4 m square (scripts/experiments/waypoint-course.py,
+  /// one seeded walk each) strayed 0.61 m from it at 0.3, 0.44 m at 0.5 and at 0.7.
+  double via_radius = 0.5;
+  /// A via point where the course turns by more than this is a corner: the walk slows down over
+  /// its last corner_slow_time s at full speed before it, as before the target, rad.
+  double corner_angle = 50.0 * std::numbers::pi / 180.0;
+  double corner_slow_time = 1.4;  ///< s (0: no slowing into corners)
+  double corner_min = 0.5;        ///< the slowest forward step into a corner, fraction of Ds (0, 1]
+  /// The forward step grows by at most this fraction of Ds from one step's request to the next
+  /// (0: at once), so the walk speeds up again gently after a corner or a turn.
+  double speedup = 0.1;
   double max_time = 120.0;           ///< give up after this much walking, s
   int steps_ahead = 4;               ///< steps of each request planned beyond the committed ones
   SteerOptions steer;
@@ -56,7 +76,8 @@ struct GotoSample {
   double t = 0.0;                                 ///< s since the walk started
   Eigen::Vector2d xy = Eigen::Vector2d::Zero();   ///< torso, world, m
   double heading = 0.0;                           ///< torso heading, rad
-  double distance = 0.0;                          ///< to the target, m
+  double distance = 0.0;                          ///< to the point walked to (the next via point or the target), m
+  int leg = 0;                                    ///< which point is walked to: 0..via.size() (via.size(): the target)
   walk::StepRequest request;                      ///< the latest request given to the walk
 };
 
@@ -66,8 +87,9 @@ struct GotoResult {
   bool fell = false;
   double time = 0.0;       ///< walk start to arrival, s (the walking time when not reached)
   double walked = 0.0;     ///< walk start to the end (the stand after the closing step), s
-  double start_distance = 0.0;  ///< from the start to the target, m
-  double start_bearing = 0.0;   ///< the target's bearing from the start heading, rad
+  double start_distance = 0.0;  ///< from the start to the target (with via points: to the first), m
+  double start_bearing = 0.0;   ///< the target's (the first via point's) bearing from the start heading, rad
+  double course_length = 0.0;   ///< the course's legs from the start through the via points to the target, m
   double path_length = 0.0;     ///< the torso's path (in moves of 25 cm or more, so the sway does not count), m
   int steps = 0;                ///< steps started
   int walks = 0;                ///< walks started (more than 1 when one closed short of the target)
@@ -75,10 +97,14 @@ struct GotoResult {
   Eigen::Vector2d end = Eigen::Vector2d::Zero();
   std::vector<GotoSample> path;  ///< one sample per cycle
   std::vector<double> x_f;       ///< Eq. 21 at each double-support start, m
+  std::vector<double> via_times;  ///< when each via point was passed, s since the walk started
+  /// The largest distance of the torso from the course (the straight legs from the start through
+  /// the via points to the target) over the walk, m: how far it strayed.
+  double deviation = 0.0;
   std::string error;             ///< non-empty when the walk could not run (bad gait, no ground truth)
 
-  /// start_distance over time when reached, else 0, m/s.
-  [[nodiscard]] double speed() const { return reached && time > 0.0 ? start_distance / time : 0.0; }
+  /// course_length (without via points: start_distance) over time when reached, else 0, m/s.
+  [[nodiscard]] double speed() const { return reached && time > 0.0 ? course_length / time : 0.0; }
 };
 
 /// Places the robot (trainer's reset or move when `trainer` is set, else beam), lets it settle

@@ -23,8 +23,6 @@ import argparse
 import json
 import math
 import os
-import socket
-import struct
 import sys
 import time
 
@@ -36,17 +34,9 @@ import servers  # noqa: E402
 
 PAPER = {30: (21.27, 0.705), 45: (21.45, 0.699), 60: (21.78, 0.689), 90: (22.42, 0.669)}
 # 3 m beside the centre spot, where rcssserver3d holds the ball before kick-off; and the game in
-# PlayOn (play_on below): before kick-off rcssserver3d moves a player that crosses into the other
+# PlayOn (servers.play_on): before kick-off rcssserver3d moves a player that crosses into the other
 # half 2.5 m back (every walk of the 15 m test was thrown back at x = 0, 8.3 s in, and fell)
 START, TARGET = (-7.5, 3.0), (7.5, 3.0)
-
-
-def play_on(server):
-    """Puts the game into PlayOn with a trainer command on the monitor port (length-prefixed)."""
-    msg = b"(playMode PlayOn)"
-    with socket.create_connection((server.host, server.mport), timeout=10) as s:
-        s.sendall(struct.pack(">I", len(msg)) + msg)
-        time.sleep(0.3)
 
 
 def walk(agent, gait, server, angle, seed, max_time, extra, timeout):
@@ -167,14 +157,14 @@ def main():
     # the real server: a fresh one per walk, free-running sync mode
     shared = servers.start_sim(a.build, "free") if a.server == "ours" else None
     if shared:
-        play_on(shared)
+        servers.play_on(shared)
     try:
         for angle in angles:
             for i in range(1, a.repeats + 1):
                 seed = a.seed * 100000 + abs(angle) * 100 + i + (50 if angle < 0 else 0)
                 srv = shared or servers.start_rcss(rdir, "free", idle=a.idle)
                 if srv is not shared:
-                    play_on(srv)
+                    servers.play_on(srv)
                 t0 = time.time()
                 try:
                     path, s = walk(agent, a.gait, srv, angle, seed, a.max_time, extra, timeout=60 + 6 * a.max_time)

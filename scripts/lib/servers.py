@@ -13,6 +13,7 @@ import os
 import shutil
 import signal
 import socket
+import struct
 import subprocess
 import tempfile
 import time
@@ -72,6 +73,16 @@ class Server:
         stop_group(self.proc)
         if self._cleanup:
             self._cleanup()
+
+
+def play_on(server):
+    """Puts the game of `server` into PlayOn with a trainer command on its monitor port
+    (length-prefixed). NOTE: before kick-off rcssserver3d moves a left-team player whose body
+    reaches into the other half 2.5 m back (SoccerRuleAspect::UpdateBeforeKickOff)."""
+    msg = b"(playMode PlayOn)"
+    with socket.create_connection((server.host, server.mport), timeout=10) as s:
+        s.sendall(struct.pack(">I", len(msg)) + msg)
+        time.sleep(0.3)
 
 
 def wait_listening(proc, ports, what, timeout=30.0):

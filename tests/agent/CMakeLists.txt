@@ -34,6 +34,18 @@ set_tests_properties(agent_trial_without_server PROPERTIES LABELS e2e TIMEOUT 20
 add_test(NAME agent_trial_bad_flag COMMAND gaitswarm-agent trial --gait default --duration -1)
 set_tests_properties(agent_trial_bad_flag PROPERTIES LABELS e2e TIMEOUT 20
   PASS_REGULAR_EXPRESSION "duration = -1.* must be in")
+# goto's points take negative numbers as they are (the option parser would read -3 as a flag):
+# parsed, it goes on to connect; a point with one number or off the field is named
+add_test(NAME agent_goto_negative_numbers
+  COMMAND gaitswarm-agent goto --target 7.5 -3 --via -1 -2 --via -.5 2 --x -4 --port 1 --monitor-port 1 --timeout-ms 2000)
+set_tests_properties(agent_goto_negative_numbers PROPERTIES LABELS e2e TIMEOUT 20
+  PASS_REGULAR_EXPRESSION "cannot connect to 127.0.0.1:1")
+add_test(NAME agent_goto_via_odd COMMAND gaitswarm-agent goto --target 7.5 -3 --via -1 --port 1 --monitor-port 1)
+set_tests_properties(agent_goto_via_odd PROPERTIES LABELS e2e TIMEOUT 20
+  PASS_REGULAR_EXPRESSION "--via takes two numbers per point, X Y; got 1")
+add_test(NAME agent_goto_via_off_field COMMAND gaitswarm-agent goto --target 1 1 --via 2 2 --via -16 0 --port 1 --monitor-port 1)
+set_tests_properties(agent_goto_via_off_field PROPERTIES LABELS e2e TIMEOUT 20
+  PASS_REGULAR_EXPRESSION "via point 2 [(]-16[.]0+, 0[.]0+[)] is off the 30 m x 20 m field")
 
 # the plan command as a user runs it: its defaults work together
 if(TARGET gaitswarm-agent)

@@ -153,6 +153,58 @@ TEST_CASE("the omni gait walks Table 3's turning test at 90 and 180 deg with got
   }
 }
 
+TEST_CASE("a course: the omni gait walks through a via point and turns 90 deg there without stopping or falling",
+          "[e2e][goto]") {
+  std::ifstream in(std::string(GS_GAITS_DIR) + "/omni.json");
+  REQUIRE(in);
+  const auto gait = gs::agent::walk::gait_from_json(nlohmann::json::parse(in)["gait"]);
+  SimFixture sim(gs::testing::training_server(), gs::testing::training_world());
+  gs::agent::runtime::AgentSession session(session_to(sim));
+  gs::agent::runtime::Trainer trainer("127.0.0.1", sim.monitor_port(), 2s);
+  // one corner of the 4 m square of scripts/experiments/waypoint-course.py: 4 m along +x, then 4 m
+  // along +y; disturbed as there (seed 101001: the square's first walk)
+  gs::agent::runtime::GotoOptions o;
+  o.start_x = -2.0;
+  o.start_y = 1.0;
+  o.via = {{2.0, 1.0}};
+  o.target = {2.0, 5.0};
+  o.max_time = 30.0;
+  o.perturb.seed = 101001;
+  o.perturb.heading = 3.0 * std::numbers::pi / 180.0;
+  o.perturb.delay = 0.3;
+  o.perturb.gyro_jitter = 0.01 * std::numbers::pi / 180.0;
+  const auto r = gs::agent::runtime::walk_to(session, &trainer, gait, o);
+  REQUIRE(r.error.empty());
+  CHECK_FALSE(r.fell);
+  REQUIRE(r.reached);
+  CHECK(r.walks == 1);  // it did not stop at the corner
+  CHECK(r.course_length == Approx(8.0).margin(0.05));
+  CHECK(r.speed() == Approx(r.course_length / r.time));
+  // the via point was passed on the way, and the samples' leg changes there, once
+  REQUIRE(r.via_times.size() == 1);
+  CHECK(r.via_times[0] > 3.0);
+  CHECK(r.via_times[0] < r.time - 3.0);
+  int changes = 0;
+  for (std::size_t i = 1; i < r.path.size(); ++i) {
+    if (r.path[i].leg != r.path[i - 1].leg) {
+      ++changes;
+      CHECK(r.path[i].t >= r.via_times[0] - 1e-9);
+    }
+  }
+  CHECK(changes == 1);
+  CHECK(r.path.back().leg == 1);
+  // NOTE: measured on the whole square (5 seeded walks, results/exp3/course): 0.77-0.85 m/s,
+  // 0.4-0.5 m at most from the course (it swings wide of the corners)
+  CHECK(r.speed() > 0.7);
+  CHECK(r.deviation > 0.05);
+  CHECK(r.deviation < 0.7);
+  CHECK(r.path_length > 7.5);
+  CHECK(r.path_length < 9.5);
+  // a via point off the field is refused, by number
+  o.via.push_back({0.0, 11.0});
+  CHECK_THROWS_WITH(gs::agent::runtime::walk_to(session, &trainer, gait, o), Catch::Contains("via point 2"));
+}
+
 TEST_CASE("goto's start disturbances: the drawn heading is walked from, a jolt or a clock step is refused", "[e2e][goto]") {
   SimFixture sim(gs::testing::training_server(), gs::testing::training_world());
   gs::agent::runtime::AgentSession session(session_to(sim));
