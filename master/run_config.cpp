@@ -124,9 +124,11 @@ RunConfig make_run_config(const json& file, const std::string& config_dir) {
   static const std::set<std::string> known = {
       "swarms", "particles", "migration_period", "iterations", "seed", "algorithm", "variant", "c1", "c2", "w0", "w1",
       "refresh_gap", "vmax_fraction", "adopt_migrant", "boundary", "objective", "dim", "rotation_seed", "parameters",
-      "objective_config", "stop", "timeouts", "comment", "algorithm_config"};
+      "objective_config", "stop", "timeouts", "comment", "algorithm_config", "refine"};
   for (const auto& [key, value] : f.items())
     if (!known.count(key)) bad(key, "unknown key");
+  // the second stage of scripts/run.sh (scripts/lib/refine.py checks its keys): one master runs one stage
+  if (f.contains("refine") && !f["refine"].is_object()) bad("refine", "expected an object (scripts/lib/refine.py)");
 
   // the algorithm's defaults, the variant, then every key, then the flags
   swarm::Algorithm algorithm = swarm::Algorithm::clpso;

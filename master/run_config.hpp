@@ -21,7 +21,10 @@
 //                  (walks), or the command objective's (common/command/command_config.hpp:
 //                   command, workdir, env, time_limit_s, params, fitness, sense, server),
 //    "stop": {"target_fitness": null, "wall_seconds": null, "max_evaluations": 0},
-//    "timeouts": {"client_s": 120, "swap_s": 300, "master_s": 600}}
+//    "timeouts": {"client_s": 120, "swap_s": 300, "master_s": 600},
+//    "refine": {"after": 0.45, "box": 0.3, "iterations": 150, "seed": 2}}
+//                  (scripts/run.sh's second stage, scripts/lib/refine.py; a master runs one stage
+//                   and accepts the key, an object, without acting on it)
 //
 // Defaults: the algorithm's (default_params), then the variant's settings (with_variant, default
 // "code": the released CLPSO code's, which reproduces Liang et al.'s Table IV; "paper" is the

@@ -129,6 +129,7 @@ cleanup() {
   trap - INT TERM EXIT
   for p in "${pids[@]}"; do kill "$p" 2>/dev/null || true; done
   wait 2>/dev/null || true
+  pids=()
 }
 trap 'echo; echo "run.sh: stopping"; cleanup; exit 130' INT TERM
 trap cleanup EXIT
@@ -139,63 +140,125 @@ port_of() {
     [[ -s $1 ]] && { cut -d' ' -f1 "$1"; return; }
     sleep 0.1
   done
-  echo "run.sh: $2 did not start (see $out/logs)" >&2
+  echo "run.sh: $2 did not start (see $(dirname "$1"))" >&2
   exit 1
 }
 
-if [[ $own_server -eq 0 ]]; then
-  "$bin/sim_server/gaitswarm-sim" --sync --no-robot-collisions --sense-mypos --agent-port 0 --monitor-port 0 \
-    --sync-timeout-ms 10000 --port-file "$out/logs/sim.port" --log-level warn ${SIM_ARGS:-} >"$out/logs/sim.log" 2>&1 &
-  pids+=($!)
-  sim_port=$(port_of "$out/logs/sim.port" gaitswarm-sim)
-  monitor_port=$(cut -d' ' -f2 "$out/logs/sim.port")
-else
-  sim_port=3100 monitor_port=3200  # unused: every client starts its own servers
-fi
+# one search: a simulator, the master, the swaps and the clients, with config $1 into folder $2
+# (more master flags after them); sets status to the master's exit status
+run_stage() {
+  local config=$1 out=$2
+  shift 2
+  mkdir -p "$out/logs"
+  trap 'echo; echo "run.sh: stopping"; cleanup; exit 130' INT TERM
+  trap cleanup EXIT
+  if [[ $own_server -eq 0 ]]; then
+    "$bin/sim_server/gaitswarm-sim" --sync --no-robot-collisions --sense-mypos --agent-port 0 --monitor-port 0 \
+      --sync-timeout-ms 10000 --port-file "$out/logs/sim.port" --log-level warn ${SIM_ARGS:-} >"$out/logs/sim.log" 2>&1 &
+    pids+=($!)
+    sim_port=$(port_of "$out/logs/sim.port" gaitswarm-sim)
+    monitor_port=$(cut -d' ' -f2 "$out/logs/sim.port")
+  else
+    sim_port=3100 monitor_port=3200  # unused: every client starts its own servers
+  fi
 
-if [[ $view -eq 1 ]]; then
-  view_http=${VIEW_HTTP:-127.0.0.1:8080}
-  "$bin/view/gaitswarm-view" --sim 127.0.0.1:"$monitor_port" --run "$out" --http "$view_http" \
-    --port-file "$out/logs/view.port" >"$out/logs/view.log" 2>&1 &
-  pids+=($!)
-  view_port=$(port_of "$out/logs/view.port" gaitswarm-view)
-  echo "run.sh: watch it at http://${view_http%:*}:$view_port/ (until the run ends)"
-fi
+  if [[ $view -eq 1 ]]; then
+    view_http=${VIEW_HTTP:-127.0.0.1:8080}
+    "$bin/view/gaitswarm-view" --sim 127.0.0.1:"$monitor_port" --run "$out" --http "$view_http" \
+      --port-file "$out/logs/view.port" >"$out/logs/view.log" 2>&1 &
+    pids+=($!)
+    view_port=$(port_of "$out/logs/view.port" gaitswarm-view)
+    echo "run.sh: watch it at http://${view_http%:*}:$view_port/ (until the run ends)"
+  fi
 
-"$bin/master/gaitswarm-master" --listen 127.0.0.1:0 --config "$config" "${overrides[@]}" --out "$out" \
-  --port-file "$out/logs/master.port" >"$out/logs/master.log" 2>&1 &
-master_pid=$!
-pids+=($master_pid)
-master_port=$(port_of "$out/logs/master.port" gaitswarm-master)
+  "$bin/master/gaitswarm-master" --listen 127.0.0.1:0 --config "$config" "$@" --out "$out" \
+    --port-file "$out/logs/master.port" >"$out/logs/master.log" 2>&1 &
+  master_pid=$!
+  pids+=($master_pid)
+  master_port=$(port_of "$out/logs/master.port" gaitswarm-master)
 
-for ((s = 0; s < swarms; ++s)); do
-  "$bin/swap/gaitswarm-swap" --master 127.0.0.1:"$master_port" --listen 127.0.0.1:0 --swarm "$s" \
-    --port-file "$out/logs/swap$s.port" >"$out/logs/swap$s.log" 2>&1 &
-  pids+=($!)
-done
-for ((s = 0; s < swarms; ++s)); do
-  swap_port=$(port_of "$out/logs/swap$s.port" "gaitswarm-swap $s")
-  for ((c = 0; c < particles; ++c)); do
-    "$bin/agent/gaitswarm-agent" client --swap 127.0.0.1:"$swap_port" --client "$c" \
-      --sim 127.0.0.1:"$sim_port" --monitor-port "$monitor_port" >"$out/logs/client-$s-$c.log" 2>&1 &
+  for ((s = 0; s < swarms; ++s)); do
+    "$bin/swap/gaitswarm-swap" --master 127.0.0.1:"$master_port" --listen 127.0.0.1:0 --swarm "$s" \
+      --port-file "$out/logs/swap$s.port" >"$out/logs/swap$s.log" 2>&1 &
     pids+=($!)
   done
-done
-if [[ $own_server -eq 0 ]]; then
-  echo "run.sh: $swarms swarms x $particles particles on one gaitswarm-sim (127.0.0.1:$sim_port); output in $out"
-else
-  echo "run.sh: $swarms swarms x $particles particles, each evaluation with a server of its own; output in $out"
-fi
+  for ((s = 0; s < swarms; ++s)); do
+    swap_port=$(port_of "$out/logs/swap$s.port" "gaitswarm-swap $s")
+    for ((c = 0; c < particles; ++c)); do
+      "$bin/agent/gaitswarm-agent" client --swap 127.0.0.1:"$swap_port" --client "$c" \
+        --sim 127.0.0.1:"$sim_port" --monitor-port "$monitor_port" >"$out/logs/client-$s-$c.log" 2>&1 &
+      pids+=($!)
+    done
+  done
+  if [[ $own_server -eq 0 ]]; then
+    echo "run.sh: $swarms swarms x $particles particles on one gaitswarm-sim (127.0.0.1:$sim_port); output in $out"
+  else
+    echo "run.sh: $swarms swarms x $particles particles, each evaluation with a server of its own; output in $out"
+  fi
 
-# ---- progress: the master's round lines, until it stops ----------------------------------
-tail -n +1 -f "$out/logs/master.log" --pid "$master_pid" | grep --line-buffered -E "round|stop|error|warn" || true
-wait "$master_pid" && status=0 || status=$?
-cleanup
+  # progress: the master's round lines, until it stops
+  tail -n +1 -f "$out/logs/master.log" --pid "$master_pid" | grep --line-buffered -E "round|stop|error|warn" || true
+  wait "$master_pid" && status=0 || status=$?
+  cleanup
+}
+
+# the refine stage (the config's "refine", scripts/lib/refine.py): a first search for its share of
+# the wall time, then a second with fresh particles in a smaller box around the first's best
+refine=0
+/usr/bin/python3 scripts/lib/refine.py check "$config" && refine=1 || { rc=$?; [[ $rc -eq 1 ]] || exit 2; }
+if [[ $refine -eq 1 && -n $algorithm && $algorithm != clpso && $algorithm != pso ]]; then
+  echo "run.sh: --algorithm $algorithm has no particles to refine: one stage only"
+  refine=0
+fi
+if [[ $refine -eq 0 ]]; then
+  run_stage "$config" "$out" "${overrides[@]}"
+else
+  # the wall budget: --minutes, else the config's stop.wall_seconds (none: each stage its iterations)
+  budget=$(/usr/bin/python3 -c "import json,sys; c=json.load(open(sys.argv[1])); m=sys.argv[2]; \
+w=float(m)*60 if m else (c.get('stop') or {}).get('wall_seconds'); print(w or 0)" "$config" "$minutes")
+  first=$(/usr/bin/python3 -c "import sys; print(float(sys.argv[1]) * float(sys.argv[2]))" "$budget" \
+    "$(/usr/bin/python3 -c "import json,sys; print(json.load(open(sys.argv[1]))['refine']['after'])" "$config")")
+  stage_flags=()
+  for ((k = 0; k < ${#overrides[@]}; ++k)); do
+    if [[ ${overrides[k]} == --wall-seconds ]]; then ((++k)); continue; fi
+    stage_flags+=("${overrides[k]}")
+  done
+  t_start=$(date +%s.%N)
+  echo "run.sh: stage 1 of 2: the search (${first%.*} s of ${budget%.*}), then the refine stage around its best"
+  if [[ $budget != 0 ]]; then
+    run_stage "$config" "$out/stage-1" "${stage_flags[@]}" --wall-seconds "$first"
+  else
+    run_stage "$config" "$out/stage-1" "${stage_flags[@]}"
+  fi
+  if [[ $status -eq 0 && -f $out/stage-1/best.json ]]; then
+    left=$(/usr/bin/python3 -c "import sys,time; b=float(sys.argv[1]); print(max(60.0, b - (time.time() - float(sys.argv[2]))) if b else 0)" \
+      "$budget" "$t_start")
+    /usr/bin/python3 scripts/lib/refine.py stage2 "$config" "$out/stage-1" "$out/stage-2.json" "$left"
+    echo "run.sh: stage 2 of 2: the refine stage ($(/usr/bin/python3 -c "print(round(float('$left')))") s), config $out/stage-2.json"
+    # the swarms' shape stays the first stage's (--swarms, --particles); the iterations are the stage's
+    stage2_flags=()
+    for ((k = 0; k < ${#stage_flags[@]}; ++k)); do
+      if [[ ${stage_flags[k]} == --iterations ]]; then ((++k)); continue; fi
+      stage2_flags+=("${stage_flags[k]}")
+    done
+    run_stage "$out/stage-2.json" "$out/stage-2" "${stage2_flags[@]}"
+  fi
+  if [[ -f $out/stage-1/best.json ]]; then
+    if [[ -f $out/stage-2/best.json ]]; then
+      /usr/bin/python3 scripts/lib/refine.py merge "$out" "$out/stage-1" "$out/stage-2"
+    else
+      /usr/bin/python3 scripts/lib/refine.py merge "$out" "$out/stage-1" "$out/stage-1/none"
+    fi
+    mkdir -p "$out/logs"
+    cp "$out/stage-1/logs/master.log" "$out/logs/master-stage-1.log" 2>/dev/null || true
+    cp "$out/stage-2/logs/master.log" "$out/logs/master-stage-2.log" 2>/dev/null || true
+  fi
+fi
 
 # ---- what came out --------------------------------------------------------------------------
 echo
 if [[ $status -ne 0 || ! -f $out/best.json ]]; then
-  echo "run.sh: the master ended with status $status; see $out/logs/master.log" >&2
+  echo "run.sh: the master ended with status $status; see $out/logs/master.log (a refine run: $out/stage-*/logs/)" >&2
   exit 1
 fi
 /usr/bin/python3 scripts/analysis/plot-run.py "$out" >/dev/null 2>&1 || echo "run.sh: the plot failed (python3-matplotlib?)"
@@ -212,7 +275,12 @@ if isinstance(speed, (int, float)):
 line += f" (round {b.get('round')}, {b.get('evaluations')} evaluations)"
 print(line)
 PY
-echo "  logs:        $out/logs/ (master.log, swap*.log, client-*.log, sim.log)"
+if [[ $refine -eq 1 ]]; then
+  echo "  logs:        $out/stage-1/logs/, $out/stage-2/logs/ (master.log, swap*.log, client-*.log, sim.log)"
+  echo "  stages:      $out/stage-1/ (the search), $out/stage-2/ (the refine stage; its config: $out/stage-2.json)"
+else
+  echo "  logs:        $out/logs/ (master.log, swap*.log, client-*.log, sim.log)"
+fi
 echo "  history:     $out/history.jsonl"
 echo "  best gait:   $out/best.json"
 ls "$out"/*.png >/dev/null 2>&1 && echo "  plot:        $(ls "$out"/*.png | head -n1)"

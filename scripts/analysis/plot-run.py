@@ -8,7 +8,8 @@ evaluations, in the objective's own sense as each history line names it ("quanti
 a walk's fitness F, maximised (higher is better), or a benchmark's f, minimised (with --log on a
 log scale). Older versions of the history are converted as they are read (scripts/lib/gs_formats.py:
 version 1 held a walk's -F); a newer one is refused, naming its version. Writes DIR/convergence.png
-unless --out says otherwise.
+unless --out says otherwise. A run of scripts/run.sh's refine stage (lines with "stage") gets a
+dotted line where the second stage starts.
 Uses Debian's matplotlib (/usr/bin/python3).
 """
 import argparse
@@ -55,6 +56,10 @@ def main():
                 ys.append(v)
         ax.plot(xs, ys, lw=1, alpha=0.7, label=f"swarm {s} lBest")
     ax.plot(evals, [r["gbest_fitness"] for r in rows], "k-", lw=2, label="gBest")
+    # a run of scripts/run.sh's refine stage: where the second stage's fresh particles start
+    second = next((r for r in rows if r.get("stage") == 2), None)
+    if second is not None:
+        ax.axvline(second["evaluations"], color="tab:gray", ls=":", lw=1.2, label="refine stage starts")
     ax.set_xlabel("evaluations")
     sense = "maximised" if maximised else "minimised"
     ax.set_ylabel(f"walk fitness F ({sense})" if quantity == "F" else f"{quantity} ({sense})")

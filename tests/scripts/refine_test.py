@@ -1,0 +1,143 @@
+#!/usr/bin/python3
+"""scripts/lib/refine.py (run.sh's refine stage) on hand-made run folders: the second stage's box
+worked out by hand, the merged history counted on from the first stage, the better best chosen by
+the run's sense, bad "refine" keys named. No server, no build.
+usage: refine_test.py"""
+import json
+import os
+import subprocess
+import sys
+import tempfile
+import unittest
+
+ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+SCRIPT = os.path.join(ROOT, "scripts", "lib", "refine.py")
+
+
+def run(*args):
+    return subprocess.run(["/usr/bin/python3", SCRIPT, *map(str, args)], capture_output=True, text=True, timeout=60)
+
+
+def read(path):
+    with open(path) as f:
+        return json.load(f)
+
+
+def read_lines(path):
+    with open(path) as f:
+        return [json.loads(l) for l in f]
+
+
+def write(path, obj):
+    with open(path, "w") as f:
+        json.dump(obj, f)
+
+
+def history_line(stage_round, iteration, evaluations, seconds, f, sense="maximised"):
+    return {"round": stage_round, "iteration": iteration, "evaluations": evaluations, "positions": evaluations,
+            "seconds": seconds, "gbest_fitness": f, "gbest_F": f, "gbest_position": [f], "sense": sense}
+
+
+CONFIG = {"swarms": 2, "particles": 4, "iterations": 400, "seed": 1, "algorithm": "clpso", "objective": "walk_forward",
+          "parameters": [{"name": "Ds", "lower": 0.09, "upper": 0.14},
+                         {"name": "kp", "lower": 25.0, "upper": 50.0, "init_lower": 30.0, "init_upper": 40.0},
+                         {"name": "a2", "lower": -6.0, "upper": 0.0}],
+          "stop": {"target_fitness": None, "wall_seconds": 1680},
+          "refine": {"after": 0.45, "box": 0.3, "iterations": 150}}
+
+
+class Refine(unittest.TestCase):
+    def test_stage2_box_around_the_best(self):
+        with tempfile.TemporaryDirectory() as d:
+            write(os.path.join(d, "config.json"), CONFIG)
+            os.makedirs(os.path.join(d, "s1"))
+            # Ds near its upper bound, kp inside, a2 on its lower bound
+            write(os.path.join(d, "s1", "best.json"), {"names": ["Ds", "kp", "a2"], "position": [0.138, 40.0, -6.0],
+                                                        "fitness": 8.17, "sense": "maximised"})
+            r = run("stage2", os.path.join(d, "config.json"), os.path.join(d, "s1"), os.path.join(d, "s2.json"), 900)
+            self.assertEqual(r.returncode, 0, r.stderr)
+            c = read(os.path.join(d, "s2.json"))
+            self.assertNotIn("refine", c)
+            p = {q["name"]: q for q in c["parameters"]}
+            # box 0.3: Ds 0.015 wide, moved inside at the upper bound: [0.125, 0.14]
+            self.assertAlmostEqual(p["Ds"]["lower"], 0.125, places=12)
+            self.assertAlmostEqual(p["Ds"]["upper"], 0.14, places=12)
+            # kp 7.5 wide around 40: [36.25, 43.75], its initialisation range dropped
+            self.assertAlmostEqual(p["kp"]["lower"], 36.25, places=12)
+            self.assertAlmostEqual(p["kp"]["upper"], 43.75, places=12)
+            self.assertNotIn("init_lower", p["kp"])
+            # a2 1.8 wide from its lower bound: [-6, -4.2]
+            self.assertAlmostEqual(p["a2"]["lower"], -6.0, places=12)
+            self.assertAlmostEqual(p["a2"]["upper"], -4.2, places=12)
+            self.assertEqual((c["iterations"], c["seed"], c["stop"]["wall_seconds"]), (150, 2, 900.0))
+            self.assertEqual(c["swarms"], 2)
+            # no wall budget: none in the second stage either
+            r = run("stage2", os.path.join(d, "config.json"), os.path.join(d, "s1"), os.path.join(d, "s2.json"), 0)
+            self.assertIsNone(read(os.path.join(d, "s2.json"))["stop"]["wall_seconds"])
+
+    def test_merge_counts_on_and_keeps_the_better(self):
+        with tempfile.TemporaryDirectory() as d:
+            s1, s2 = os.path.join(d, "s1"), os.path.join(d, "s2")
+            os.makedirs(s1)
+            os.makedirs(s2)
+            with open(os.path.join(s1, "history.jsonl"), "w") as f:
+                for h in (history_line(1, 4, 40, 10.0, 3.0), history_line(2, 9, 80, 20.0, 8.0)):
+                    f.write(json.dumps(h) + "\n")
+            with open(os.path.join(s2, "history.jsonl"), "w") as f:
+                for h in (history_line(1, 4, 40, 11.0, 7.5), history_line(2, 9, 80, 21.0, 8.5)):
+                    f.write(json.dumps(h) + "\n")
+            write(os.path.join(s1, "best.json"), {"fitness": 8.0, "sense": "maximised", "round": 2, "iteration": 9,
+                                                   "evaluations": 80})
+            write(os.path.join(s2, "best.json"), {"fitness": 8.5, "sense": "maximised", "round": 2, "iteration": 9,
+                                                   "evaluations": 80})
+            r = run("merge", d, s1, s2)
+            self.assertEqual(r.returncode, 0, r.stderr)
+            self.assertIn("stage 2's", r.stdout)
+            h = read_lines(os.path.join(d, "history.jsonl"))
+            self.assertEqual([x["stage"] for x in h], [1, 1, 2, 2])
+            self.assertEqual([x["round"] for x in h], [1, 2, 3, 4])
+            self.assertEqual([x["iteration"] for x in h], [4, 9, 13, 18])
+            self.assertEqual([x["evaluations"] for x in h], [40, 80, 120, 160])
+            self.assertEqual([x["seconds"] for x in h], [10.0, 20.0, 31.0, 41.0])
+            # gBest over the run: stage 2's first line (7.5) still has stage 1's 8.0
+            self.assertEqual([x["gbest_fitness"] for x in h], [3.0, 8.0, 8.0, 8.5])
+            self.assertEqual(h[2]["gbest_position"], [8.0])
+            b = read(os.path.join(d, "best.json"))
+            self.assertEqual((b["stage"], b["fitness"], b["round"], b["evaluations"]), (2, 8.5, 4, 160))
+            # minimised (a benchmark's f): the lower is the better
+            write(os.path.join(s1, "best.json"), {"fitness": 1.0, "sense": "minimised"})
+            write(os.path.join(s2, "best.json"), {"fitness": 2.0, "sense": "minimised"})
+            self.assertEqual(run("merge", d, s1, s2).returncode, 0)
+            self.assertEqual(read(os.path.join(d, "best.json"))["stage"], 1)
+            # a second stage that left nothing: the first's
+            write(os.path.join(s1, "best.json"), {"fitness": 8.0, "sense": "maximised"})
+            self.assertEqual(run("merge", d, s1, os.path.join(d, "none")).returncode, 0)
+            self.assertEqual(read(os.path.join(d, "best.json"))["stage"], 1)
+
+    def test_check_names_bad_keys(self):
+        with tempfile.TemporaryDirectory() as d:
+            path = os.path.join(d, "c.json")
+            write(path, {k: v for k, v in CONFIG.items() if k != "refine"})
+            self.assertEqual(run("check", path).returncode, 1)  # none: one stage
+            write(path, CONFIG)
+            self.assertEqual(run("check", path).returncode, 0)
+            for refine, says in (({"after": 1.0, "box": 0.3, "iterations": 5}, "refine.after = 1.0"),
+                                 ({"after": 0.5, "box": 0, "iterations": 5}, "refine.box = 0"),
+                                 ({"after": 0.5, "box": 0.3, "iterations": 2.5}, "refine.iterations = 2.5"),
+                                 ({"after": 0.5, "box": 0.3, "iterations": 5, "boxx": 1}, "refine.boxx: unknown key"),
+                                 ("yes", "must be an object")):
+                write(path, dict(CONFIG, refine=refine))
+                r = run("check", path)
+                self.assertEqual(r.returncode, 2, refine)
+                self.assertIn(says, r.stderr, refine)
+            write(path, dict(CONFIG, algorithm="cmaes"))
+            r = run("check", path)
+            self.assertEqual(r.returncode, 2)
+            self.assertIn("particle algorithms", r.stderr)
+
+    def test_the_shipped_fast_walk_config_refines(self):
+        self.assertEqual(run("check", os.path.join(ROOT, "configs", "walk_fast.json")).returncode, 0)
+
+
+if __name__ == "__main__":
+    unittest.main()
