@@ -53,6 +53,8 @@ nlohmann::json summary_json(const runtime::GotoResult& r, const runtime::GotoOpt
                    {"course_length", r.course_length},
                    {"deviation", r.deviation},
                    {"via_times", r.via_times},
+                   {"end_distance", r.end_distance},
+                   {"end_heading_deg", r.end_heading / kDeg},
                    {"steps", r.steps},
                    {"walks", r.walks},
                    {"start", {r.start.x(), r.start.y()}},
@@ -60,6 +62,14 @@ nlohmann::json summary_json(const runtime::GotoResult& r, const runtime::GotoOpt
                    {"target", {o.target.x(), o.target.y()}},
                    {"via", via_json(o)},
                    {"x_f", r.x_f}};
+  if (o.face) {
+    j["face_deg"] = *o.face / kDeg;
+    j["faced"] = r.faced;
+  }
+  if (o.stop_radius) {
+    j["stop_radius"] = *o.stop_radius;
+    j["stopped"] = r.stopped;
+  }
   if (!r.error.empty()) j["error"] = r.error;
   return j;
 }
@@ -79,13 +89,23 @@ int run_goto(const std::vector<std::string>& args) {
       "time, path length, deviation = the largest distance from the course's straight legs, the time each\n"
       "via point was passed, steps, x_f of Eq. 21 at each double support). --out FILE writes the path as CSV.\n"
       "The server must send ground truth (gaitswarm-sim --sense-mypos). Exit 3 when the target was not\n"
-      "reached (fell, or --max-time ran out).\n\noptions");
+      "reached, or with --face not faced, or with --stop-radius not stopped there (fell, or --max-time\n"
+      "ran out).\n\noptions");
   opts.add_options()("help,h", "show this help")
       ("target", po::value<std::vector<double>>()->multitoken()->composing()->required(), "the target point X Y on the field, m")
       ("via", po::value<std::vector<double>>()->multitoken()->composing(),
        "a point X Y walked through before the target (repeat --via for a course, in order), m")
       ("via-radius", po::value<double>()->default_value(runtime::GotoOptions{}.via_radius),
        "a via point is passed within this distance, m")
+      ("speedup", po::value<double>()->default_value(runtime::GotoOptions{}.speedup),
+       "the forward step grows by at most this fraction of Ds a step (after a corner or a turn); 0: at once")
+      ("face", po::value<double>(),
+       "at the target, turn in place to face this heading, degrees (0 faces +x); a target at the start "
+       "point turns on the spot")
+      ("stop-radius", po::value<double>(),
+       "end standing within this distance of the target, m: if the walk closed farther away, small steps "
+       "from the stand walk it back onto the point (0.1: a stop on a point; without it the walk ends where "
+       "its closing step puts it, 0.1-0.2 m from the target at the default --arrive-radius)")
       ("gait", po::value<std::string>()->default_value("default"), "gait parameters: a preset or a JSON file (a best.json works)")
       ("x", po::value<double>()->default_value(-7.5), "start position x, m")
       ("y", po::value<double>()->default_value(0.0), "start position y, m")
@@ -135,6 +155,9 @@ int run_goto(const std::vector<std::string>& args) {
       for (std::size_t i = 0; i < via.size(); i += 2) o.via.emplace_back(via[i], via[i + 1]);
     }
     o.via_radius = vm["via-radius"].as<double>();
+    o.speedup = vm["speedup"].as<double>();
+    if (vm.count("face")) o.face = vm["face"].as<double>() * kDeg;
+    if (vm.count("stop-radius")) o.stop_radius = vm["stop-radius"].as<double>();
     o.start_x = vm["x"].as<double>();
     o.start_y = vm["y"].as<double>();
     o.start_heading = vm["heading"].as<double>() * kDeg;
@@ -201,7 +224,13 @@ int run_goto(const std::vector<std::string>& args) {
       std::printf("did not reach (%.2f, %.2f): %s after %.2f s, %.2f m to go\n", o.target.x(), o.target.y(),
                   r.fell ? "fell" : "out of time", r.time, r.path.empty() ? r.start_distance : r.path.back().distance);
     }
-    return r.reached ? 0 : 3;
+    if (o.face && r.reached && !r.faced)
+      std::printf("did not face %.1f deg: %s at %.1f deg\n", *o.face / kDeg, r.fell ? "fell" : "out of time",
+                  r.end_heading / kDeg);
+    if (o.stop_radius && r.reached && !r.stopped)
+      std::printf("did not stop within %.2f m of the target: %s %.3f m from it\n", *o.stop_radius,
+                  r.fell ? "fell" : "out of time", r.end_distance);
+    return r.reached && (!o.face || r.faced) && (!o.stop_radius || r.stopped) ? 0 : 3;
   } catch (const std::exception& e) {
     log->error("goto: {}", e.what());
     return 2;

@@ -12,6 +12,10 @@
 
 namespace gs::agent::runtime {
 namespace {
+// the lateral share of the steps that turn in place or step back onto the target: at 0.5 of D_lat
+// the omni gait fell in 1 of 8 seeded 90 deg turns on the spot, at 0.25 none of 10 (0 steps aside:
+// none of 10 either, 0.13-0.23 m off the spot against 0.07-0.14)
+constexpr double kLat = 0.25;
 
 // the plan's body pose now: the torso's position and heading
 walk::Pose2 plan_pose(const walk::WalkTargets& tg) { return {tg.torso.x(), tg.torso.y(), tg.torso_yaw}; }
@@ -62,6 +66,10 @@ void GotoOptions::validate() const {
   if (!(corner_angle >= 0.0 && corner_angle <= std::numbers::pi)) bad("corner_angle", corner_angle, "in [0, pi] rad");
   if (!(corner_min > 0.0 && corner_min <= 1.0)) bad("corner_min", corner_min, "in (0, 1]");
   if (!(speedup >= 0.0 && speedup <= 1.0)) bad("speedup", speedup, "in [0, 1]");
+  if (face && !std::isfinite(*face)) bad("face", *face, "a finite heading");
+  if (stop_radius && !(*stop_radius >= 0.02 && *stop_radius <= 5.0)) bad("stop_radius", *stop_radius, "in [0.02, 5] m");
+  if (!(face_gain > 0.0 && face_gain <= 1.0)) bad("face_gain", face_gain, "in (0, 1]");
+  if (!(face_tolerance > 0.0 && face_tolerance <= std::numbers::pi)) bad("face_tolerance", face_tolerance, "in (0, pi] rad");
   if (!(corner_slow_time >= 0.0 && corner_slow_time <= 10.0)) bad("corner_slow_time", corner_slow_time, "in [0, 10] s");
   WalkSetup::validate("goto");
   if (!(max_time > 0.0 && max_time <= 3600.0)) bad("max_time", max_time, "in (0, 3600] s");
@@ -162,6 +170,31 @@ GotoResult walk_to(RobotLink& robot, TrainerLink* trainer, const walk::GaitParam
   walk::StepRequest request;
   int last_step = -2, steps_before = 0;
   bool stopping = false;
+  bool facing = false;  // at the target: turning in place to options.face, stepping onto it (stop_radius)
+  // the request of a walk at the target from `pose`: turn toward options.face (when set), and step
+  // onto the target (its offset in the body frame, within half of Ds and kLat of D_lat: the feet
+  // slip as they turn); and whether that walk may close: the heading within tolerance (or none
+  // asked) and the target within half of stop_radius (or none asked: the slip is corrected, not
+  // waited for)
+  auto face_request = [&](const walk::Pose2& pose) {
+    const double e = options.face ? walk::wrap_angle(*options.face - pose.theta) : 0.0;
+    walk::StepRequest r;
+    r.turn = std::clamp(options.face_gain * e, -gait.turn_angle, gait.turn_angle);
+    const Eigen::Vector2d to = options.target - Eigen::Vector2d(pose.x, pose.y);
+    const double c = std::cos(pose.theta), sn = std::sin(pose.theta);
+    r.forward = std::clamp(c * to.x() + sn * to.y(), -0.5 * gait.step_length, 0.5 * gait.step_length);
+    r.lateral = std::clamp(-sn * to.x() + c * to.y(), -kLat * gait.lateral_step, kLat * gait.lateral_step);
+    const bool on_spot = !options.stop_radius || to.norm() <= 0.5 * *options.stop_radius;
+    return std::pair{r, std::abs(e) <= options.face_tolerance && on_spot};
+  };
+  // standing at the end: the heading asked for, and within stop_radius of the target
+  auto settled = [&](const walk::Pose2& pose) {
+    const bool heading_ok = !options.face || std::abs(walk::wrap_angle(*options.face - pose.theta)) <= options.face_tolerance;
+    const bool spot_ok = !options.stop_radius ||
+                         (options.target - Eigen::Vector2d(pose.x, pose.y)).norm() <= *options.stop_radius;
+    return heading_ok && spot_ok;
+  };
+  const bool finish = options.face || options.stop_radius;
   Eigen::Vector2d path_mark = Eigen::Vector2d::Zero();
   walk::SupportPhase last_phase = walk::SupportPhase::stand;
   const double stride = 2.0 * (gait.step_period + gait.double_support);
@@ -175,7 +208,20 @@ GotoResult walk_to(RobotLink& robot, TrainerLink* trainer, const walk::GaitParam
 
     // a new walk from the stand when there is none (or the last one closed short of the target)
     if (!engine) {
-      if (result.reached || t >= options.max_time) break;
+      if (t >= options.max_time) break;
+      if (result.reached) {
+        // at the target: done, or turn in place to the heading asked for and step onto the spot
+        if (!finish || settled(*pose)) break;
+        facing = true;
+        request = face_request(*pose).first;
+        engine.emplace(gait, geometry, request, options.steps_ahead, walk_options);
+        yaw_offsets.clear();
+        walk_t0 = t;
+        last_step = -2;
+        stopping = false;
+        ++result.walks;
+        continue;
+      }
       // from a stand a target left behind is turned to, not passed again
       pass_via(*pose, t);
       SteerCommand c = steer_to(*pose);
@@ -243,10 +289,28 @@ GotoResult walk_to(RobotLink& robot, TrainerLink* trainer, const walk::GaitParam
       const walk::Pose2 ahead = predict_pose(steady, plan_pose(now), plan_pose_committed(*engine, now, tw));
       pass_via(ahead, t);
       SteerCommand c = steer_to(ahead);
+      // a short walk (a restart close to the target) is not closed inside its start ramp on the
+      // strength of the plan: the ramp's steps are shares of the request, so it would close short
+      // again and again (on rcssserver3d a square's last corner left the robot 0.28 m from its
+      // end, and 24 walks from the stand did not get closer); it steps on from the measured pose
+      if (c.arrived && !facing && now.step < walk_options.timing.ramp_steps + 2) {
+        const SteerCommand m = steer_to(steady);
+        if (!m.arrived && !m.passed) c = m;
+      }
+      if (facing) {
+        // turning in place: close once the committed steps reach the heading, but not within the
+        // start ramp (its steps are shares of the request: a walk closed there makes no headway,
+        // and the next would do the same), unless the robot is there already: stepping on the
+        // spot with tiny steps is what a fast gait holds worst
+        const auto [turn, within] = face_request(ahead);
+        c = SteerCommand{};
+        c.request = turn;
+        c.arrived = within && (now.step >= walk_options.timing.ramp_steps + 2 || face_request(steady).second);
+      }
       // speeding up again (after a corner or a turn) by at most speedup of Ds a step
       if (options.speedup > 0.0)
         c.request.forward = std::min(c.request.forward, request.forward + options.speedup * gait.step_length);
-      if (c.arrived || c.passed || result.reached || t >= options.max_time) {
+      if (c.arrived || c.passed || (result.reached && !facing) || t >= options.max_time) {
         (void)engine->set_request(walk::StepRequest{}, 0);  // false: the walk closes already
         stopping = true;
       } else if (engine->set_request(c.request, options.steps_ahead)) {
@@ -258,7 +322,7 @@ GotoResult walk_to(RobotLink& robot, TrainerLink* trainer, const walk::GaitParam
     if (tw >= engine->end_time()) {
       steps_before += static_cast<int>(engine->footsteps().steps.size());
       engine.reset();
-      if (result.reached || t >= options.max_time) break;
+      if ((result.reached && !finish) || t >= options.max_time) break;
       continue;
     }
 
@@ -273,6 +337,13 @@ GotoResult walk_to(RobotLink& robot, TrainerLink* trainer, const walk::GaitParam
       if (st.lift <= t - walk_t0) ++steps_before;
   result.steps = steps_before;
   if (!result.reached) result.time = t;
+  if (const auto last = measured()) {
+    result.end_heading = last->theta;
+    result.end_distance = (options.target - Eigen::Vector2d(last->x, last->y)).norm();
+    if (options.face && result.reached && !result.fell)
+      result.faced = std::abs(walk::wrap_angle(*options.face - last->theta)) <= options.face_tolerance;
+    if (options.stop_radius && result.reached && !result.fell) result.stopped = result.end_distance <= *options.stop_radius;
+  }
   result.end = result.path.empty() ? result.start : result.path.back().xy;
   return result;
 }

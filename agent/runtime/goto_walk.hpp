@@ -58,8 +58,22 @@ struct GotoOptions : WalkSetup {
   double corner_slow_time = 1.4;  ///< s (0: no slowing into corners)
   double corner_min = 0.5;        ///< the slowest forward step into a corner, fraction of Ds (0, 1]
   /// The forward step grows by at most this fraction of Ds from one step's request to the next
-  /// (0: at once), so the walk speeds up again gently after a corner or a turn.
-  double speedup = 0.1;
+  /// (0: at once), so the walk speeds up again gently after a corner or a turn. NOTE: measured on
+  /// the 4 m square (scripts/experiments/waypoint-course.py, the omni gait): with none, 1 of 10
+  /// walks fell 3.5 s after the third corner, accelerating while still turning; at 0.1, 1 of 20
+  /// (the same place); at 0.05, none of 30 (0.75 m/s instead of 0.78; Table 3's 90 deg 0.868
+  /// m/s instead of 0.879, 25 of 25 reached either way).
+  double speedup = 0.05;
+  /// When set: at the target the robot turns in place to face this heading (world, rad), in a
+  /// walk of turning steps (up to S_theta each, face_gain of the heading error), until it stands
+  /// within face_tolerance of it. A target at the start point makes it a turn on the spot.
+  std::optional<double> face;
+  /// When set: the walk ends standing within this distance of the target, m: if the walk closed
+  /// farther away (the closing step carries the torso on, or short), small steps from the stand
+  /// (within half of Ds and D_lat, turning to `face` too when that is set) walk it back onto it.
+  std::optional<double> stop_radius;
+  double face_gain = 0.8;                                  ///< fraction of the heading error turned per step (0, 1]
+  double face_tolerance = 5.0 * std::numbers::pi / 180.0;  ///< rad
   double max_time = 120.0;           ///< give up after this much walking, s
   int steps_ahead = 4;               ///< steps of each request planned beyond the committed ones
   SteerOptions steer;
@@ -98,6 +112,10 @@ struct GotoResult {
   std::vector<GotoSample> path;  ///< one sample per cycle
   std::vector<double> x_f;       ///< Eq. 21 at each double-support start, m
   std::vector<double> via_times;  ///< when each via point was passed, s since the walk started
+  bool faced = false;           ///< with GotoOptions::face: it stood within face_tolerance of that heading
+  bool stopped = false;         ///< with GotoOptions::stop_radius: it stood within that distance of the target
+  double end_heading = 0.0;     ///< the torso's heading at the end, rad
+  double end_distance = 0.0;    ///< the torso's distance from the target at the end (standing), m
   /// The largest distance of the torso from the course (the straight legs from the start through
   /// the via points to the target) over the walk, m: how far it strayed.
   double deviation = 0.0;

@@ -143,6 +143,30 @@ def turning_repeats(results):
     return out
 
 
+def waypoint_courses(results):
+    """The waypoint courses (scripts/experiments/waypoint-course.py), on either server, when run."""
+    out = []
+    for sub in ("course", "course-rcss"):
+        d = os.path.join(results, "exp3", sub)
+        if not os.path.exists(os.path.join(d, "course.md")):
+            continue
+        rep = read_json(os.path.join(d, "course.json"))
+        if not out:
+            out.append("### Waypoint courses: a 4 m square and a figure of eight (issue 22)")
+            out.append("`scripts/experiments/waypoint-course.py [--server rcss --rcss DIR --idle 2]`: `gaitswarm-agent "
+                       "goto` with its default flags walks `configs/gaits/omni.json` through a course of via points "
+                       "(`--via X Y`, passed without stopping; corners of more than 50 deg approached at half speed) "
+                       "to its last point, several times per course (each table says how many) with seeded start disturbances, the game in PlayOn. The "
+                       "square: 4 m sides around (0, 4), a 90 deg turn at each corner, 16 m; the eight: two 1.5 m "
+                       "circles through (0, 3), 12 points each, 18.6 m. Deviation: the torso's largest distance from "
+                       "the course's straight legs. Every walk's summary is in `course.jsonl`.")
+        out.append(md_of(os.path.join(d, "course.md")) + f"\n\n(gait `{rep['gait']}`, seed {rep['seed']}"
+                   + (f", goto {rep['goto_args']}" if rep.get("goto_args") else "") + ")")
+        if os.path.exists(os.path.join(d, "course-paths.png")):
+            out.append(f'<img src="exp3/{sub}/course-paths.png" width="720" alt="{sub}/course-paths.png">')
+    return out
+
+
 def write_readme(results):
     parts = []
     walk = "configs/walk_forward.json"
@@ -247,6 +271,7 @@ def write_readme(results):
             parts.append(" ".join(f'<img src="exp{n}/{f}" width="360" alt="{f}">' for f in pngs))
         if n == "3":
             parts += turning_repeats(results)
+            parts += waypoint_courses(results)
     with open(os.path.join(results, "README.md"), "w") as f:
         f.write("\n\n".join(parts) + "\n")
     say(f"wrote {os.path.join(results, 'README.md')}")

@@ -8,9 +8,9 @@ usage: scripts/experiments/waypoint-course.py [--gait FILE] [--courses square,ei
                                               [--seed 1] [--server ours|rcss] [--rcss DIR] [--idle S]
                                               [--out DIR] [--goto-args "..."] [--max-time S]
 
-The courses (3 m beside the centre spot, where rcssserver3d keeps the ball):
-  square  4 m sides around (0, 3): from the corner (-2, 1) facing +x, a 90 deg turn at each of the
-          other three corners, back to (-2, 1); 16 m
+The courses (beside the centre spot, where rcssserver3d keeps the ball):
+  square  4 m sides around (0, 4): from the corner (-2, 2) facing +x, a 90 deg turn at each of the
+          other three corners, back to (-2, 2); 16 m
   eight   a figure of eight of two 1.5 m circles through (0, 3), each drawn as 12 points (chords
           of 0.78 m, 3 cm inside the circle): from (0, 3) facing -y, the right circle anticlockwise,
           the left one clockwise, back to (0, 3); 18.6 m of chords
@@ -39,7 +39,7 @@ import servers  # noqa: E402
 
 
 def square():
-    pts = [(-2.0, 1.0), (2.0, 1.0), (2.0, 5.0), (-2.0, 5.0), (-2.0, 1.0)]
+    pts = [(-2.0, 2.0), (2.0, 2.0), (2.0, 6.0), (-2.0, 6.0), (-2.0, 2.0)]
     return {"start": pts[0], "heading": 0.0, "points": pts[1:]}
 
 

@@ -46,6 +46,9 @@ set_tests_properties(agent_goto_via_odd PROPERTIES LABELS e2e TIMEOUT 20
 add_test(NAME agent_goto_via_off_field COMMAND gaitswarm-agent goto --target 1 1 --via 2 2 --via -16 0 --port 1 --monitor-port 1)
 set_tests_properties(agent_goto_via_off_field PROPERTIES LABELS e2e TIMEOUT 20
   PASS_REGULAR_EXPRESSION "via point 2 [(]-16[.]0+, 0[.]0+[)] is off the 30 m x 20 m field")
+add_test(NAME agent_goto_bad_stop_radius COMMAND gaitswarm-agent goto --target 1 1 --stop-radius 0.001 --port 1 --monitor-port 1)
+set_tests_properties(agent_goto_bad_stop_radius PROPERTIES LABELS e2e TIMEOUT 20
+  PASS_REGULAR_EXPRESSION "stop_radius = 0.001000 must be in [[]0.02, 5[]] m")
 
 # the plan command as a user runs it: its defaults work together
 if(TARGET gaitswarm-agent)

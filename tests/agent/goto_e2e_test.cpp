@@ -3,6 +3,8 @@
 #include "agent/runtime/trainer.hpp"
 
 #include <catch2/catch.hpp>
+#include <cmath>
+#include <cstdint>
 #include <fstream>
 #include <numbers>
 #include <tuple>
@@ -147,8 +149,9 @@ TEST_CASE("the omni gait walks Table 3's turning test at 90 and 180 deg with got
     CHECK(std::abs(std::abs(r.start_bearing) - angle * std::numbers::pi / 180.0) < 3.5 * std::numbers::pi / 180.0);
     CHECK(15.0 / r.time > slowest);
     CHECK(15.0 / r.time > 0.669);
-    // it turned on the way: the path is longer than the straight line, but not by much
-    CHECK(r.path_length > 15.0);
+    // it turned on the way: the path is about the straight line's 15 m less the arrival radius
+    // (it ends 0.2 m short) or longer, but not by much (measured: 14.99 m at 90 deg, seed 109001)
+    CHECK(r.path_length > 15.0 - o.steer.arrive_radius);
     CHECK(r.path_length < 17.5);
   }
 }
@@ -193,8 +196,8 @@ TEST_CASE("a course: the omni gait walks through a via point and turns 90 deg th
   }
   CHECK(changes == 1);
   CHECK(r.path.back().leg == 1);
-  // NOTE: measured on the whole square (5 seeded walks, results/exp3/course): 0.77-0.85 m/s,
-  // 0.4-0.5 m at most from the course (it swings wide of the corners)
+  // NOTE: measured on the whole square (30 seeded walks, scripts/experiments/waypoint-course.py
+  // seeds 1-3): 0.735-0.79 m/s, at most 0.24-0.39 m from the course (it swings wide of the corners)
   CHECK(r.speed() > 0.7);
   CHECK(r.deviation > 0.05);
   CHECK(r.deviation < 0.7);
@@ -203,6 +206,113 @@ TEST_CASE("a course: the omni gait walks through a via point and turns 90 deg th
   // a via point off the field is refused, by number
   o.via.push_back({0.0, 11.0});
   CHECK_THROWS_WITH(gs::agent::runtime::walk_to(session, &trainer, gait, o), Catch::Contains("via point 2"));
+}
+
+namespace {
+
+gs::agent::walk::GaitParams omni_gait() {
+  std::ifstream in(std::string(GS_GAITS_DIR) + "/omni.json");
+  REQUIRE(in);
+  return gs::agent::walk::gait_from_json(nlohmann::json::parse(in)["gait"]);
+}
+
+// the disturbances of scripts/experiments/turning-test.py and waypoint-course.py
+void disturb(gs::agent::runtime::GotoOptions& o, std::uint64_t seed) {
+  o.perturb.seed = seed;
+  o.perturb.heading = 3.0 * std::numbers::pi / 180.0;
+  o.perturb.delay = 0.3;
+  o.perturb.gyro_jitter = 0.01 * std::numbers::pi / 180.0;
+}
+
+}  // namespace
+
+TEST_CASE("the omni gait turns 90 deg on the spot and stands within 5 deg of the heading, near the spot", "[e2e][goto]") {
+  const auto gait = omni_gait();
+  SimFixture sim(gs::testing::training_server(), gs::testing::training_world());
+  gs::agent::runtime::AgentSession session(session_to(sim));
+  gs::agent::runtime::Trainer trainer("127.0.0.1", sim.monitor_port(), 2s);
+  // NOTE: measured with seeds 1-10: all faced, 85.0-92.9 deg, 0.07-0.14 m from the spot (the feet
+  // slip as they turn; the steps step back onto it), 2-4 walks, 3.4-7.6 s; none fell
+  for (const double face : {90.0, -90.0}) {
+    CAPTURE(face);
+    gs::agent::runtime::GotoOptions o;
+    o.start_x = 0.0;
+    o.start_y = 3.0;
+    o.target = {0.0, 3.0};
+    o.face = face * std::numbers::pi / 180.0;
+    o.max_time = 20.0;
+    disturb(o, face > 0 ? 1 : 2);
+    const auto r = gs::agent::runtime::walk_to(session, &trainer, gait, o);
+    REQUIRE(r.error.empty());
+    CHECK_FALSE(r.fell);
+    CHECK(r.reached);
+    REQUIRE(r.faced);
+    CHECK(std::abs(r.end_heading - *o.face) <= o.face_tolerance + 1e-9);
+    CHECK(r.end_distance < 0.2);
+    // it turned by steps of at most S_theta: at least 90 / 15 of them
+    CHECK(r.steps >= 6);
+    CHECK(r.walked < 12.0);
+  }
+}
+
+TEST_CASE("the omni gait stops within 10 cm of a point 4.1 m away and 14 deg aside", "[e2e][goto]") {
+  const auto gait = omni_gait();
+  SimFixture sim(gs::testing::training_server(), gs::testing::training_world());
+  gs::agent::runtime::AgentSession session(session_to(sim));
+  gs::agent::runtime::Trainer trainer("127.0.0.1", sim.monitor_port(), 2s);
+  // NOTE: measured with seeds 1-10 to (4, 4) and to (1, 1) from (0, 3): the walk closes 0.1-0.2 m
+  // from the point, one or two walks of small steps bring it within 0.1 m (0.015-0.093 m); one of
+  // the 20, seed 8 to (1, 1), fell in such a walk
+  gs::agent::runtime::GotoOptions o;
+  o.start_x = 0.0;
+  o.start_y = 3.0;
+  o.target = {4.0, 4.0};
+  o.stop_radius = 0.1;
+  o.max_time = 30.0;
+  disturb(o, 3);
+  const auto r = gs::agent::runtime::walk_to(session, &trainer, gait, o);
+  REQUIRE(r.error.empty());
+  CHECK_FALSE(r.fell);
+  REQUIRE(r.reached);
+  CHECK(r.stopped);
+  CHECK(r.end_distance <= 0.1);
+  CHECK(r.walks <= 3);
+  CHECK(r.time < 6.0);
+  // without stop_radius the same walk ends where its closing step puts it
+  o.stop_radius.reset();
+  const auto loose = gs::agent::runtime::walk_to(session, &trainer, gait, o);
+  CHECK_FALSE(loose.fell);
+  CHECK(loose.walks == 1);
+  CHECK(loose.end_distance > 0.1);
+}
+
+TEST_CASE("from fast forward walking into a 45 deg turn: the omni gait keeps its speed and does not fall", "[e2e][goto]") {
+  const auto gait = omni_gait();
+  SimFixture sim(gs::testing::training_server(), gs::testing::training_world());
+  gs::agent::runtime::AgentSession session(session_to(sim));
+  gs::agent::runtime::Trainer trainer("127.0.0.1", sim.monitor_port(), 2s);
+  // 6 m straight to (0, 3) at full speed, then 4 m at 45 deg to the left (not a corner: no slowing)
+  // NOTE: measured with seeds 1-5: 0.873-0.896 m/s over the 10 m, 0.31-0.36 m at most off the
+  // course, the via point passed at 6.1-6.3 s; none fell
+  gs::agent::runtime::GotoOptions o;
+  o.start_x = -6.0;
+  o.start_y = 3.0;
+  o.via = {{0.0, 3.0}};
+  o.target = {4.0 * std::cos(std::numbers::pi / 4.0), 3.0 + 4.0 * std::sin(std::numbers::pi / 4.0)};
+  o.max_time = 30.0;
+  disturb(o, 4);
+  const auto r = gs::agent::runtime::walk_to(session, &trainer, gait, o);
+  REQUIRE(r.error.empty());
+  CHECK_FALSE(r.fell);
+  REQUIRE(r.reached);
+  CHECK(r.walks == 1);
+  REQUIRE(r.via_times.size() == 1);
+  CHECK(r.via_times[0] > 5.0);
+  CHECK(r.via_times[0] < 7.5);
+  CHECK(r.speed() > 0.8);
+  CHECK(r.deviation < 0.5);
+  // the turn: from facing +x to facing 45 deg, within the yaw sway of a stride
+  CHECK(std::abs(r.path.back().heading - std::numbers::pi / 4.0) < 12.0 * std::numbers::pi / 180.0);
 }
 
 TEST_CASE("goto's start disturbances: the drawn heading is walked from, a jolt or a clock step is refused", "[e2e][goto]") {

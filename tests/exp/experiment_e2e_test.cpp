@@ -3,6 +3,7 @@
 // folder. Checks what a user reads: the tables parse and agree with the runs' own histories,
 // the two arms had the same budget (swarms x particles x iterations positions), every figure is
 // a PNG with more than one colour in it, and the replayed speeds are physical.
+#include <algorithm>
 #include <catch2/catch.hpp>
 #include <cstdlib>
 #include <filesystem>
@@ -99,4 +100,68 @@ TEST_CASE("experiment 1 --quick writes tables, figures and runs with equal budge
     CHECK(colours > 5);
   }
   std::filesystem::remove_all(dir);
+}
+
+TEST_CASE("experiment 3 --quick: three layers chained, Table 3 and the turning paths", "[e2e][experiment]") {
+  // from the walk config's own gait (an empty results folder: no earlier experiment to build on),
+  // one iteration per layer
+  const std::string dir = fresh_dir("experiment3");
+  const std::string empty = fresh_dir("experiment3-results");
+  const int rc = shell("BUILD_DIR=" GS_BUILD_DIR " " GS_EXPERIMENT_SCRIPT " 3 --quick --iterations 1 --results " + empty +
+                       " --out " + dir + " > " + dir + "/script.log 2>&1");
+  const std::string log = read_text(dir + "/script.log");
+  INFO(log);
+  REQUIRE(rc == 0);
+
+  // the layers, in order, each a run of its own with 8 particles x (the initial one + 1 iteration)
+  const json layers = json::parse(read_text(dir + "/table-layers.json"));
+  REQUIRE(layers.size() == 3);
+  const std::vector<std::string> names{"lateral", "turn", "targets"};
+  for (std::size_t i = 0; i < layers.size(); ++i) {
+    INFO(layers[i].dump());
+    CHECK(layers[i]["layer"] == names[i]);
+    const std::string run = dir + "/" + layers[i]["run"].get<std::string>();
+    const auto h = history(run);
+    REQUIRE_FALSE(h.empty());
+    CHECK(layers[i]["positions"] == h.back()["positions"]);
+    CHECK(h.back()["positions"].get<int>() == 16);
+    CHECK(layers[i]["gbest_F"].get<double>() == Approx(h.back()["gbest_fitness"].get<double>()));
+    CHECK(std::filesystem::exists(run + "/best.json"));
+  }
+  // each layer starts from the one before: the later layers' base gait is the earlier's best
+  const json turn_config = json::parse(read_text(dir + "/runs/layer-turn/run_config.json"));
+  const json lateral_best = json::parse(read_text(dir + "/runs/layer-lateral/best.json"));
+  CHECK(turn_config["objective_config"]["gait"]["Ds"] == lateral_best["gait"]["Ds"]);
+
+  // Table 3: the four angles of the paper, beside its times; a walk that reached has a time and a
+  // speed of 15 m over it, one that did not has neither
+  const json table = json::parse(read_text(dir + "/table3.json"));
+  REQUIRE(table.size() == 4);
+  const std::vector<int> angles{30, 45, 60, 90};
+  const std::vector<double> paper{21.27, 21.45, 21.78, 22.42};
+  for (std::size_t i = 0; i < table.size(); ++i) {
+    const json& r = table[i];
+    INFO(r.dump());
+    CHECK(r["angle_deg"] == angles[i]);
+    CHECK(r["paper_time_s"].get<double>() == Approx(paper[i]));
+    CHECK(r["distance_m"].get<double>() == Approx(15.0));
+    if (r["reached"].get<bool>()) {
+      CHECK(r["speed"].get<double>() == Approx(15.0 / r["time_s"].get<double>()).epsilon(0.02));
+      CHECK(r["to_go_m"].get<double>() < 0.5);
+    } else {
+      CHECK(r["time_s"].is_null());
+      CHECK(r["speed"].is_null());
+    }
+    const std::string path_csv = read_text(dir + "/turning-" + std::to_string(angles[i]) + ".csv");
+    CHECK(path_csv.rfind("t,x,y,heading_deg,distance,forward,lateral,turn_deg", 0) == 0);
+    CHECK(std::count(path_csv.begin(), path_csv.end(), '\n') > 5);
+  }
+  CHECK(read_text(dir + "/table3.md").find("| 90 |") != std::string::npos);
+  CHECK(read_text(dir + "/fig-turning-paths.png").substr(1, 3) == "PNG");
+  const json meta = json::parse(read_text(dir + "/meta.json"));
+  CHECK(meta["experiment"] == 3);
+  CHECK(meta["quick"] == true);
+  CHECK(meta["base_gait_from"] == "walk config");
+  std::filesystem::remove_all(dir);
+  std::filesystem::remove_all(empty);
 }
