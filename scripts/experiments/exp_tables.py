@@ -119,52 +119,49 @@ def summary_table(results, modes):
 
 
 
+def repeated_walks(results, subs, stem, png, heading, intro):
+    """The tables of a series of seeded walks (turning-test.py, waypoint-course.py) in
+    results/exp3/SUB/ for each of `subs` that was run: `stem`.md and .json, the `png` of the paths."""
+    out = []
+    for sub in subs:
+        d = os.path.join(results, "exp3", sub)
+        if not os.path.exists(os.path.join(d, stem + ".md")):
+            continue
+        rep = read_json(os.path.join(d, stem + ".json"))
+        if not out:
+            out += [heading, intro]
+        out.append(md_of(os.path.join(d, stem + ".md")) + f"\n\n(gait `{rep['gait']}`, seed {rep['seed']}"
+                   + (f", goto {rep['goto_args']}" if rep.get("goto_args") else "") + ")")
+        if os.path.exists(os.path.join(d, png)):
+            out.append(f'<img src="exp3/{sub}/{png}" width="720" alt="{sub}/{png}">')
+    return out
+
+
 def turning_repeats(results):
     """Table 3 with repeats (scripts/experiments/turning-test.py), on either server, when it was run."""
-    out = []
-    for sub in ("turning", "turning-rcss"):
-        d = os.path.join(results, "exp3", sub)
-        if not os.path.exists(os.path.join(d, "table3-repeats.md")):
-            continue
-        rep = read_json(os.path.join(d, "table3-repeats.json"))
-        if not out:
-            out.append("### Table 3 with repeats: the omnidirectional walk of issue 22 (`configs/gaits/omni.json`)")
-            out.append("`scripts/experiments/turning-test.py [--server rcss --rcss DIR --idle 2] --angles "
-                       "30,45,60,90,180 --repeats 5`: `gaitswarm-agent goto` with its default flags walks "
-                       "`configs/gaits/omni.json` (the shipped fast gait with the paper's step limits, docs/omni-walk.md) "
-                       "15 m from (-7.5, 3) to (7.5, 3), the robot turned away by the initial angle, 5 times per angle "
-                       "with seeded start disturbances (heading +-3 deg, up to 0.3 s more standing, GYR noise of one "
-                       "last digit), the game in PlayOn; on rcssserver3d a fresh free-running sync server per walk. "
-                       "Every walk's summary is in `turning.jsonl`, the paths in `turning-paths.png`.")
-        out.append(md_of(os.path.join(d, "table3-repeats.md")) + f"\n\n(gait `{rep['gait']}`, seed {rep['seed']}"
-                   + (f", goto {rep['goto_args']}" if rep.get("goto_args") else "") + ")")
-        if os.path.exists(os.path.join(d, "turning-paths.png")):
-            out.append(f'<img src="exp3/{sub}/turning-paths.png" width="720" alt="{sub}/turning-paths.png">')
-    return out
+    return repeated_walks(results, ("turning", "turning-rcss"), "table3-repeats", "turning-paths.png",
+                          "### Table 3 with repeats: the omnidirectional walk of issue 22 (`configs/gaits/omni.json`)",
+                          "`scripts/experiments/turning-test.py [--server rcss --rcss DIR --idle 2] --angles "
+                          "30,45,60,90,180 --repeats 5`: `gaitswarm-agent goto` with its default flags walks "
+                          "`configs/gaits/omni.json` (the shipped fast gait with the paper's step limits, docs/omni-walk.md) "
+                          "15 m from (-7.5, 3) to (7.5, 3), the robot turned away by the initial angle, 5 times per angle "
+                          "with seeded start disturbances (heading +-3 deg, up to 0.3 s more standing, GYR noise of one "
+                          "last digit), the game in PlayOn; on rcssserver3d a fresh free-running sync server per walk. "
+                          "Every walk's summary is in `turning.jsonl`, the paths in `turning-paths.png`.")
 
 
 def waypoint_courses(results):
     """The waypoint courses (scripts/experiments/waypoint-course.py), on either server, when run."""
-    out = []
-    for sub in ("course", "course-rcss"):
-        d = os.path.join(results, "exp3", sub)
-        if not os.path.exists(os.path.join(d, "course.md")):
-            continue
-        rep = read_json(os.path.join(d, "course.json"))
-        if not out:
-            out.append("### Waypoint courses: a 4 m square and a figure of eight (issue 22)")
-            out.append("`scripts/experiments/waypoint-course.py [--server rcss --rcss DIR --idle 2]`: `gaitswarm-agent "
-                       "goto` with its default flags walks `configs/gaits/omni.json` through a course of via points "
-                       "(`--via X Y`, passed without stopping; corners of more than 50 deg approached at half speed) "
-                       "to its last point, several times per course (each table says how many) with seeded start disturbances, the game in PlayOn. The "
-                       "square: 4 m sides around (0, 4), a 90 deg turn at each corner, 16 m; the eight: two 1.5 m "
-                       "circles through (0, 3), 12 points each, 18.6 m. Deviation: the torso's largest distance from "
-                       "the course's straight legs. Every walk's summary is in `course.jsonl`.")
-        out.append(md_of(os.path.join(d, "course.md")) + f"\n\n(gait `{rep['gait']}`, seed {rep['seed']}"
-                   + (f", goto {rep['goto_args']}" if rep.get("goto_args") else "") + ")")
-        if os.path.exists(os.path.join(d, "course-paths.png")):
-            out.append(f'<img src="exp3/{sub}/course-paths.png" width="720" alt="{sub}/course-paths.png">')
-    return out
+    return repeated_walks(results, ("course", "course-rcss"), "course", "course-paths.png",
+                          "### Waypoint courses: a 4 m square and a figure of eight (issue 22)",
+                          "`scripts/experiments/waypoint-course.py [--server rcss --rcss DIR --idle 2]`: `gaitswarm-agent "
+                          "goto` with its default flags walks `configs/gaits/omni.json` through a course of via points "
+                          "(`--via X Y`, passed without stopping; corners of more than 50 deg approached at half speed) "
+                          "to its last point, several times per course (each table says how many) with seeded start "
+                          "disturbances, the game in PlayOn. The "
+                          "square: 4 m sides around (0, 4), a 90 deg turn at each corner, 16 m; the eight: two 1.5 m "
+                          "circles through (0, 3), 12 points each, 18.6 m. Deviation: the torso's largest distance from "
+                          "the course's straight legs. Every walk's summary is in `course.jsonl`.")
 
 
 def write_readme(results):

@@ -21,7 +21,6 @@ afterwards (in the stop) counts as reached and as fallen.
 """
 import argparse
 import json
-import math
 import os
 import sys
 import time
@@ -29,8 +28,7 @@ import time
 HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.dirname(os.path.dirname(HERE))
 sys.path.insert(0, os.path.join(ROOT, "scripts", "lib"))
-import gs_agent  # noqa: E402
-import servers  # noqa: E402
+import goto_runs  # noqa: E402
 
 PAPER = {30: (21.27, 0.705), 45: (21.45, 0.699), 60: (21.78, 0.689), 90: (22.42, 0.669)}
 # 3 m beside the centre spot, where rcssserver3d holds the ball before kick-off; and the game in
@@ -42,14 +40,8 @@ START, TARGET = (-7.5, 3.0), (7.5, 3.0)
 def walk(agent, gait, server, angle, seed, max_time, extra, timeout):
     args = ["--gait", gait, "--target", TARGET[0], TARGET[1], "--x", START[0], "--y", START[1], "--heading", angle,
             "--max-time", max_time, "--perturb-seed", seed, "--perturb-heading", 3, "--perturb-delay", 0.3,
-            "--perturb-gyro-jitter", 0.01, "--log-level", "warn", *server.agent_flags(), *extra]
-    try:
-        lines, err = gs_agent.json_lines(agent, "goto", args, "turning-test", ok=None, timeout=timeout)
-    except Exception as e:  # a hung server: the walk is lost, the run goes on
-        return None, {"error": f"no result: {e}"}
-    if not lines or not lines[-1].get("summary"):
-        return None, {"error": (err.strip().splitlines() or ["no output"])[-1][:300]}
-    return lines[:-1], lines[-1]
+            "--perturb-gyro-jitter", 0.01, *extra]
+    return goto_runs.walk(agent, args, server, "turning-test", timeout)
 
 
 def table(rows, angles, repeats):
@@ -120,13 +112,8 @@ def main():
     ap.add_argument("--gait", default=os.path.join(ROOT, "configs", "gaits", "omni.json"))
     ap.add_argument("--angles", default="30,45,60,90", help="initial angles, degrees (comma-separated)")
     ap.add_argument("--repeats", type=int, default=5, help="walks per angle")
-    ap.add_argument("--seed", type=int, default=1)
-    ap.add_argument("--server", choices=("ours", "rcss"), default="ours")
-    ap.add_argument("--rcss", help="build-rcssserver3d.sh's folder (default $RCSS_DIR or ~/rcss)")
-    ap.add_argument("--idle", type=float, default=0.0, help="seconds a fresh real server runs before the walk")
     ap.add_argument("--max-time", type=float, default=40.0)
-    ap.add_argument("--goto-args", default="", help="more gaitswarm-agent goto flags")
-    ap.add_argument("--build", default=os.environ.get("BUILD_DIR", os.path.join(ROOT, "build")))
+    goto_runs.add_arguments(ap, ROOT)
     ap.add_argument("--out", default=os.path.join(ROOT, "results", "exp3", "turning"))
     a = ap.parse_args()
     try:
@@ -135,42 +122,17 @@ def main():
         sys.exit(f"turning-test: --angles '{a.angles}' is not a comma-separated list of whole degrees")
     if not angles or any(not -180 <= x <= 180 for x in angles):
         sys.exit("turning-test: --angles: each angle in -180..180 degrees")
-    if a.repeats < 1:
-        sys.exit("turning-test: --repeats must be at least 1")
-    if not os.path.isfile(a.gait):
-        sys.exit(f"turning-test: no gait file '{a.gait}'")
-    agent = os.path.join(a.build, "agent", "gaitswarm-agent")
-    if not os.access(agent, os.X_OK):
-        sys.exit(f"turning-test: {agent} is missing: build first (cmake --build {a.build})")
-    rdir = None
-    if a.server == "rcss":
-        rdir = servers.rcss_dir(a.rcss)
-        if not rdir:
-            sys.exit("turning-test: no real server: build one with ../shared/tools/build-rcssserver3d.sh DIR ... and "
-                     "pass --rcss DIR (docs/transfer.md)")
+    agent, rdir, label = goto_runs.check(a, "turning-test")
     os.makedirs(a.out, exist_ok=True)
     extra = a.goto_args.split()
-    label = "gaitswarm-sim" if a.server == "ours" else "rcssserver3d"
-    jsonl = open(os.path.join(a.out, "turning.jsonl"), "w")
     rows, paths = [], []
-    # ours: one simulator for every walk (goto places the robot with the trainer each time);
-    # the real server: a fresh one per walk, free-running sync mode
-    shared = servers.start_sim(a.build, "free") if a.server == "ours" else None
-    if shared:
-        servers.play_on(shared)
-    try:
+    with open(os.path.join(a.out, "turning.jsonl"), "w") as jsonl, goto_runs.walk_servers(a, rdir) as server_for_walk:
         for angle in angles:
             for i in range(1, a.repeats + 1):
                 seed = a.seed * 100000 + abs(angle) * 100 + i + (50 if angle < 0 else 0)
-                srv = shared or servers.start_rcss(rdir, "free", idle=a.idle)
-                if srv is not shared:
-                    servers.play_on(srv)
                 t0 = time.time()
-                try:
+                with server_for_walk() as srv:
                     path, s = walk(agent, a.gait, srv, angle, seed, a.max_time, extra, timeout=60 + 6 * a.max_time)
-                finally:
-                    if srv is not shared:
-                        srv.stop()
                 row = {"angle": angle, "seed": seed, "server": label, "wall_s": round(time.time() - t0, 1)}
                 row.update({k: v for k, v in s.items() if k not in ("x_f", "summary")})
                 rows.append(row)
@@ -181,10 +143,6 @@ def main():
                 state = s.get("error") or (f"{s['time']:.2f} s, {15.0 / s['time']:.3f} m/s" if s["reached"] else
                                            "not reached") + (" FELL" if s.get("fell") else "")
                 print(f"turning-test {label} {angle} deg #{i} (seed {seed}): {state}", file=sys.stderr, flush=True)
-    finally:
-        if shared:
-            shared.stop()
-        jsonl.close()
     t = table(rows, angles, a.repeats)
     with open(os.path.join(a.out, "table3-repeats.json"), "w") as f:
         json.dump({"gait": os.path.relpath(a.gait, ROOT), "server": label, "repeats": a.repeats, "seed": a.seed,

@@ -34,8 +34,7 @@ import time
 HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.dirname(os.path.dirname(HERE))
 sys.path.insert(0, os.path.join(ROOT, "scripts", "lib"))
-import gs_agent  # noqa: E402
-import servers  # noqa: E402
+import goto_runs  # noqa: E402
 
 
 def square():
@@ -69,15 +68,8 @@ def walk(agent, gait, server, course, seed, max_time, extra, timeout):
     tx, ty = course["points"][-1]
     args = ["--gait", gait, "--target", f"{tx:.6f}", f"{ty:.6f}", *via, "--x", course["start"][0],
             "--y", course["start"][1], "--heading", course["heading"], "--max-time", max_time, "--perturb-seed", seed,
-            "--perturb-heading", 3, "--perturb-delay", 0.3, "--perturb-gyro-jitter", 0.01, "--log-level", "warn",
-            *server.agent_flags(), *extra]
-    try:
-        lines, err = gs_agent.json_lines(agent, "goto", args, "waypoint-course", ok=None, timeout=timeout)
-    except Exception as e:  # a hung server: the walk is lost, the run goes on
-        return None, {"error": f"no result: {e}"}
-    if not lines or not lines[-1].get("summary"):
-        return None, {"error": (err.strip().splitlines() or ["no output"])[-1][:300]}
-    return lines[:-1], lines[-1]
+            "--perturb-heading", 3, "--perturb-delay", 0.3, "--perturb-gyro-jitter", 0.01, *extra]
+    return goto_runs.walk(agent, args, server, "waypoint-course", timeout)
 
 
 def table(rows, names):
@@ -153,67 +145,36 @@ def main():
     ap.add_argument("--gait", default=os.path.join(ROOT, "configs", "gaits", "omni.json"))
     ap.add_argument("--courses", default="square,eight", help="comma-separated: square, eight")
     ap.add_argument("--repeats", type=int, default=5, help="walks per course")
-    ap.add_argument("--seed", type=int, default=1)
-    ap.add_argument("--server", choices=("ours", "rcss"), default="ours")
-    ap.add_argument("--rcss", help="build-rcssserver3d.sh's folder (default $RCSS_DIR or ~/rcss)")
-    ap.add_argument("--idle", type=float, default=0.0, help="seconds a fresh real server runs before the walk")
     ap.add_argument("--max-time", type=float, default=60.0)
-    ap.add_argument("--goto-args", default="", help="more gaitswarm-agent goto flags")
-    ap.add_argument("--build", default=os.environ.get("BUILD_DIR", os.path.join(ROOT, "build")))
+    goto_runs.add_arguments(ap, ROOT)
     ap.add_argument("--out", default=os.path.join(ROOT, "results", "exp3", "course"))
     a = ap.parse_args()
     names = [x.strip() for x in a.courses.split(",") if x.strip()]
     if not names or any(n not in COURSES for n in names):
         sys.exit(f"waypoint-course: --courses '{a.courses}': each one of {', '.join(COURSES)}")
-    if a.repeats < 1:
-        sys.exit("waypoint-course: --repeats must be at least 1")
-    if not os.path.isfile(a.gait):
-        sys.exit(f"waypoint-course: no gait file '{a.gait}'")
-    agent = os.path.join(a.build, "agent", "gaitswarm-agent")
-    if not os.access(agent, os.X_OK):
-        sys.exit(f"waypoint-course: {agent} is missing: build first (cmake --build {a.build})")
-    rdir = None
-    if a.server == "rcss":
-        rdir = servers.rcss_dir(a.rcss)
-        if not rdir:
-            sys.exit("waypoint-course: no real server: build one with ../shared/tools/build-rcssserver3d.sh DIR ... "
-                     "and pass --rcss DIR (docs/transfer.md)")
+    agent, rdir, label = goto_runs.check(a, "waypoint-course")
     os.makedirs(a.out, exist_ok=True)
     extra = a.goto_args.split()
-    label = "gaitswarm-sim" if a.server == "ours" else "rcssserver3d"
     rows, paths = [], []
-    shared = servers.start_sim(a.build, "free") if a.server == "ours" else None
-    if shared:
-        servers.play_on(shared)
-    try:
-        with open(os.path.join(a.out, "course.jsonl"), "w") as jsonl:
-            for name in names:
-                number, make = COURSES[name]
-                course = make()
-                for i in range(1, a.repeats + 1):
-                    seed = a.seed * 100000 + number * 1000 + i
-                    srv = shared or servers.start_rcss(rdir, "free", idle=a.idle)
-                    if srv is not shared:
-                        servers.play_on(srv)
-                    t0 = time.time()
-                    try:
-                        path, s = walk(agent, a.gait, srv, course, seed, a.max_time, extra, timeout=60 + 6 * a.max_time)
-                    finally:
-                        if srv is not shared:
-                            srv.stop()
-                    row = {"course": name, "seed": seed, "server": label, "wall_s": round(time.time() - t0, 1)}
-                    row.update({k: v for k, v in s.items() if k not in ("x_f", "summary", "via")})
-                    rows.append(row)
-                    jsonl.write(json.dumps(row) + "\n")
-                    jsonl.flush()
-                    paths.append((name, s, path))
-                    state = s.get("error") or ((f"{s['time']:.2f} s, {s['speed']:.3f} m/s, at most {s['deviation']:.2f} m "
-                                                "off the course") if s["reached"] else "not completed") + (
-                                                    " FELL" if s.get("fell") else "")
-                    print(f"waypoint-course {label} {name} #{i} (seed {seed}): {state}", file=sys.stderr, flush=True)
-    finally:
-        if shared:
-            shared.stop()
+    with open(os.path.join(a.out, "course.jsonl"), "w") as jsonl, goto_runs.walk_servers(a, rdir) as server_for_walk:
+        for name in names:
+            number, make = COURSES[name]
+            course = make()
+            for i in range(1, a.repeats + 1):
+                seed = a.seed * 100000 + number * 1000 + i
+                t0 = time.time()
+                with server_for_walk() as srv:
+                    path, s = walk(agent, a.gait, srv, course, seed, a.max_time, extra, timeout=60 + 6 * a.max_time)
+                row = {"course": name, "seed": seed, "server": label, "wall_s": round(time.time() - t0, 1)}
+                row.update({k: v for k, v in s.items() if k not in ("x_f", "summary", "via")})
+                rows.append(row)
+                jsonl.write(json.dumps(row) + "\n")
+                jsonl.flush()
+                paths.append((name, s, path))
+                state = s.get("error") or ((f"{s['time']:.2f} s, {s['speed']:.3f} m/s, at most {s['deviation']:.2f} m "
+                                            "off the course") if s["reached"] else "not completed") + (
+                                                " FELL" if s.get("fell") else "")
+                print(f"waypoint-course {label} {name} #{i} (seed {seed}): {state}", file=sys.stderr, flush=True)
     t = table(rows, names)
     with open(os.path.join(a.out, "course.json"), "w") as f:
         json.dump({"gait": os.path.relpath(a.gait, ROOT), "server": label, "repeats": a.repeats, "seed": a.seed,

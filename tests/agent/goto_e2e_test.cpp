@@ -21,6 +21,31 @@ using gs::testing::SimFixture;
 using gs::testing::server_torso;
 using gs::testing::session_to;
 
+namespace {
+
+gs::agent::walk::GaitParams omni_gait() {
+  std::ifstream in(std::string(GS_GAITS_DIR) + "/omni.json");
+  REQUIRE(in);
+  return gs::agent::walk::gait_from_json(nlohmann::json::parse(in)["gait"]);
+}
+
+// the disturbances of scripts/experiments/turning-test.py and waypoint-course.py
+void disturb(gs::agent::runtime::GotoOptions& o, std::uint64_t seed) {
+  o.perturb.seed = seed;
+  o.perturb.heading = 3.0 * std::numbers::pi / 180.0;
+  o.perturb.delay = 0.3;
+  o.perturb.gyro_jitter = 0.01 * std::numbers::pi / 180.0;
+}
+
+// a simulator of the training world, a session with it and its trainer
+struct OnSim {
+  SimFixture sim{gs::testing::training_server(), gs::testing::training_world()};
+  gs::agent::runtime::AgentSession session{session_to(sim)};
+  gs::agent::runtime::Trainer trainer{"127.0.0.1", sim.monitor_port(), 2s};
+};
+
+}  // namespace
+
 TEST_CASE("goto walks the default gait to a point 1.5 m ahead and 0.5 m to the left", "[e2e][goto]") {
   SimFixture sim(gs::testing::training_server(), gs::testing::training_world());
   gs::agent::runtime::AgentSession session(session_to(sim));
@@ -116,15 +141,13 @@ TEST_CASE("goto walks a fast gait as its trial does: the shipped fast gait 14.5 
 
 TEST_CASE("the omni gait walks Table 3's turning test at 90 and 180 deg with goto's defaults, disturbed, without a fall",
           "[e2e][goto]") {
-  std::ifstream in(std::string(GS_GAITS_DIR) + "/omni.json");
-  REQUIRE(in);
-  const auto gait = gs::agent::walk::gait_from_json(nlohmann::json::parse(in)["gait"]);
+  const auto gait = omni_gait();
   // the paper's step limits
   CHECK(gait.lateral_step == Approx(0.04));
   CHECK(gait.turn_angle == Approx(15.0 * std::numbers::pi / 180.0));
-  SimFixture sim(gs::testing::training_server(), gs::testing::training_world());
-  gs::agent::runtime::AgentSession session(session_to(sim));
-  gs::agent::runtime::Trainer trainer("127.0.0.1", sim.monitor_port(), 2s);
+  OnSim on;
+  auto& session = on.session;
+  auto& trainer = on.trainer;
   // Table 3: 15 m from (-7.5, 3) to (7.5, 3), turned away by the initial angle; the disturbances
   // of scripts/experiments/turning-test.py (heading +-3 deg, up to 0.3 s more standing, GYR noise)
   // NOTE: measured there, 5 seeds each: 90 deg 17.11 s (0.871-0.882 m/s), 180 deg 18.20 s
@@ -137,10 +160,7 @@ TEST_CASE("the omni gait walks Table 3's turning test at 90 and 180 deg with got
     o.start_heading = angle * std::numbers::pi / 180.0;
     o.target = {7.5, 3.0};
     o.max_time = 40.0;
-    o.perturb.seed = seed;
-    o.perturb.heading = 3.0 * std::numbers::pi / 180.0;
-    o.perturb.delay = 0.3;
-    o.perturb.gyro_jitter = 0.01 * std::numbers::pi / 180.0;
+    disturb(o, seed);
     const auto r = gs::agent::runtime::walk_to(session, &trainer, gait, o);
     REQUIRE(r.error.empty());
     CHECK_FALSE(r.fell);
@@ -158,12 +178,10 @@ TEST_CASE("the omni gait walks Table 3's turning test at 90 and 180 deg with got
 
 TEST_CASE("a course: the omni gait walks through a via point and turns 90 deg there without stopping or falling",
           "[e2e][goto]") {
-  std::ifstream in(std::string(GS_GAITS_DIR) + "/omni.json");
-  REQUIRE(in);
-  const auto gait = gs::agent::walk::gait_from_json(nlohmann::json::parse(in)["gait"]);
-  SimFixture sim(gs::testing::training_server(), gs::testing::training_world());
-  gs::agent::runtime::AgentSession session(session_to(sim));
-  gs::agent::runtime::Trainer trainer("127.0.0.1", sim.monitor_port(), 2s);
+  const auto gait = omni_gait();
+  OnSim on;
+  auto& session = on.session;
+  auto& trainer = on.trainer;
   // one corner of the 4 m square of scripts/experiments/waypoint-course.py: 4 m along +x, then 4 m
   // along +y; disturbed as there (seed 101001: the square's first walk)
   gs::agent::runtime::GotoOptions o;
@@ -172,10 +190,7 @@ TEST_CASE("a course: the omni gait walks through a via point and turns 90 deg th
   o.via = {{2.0, 1.0}};
   o.target = {2.0, 5.0};
   o.max_time = 30.0;
-  o.perturb.seed = 101001;
-  o.perturb.heading = 3.0 * std::numbers::pi / 180.0;
-  o.perturb.delay = 0.3;
-  o.perturb.gyro_jitter = 0.01 * std::numbers::pi / 180.0;
+  disturb(o, 101001);
   const auto r = gs::agent::runtime::walk_to(session, &trainer, gait, o);
   REQUIRE(r.error.empty());
   CHECK_FALSE(r.fell);
@@ -208,29 +223,11 @@ TEST_CASE("a course: the omni gait walks through a via point and turns 90 deg th
   CHECK_THROWS_WITH(gs::agent::runtime::walk_to(session, &trainer, gait, o), Catch::Contains("via point 2"));
 }
 
-namespace {
-
-gs::agent::walk::GaitParams omni_gait() {
-  std::ifstream in(std::string(GS_GAITS_DIR) + "/omni.json");
-  REQUIRE(in);
-  return gs::agent::walk::gait_from_json(nlohmann::json::parse(in)["gait"]);
-}
-
-// the disturbances of scripts/experiments/turning-test.py and waypoint-course.py
-void disturb(gs::agent::runtime::GotoOptions& o, std::uint64_t seed) {
-  o.perturb.seed = seed;
-  o.perturb.heading = 3.0 * std::numbers::pi / 180.0;
-  o.perturb.delay = 0.3;
-  o.perturb.gyro_jitter = 0.01 * std::numbers::pi / 180.0;
-}
-
-}  // namespace
-
 TEST_CASE("the omni gait turns 90 deg on the spot and stands within 5 deg of the heading, near the spot", "[e2e][goto]") {
   const auto gait = omni_gait();
-  SimFixture sim(gs::testing::training_server(), gs::testing::training_world());
-  gs::agent::runtime::AgentSession session(session_to(sim));
-  gs::agent::runtime::Trainer trainer("127.0.0.1", sim.monitor_port(), 2s);
+  OnSim on;
+  auto& session = on.session;
+  auto& trainer = on.trainer;
   // NOTE: measured with seeds 1-10: all faced, 85.0-92.9 deg, 0.07-0.14 m from the spot (the feet
   // slip as they turn; the steps step back onto it), 2-4 walks, 3.4-7.6 s; none fell
   for (const double face : {90.0, -90.0}) {
@@ -257,9 +254,9 @@ TEST_CASE("the omni gait turns 90 deg on the spot and stands within 5 deg of the
 
 TEST_CASE("the omni gait stops within 10 cm of a point 4.1 m away and 14 deg aside", "[e2e][goto]") {
   const auto gait = omni_gait();
-  SimFixture sim(gs::testing::training_server(), gs::testing::training_world());
-  gs::agent::runtime::AgentSession session(session_to(sim));
-  gs::agent::runtime::Trainer trainer("127.0.0.1", sim.monitor_port(), 2s);
+  OnSim on;
+  auto& session = on.session;
+  auto& trainer = on.trainer;
   // NOTE: measured with seeds 1-10 to (4, 4) and to (1, 1) from (0, 3): the walk closes 0.1-0.2 m
   // from the point, one or two walks of small steps bring it within 0.1 m (0.015-0.093 m); one of
   // the 20, seed 8 to (1, 1), fell in such a walk
@@ -288,9 +285,9 @@ TEST_CASE("the omni gait stops within 10 cm of a point 4.1 m away and 14 deg asi
 
 TEST_CASE("from fast forward walking into a 45 deg turn: the omni gait keeps its speed and does not fall", "[e2e][goto]") {
   const auto gait = omni_gait();
-  SimFixture sim(gs::testing::training_server(), gs::testing::training_world());
-  gs::agent::runtime::AgentSession session(session_to(sim));
-  gs::agent::runtime::Trainer trainer("127.0.0.1", sim.monitor_port(), 2s);
+  OnSim on;
+  auto& session = on.session;
+  auto& trainer = on.trainer;
   // 6 m straight to (0, 3) at full speed, then 4 m at 45 deg to the left (not a corner: no slowing)
   // NOTE: measured with seeds 1-5: 0.873-0.896 m/s over the 10 m, 0.31-0.36 m at most off the
   // course, the via point passed at 6.1-6.3 s; none fell
