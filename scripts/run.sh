@@ -18,11 +18,16 @@
 #   --particles K     particles (clients) per swarm (default from the config)
 #   --out DIR         output folder (default runs/walk-YYYYmmdd-HHMMSS)
 #   --view            also start gaitswarm-view and print its address (VIEW_HTTP=HOST:PORT, default 127.0.0.1:8080)
+# A config with "refine" (configs/walk_fast.json has one) runs two stages: the search for refine.after
+#   of the wall budget (--minutes or stop.wall_seconds), then fresh particles in a box of refine.box of
+#   each range around its best for the rest (DIR/stage-1/, DIR/stage-2/, DIR/stage-2.json; DIR/history.jsonl
+#   and DIR/best.json hold both: scripts/lib/refine.py, docs/transfer.md section 6).
 #   BUILD_DIR=...     where to build (default build/)
 #   SIM_ARGS=...      extra gaitswarm-sim flags (e.g. "--threads 1")
 # Ctrl-C stops every process it started. A master that stopped while its swaps and clients still run
 #   (they retry for the run's master_s) continues with (README.md, "Runs, logs and outputs"):
 #   build/master/gaitswarm-master --listen 127.0.0.1:$(cat DIR/logs/master.port) --resume DIR
+#   (a refine run: DIR/stage-1 or DIR/stage-2 for DIR)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -43,7 +48,7 @@ while [[ $# -gt 0 ]]; do
     --particles) particles=$2; overrides+=(--particles "$2"); shift 2 ;;
     --out) out=$2; shift 2 ;;
     --view) view=1; shift ;;
-    -h|--help) sed -n '2,25p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
+    -h|--help) awk 'NR > 1 && /^#/ { sub(/^# ?/, ""); print; next } NR > 1 { exit }' "$0"; exit 0 ;;
     *) echo "run.sh: unknown option '$1' (see --help)" >&2; exit 2 ;;
   esac
 done
