@@ -80,7 +80,7 @@ WalkObjectiveConfig walk_objective_config(const std::vector<std::string>& names,
                  {"duration", "settle", "x", "y", "heading_deg", "forward", "lateral", "turn_deg", "gamma1", "gamma2",
                   "gamma3", "shake_threshold", "shake_penalty", "fall_penalty", "infeasible_penalty",
                   "overspeed_penalty", "overspeed_limit", "limit_penalty", "zmp_miss_penalty", "zmp_miss_allowed", "kp", "start_hold", "start_shift", "ramp_steps", "repeats",
-                  "perturb", "targets", "target_time", "steer"},
+                  "perturb", "targets", "target_time", "steer", "stop_radius"},
                  "objective_config.trial", "trial key");
   TrialOptions& o = c.trial;
   o.duration = number(t, "duration", o.duration);
@@ -140,14 +140,36 @@ WalkObjectiveConfig walk_objective_config(const std::vector<std::string>& names,
       const json& e = list[i];
       const std::string key = "objective_config.trial.targets[" + std::to_string(i) + "]";
       if (!e.is_object()) throw std::invalid_argument(key + " must be an object");
-      reject_unknown(e, {"distance", "bearing_deg"}, key, "key");
-      TargetPoint p{number(e, "distance", -1.0), number(e, "bearing_deg", 0.0) * deg};
+      reject_unknown(e, {"distance", "bearing_deg", "via"}, key, "key");
+      TargetPoint p{number(e, "distance", -1.0), number(e, "bearing_deg", 0.0) * deg, {}};
       if (!(p.distance > 0.0 && p.distance <= 30.0))
         throw std::invalid_argument(key + ".distance must be in (0, 30] m");
+      if (e.contains("via")) {
+        const json& via = e["via"];
+        if (!via.is_array()) throw std::invalid_argument(key + ".via must be a list of {\"distance\", \"bearing_deg\"}");
+        for (std::size_t k = 0; k < via.size(); ++k) {
+          const std::string vkey = key + ".via[" + std::to_string(k) + "]";
+          if (!via[k].is_object()) throw std::invalid_argument(vkey + " must be an object");
+          reject_unknown(via[k], {"distance", "bearing_deg"}, vkey, "key");
+          TargetPoint v{number(via[k], "distance", -1.0), number(via[k], "bearing_deg", 0.0) * deg, {}};
+          if (!(v.distance > 0.0 && v.distance <= 30.0))
+            throw std::invalid_argument(vkey + ".distance must be in (0, 30] m");
+          p.via.push_back({v.distance, v.bearing});
+        }
+      }
       c.targets.push_back(p);
     }
-    if (c.repeats != 1 || o.perturb.seed != 0)
-      throw std::invalid_argument("objective_config.trial.targets: repeats must be 1 and perturb.seed 0 (the target points are the variety)");
+    // every target is walked `repeats` times, walk r of target i with perturbation seed
+    // seed + r * targets + i: goto takes a trial's start disturbances, not its jolt or clock step
+    if (o.perturb.jolt > 0.0 || o.perturb.clock_step > 0.0)
+      throw std::invalid_argument("objective_config.trial.targets: perturb.jolt and perturb.clock_step are a straight trial's "
+                                  "only (a walk to targets takes seed, heading_deg, delay, gyro_jitter_deg)");
+  }
+  if (t.contains("stop_radius") && !t["stop_radius"].is_null()) {
+    if (!t.contains("targets")) throw std::invalid_argument("objective_config.trial.stop_radius needs targets");
+    c.stop_radius = number(t, "stop_radius", 0.0);
+    if (!(*c.stop_radius >= 0.02 && *c.stop_radius <= 5.0))
+      throw std::invalid_argument("objective_config.trial.stop_radius must be in [0.02, 5] m");
   }
   c.target_time = number(t, "target_time", c.target_time);
   if (!(c.target_time > 0.0 && c.target_time <= 600.0))
@@ -221,13 +243,22 @@ TrialResult WalkObjective::walk_to_targets(const walk::GaitParams& gait) {
   const TrialOptions& t = config_.trial;
   TrialResult total;
   double score_sum = 0.0;
-  for (const TargetPoint& p : config_.targets) {
+  const std::size_t n = config_.targets.size() * static_cast<std::size_t>(config_.repeats);
+  auto at = [&](double distance, double bearing) {
+    return Eigen::Vector2d(t.start_x + distance * std::cos(t.start_heading + bearing),
+                           t.start_y + distance * std::sin(t.start_heading + bearing));
+  };
+  for (std::size_t w_index = 0; w_index < n; ++w_index) {
+    const TargetPoint& p = config_.targets[w_index % config_.targets.size()];
     GotoOptions g;
     static_cast<WalkSetup&>(g) = t;  // the trial's start, settle, joint control and walk timing
     g.max_time = config_.target_time;
-    g.target = {t.start_x + p.distance * std::cos(t.start_heading + p.bearing),
-                t.start_y + p.distance * std::sin(t.start_heading + p.bearing)};
+    g.target = at(p.distance, p.bearing);
+    for (const auto& [distance, bearing] : p.via) g.via.push_back(at(distance, bearing));
     g.steer = config_.steer;
+    g.stop_radius = config_.stop_radius;
+    g.perturb = t.perturb;
+    if (g.perturb.seed != 0) g.perturb.seed += w_index;
     const GotoResult r = walk_to(*session_, trainer_.get(), gait, g);
     if (!r.error.empty() && !r.fell) {
       // a gait the engine rejects fails every walk alike
@@ -235,14 +266,15 @@ TrialResult WalkObjective::walk_to_targets(const walk::GaitParams& gait) {
       total.fell = true;
       total.terms.f_falling = t.fitness.fall_penalty;
       total.terms.F = -t.fitness.fall_penalty;
-      scores_.assign(config_.targets.size(), total.terms.F);
+      scores_.assign(n, total.terms.F);
       return total;
     }
+    // the course's length over the time taken; with stop_radius the time to stand on the point
     TargetWalk w;
-    w.start_distance = r.start_distance;
+    w.start_distance = r.course_length;
     w.end_distance = (r.end - g.target).norm();
-    w.reached = r.reached;
-    w.time = r.time;
+    w.reached = r.reached && (!config_.stop_radius || r.stopped);
+    w.time = config_.stop_radius ? r.walked : r.time;
     w.fell = r.fell;
     const double score = target_score(w, config_.target_time, t.fitness.fall_penalty);
     scores_.push_back(score);
@@ -251,9 +283,9 @@ TrialResult WalkObjective::walk_to_targets(const walk::GaitParams& gait) {
     total.steps += r.steps;
     total.fell = total.fell || r.fell;
     total.terms.f_dis += w.start_distance - w.end_distance;
-    if (r.fell) total.terms.f_falling += t.fitness.fall_penalty / static_cast<double>(config_.targets.size());
+    if (r.fell) total.terms.f_falling += t.fitness.fall_penalty / static_cast<double>(n);
   }
-  total.terms.F = score_sum / static_cast<double>(config_.targets.size());
+  total.terms.F = score_sum / static_cast<double>(n);
   total.speed = total.walked > 0.0 ? total.terms.f_dis / total.walked : 0.0;
   return total;
 }

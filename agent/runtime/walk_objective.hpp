@@ -16,6 +16,7 @@
 #include <optional>
 #include <span>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "agent/runtime/goto_walk.hpp"
@@ -31,6 +32,9 @@ namespace gs::agent::runtime {
 struct TargetPoint {
   double distance = 0.0;  ///< m
   double bearing = 0.0;   ///< from the start heading, rad, + to the left
+  /// Points walked through on the way (a curved path), each (distance m, bearing rad) from the
+  /// start pose as the target is.
+  std::vector<std::pair<double, double>> via;
 };
 
 /// What a walk objective needs besides the server address.
@@ -45,6 +49,9 @@ struct WalkObjectiveConfig {
   std::vector<TargetPoint> targets;
   double target_time = 15.0;       ///< the time allowed per target, s
   SteerOptions steer;              ///< how the walk to a target steers
+  /// When set, each walk must end standing within this distance of its target (goto's
+  /// stop_radius) to count as reached, and its time is until it stands there.
+  std::optional<double> stop_radius;
 };
 
 /// Reads the run config's "objective_config" object: {"gait": PRESET-NAME | FILE | {gait json},
@@ -53,14 +60,16 @@ struct WalkObjectiveConfig {
 /// "shake_penalty": ..., "fall_penalty": ..., "infeasible_penalty": 0, "overspeed_penalty": 0,
 /// "overspeed_limit": 1.2, "kp", "start_hold", "start_shift", "ramp_steps" (when given they replace the gait's own),
 /// "repeats": 1, "perturb": {"seed": 0, "heading_deg": 0, "delay": 0, "jolt": 0,
-/// "jolt_length": 0.1}, "targets": [{"distance": m, "bearing_deg": deg}, ...], "target_time": 15,
+/// "jolt_length": 0.1}, "targets": [{"distance": m, "bearing_deg": deg,
+/// "via": [{"distance", "bearing_deg"}, ...]}, ...], "target_time": 15, "stop_radius": m,
 /// "steer": {"turn_gain", "lateral_range", "arrive_radius", "min_forward", "slow_time", "slow_min"}}}; every key is
 /// optional. With repeats R > 1 every evaluation runs R
 /// trials, trial r with perturbation seed `seed + r` (the same R draws for every position, so
 /// that positions are compared on the same perturbations), and scores their mean F. With
-/// "targets" an evaluation walks to each target point instead (repeats 1 and no perturbation:
-/// the points are the variety). Throws std::invalid_argument naming the key when a value is bad
-/// or unknown.
+/// "targets" an evaluation walks to each target point instead (through its via points, when
+/// given), each R times, walk r of target i with perturbation seed `seed + r * targets + i` (the
+/// start disturbances only: a jolt or clock step is refused), and F is the mean target_score over
+/// all of them. Throws std::invalid_argument naming the key when a value is bad or unknown.
 [[nodiscard]] WalkObjectiveConfig walk_objective_config(const std::vector<std::string>& names,
                                                         const nlohmann::json& objective_config);
 

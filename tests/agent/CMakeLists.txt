@@ -22,6 +22,7 @@ gs_add_test(clock_replay_test SOURCES clock_replay_test.cpp DEPS gs::agent_runti
 target_compile_definitions(clock_replay_test PRIVATE GS_GAITS_DIR="${PROJECT_SOURCE_DIR}/configs/gaits")
 if(TARGET gs::sim_net)
   gs_add_test(trial_e2e_test SOURCES trial_e2e_test.cpp DEPS gs::agent_objective gs::sim_net LABELS e2e)
+  target_compile_definitions(trial_e2e_test PRIVATE GS_GAITS_DIR="${PROJECT_SOURCE_DIR}/configs/gaits")
   gs_add_test(goto_e2e_test SOURCES goto_e2e_test.cpp DEPS gs::agent_goto gs::sim_net nlohmann_json::nlohmann_json LABELS e2e)
   target_compile_definitions(goto_e2e_test PRIVATE GS_GAITS_DIR="${PROJECT_SOURCE_DIR}/configs/gaits")
   gs_add_test(attitude_e2e_test SOURCES attitude_e2e_test.cpp DEPS gs::agent_runtime gs::sim_net LABELS e2e)

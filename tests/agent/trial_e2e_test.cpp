@@ -4,6 +4,7 @@
 
 #include <catch2/catch.hpp>
 #include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <numbers>
@@ -288,8 +289,17 @@ TEST_CASE("a walk-to-targets evaluation walks to each point and scores their mea
   bad["trial"]["targets"][1]["bearing"] = 10.0;
   CHECK_THROWS_WITH(gs::agent::runtime::walk_objective_config({"Ds"}, bad), Catch::Contains("targets[1].bearing"));
   bad = oc;
-  bad["trial"]["repeats"] = 3;
-  CHECK_THROWS_WITH(gs::agent::runtime::walk_objective_config({"Ds"}, bad), Catch::Contains("repeats must be 1"));
+  bad["trial"]["perturb"] = {{"seed", 1}, {"jolt", 2.0}};
+  CHECK_THROWS_WITH(gs::agent::runtime::walk_objective_config({"Ds"}, bad), Catch::Contains("perturb.jolt"));
+  bad = oc;
+  bad["trial"]["targets"][0]["via"] = {{{"distance", 0.5}, {"bearing", 0.0}}};
+  CHECK_THROWS_WITH(gs::agent::runtime::walk_objective_config({"Ds"}, bad), Catch::Contains("targets[0].via[0].bearing"));
+  bad = oc;
+  bad["trial"]["targets"][1]["via"] = {{{"distance", -1.0}}};
+  CHECK_THROWS_WITH(gs::agent::runtime::walk_objective_config({"Ds"}, bad), Catch::Contains("targets[1].via[0].distance"));
+  bad = oc;
+  bad["trial"]["stop_radius"] = 0.001;
+  CHECK_THROWS_WITH(gs::agent::runtime::walk_objective_config({"Ds"}, bad), Catch::Contains("stop_radius"));
   bad = oc;
   bad["trial"]["steer"] = {{"turn_gain", 2.0}};
   CHECK_THROWS_WITH(gs::agent::runtime::walk_objective_config({"Ds"}, bad), Catch::Contains("turn_gain"));
@@ -302,6 +312,63 @@ TEST_CASE("a walk-to-targets evaluation walks to each point and scores their mea
   bad = oc;
   bad["trial"]["steer"] = {{"slow_time", -1.0}};
   CHECK_THROWS_WITH(gs::agent::runtime::walk_objective_config({"Ds"}, bad), Catch::Contains("slow_time"));
+}
+
+TEST_CASE("walks to targets repeated under seeded start disturbances, through via points, stopping on the point",
+          "[e2e][trial][goto]") {
+  SimFixture sim(gs::testing::training_server(), gs::testing::training_world());
+  // the omni gait from (0, 6) facing +x: a point 3 m away 90 deg to the right (the robot turned
+  // away from it, as in Table 3's start) and one 3 m ahead reached through a point 1.5 m ahead and
+  // 0.5 m to the left (a curved path); each walked twice with seeded start disturbances
+  std::ifstream in(std::string(GS_GAITS_DIR) + "/omni.json");
+  REQUIRE(in);
+  nlohmann::json oc = {{"gait", nlohmann::json::parse(in)["gait"]},
+                       {"trial", {{"x", 0.0}, {"y", 6.0}, {"settle", 0.5}, {"target_time", 15.0}, {"repeats", 2},
+                                  {"perturb", {{"seed", 7}, {"heading_deg", 3.0}, {"delay", 0.3}, {"gyro_jitter_deg", 0.01}}},
+                                  {"targets", {{{"distance", 3.0}, {"bearing_deg", -90.0}},
+                                               {{"distance", 3.0}, {"bearing_deg", 0.0},
+                                                {"via", {{{"distance", std::hypot(1.5, 0.5)},
+                                                          {"bearing_deg", std::atan2(0.5, 1.5) * 180.0 / std::numbers::pi}}}}}}}}}};
+  auto config = gs::agent::runtime::walk_objective_config({"Ds"}, oc);
+  REQUIRE(config.targets.size() == 2);
+  REQUIRE(config.targets[1].via.size() == 1);
+  CHECK(config.targets[1].via[0].second == Approx(std::atan2(0.5, 1.5)));
+  const double ds = config.base.step_length;
+  gs::agent::runtime::WalkObjective objective(session_to(sim), sim.monitor_port(), config);
+  const double value = objective(std::vector<double>{ds});
+  auto scores = objective.last_scores();
+  // two targets x two repeats, F their mean
+  REQUIRE(scores.size() == 4);
+  CHECK(value == Approx(-(scores[0] + scores[1] + scores[2] + scores[3]) / 4.0));
+  CHECK_FALSE(objective.last().fell);
+  // every walk reached (a score above 3 m / 15 s), none faster than the gait's own speed; the
+  // curved one is scored on its course (3.16 m), not on the straight 3 m
+  for (double s : scores) {
+    CHECK(s > 3.0 / 15.0);
+    CHECK(s < 1.0);
+  }
+  // the same seeds give the same walks (NOTE: to 1e-5, not bit for bit: the first walk of an
+  // evaluation starts from the stand the last one left, measured 0.58816769 against 0.58816521;
+  // the other three identical); another seed others
+  CHECK(objective(std::vector<double>{ds}) == Approx(value).epsilon(1e-5));
+  const auto again = objective.last_scores();
+  REQUIRE(again.size() == 4);
+  for (std::size_t i = 0; i < 4; ++i) CHECK(again[i] == Approx(scores[i]).epsilon(1e-5));
+  oc["trial"]["perturb"]["seed"] = 8;
+  gs::agent::runtime::WalkObjective other(session_to(sim), sim.monitor_port(),
+                                         gs::agent::runtime::walk_objective_config({"Ds"}, oc));
+  CHECK(other(std::vector<double>{ds}) != value);
+  // stopping on the point: slower (the time is until the robot stands within 0.1 m), still reached
+  oc["trial"]["perturb"]["seed"] = 7;
+  oc["trial"]["stop_radius"] = 0.1;
+  oc["trial"]["repeats"] = 1;
+  oc["trial"]["targets"] = {{{"distance", 3.0}, {"bearing_deg", -90.0}}};
+  gs::agent::runtime::WalkObjective stopping(session_to(sim), sim.monitor_port(),
+                                            gs::agent::runtime::walk_objective_config({"Ds"}, oc));
+  (void)stopping(std::vector<double>{ds});
+  REQUIRE(stopping.last_scores().size() == 1);
+  CHECK(stopping.last_scores()[0] > 3.0 / 15.0);
+  CHECK(stopping.last_scores()[0] < scores[0]);
 }
 
 TEST_CASE("a trial on gaitswarm-sim with rcssserver3d's float clock from 1366.57 s scores as on the exact clock, bit for bit",
