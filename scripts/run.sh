@@ -120,8 +120,10 @@ import json, sys
 c = json.load(open(sys.argv[1]))
 c["algorithm"] = sys.argv[2]
 if sys.argv[2] not in ("clpso", "pso"):
-    for k in ("variant", "c1", "c2", "w0", "w1", "refresh_gap", "vmax_fraction", "adopt_migrant"):
+    for k in ("variant", "c1", "c2", "w0", "w1", "refresh_gap", "vmax_fraction", "adopt_migrant", "boundary"):
         c.pop(k, None)
+    if c.pop("refine", None) is not None:
+        print(f"run.sh: --algorithm {sys.argv[2]} has no particles to refine: one stage only")
 json.dump(c, open(sys.argv[3], "w"), indent=1)
 PY
   config=$out/input_config.json
@@ -211,10 +213,6 @@ run_stage() {
 # the wall time, then a second with fresh particles in a smaller box around the first's best
 refine=0
 /usr/bin/python3 scripts/lib/refine.py check "$config" && refine=1 || { rc=$?; [[ $rc -eq 1 ]] || exit 2; }
-if [[ $refine -eq 1 && -n $algorithm && $algorithm != clpso && $algorithm != pso ]]; then
-  echo "run.sh: --algorithm $algorithm has no particles to refine: one stage only"
-  refine=0
-fi
 if [[ $refine -eq 0 ]]; then
   run_stage "$config" "$out" "${overrides[@]}"
 else
