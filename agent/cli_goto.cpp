@@ -224,10 +224,10 @@ int run_goto(const std::vector<std::string>& args) {
       std::printf("did not reach (%.2f, %.2f): %s after %.2f s, %.2f m to go\n", o.target.x(), o.target.y(),
                   r.fell ? "fell" : "out of time", r.time, r.path.empty() ? r.start_distance : r.path.back().distance);
     }
-    if (o.face && r.reached && !r.faced)
+    if (!json && o.face && r.reached && !r.faced)
       std::printf("did not face %.1f deg: %s at %.1f deg\n", *o.face / kDeg, r.fell ? "fell" : "out of time",
                   r.end_heading / kDeg);
-    if (o.stop_radius && r.reached && !r.stopped)
+    if (!json && o.stop_radius && r.reached && !r.stopped)
       std::printf("did not stop within %.2f m of the target: %s %.3f m from it\n", *o.stop_radius,
                   r.fell ? "fell" : "out of time", r.end_distance);
     return r.reached && (!o.face || r.faced) && (!o.stop_radius || r.stopped) ? 0 : 3;

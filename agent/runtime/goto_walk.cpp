@@ -16,6 +16,11 @@ namespace {
 // the omni gait fell in 1 of 8 seeded 90 deg turns on the spot, at 0.25 none of 10 (0 steps aside:
 // none of 10 either, 0.13-0.23 m off the spot against 0.07-0.14)
 constexpr double kLat = 0.25;
+// the steps that bring the robot back onto the target step back by at most this share of Ds, and
+// the walk closes once the torso is within kNear of stop_radius: stepping back at half of Ds, 4 of
+// 20 seeded stops on a point fell (each after overshooting by a few cm and reversing)
+constexpr double kBack = 0.2;
+constexpr double kNear = 0.75;
 
 // the plan's body pose now: the torso's position and heading
 walk::Pose2 plan_pose(const walk::WalkTargets& tg) { return {tg.torso.x(), tg.torso.y(), tg.torso_yaw}; }
@@ -182,7 +187,7 @@ GotoResult walk_to(RobotLink& robot, TrainerLink* trainer, const walk::GaitParam
     r.turn = std::clamp(options.face_gain * e, -gait.turn_angle, gait.turn_angle);
     const Eigen::Vector2d to = options.target - Eigen::Vector2d(pose.x, pose.y);
     const double c = std::cos(pose.theta), sn = std::sin(pose.theta);
-    r.forward = std::clamp(c * to.x() + sn * to.y(), -0.5 * gait.step_length, 0.5 * gait.step_length);
+    r.forward = std::clamp(c * to.x() + sn * to.y(), -kBack * gait.step_length, 0.5 * gait.step_length);
     r.lateral = std::clamp(-sn * to.x() + c * to.y(), -kLat * gait.lateral_step, kLat * gait.lateral_step);
     const bool on_spot = !options.stop_radius || to.norm() <= 0.5 * *options.stop_radius;
     return std::pair{r, std::abs(e) <= options.face_tolerance && on_spot};
@@ -306,9 +311,15 @@ GotoResult walk_to(RobotLink& robot, TrainerLink* trainer, const walk::GaitParam
         c = SteerCommand{};
         c.request = turn;
         c.arrived = within && (now.step >= walk_options.timing.ramp_steps + 2 || face_request(steady).second);
+        // standing close enough already: a few cm more are not worth steps back and forth
+        if (options.stop_radius && !c.arrived) {
+          const double off = (options.target - Eigen::Vector2d(steady.x, steady.y)).norm();
+          const bool heading_ok = !options.face || std::abs(walk::wrap_angle(*options.face - steady.theta)) <= options.face_tolerance;
+          if (heading_ok && off <= kNear * *options.stop_radius && now.step >= 1) c.arrived = true;
+        }
       }
       // speeding up again (after a corner or a turn) by at most speedup of Ds a step
-      if (options.speedup > 0.0)
+      if (options.speedup > 0.0 && !facing)
         c.request.forward = std::min(c.request.forward, request.forward + options.speedup * gait.step_length);
       if (c.arrived || c.passed || (result.reached && !facing) || t >= options.max_time) {
         (void)engine->set_request(walk::StepRequest{}, 0);  // false: the walk closes already
