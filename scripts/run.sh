@@ -147,7 +147,8 @@ port_of() {
     [[ -s $1 ]] && { cut -d' ' -f1 "$1"; return; }
     sleep 0.1
   done
-  echo "run.sh: $2 did not start (see $(dirname "$1"))" >&2
+  echo "run.sh: $2 did not start; the end of ${1%.port}.log:" >&2
+  tail -n 5 "${1%.port}.log" >&2 2>/dev/null || true
   exit 1
 }
 
