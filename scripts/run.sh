@@ -217,34 +217,32 @@ refine=0
 if [[ $refine -eq 0 ]]; then
   run_stage "$config" "$out" "${overrides[@]}"
 else
-  # the wall budget: --minutes, else the config's stop.wall_seconds (none: each stage its iterations)
-  budget=$(/usr/bin/python3 -c "import json,sys; c=json.load(open(sys.argv[1])); m=sys.argv[2]; \
-w=float(m)*60 if m else (c.get('stop') or {}).get('wall_seconds'); print(w or 0)" "$config" "$minutes")
-  first=$(/usr/bin/python3 -c "import sys; print(float(sys.argv[1]) * float(sys.argv[2]))" "$budget" \
-    "$(/usr/bin/python3 -c "import json,sys; print(json.load(open(sys.argv[1]))['refine']['after'])" "$config")")
-  stage_flags=()
-  for ((k = 0; k < ${#overrides[@]}; ++k)); do
-    if [[ ${overrides[k]} == --wall-seconds ]]; then ((++k)); continue; fi
-    stage_flags+=("${overrides[k]}")
-  done
+  # the flags of array $2 without flag $1 and its value, into array $3
+  without_flag() {
+    local -n from=$2 into=$3
+    local k
+    into=()
+    for ((k = 0; k < ${#from[@]}; ++k)); do
+      if [[ ${from[k]} == "$1" ]]; then ((++k)); continue; fi
+      into+=("${from[k]}")
+    done
+  }
+  # the wall budget (--minutes, else the config's stop.wall_seconds; 0: none, each stage its
+  # iterations) and the first stage's share of it, s
+  read -r budget first < <(/usr/bin/python3 scripts/lib/refine.py budget "$config" "$minutes")
+  without_flag --wall-seconds overrides stage_flags
+  first_flags=()
+  [[ $budget != 0 ]] && first_flags=(--wall-seconds "$first")
   t_start=$(date +%s.%N)
   echo "run.sh: stage 1 of 2: the search (${first%.*} s of ${budget%.*}), then the refine stage around its best"
-  if [[ $budget != 0 ]]; then
-    run_stage "$config" "$out/stage-1" "${stage_flags[@]}" --wall-seconds "$first"
-  else
-    run_stage "$config" "$out/stage-1" "${stage_flags[@]}"
-  fi
+  run_stage "$config" "$out/stage-1" "${stage_flags[@]}" "${first_flags[@]}"
   if [[ $status -eq 0 && -f $out/stage-1/best.json ]]; then
     left=$(/usr/bin/python3 -c "import sys,time; b=float(sys.argv[1]); print(max(60.0, b - (time.time() - float(sys.argv[2]))) if b else 0)" \
       "$budget" "$t_start")
     /usr/bin/python3 scripts/lib/refine.py stage2 "$config" "$out/stage-1" "$out/stage-2.json" "$left"
-    echo "run.sh: stage 2 of 2: the refine stage ($(/usr/bin/python3 -c "print(round(float('$left')))") s), config $out/stage-2.json"
+    echo "run.sh: stage 2 of 2: the refine stage (${left%.*} s), config $out/stage-2.json"
     # the swarms' shape stays the first stage's (--swarms, --particles); the iterations are the stage's
-    stage2_flags=()
-    for ((k = 0; k < ${#stage_flags[@]}; ++k)); do
-      if [[ ${stage_flags[k]} == --iterations ]]; then ((++k)); continue; fi
-      stage2_flags+=("${stage_flags[k]}")
-    done
+    without_flag --iterations stage_flags stage2_flags
     run_stage "$out/stage-2.json" "$out/stage-2" "${stage2_flags[@]}"
   fi
   if [[ -f $out/stage-1/best.json ]]; then

@@ -176,28 +176,28 @@ GotoResult walk_to(RobotLink& robot, TrainerLink* trainer, const walk::GaitParam
   int last_step = -2, steps_before = 0;
   bool stopping = false;
   bool facing = false;  // at the target: turning in place to options.face, stepping onto it (stop_radius)
+  // the walks at the target: `pose` faces options.face within tolerance (or none was asked), and
+  // stands within `share` of stop_radius of the target (or none was asked)
+  auto facing_ok = [&](const walk::Pose2& pose) {
+    return !options.face || std::abs(walk::wrap_angle(*options.face - pose.theta)) <= options.face_tolerance;
+  };
+  auto near = [&](const walk::Pose2& pose, double share) {
+    return !options.stop_radius ||
+           (options.target - Eigen::Vector2d(pose.x, pose.y)).norm() <= share * *options.stop_radius;
+  };
+  auto at_goal = [&](const walk::Pose2& pose, double share) { return facing_ok(pose) && near(pose, share); };
   // the request of a walk at the target from `pose`: turn toward options.face (when set), and step
-  // onto the target (its offset in the body frame, within half of Ds and kLat of D_lat: the feet
-  // slip as they turn); and whether that walk may close: the heading within tolerance (or none
-  // asked) and the target within half of stop_radius (or none asked: the slip is corrected, not
-  // waited for)
+  // onto the target (its offset in the body frame, within half of Ds forward, kBack of it back and
+  // kLat of D_lat: the feet slip as they turn)
   auto face_request = [&](const walk::Pose2& pose) {
-    const double e = options.face ? walk::wrap_angle(*options.face - pose.theta) : 0.0;
     walk::StepRequest r;
-    r.turn = std::clamp(options.face_gain * e, -gait.turn_angle, gait.turn_angle);
+    if (options.face)
+      r.turn = std::clamp(options.face_gain * walk::wrap_angle(*options.face - pose.theta), -gait.turn_angle, gait.turn_angle);
     const Eigen::Vector2d to = options.target - Eigen::Vector2d(pose.x, pose.y);
     const double c = std::cos(pose.theta), sn = std::sin(pose.theta);
     r.forward = std::clamp(c * to.x() + sn * to.y(), -kBack * gait.step_length, 0.5 * gait.step_length);
     r.lateral = std::clamp(-sn * to.x() + c * to.y(), -kLat * gait.lateral_step, kLat * gait.lateral_step);
-    const bool on_spot = !options.stop_radius || to.norm() <= 0.5 * *options.stop_radius;
-    return std::pair{r, std::abs(e) <= options.face_tolerance && on_spot};
-  };
-  // standing at the end: the heading asked for, and within stop_radius of the target
-  auto settled = [&](const walk::Pose2& pose) {
-    const bool heading_ok = !options.face || std::abs(walk::wrap_angle(*options.face - pose.theta)) <= options.face_tolerance;
-    const bool spot_ok = !options.stop_radius ||
-                         (options.target - Eigen::Vector2d(pose.x, pose.y)).norm() <= *options.stop_radius;
-    return heading_ok && spot_ok;
+    return r;
   };
   const bool finish = options.face || options.stop_radius;
   Eigen::Vector2d path_mark = Eigen::Vector2d::Zero();
@@ -216,9 +216,9 @@ GotoResult walk_to(RobotLink& robot, TrainerLink* trainer, const walk::GaitParam
       if (t >= options.max_time) break;
       if (result.reached) {
         // at the target: done, or turn in place to the heading asked for and step onto the spot
-        if (!finish || settled(*pose)) break;
+        if (!finish || at_goal(*pose, 1.0)) break;
         facing = true;
-        request = face_request(*pose).first;
+        request = face_request(*pose);
         engine.emplace(gait, geometry, request, options.steps_ahead, walk_options);
         yaw_offsets.clear();
         walk_t0 = t;
@@ -303,20 +303,15 @@ GotoResult walk_to(RobotLink& robot, TrainerLink* trainer, const walk::GaitParam
         if (!m.arrived && !m.passed) c = m;
       }
       if (facing) {
-        // turning in place: close once the committed steps reach the heading, but not within the
-        // start ramp (its steps are shares of the request: a walk closed there makes no headway,
-        // and the next would do the same), unless the robot is there already: stepping on the
-        // spot with tiny steps is what a fast gait holds worst
-        const auto [turn, within] = face_request(ahead);
+        // turning in place: close once the committed steps reach the heading and half of
+        // stop_radius, but not within the start ramp (its steps are shares of the request: a walk
+        // closed there makes no headway, and the next would do the same), unless the robot is
+        // there already: stepping on the spot with tiny steps is what a fast gait holds worst; and
+        // once it stands within kNear of stop_radius (a few cm more are not worth steps back and forth)
         c = SteerCommand{};
-        c.request = turn;
-        c.arrived = within && (now.step >= walk_options.timing.ramp_steps + 2 || face_request(steady).second);
-        // standing close enough already: a few cm more are not worth steps back and forth
-        if (options.stop_radius && !c.arrived) {
-          const double off = (options.target - Eigen::Vector2d(steady.x, steady.y)).norm();
-          const bool heading_ok = !options.face || std::abs(walk::wrap_angle(*options.face - steady.theta)) <= options.face_tolerance;
-          if (heading_ok && off <= kNear * *options.stop_radius && now.step >= 1) c.arrived = true;
-        }
+        c.request = face_request(ahead);
+        c.arrived = (at_goal(ahead, 0.5) && (now.step >= walk_options.timing.ramp_steps + 2 || at_goal(steady, 0.5))) ||
+                    (options.stop_radius && now.step >= 1 && at_goal(steady, kNear));
       }
       // speeding up again (after a corner or a turn) by at most speedup of Ds a step
       if (options.speedup > 0.0 && !facing)
@@ -351,9 +346,8 @@ GotoResult walk_to(RobotLink& robot, TrainerLink* trainer, const walk::GaitParam
   if (const auto last = measured()) {
     result.end_heading = last->theta;
     result.end_distance = (options.target - Eigen::Vector2d(last->x, last->y)).norm();
-    if (options.face && result.reached && !result.fell)
-      result.faced = std::abs(walk::wrap_angle(*options.face - last->theta)) <= options.face_tolerance;
-    if (options.stop_radius && result.reached && !result.fell) result.stopped = result.end_distance <= *options.stop_radius;
+    if (options.face && result.reached && !result.fell) result.faced = facing_ok(*last);
+    if (options.stop_radius && result.reached && !result.fell) result.stopped = near(*last, 1.0);
   }
   result.end = result.path.empty() ? result.start : result.path.back().xy;
   return result;

@@ -136,26 +136,24 @@ WalkObjectiveConfig walk_objective_config(const std::vector<std::string>& names,
     const json& list = t["targets"];
     if (!list.is_array() || list.empty())
       throw std::invalid_argument("objective_config.trial.targets must be a non-empty list of {\"distance\", \"bearing_deg\"}");
+    // a point {"distance", "bearing_deg"} from the start pose (a target may add "via")
+    auto read_point = [&](const json& e, const std::string& key, std::initializer_list<std::string_view> keys) {
+      if (!e.is_object()) throw std::invalid_argument(key + " must be an object");
+      reject_unknown(e, keys, key, "key");
+      const std::pair<double, double> point{number(e, "distance", -1.0), number(e, "bearing_deg", 0.0) * deg};
+      if (!(point.first > 0.0 && point.first <= 30.0)) throw std::invalid_argument(key + ".distance must be in (0, 30] m");
+      return point;
+    };
     for (std::size_t i = 0; i < list.size(); ++i) {
       const json& e = list[i];
       const std::string key = "objective_config.trial.targets[" + std::to_string(i) + "]";
-      if (!e.is_object()) throw std::invalid_argument(key + " must be an object");
-      reject_unknown(e, {"distance", "bearing_deg", "via"}, key, "key");
-      TargetPoint p{number(e, "distance", -1.0), number(e, "bearing_deg", 0.0) * deg, {}};
-      if (!(p.distance > 0.0 && p.distance <= 30.0))
-        throw std::invalid_argument(key + ".distance must be in (0, 30] m");
+      const auto [distance, bearing] = read_point(e, key, {"distance", "bearing_deg", "via"});
+      TargetPoint p{distance, bearing, {}};
       if (e.contains("via")) {
         const json& via = e["via"];
         if (!via.is_array()) throw std::invalid_argument(key + ".via must be a list of {\"distance\", \"bearing_deg\"}");
-        for (std::size_t k = 0; k < via.size(); ++k) {
-          const std::string vkey = key + ".via[" + std::to_string(k) + "]";
-          if (!via[k].is_object()) throw std::invalid_argument(vkey + " must be an object");
-          reject_unknown(via[k], {"distance", "bearing_deg"}, vkey, "key");
-          TargetPoint v{number(via[k], "distance", -1.0), number(via[k], "bearing_deg", 0.0) * deg, {}};
-          if (!(v.distance > 0.0 && v.distance <= 30.0))
-            throw std::invalid_argument(vkey + ".distance must be in (0, 30] m");
-          p.via.push_back({v.distance, v.bearing});
-        }
+        for (std::size_t k = 0; k < via.size(); ++k)
+          p.via.push_back(read_point(via[k], key + ".via[" + std::to_string(k) + "]", {"distance", "bearing_deg"}));
       }
       c.targets.push_back(p);
     }

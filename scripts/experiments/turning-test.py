@@ -76,12 +76,8 @@ def markdown(rows, title):
 
 
 def plot(paths, out):
-    try:
-        import matplotlib
-        matplotlib.use("Agg")
-        import matplotlib.pyplot as plt
-    except ImportError:
-        print("turning-test: no matplotlib (python3-matplotlib): no plot", file=sys.stderr)
+    plt = goto_runs.pyplot("turning-test")
+    if plt is None:
         return
     fig, ax = plt.subplots(figsize=(10, 4.5))
     colours = {30: "tab:blue", 45: "tab:orange", 60: "tab:green", 90: "tab:red", 180: "tab:purple"}

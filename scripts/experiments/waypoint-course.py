@@ -106,12 +106,8 @@ def markdown(rows, title):
 
 
 def plot(paths, names, out):
-    try:
-        import matplotlib
-        matplotlib.use("Agg")
-        import matplotlib.pyplot as plt
-    except ImportError:
-        print("waypoint-course: no matplotlib (python3-matplotlib): no plot", file=sys.stderr)
+    plt = goto_runs.pyplot("waypoint-course")
+    if plt is None:
         return
     fig, axes = plt.subplots(1, len(names), figsize=(5.2 * len(names), 5.0), squeeze=False)
     for ax, name in zip(axes[0], names):

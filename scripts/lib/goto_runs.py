@@ -67,6 +67,18 @@ def walk_servers(a, rdir):
             shared.stop()
 
 
+def pyplot(who):
+    """matplotlib.pyplot on the Agg backend, or None (said on stderr, naming `who`) without it."""
+    try:
+        import matplotlib
+        matplotlib.use("Agg")
+        import matplotlib.pyplot as plt
+    except ImportError:
+        print(f"{who}: no matplotlib (python3-matplotlib): no plot", file=sys.stderr)
+        return None
+    return plt
+
+
 def walk(agent, args, server, who, timeout):
     """One `goto --json` with `args` on `server`: (its path samples, its summary); a walk that
     gave no summary (a hung server, an error) gives (None, {"error": ...}), and the series goes on."""

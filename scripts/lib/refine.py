@@ -4,6 +4,8 @@ box around the first stage's best, with fresh particles, after the first has con
 
   refine.py check CONFIG                       exit 0 when CONFIG has a valid "refine", 1 when it has
                                                none; a bad one: exit 2 naming the key
+  refine.py budget CONFIG [MINUTES]           prints the wall budget (MINUTES, else stop.wall_seconds;
+                                               0: none) and the first stage's share of it, s
   refine.py stage2 CONFIG STAGE1 OUT SECONDS   writes the second stage's config to OUT: CONFIG without
                                                "refine", each parameter's range box * its width around
                                                STAGE1/best.json's value (clipped to the range), the
@@ -141,6 +143,13 @@ def main():
     cmd = sys.argv[1]
     if cmd == "check":
         sys.exit(0 if read_refine(json.load(open(sys.argv[2]))) else 1)
+    if cmd == "budget" and len(sys.argv) in (3, 4):
+        config = json.load(open(sys.argv[2]))
+        r = read_refine(config)
+        minutes = sys.argv[3] if len(sys.argv) == 4 else ""
+        budget = float(minutes) * 60 if minutes else ((config.get("stop") or {}).get("wall_seconds") or 0)
+        print(f"{float(budget):g} {float(budget) * (r['after'] if r else 1.0):g}")
+        return
     if cmd == "stage2" and len(sys.argv) == 6:
         c = stage2(json.load(open(sys.argv[2])), sys.argv[3], float(sys.argv[5]))
         with open(sys.argv[4], "w") as f:

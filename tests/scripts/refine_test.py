@@ -138,6 +138,17 @@ class Refine(unittest.TestCase):
     def test_the_shipped_fast_walk_config_refines(self):
         self.assertEqual(run("check", os.path.join(ROOT, "configs", "walk_fast.json")).returncode, 0)
 
+    def test_budget_and_the_first_stage_share(self):
+        with tempfile.TemporaryDirectory() as d:
+            path = os.path.join(d, "c.json")
+            write(path, CONFIG)
+            # the config's 1680 s, 0.45 of them first; --minutes 5 instead: 300 s, 135 first
+            self.assertEqual(run("budget", path).stdout.split(), ["1680", "756"])
+            self.assertEqual(run("budget", path, "5").stdout.split(), ["300", "135"])
+            # no wall budget at all: 0 (each stage runs its iterations)
+            write(path, dict(CONFIG, stop={"target_fitness": None, "wall_seconds": None}))
+            self.assertEqual(run("budget", path, "").stdout.split(), ["0", "0"])
+
 
 if __name__ == "__main__":
     unittest.main()
