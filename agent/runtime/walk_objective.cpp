@@ -7,6 +7,7 @@
 #include <fstream>
 #include <initializer_list>
 #include <numbers>
+#include <random>
 #include <stdexcept>
 #include <string_view>
 #include <utility>
@@ -80,7 +81,7 @@ WalkObjectiveConfig walk_objective_config(const std::vector<std::string>& names,
                  {"duration", "settle", "x", "y", "heading_deg", "forward", "lateral", "turn_deg", "gamma1", "gamma2",
                   "gamma3", "shake_threshold", "shake_penalty", "fall_penalty", "infeasible_penalty",
                   "overspeed_penalty", "overspeed_limit", "limit_penalty", "zmp_miss_penalty", "zmp_miss_allowed", "kp", "start_hold", "start_shift", "ramp_steps", "repeats",
-                  "perturb", "targets", "target_time", "steer", "stop_radius"},
+                  "perturb", "targets", "target_time", "steer", "stop_radius", "placement"},
                  "objective_config.trial", "trial key");
   TrialOptions& o = c.trial;
   o.duration = number(t, "duration", o.duration);
@@ -169,6 +170,26 @@ WalkObjectiveConfig walk_objective_config(const std::vector<std::string>& names,
     if (!(*c.stop_radius >= 0.02 && *c.stop_radius <= 5.0))
       throw std::invalid_argument("objective_config.trial.stop_radius must be in [0.02, 5] m");
   }
+  if (t.contains("placement")) {
+    const json& pl = t["placement"];
+    if (!t.contains("targets")) throw std::invalid_argument("objective_config.trial.placement needs targets");
+    if (!pl.is_object()) throw std::invalid_argument("objective_config.trial.placement must be an object {seed, distance, bearing_deg}");
+    reject_unknown(pl, {"seed", "distance", "bearing_deg"}, "objective_config.trial.placement", "placement key");
+    const double seed = number(pl, "seed", 1.0);
+    if (!(seed >= 0.0 && seed == std::floor(seed) && seed < 9.0e15))
+      throw std::invalid_argument("objective_config.trial.placement.seed must be a whole number >= 0");
+    c.placement.seed = static_cast<std::uint64_t>(seed);
+    c.placement.distance = number(pl, "distance", 0.0);
+    c.placement.bearing = number(pl, "bearing_deg", 0.0) * deg;
+    if (!(c.placement.distance >= 0.0 && c.placement.distance <= 5.0))
+      throw std::invalid_argument("objective_config.trial.placement.distance must be in [0, 5] m");
+    if (!(c.placement.bearing >= 0.0 && c.placement.bearing <= 90.0 * deg))
+      throw std::invalid_argument("objective_config.trial.placement.bearing_deg must be in [0, 90] deg");
+    for (std::size_t i = 0; i < c.targets.size(); ++i)
+      if (c.placement.distance >= c.targets[i].distance)
+        throw std::invalid_argument("objective_config.trial.placement.distance must be below every target's distance (targets[" +
+                                    std::to_string(i) + "] is " + std::to_string(c.targets[i].distance) + " m)");
+  }
   c.target_time = number(t, "target_time", c.target_time);
   if (!(c.target_time > 0.0 && c.target_time <= 600.0))
     throw std::invalid_argument("objective_config.trial.target_time must be in (0, 600] s");
@@ -187,6 +208,17 @@ WalkObjectiveConfig walk_objective_config(const std::vector<std::string>& names,
   }
   o.validate();
   return c;
+}
+
+TargetPoint placed_target(const TargetPoint& p, const TargetPlacement& placement, std::uint64_t walk_index) {
+  if (!placement.active()) return p;
+  std::mt19937_64 rng(placement.seed + walk_index);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  const double turn = placement.bearing * u(rng);
+  const double scale = 1.0 + placement.distance * u(rng) / p.distance;
+  TargetPoint q{p.distance * scale, p.bearing + turn, {}};
+  for (const auto& [distance, bearing] : p.via) q.via.emplace_back(distance * scale, bearing + turn);
+  return q;
 }
 
 WalkObjective::WalkObjective(const SessionOptions& session, unsigned short monitor_port, WalkObjectiveConfig config)
@@ -247,7 +279,7 @@ TrialResult WalkObjective::walk_to_targets(const walk::GaitParams& gait) {
                            t.start_y + distance * std::sin(t.start_heading + bearing));
   };
   for (std::size_t w_index = 0; w_index < n; ++w_index) {
-    const TargetPoint& p = config_.targets[w_index % config_.targets.size()];
+    const TargetPoint p = placed_target(config_.targets[w_index % config_.targets.size()], config_.placement, w_index);
     GotoOptions g;
     static_cast<WalkSetup&>(g) = t;  // the trial's start, settle, joint control and walk timing
     g.max_time = config_.target_time;

@@ -9,6 +9,7 @@
 #pragma once
 
 #include <atomic>
+#include <cstdint>
 #include <exception>
 #include <memory>
 #include <thread>
@@ -37,6 +38,22 @@ struct TargetPoint {
   std::vector<std::pair<double, double>> via;
 };
 
+/// Seeded placement of an evaluation's target points: walk w (its index within the evaluation)
+/// turns its whole course (target and via points) about the start by a bearing drawn uniformly in
+/// +-bearing and scales it by (1 + delta / distance), delta drawn uniformly in +-distance, both from
+/// seed + w, so that every position is scored on the same placements and no single placement wins.
+struct TargetPlacement {
+  std::uint64_t seed = 1;
+  double distance = 0.0;  ///< m, 0: the target's own distance
+  double bearing = 0.0;   ///< rad, 0: the target's own bearing
+  [[nodiscard]] bool active() const { return distance > 0.0 || bearing > 0.0; }
+};
+
+/// Target `p` as walk `walk_index` of an evaluation places it (the same index, the same draw); `p`
+/// itself when the placement is not active. The turned and scaled course keeps its shape: every
+/// point's bearing moves by the same angle and every distance by the same factor.
+[[nodiscard]] TargetPoint placed_target(const TargetPoint& p, const TargetPlacement& placement, std::uint64_t walk_index);
+
 /// What a walk objective needs besides the server address.
 struct WalkObjectiveConfig {
   std::vector<std::string> names;  ///< gait parameter names, one per position coordinate
@@ -52,6 +69,7 @@ struct WalkObjectiveConfig {
   /// When set, each walk must end standing within this distance of its target (goto's
   /// stop_radius) to count as reached, and its time is until it stands there.
   std::optional<double> stop_radius;
+  TargetPlacement placement;       ///< seeded placements of the targets (none by default)
 };
 
 /// Reads the run config's "objective_config" object: {"gait": PRESET-NAME | FILE | {gait json},
@@ -62,6 +80,7 @@ struct WalkObjectiveConfig {
 /// "repeats": 1, "perturb": {"seed": 0, "heading_deg": 0, "delay": 0, "jolt": 0,
 /// "jolt_length": 0.1}, "targets": [{"distance": m, "bearing_deg": deg,
 /// "via": [{"distance", "bearing_deg"}, ...]}, ...], "target_time": 15, "stop_radius": m,
+/// "placement": {"seed": 1, "distance": m, "bearing_deg": deg} (TargetPlacement),
 /// "steer": {"turn_gain", "lateral_range", "arrive_radius", "min_forward", "slow_time", "slow_min"}}}; every key is
 /// optional. With repeats R > 1 every evaluation runs R
 /// trials, trial r with perturbation seed `seed + r` (the same R draws for every position, so

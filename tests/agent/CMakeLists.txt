@@ -17,6 +17,8 @@ gs_add_test(cli_publish_test SOURCES cli_publish_test.cpp DEPS gs::walk nlohmann
 target_sources(cli_publish_test PRIVATE ${PROJECT_SOURCE_DIR}/agent/cli_publish.cpp)
 # the placement and the command flow of the walk driver against a scripted robot (no server)
 gs_add_test(walk_driver_test SOURCES walk_driver_test.cpp DEPS gs::agent_runtime LABELS unit)
+# the seeded placement of a walk-to-targets evaluation's points and its config (no server)
+gs_add_test(target_placement_test SOURCES target_placement_test.cpp DEPS gs::agent_objective LABELS unit)
 # a replay server on loopback, no simulator: the agent's commands whatever the server's clock reads
 gs_add_test(clock_replay_test SOURCES clock_replay_test.cpp DEPS gs::agent_runtime nlohmann_json::nlohmann_json LABELS e2e)
 target_compile_definitions(clock_replay_test PRIVATE GS_GAITS_DIR="${PROJECT_SOURCE_DIR}/configs/gaits")
