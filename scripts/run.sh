@@ -21,13 +21,15 @@
 # A config with "refine" (configs/walk_fast.json has one) runs two stages: the search for refine.after
 #   of the wall budget (--minutes or stop.wall_seconds), then fresh particles in a box of refine.box of
 #   each range around its best for the rest (DIR/stage-1/, DIR/stage-2/, DIR/stage-2.json; DIR/history.jsonl
-#   and DIR/best.json hold both: scripts/lib/refine.py, docs/transfer.md section 6).
+#   and DIR/best.json hold both: scripts/lib/refine.py, docs/transfer.md section 6). With refine.starts
+#   K > 1 the first stage is K searches of its time / K each, with seeds seed, seed + 100, ...
+#   (DIR/stage-1/start-k/), and the refine stage starts from the best of them.
 #   BUILD_DIR=...     where to build (default build/)
 #   SIM_ARGS=...      extra gaitswarm-sim flags (e.g. "--threads 1")
 # Ctrl-C stops every process it started. A master that stopped while its swaps and clients still run
 #   (they retry for the run's master_s) continues with (README.md, "Runs, logs and outputs"):
 #   build/master/gaitswarm-master --listen 127.0.0.1:$(cat DIR/logs/master.port) --resume DIR
-#   (a refine run: DIR/stage-1 or DIR/stage-2 for DIR)
+#   (a refine run: DIR/stage-1, DIR/stage-1/start-k or DIR/stage-2 for DIR)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -229,30 +231,51 @@ else
   }
   # the wall budget (--minutes, else the config's stop.wall_seconds; 0: none, each stage its
   # iterations) and the first stage's share of it, s
-  read -r budget first < <(/usr/bin/python3 scripts/lib/refine.py budget "$config" "$minutes")
+  read -r budget first starts < <(/usr/bin/python3 scripts/lib/refine.py budget "$config" "$minutes")
   without_flag --wall-seconds overrides stage_flags
-  first_flags=()
-  [[ $budget != 0 ]] && first_flags=(--wall-seconds "$first")
   t_start=$(date +%s.%N)
-  echo "run.sh: stage 1 of 2: the search (${first%.*} s of ${budget%.*}), then the refine stage around its best"
-  run_stage "$config" "$out/stage-1" "${stage_flags[@]}" "${first_flags[@]}"
-  if [[ $status -eq 0 && -f $out/stage-1/best.json ]]; then
+  firsts=()
+  if [[ $starts -eq 1 ]]; then
+    first_flags=()
+    [[ $budget != 0 ]] && first_flags=(--wall-seconds "$first")
+    echo "run.sh: stage 1 of 2: the search (${first%.*} s of ${budget%.*}), then the refine stage around its best"
+    run_stage "$config" "$out/stage-1" "${stage_flags[@]}" "${first_flags[@]}"
+    firsts=("$out/stage-1")
+    best1=$out/stage-1
+  else
+    # several short searches, each with its own seed, one after another; the refine stage starts
+    # from the best of them
+    share=$(/usr/bin/python3 -c "import sys; print(float(sys.argv[1]) / int(sys.argv[2]))" "$first" "$starts")
+    first_flags=()
+    [[ $budget != 0 ]] && first_flags=(--wall-seconds "$share")
+    mkdir -p "$out/stage-1"
+    for ((k = 1; k <= starts; ++k)); do
+      /usr/bin/python3 scripts/lib/refine.py start "$config" "$k" "$out/stage-1/start-$k.json"
+      echo "run.sh: stage 1 of 2, start $k of $starts: the search (${share%.*} s of ${budget%.*}; config $out/stage-1/start-$k.json)"
+      run_stage "$out/stage-1/start-$k.json" "$out/stage-1/start-$k" "${stage_flags[@]}" "${first_flags[@]}"
+      [[ $status -eq 0 && -f $out/stage-1/start-$k/best.json ]] || break
+      firsts+=("$out/stage-1/start-$k")
+    done
+    best1=$( ((${#firsts[@]})) && /usr/bin/python3 scripts/lib/refine.py best "${firsts[@]}" || echo "$out/stage-1/none")
+    [[ -f $best1/best.json ]] && echo "run.sh: the best start is ${best1##*/} ($(/usr/bin/python3 -c \
+      "import json,sys; print('F %.4g' % json.load(open(sys.argv[1]))['fitness'])" "$best1/best.json"))"
+  fi
+  if [[ $status -eq 0 && -f $best1/best.json ]]; then
     left=$(/usr/bin/python3 -c "import sys,time; b=float(sys.argv[1]); print(max(60.0, b - (time.time() - float(sys.argv[2]))) if b else 0)" \
       "$budget" "$t_start")
-    /usr/bin/python3 scripts/lib/refine.py stage2 "$config" "$out/stage-1" "$out/stage-2.json" "$left"
+    /usr/bin/python3 scripts/lib/refine.py stage2 "$config" "$best1" "$out/stage-2.json" "$left"
     echo "run.sh: stage 2 of 2: the refine stage (${left%.*} s), config $out/stage-2.json"
     # the swarms' shape stays the first stage's (--swarms, --particles); the iterations are the stage's
     without_flag --iterations stage_flags stage2_flags
     run_stage "$out/stage-2.json" "$out/stage-2" "${stage2_flags[@]}"
   fi
-  if [[ -f $out/stage-1/best.json ]]; then
-    if [[ -f $out/stage-2/best.json ]]; then
-      /usr/bin/python3 scripts/lib/refine.py merge "$out" "$out/stage-1" "$out/stage-2"
-    else
-      /usr/bin/python3 scripts/lib/refine.py merge "$out" "$out/stage-1" "$out/stage-1/none"
-    fi
+  if [[ -f $best1/best.json ]]; then
+    /usr/bin/python3 scripts/lib/refine.py merge "$out" "${firsts[@]}" "$out/stage-2"
     mkdir -p "$out/logs"
-    cp "$out/stage-1/logs/master.log" "$out/logs/master-stage-1.log" 2>/dev/null || true
+    for f in "${firsts[@]}"; do
+      tag=${f#"$out"/}
+      cp "$f/logs/master.log" "$out/logs/master-${tag//\//-}.log" 2>/dev/null || true
+    done
     cp "$out/stage-2/logs/master.log" "$out/logs/master-stage-2.log" 2>/dev/null || true
   fi
 fi
@@ -278,8 +301,13 @@ line += f" (round {b.get('round')}, {b.get('evaluations')} evaluations)"
 print(line)
 PY
 if [[ $refine -eq 1 ]]; then
-  echo "  logs:        $out/stage-1/logs/, $out/stage-2/logs/ (master.log, swap*.log, client-*.log, sim.log)"
-  echo "  stages:      $out/stage-1/ (the search), $out/stage-2/ (the refine stage; its config: $out/stage-2.json)"
+  if [[ $starts -eq 1 ]]; then
+    echo "  logs:        $out/stage-1/logs/, $out/stage-2/logs/ (master.log, swap*.log, client-*.log, sim.log)"
+    echo "  stages:      $out/stage-1/ (the search), $out/stage-2/ (the refine stage; its config: $out/stage-2.json)"
+  else
+    echo "  logs:        $out/stage-1/start-*/logs/, $out/stage-2/logs/ (master.log, swap*.log, client-*.log, sim.log)"
+    echo "  stages:      $out/stage-1/start-1..$starts/ (the searches), $out/stage-2/ (the refine stage around ${best1#"$out"/}'s best; its config: $out/stage-2.json)"
+  fi
 else
   echo "  logs:        $out/logs/ (master.log, swap*.log, client-*.log, sim.log)"
 fi

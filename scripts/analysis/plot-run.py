@@ -9,7 +9,8 @@ a walk's fitness F, maximised (higher is better), or a benchmark's f, minimised 
 log scale). Older versions of the history are converted as they are read (scripts/lib/gs_formats.py:
 version 1 held a walk's -F); a newer one is refused, naming its version. Writes DIR/convergence.png
 unless --out says otherwise. A run of scripts/run.sh's refine stage (lines with "stage") gets a
-dotted line where the second stage starts.
+dotted line where the second stage starts (and a dashed one where each later start of its first
+stage begins).
 Uses Debian's matplotlib (/usr/bin/python3).
 """
 import argparse
@@ -60,6 +61,10 @@ def main():
     second = next((r for r in rows if r.get("stage") == 2), None)
     if second is not None:
         ax.axvline(second["evaluations"], color="tab:gray", ls=":", lw=1.2, label="refine stage starts")
+    # a first stage of several starts (refine.starts): where each later start's search begins
+    starts = [r for k, r in enumerate(rows) if r.get("start", 1) > 1 and rows[k - 1].get("start") != r.get("start")]
+    for k, r in enumerate(starts):
+        ax.axvline(r["evaluations"], color="tab:olive", ls="--", lw=1.0, label="next start" if k == 0 else None)
     ax.set_xlabel("evaluations")
     sense = "maximised" if maximised else "minimised"
     ax.set_ylabel(f"walk fitness F ({sense})" if quantity == "F" else f"{quantity} ({sense})")

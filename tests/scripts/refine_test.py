@@ -114,6 +114,49 @@ class Refine(unittest.TestCase):
             self.assertEqual(run("merge", d, s1, os.path.join(d, "none")).returncode, 0)
             self.assertEqual(read(os.path.join(d, "best.json"))["stage"], 1)
 
+    def test_several_starts_their_seeds_the_best_and_the_merge(self):
+        with tempfile.TemporaryDirectory() as d:
+            write(os.path.join(d, "config.json"), dict(CONFIG, seed=7, refine=dict(CONFIG["refine"], starts=2)))
+            # start K's config: no refine key, seed + 100 (K - 1), the rest unchanged
+            self.assertEqual(run("start", os.path.join(d, "config.json"), 2, os.path.join(d, "s.json")).returncode, 0)
+            c = read(os.path.join(d, "s.json"))
+            self.assertNotIn("refine", c)
+            self.assertEqual((c["seed"], c["iterations"], c["parameters"]), (107, 400, CONFIG["parameters"]))
+            a, b, s2 = (os.path.join(d, x) for x in ("a", "b", "s2"))
+            for folder, f, lines in ((a, 7.0, ((1, 4, 40, 10.0, 6.0), (2, 9, 80, 20.0, 7.0))),
+                                     (b, 7.8, ((1, 4, 40, 12.0, 7.8), (2, 9, 80, 22.0, 7.8), (3, 14, 120, 33.0, 7.8))),
+                                     (s2, 7.9, ((1, 4, 40, 11.0, 7.5), (2, 9, 80, 21.0, 7.9)))):
+                os.makedirs(folder)
+                with open(os.path.join(folder, "history.jsonl"), "w") as out:
+                    for h in lines:
+                        out.write(json.dumps(history_line(*h)) + "\n")
+                write(os.path.join(folder, "best.json"), {"fitness": f, "sense": "maximised", "round": 1,
+                                                          "iteration": 4, "evaluations": 40})
+            # the better start is b (7.8); nothing better than 7.0 without it
+            self.assertEqual(run("best", a, b).stdout.strip(), b)
+            self.assertEqual(run("best", a, os.path.join(d, "none")).stdout.strip(), a)
+            self.assertEqual(run("best", os.path.join(d, "none")).returncode, 2)
+            r = run("merge", d, a, b, s2)
+            self.assertEqual(r.returncode, 0, r.stderr)
+            h = read_lines(os.path.join(d, "history.jsonl"))
+            self.assertEqual([(x["stage"], x.get("start")) for x in h],
+                             [(1, 1), (1, 1), (1, 2), (1, 2), (1, 2), (2, None), (2, None)])
+            # each folder counted on from the end of the one before: a ends at 2 / 80, b at 5 / 200
+            self.assertEqual([x["round"] for x in h], [1, 2, 3, 4, 5, 6, 7])
+            self.assertEqual([x["evaluations"] for x in h], [40, 80, 120, 160, 200, 240, 280])
+            self.assertEqual([x["seconds"] for x in h], [10.0, 20.0, 32.0, 42.0, 53.0, 64.0, 74.0])
+            self.assertEqual([x["gbest_fitness"] for x in h], [6.0, 7.0, 7.8, 7.8, 7.8, 7.8, 7.9])
+            bj = read(os.path.join(d, "best.json"))
+            # stage 2's best, found in its round 1 after the 5 rounds and 200 evaluations before it
+            self.assertEqual((bj["stage"], bj["fitness"], bj["round"], bj["evaluations"]), (2, 7.9, 6, 240))
+            self.assertNotIn("start", bj)
+            # a second stage worse than start b: b's, named by its start
+            write(os.path.join(s2, "best.json"), {"fitness": 7.5, "sense": "maximised", "round": 1})
+            r = run("merge", d, a, b, s2)
+            self.assertIn("stage 1's, start 2", r.stdout)
+            bj = read(os.path.join(d, "best.json"))
+            self.assertEqual((bj["stage"], bj["start"], bj["round"], bj["evaluations"]), (1, 2, 3, 120))
+
     def test_check_names_bad_keys(self):
         with tempfile.TemporaryDirectory() as d:
             path = os.path.join(d, "c.json")
@@ -125,6 +168,9 @@ class Refine(unittest.TestCase):
                                  ({"after": 0.5, "box": 0, "iterations": 5}, "refine.box = 0"),
                                  ({"after": 0.5, "box": 0.3, "iterations": 2.5}, "refine.iterations = 2.5"),
                                  ({"after": 0.5, "box": 0.3, "iterations": 5, "boxx": 1}, "refine.boxx: unknown key"),
+                                 ({"after": 0.5, "box": 0.3, "iterations": 5, "starts": 0}, "refine.starts = 0"),
+                                 ({"after": 0.5, "box": 0.3, "iterations": 5, "starts": 2.0}, "refine.starts = 2.0"),
+                                 ({"after": 0.5, "box": 0.3, "iterations": 5, "start_seconds": -1}, "refine.start_seconds = -1"),
                                  ("yes", "must be an object")):
                 write(path, dict(CONFIG, refine=refine))
                 r = run("check", path)
@@ -143,11 +189,17 @@ class Refine(unittest.TestCase):
             path = os.path.join(d, "c.json")
             write(path, CONFIG)
             # the config's 1680 s, 0.45 of them first; --minutes 5 instead: 300 s, 135 first
-            self.assertEqual(run("budget", path).stdout.split(), ["1680", "756"])
-            self.assertEqual(run("budget", path, "5").stdout.split(), ["300", "135"])
+            self.assertEqual(run("budget", path).stdout.split(), ["1680", "756", "1"])
+            self.assertEqual(run("budget", path, "5").stdout.split(), ["300", "135", "1"])
+            write(path, dict(CONFIG, refine=dict(CONFIG["refine"], starts=3)))
+            self.assertEqual(run("budget", path).stdout.split(), ["1680", "756", "3"])
+            # at least 300 s a start: 756 s hold 2 of the 3; 5 minutes (135 s first) hold one
+            write(path, dict(CONFIG, refine=dict(CONFIG["refine"], starts=3, start_seconds=300)))
+            self.assertEqual(run("budget", path).stdout.split(), ["1680", "756", "2"])
+            self.assertEqual(run("budget", path, "5").stdout.split(), ["300", "135", "1"])
             # no wall budget at all: 0 (each stage runs its iterations)
             write(path, dict(CONFIG, stop={"target_fitness": None, "wall_seconds": None}))
-            self.assertEqual(run("budget", path, "").stdout.split(), ["0", "0"])
+            self.assertEqual(run("budget", path, "").stdout.split(), ["0", "0", "1"])
 
 
 if __name__ == "__main__":

@@ -1,0 +1,78 @@
+#!/usr/bin/python3
+"""scripts/run.sh end to end with a refine stage whose first stage has two starts (refine.starts):
+the fast walk cut to 2 x 2 particles, 2 s trials and a few iterations, no wall budget (each stage
+runs its iterations). What must hold: each start its own folder and seed, the refine box around
+the better start's best, one history over all three searches counted on from one to the next,
+and the run's best the best of them.
+usage: run_starts_test.py BUILD_DIR"""
+import json
+import os
+import subprocess
+import sys
+import tempfile
+import unittest
+
+ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+BUILD = sys.argv.pop(1) if len(sys.argv) > 1 else os.path.join(ROOT, "build")
+
+
+def read(path):
+    with open(path) as f:
+        return json.load(f)
+
+
+class RunStarts(unittest.TestCase):
+    def test_two_starts_then_the_refine_stage(self):
+        with tempfile.TemporaryDirectory() as d:
+            c = read(os.path.join(ROOT, "configs", "walk_fast.json"))
+            c.update({"swarms": 2, "particles": 2, "iterations": 2, "seed": 5,
+                      "stop": {"target_fitness": None, "wall_seconds": None},
+                      "refine": {"after": 0.5, "box": 0.3, "iterations": 1, "seed": 9, "starts": 2}})
+            c["objective_config"]["trial"].update({"duration": 2, "repeats": 1, "settle": 0.5})
+            config = os.path.join(d, "config.json")
+            with open(config, "w") as f:
+                json.dump(c, f)
+            out = os.path.join(d, "run")
+            r = subprocess.run([os.path.join(ROOT, "scripts", "run.sh"), "--config", config, "--out", out],
+                               env=dict(os.environ, BUILD_DIR=BUILD), capture_output=True, text=True, timeout=900)
+            self.assertEqual(r.returncode, 0, r.stdout[-3000:] + r.stderr[-2000:])
+            self.assertIn("stage 1 of 2, start 2 of 2", r.stdout)
+            # each start a search of its own with its own seed
+            starts = [os.path.join(out, "stage-1", f"start-{k}") for k in (1, 2)]
+            self.assertEqual([read(s + ".json")["seed"] for s in starts], [5, 105])
+            bests = [read(os.path.join(s, "best.json")) for s in starts]
+            better = max((0, 1), key=lambda k: bests[k]["fitness"])
+            self.assertIn(f"the best start is start-{better + 1}", r.stdout)
+            # the refine stage's box: 0.3 of each range around the better start's best
+            s2 = read(os.path.join(out, "stage-2.json"))
+            self.assertEqual((s2["seed"], s2["iterations"]), (9, 1))
+            at = dict(zip(bests[better]["names"], bests[better]["position"]))
+            full = {p["name"]: p for p in c["parameters"]}
+            for p in s2["parameters"]:
+                width = full[p["name"]]["upper"] - full[p["name"]]["lower"]
+                self.assertAlmostEqual(p["upper"] - p["lower"], 0.3 * width, places=9)
+                self.assertLessEqual(p["lower"], at[p["name"]] + 1e-12)
+                self.assertGreaterEqual(p["upper"], at[p["name"]] - 1e-12)
+            # one history: start 1, start 2, the refine stage, counters rising throughout
+            with open(os.path.join(out, "history.jsonl")) as f:
+                h = [json.loads(l) for l in f]
+            tags = [(x["stage"], x.get("start")) for x in h]
+            self.assertEqual(sorted(set(tags)), [(1, 1), (1, 2), (2, None)])
+            self.assertEqual(tags, sorted(tags, key=lambda t: (t[0], t[1] or 0)))
+            evaluations = [x["evaluations"] for x in h]
+            self.assertEqual(evaluations, sorted(evaluations))
+            self.assertGreater(evaluations[-1], max(b["evaluations"] for b in bests))
+            gbest = [x["gbest_fitness"] for x in h]
+            self.assertEqual(gbest, sorted(gbest))
+            # the run's best is the best of the three searches
+            run_best = read(os.path.join(out, "best.json"))
+            s2_best = read(os.path.join(out, "stage-2", "best.json"))
+            self.assertEqual(run_best["fitness"], max(bests[better]["fitness"], s2_best["fitness"]))
+            self.assertEqual(run_best["fitness"], gbest[-1])
+            for k in (1, 2):
+                self.assertTrue(os.path.exists(os.path.join(out, "logs", f"master-stage-1-start-{k}.log")))
+            self.assertTrue(os.path.exists(os.path.join(out, "convergence.png")))
+
+
+if __name__ == "__main__":
+    unittest.main()
