@@ -97,6 +97,7 @@ def arm_config(walk, overrides, seed, iterations):
     if c.get("algorithm", "clpso") not in ("clpso", "pso"):
         for k in CLPSO_KEYS:
             c.pop(k, None)
+    c.pop("refine", None)  # run.sh's second stage: an experiment's budget is its iterations alone
     c["seed"] = seed
     c["iterations"] = iterations
     # equal budgets: the iterations alone end a run (the walk config's own wall-clock stop, if any, is dropped)

@@ -90,7 +90,10 @@ def summary_table(results, modes):
             v = [r["replay_speed"] for r in t2 if r["arm"] == arm]
             if v:
                 rows.append((f"2 ({modes['2']})", f"{arm} CoM height", f"{spread(v)}", f"{paper:.2f}"))
-    for sub, server in (("turning", "gaitswarm-sim"), ("turning-rcss", "rcssserver3d")):
+    # Table 3 with repeats: the omni gait (turning-test.py) and experiment 3's layered gait, either server
+    for sub, what in (("turning", "omni gait, gaitswarm-sim"), ("turning-rcss", "omni gait, rcssserver3d"),
+                      ("turning-layered", f"{modes['3']}, layered gait, gaitswarm-sim"),
+                      ("turning-layered-rcss", f"{modes['3']}, layered gait, rcssserver3d")):
         path = os.path.join(results, "exp3", sub, "table3-repeats.json")
         if not os.path.exists(path):
             continue
@@ -100,13 +103,7 @@ def summary_table(results, modes):
                 continue
             ours = (f"{r['mean_speed']:.3f} ({r['mean_time_s']:.2f} s), {r['reached']}/{r['walks']} reached, {r['fell']} fell"
                     if r.get("mean_speed") else f"0/{r['walks']} reached")
-            rows.append((f"3, omni gait, {server}", f"turning test, {r['angle_deg']} deg", ours,
-                         f"{r['paper_speed']:.3f} ({r['paper_time_s']:.2f} s)"))
-    t3 = load(3, "table3")
-    if t3:
-        for r in t3:
-            ours = f"{r['speed']:.3f} ({r['time_s']:.2f} s)" if r.get("speed") else ("fell" if r.get("fell") else "not reached")
-            rows.append((f"3 ({modes['3']})", f"turning test, {r['angle_deg']} deg", ours,
+            rows.append((f"3, {what}", f"turning test, {r['angle_deg']} deg", ours,
                          f"{r['paper_speed']:.3f} ({r['paper_time_s']:.2f} s)"))
     if not rows:
         return ""
@@ -148,6 +145,15 @@ def turning_repeats(results):
                           "with seeded start disturbances (heading +-3 deg, up to 0.3 s more standing, GYR noise of one "
                           "last digit), the game in PlayOn; on rcssserver3d a fresh free-running sync server per walk. "
                           "Every walk's summary is in `turning.jsonl`, the paths in `turning-paths.png`.")
+
+
+def layered_rcss(results):
+    """Table 3 of experiment 3's layered gait on rcssserver3d (turning-test.py --server rcss), when run."""
+    return repeated_walks(results, ("turning-layered-rcss",), "table3-repeats", "turning-paths.png",
+                          "### Table 3 of the layered gait on rcssserver3d",
+                          "`scripts/experiments/turning-test.py --gait results/exp3/runs/layer-stop/best.json --server "
+                          "rcss --rcss DIR --idle 2 --out results/exp3/turning-layered-rcss`: the same walks as Table 3 "
+                          "above, each on a fresh free-running sync rcssserver3d 0.7.3.")
 
 
 def waypoint_courses(results):
@@ -231,20 +237,28 @@ def write_readme(results):
            "about 1 cm over a step. The paper's Table 2 polynomial lies outside these bounds (and is infeasible in the "
            "pendulum model near the step ends: c_z''(0) = 2 a2 = -17.6 m/s^2, so g + c_z'' < 0 there), so our Table 2 is not "
            "expected to resemble the paper's in a1-a4. Paper: 0.74 m/s.",
-        "3": "Layered learning: each layer is a PCLPSO run whose base gait is the previous layer's best "
-           "(the first: experiment 2's best gait). Layers: a sidestepping walk (Ds forward and 0.02 m to the "
-           "left per step), a curving walk (Ds forward and 5 deg per step for 6 s), then the paper's two target "
-           "points (objective `walk_targets`: each evaluation walks with goto's steering to a point 4 m away "
-           "45 deg to the left and to one 4 m away 60 deg to the right, and scores the mean speed toward them, "
-           "distance / time when reached within 12 s, else distance made good / 12 s, less 5 after a fall); "
-           "the last layer adds the gait's limits D_lat (up to the paper's 0.04 m) and S_theta (up to 15 deg) "
-           "to the search, which goto steers within. Each walk's "
-           "path is in `turning-<angle>.csv`. The turning test walks the final "
-           "gait with `gaitswarm-agent goto` to a target 15 m away from (-7.5, 0), the robot turned "
-           "away from it by the initial angle; speed = 15 m / time as in the paper. One walk per angle: a fall "
-           "anywhere on the 15 m ends it (an earlier full run of the same code with 30 iterations per layer, "
-           "2026-12-16, reached the target at 45, 60 and 90 deg, 0.776, 0.535 and 0.762 m/s, and fell at 30 deg): "
-           "the layered gait turns, but not yet reliably over 15 m.",
+        "3": "Overlapping layered learning (configs/exp/exp3.json): each layer is a PCLPSO run whose base gait is "
+           "the previous layer's best (the first's: the shipped fast walk `configs/gaits/omni.json`; experiment 2's "
+           "best gait, the paper's base, reached the 15 m target in 8 of 12 seeded turning-test walks, the omni "
+           "gait in 25 of 25), searching the parameters of the layer before in a box of 0.3 of their range around "
+           "that gait and adding its own. Every layer's objective is `walk_targets`: an evaluation is 4 walks of "
+           "`gaitswarm-agent goto`'s controller with its default steering (the walk the test runs) from a stand, "
+           "each to a target point placed by a seeded draw (the course turned by up to 8-10 deg about the start, "
+           "its length changed by up to 0.3-0.5 m) under seeded start disturbances (heading +-3 deg, up to 0.3 s "
+           "more standing, GYR noise of one last digit); F is their mean target score (m/s toward the targets, "
+           "less 5 after a fall). Layers: *start*, turning away from standing at the test's initial angles "
+           "(targets 6 m off at 30, -45, 60 and -90 deg of the start heading), adding S_theta up to the paper's "
+           "15 deg per step; *curves*, the paper's two target points (8 m at 45 and -60 deg) and two more, each "
+           "through a via point (turning while walking), adding the balance feedback gains within about +-0.1 "
+           "of the base gait's; *stop*, standing within 0.15 m of points 8 m off at 30 and -90 deg (twice each), "
+           "adding D_lat up to the paper's 0.04 m. Table 3 walks the final gait with "
+           "`scripts/experiments/turning-test.py` (goto's default flags) 5 times per angle from (-7.5, 3) to a "
+           "target 15 m away, the robot turned away by the initial angle, with seeded start disturbances; speed "
+           "= 15 m / time as in the paper; every walk's line is in `turning-layered/turning.jsonl`. The full run "
+           "took 34 min (start 8.1, curves 13.6, stop 12.1, Table 3 under 1). Two designs before this one failed "
+           "the 15 m test although their layers scored well (docs/omni-walk.md): layers of 2.5-4 m walks on experiment 2's gait (4 of 20 "
+           "reached: the gaits fell 3-11 s into the long walk, at a speed the short walks never held), and "
+           "feedback gains searched over their whole range (the curves layer's gait: 4 of 12).",
     }
     for n in EXPERIMENTS:
         d = os.path.join(results, f"exp{n}")
@@ -267,6 +281,7 @@ def write_readme(results):
         if pngs:
             parts.append(" ".join(f'<img src="exp{n}/{f}" width="360" alt="{f}">' for f in pngs))
         if n == "3":
+            parts += layered_rcss(results)
             parts += turning_repeats(results)
             parts += waypoint_courses(results)
     with open(os.path.join(results, "README.md"), "w") as f:

@@ -16,10 +16,10 @@ exp_common.py (paths, the paper's figures, run files), over scripts/lib/ (gs_age
 """
 import argparse
 import copy
-import csv
 import json
-import math
 import os
+import shutil
+import subprocess
 import sys
 import time
 
@@ -32,6 +32,7 @@ from exp_common import EXPERIMENTS, PAPER_SPEEDS, PAPER_TABLE2, ROOT, best_of, g
 from exp_runner import Sim, arm_config, evaluations_to_speed, plan_csv, real_server_trial, run_optimisation  # noqa: E402
 from exp_figures import convergence_by_evaluations, convergence_figure, finish, swing_of  # noqa: E402
 from exp_tables import write_readme, write_table  # noqa: E402
+import refine  # noqa: E402  (scripts/lib: the box around a gait)
 
 
 
@@ -343,79 +344,107 @@ def experiment2(cfg, cfg_path, out, quick, build, results):
 def experiment3(cfg, cfg_path, out, quick, build, results):
     walk_path, walk = walk_config(cfg, cfg_path)
     iterations = cfg["iterations"]["quick" if quick else "full"]
-    base_run = layered_base(cfg.get("base_gait_from"), results)
+    # the base gait: a gait file of the config's ("base_gait"), else an earlier experiment's best
+    base_file = os.path.normpath(os.path.join(os.path.dirname(cfg_path), cfg["base_gait"])) if cfg.get("base_gait") else None
+    base_run = None if base_file else layered_base(cfg.get("base_gait_from"), results)
     gait = walk["objective_config"].get("gait", "default")
-    if base_run:
+    if base_file:
+        g = read_json(base_file)
+        gait = g.get("gait", g)
+        say(f"exp3: layer 1 starts from {os.path.relpath(base_file, ROOT)}")
+    elif base_run:
         gait = read_best(base_run)["gait"]
         say(f"exp3: layer 1 starts from the best of {os.path.relpath(base_run, ROOT)}")
+    # overlapping layered learning: each layer searches the parameters of the layer before (the
+    # config's "parameters" for the first) and adds its own; with the layer's "box" the inherited
+    # ones are searched in that fraction of their range around the gait the layer starts from (the
+    # new ones over their whole range)
+    searched = []
     layer_runs = []
-    for layer in cfg["layers"]:
+    for n, layer in enumerate(cfg["layers"]):
+        inherited = copy.deepcopy(cfg["parameters"]) if n == 0 else searched
+        added = copy.deepcopy(layer.get("add", []))
+        box = layer.get("box")
+        params = []
+        for p in inherited:
+            if box and isinstance(gait, dict) and p["name"] in gait:
+                params.append(refine.box_around(p, gait[p["name"]], box))
+            else:
+                params.append(copy.deepcopy(p))
+        params += copy.deepcopy(added)
+        searched = [copy.deepcopy(p) for p in inherited] + added
         over = dict(cfg["optimizer"])
-        over["parameters"] = copy.deepcopy(cfg["parameters"]) + copy.deepcopy(layer.get("add", []))
-        if "objective" in layer:
-            over["objective"] = layer["objective"]
+        over["parameters"] = params
+        over["objective"] = layer.get("objective", walk.get("objective", "walk_forward"))
         oc = copy.deepcopy(walk["objective_config"])
         oc["gait"] = gait
-        oc.setdefault("trial", {}).update(layer["trial"])
+        trial = oc.setdefault("trial", {})
+        if over["objective"] == "walk_targets":
+            # a walk to targets takes the start disturbances only, and none of a straight trial's keys
+            for k in ("duration", "repeats", "perturb"):
+                trial.pop(k, None)
+        trial.update(copy.deepcopy(layer["trial"]))
         over["objective_config"] = oc
         c = arm_config(walk, over, cfg["seed"], iterations)
         r = run_optimisation(f"exp3 layer {layer['name']}", c, os.path.join(out, "runs", f"layer-{layer['name']}"), build)
         layer_runs.append((layer["name"], r))
         gait = read_best(r)["gait"]
     final = os.path.join(layer_runs[-1][1], "best.json")
+    layer_rows = []
+    for (name, r), layer in zip(layer_runs, cfg["layers"]):
+        h = read_history(r)[-1]
+        best = read_best(r)
+        layer_rows.append({"layer": name, "objective": layer.get("objective", walk.get("objective")),
+                           "walks": len(layer["trial"].get("targets", [])) * layer["trial"].get("repeats", 1),
+                           "parameters": len(best["names"]), "positions": h["positions"],
+                           "evaluations": h["evaluations"], "gbest_F": h["gbest_fitness"],
+                           "gbest_speed": h.get("gbest_speed"), "run": os.path.relpath(r, out)})
 
-    # the turning test: a target 15 m away, the robot turned away from it by each initial angle
+    # Table 3: the turning test with seeded repeats (scripts/experiments/turning-test.py with goto's
+    # default flags), the layered gait from (-7.5, 3) to a target 15 m away
     tt = cfg["turning_test"]
-    sim = Sim(build, out)
-    rows, paths = [], {}
-    try:
-        start = tt["start"]
-        target = (start[0] + tt["distance"], start[1])
-        for angle in tt["angles_deg"]:
-            path, s = sim.goto(final, target, start, angle, tt["max_time"], tt.get("turn_gain", 0.5),
-                               tt.get("lateral_range", 0.5))
-            paper = next(p for p in cfg["paper_table3"] if p["angle_deg"] == angle)
-            rows.append({"distance_m": tt["distance"], "angle_deg": angle, "reached": s["reached"], "fell": s["fell"],
-                         "time_s": s["time"] if s["reached"] else None, "speed": s["speed"] if s["reached"] else None,
-                         "walked_s": s["time"], "to_go_m": math.dist(s["end"], target),
-                         "path_m": s["path_length"], "steps": s["steps"], "paper_time_s": paper["time_s"],
-                         "paper_speed": paper["speed"]})
-            paths[angle] = path
-            with open(os.path.join(out, f"turning-{angle}.csv"), "w", newline="") as f:
-                w = csv.writer(f)
-                keys = ["t", "x", "y", "heading_deg", "distance", "forward", "lateral", "turn_deg"]
-                w.writerow(keys)
-                for q in path[::5]:
-                    w.writerow([f"{q[k]:.4f}" for k in keys])
-            say(f"exp3 turning test {angle} deg: " + (f"{s['time']:.2f} s, {s['speed']:.3f} m/s" if s["reached"] else
-                                                       f"not reached ({'fell' if s['fell'] else 'out of time'})"))
-        layer_rows = []
-        for name, r in layer_runs:
-            h = read_history(r)[-1]
-            layer_rows.append({"layer": name, "positions": h["positions"], "evaluations": h["evaluations"],
-                               "gbest_F": h["gbest_fitness"], "run": os.path.relpath(r, out)})
-    finally:
-        sim.close()
+    repeats = tt["repeats"]["quick" if quick else "full"]
+    tdir = os.path.join(out, "turning-layered")
+    cmd = [sys.executable, os.path.join(ROOT, "scripts", "experiments", "turning-test.py"), "--gait", final,
+           "--angles", ",".join(str(a) for a in tt["angles_deg"]), "--repeats", str(repeats),
+           "--max-time", str(tt["max_time"]), "--seed", str(tt.get("seed", 1)), "--build", build, "--out", tdir]
+    say(f"exp3: the turning test, {repeats} walk(s) per angle: {' '.join(os.path.relpath(x, ROOT) if x.startswith(ROOT) else x for x in cmd[1:])}")
+    done = subprocess.run(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
+    for line in done.stderr.splitlines():
+        say("exp3 " + line)
+    if done.returncode != 0:
+        sys.exit(f"experiment: the turning test failed (exit {done.returncode})")
+    t3 = read_json(os.path.join(tdir, "table3-repeats.json"))
+    rows = [{"angle_deg": r["angle_deg"], "walks": r["walks"], "reached": r["reached"], "fell": r["fell"],
+             "mean_time_s": r["mean_time_s"], "worst_time_s": r["worst_time_s"], "mean_speed": r["mean_speed"],
+             "worst_speed": r["worst_speed"], "paper_time_s": r["paper_time_s"], "paper_speed": r["paper_speed"]}
+            for r in t3["rows"]]
     write_table(out, "table3", rows,
-                [("distance_m", "walking distance m"), ("angle_deg", "initial angle deg"), ("time_s", "time s (ours)"),
-                 ("speed", "speed m/s (ours)"), ("paper_time_s", "time s (paper)"), ("paper_speed", "speed m/s (paper)"),
-                 ("reached", "reached"), ("fell", "fell"), ("walked_s", "walked s"), ("to_go_m", "left to go m"),
-                 ("path_m", "path m"), ("steps", "steps")],
-                "Table 3: turning test (gaitswarm-agent goto with the layered gait)",
-                f"speed = 15 m / time, as the paper's (15 / 21.27 = 0.705); goto --turn-gain {tt.get('turn_gain', 0.5)} "
-                f"--lateral-range {tt.get('lateral_range', 0.5)} (the quick-run gait fell in the sidesteps close to the "
-                "target at the default 0.5 m, and in turns at the default gain 0.5).")
-    write_table(out, "table-layers", layer_rows, [("layer", "layer"), ("positions", "positions"),
-                                                  ("evaluations", "evaluations"), ("gbest_F", "gBest F"), ("run", "run")],
-                "Experiment 3: the layers")
-    fig, ax = plt.subplots(figsize=(7.2, 3.6))
-    for angle, p in paths.items():
-        ax.plot([q["x"] for q in p], [q["y"] for q in p], label=f"{angle} deg")
-    ax.plot([target[0]], [target[1]], "k*", ms=12, label="target")
-    finish(fig, ax, "x, m", "y, m (not to the scale of x)", "Turning test: paths to a target 15 m away", os.path.join(out, "fig-turning-paths.png"), legend_size=8)
+                [("angle_deg", "initial angle deg"), ("walks", "walks"), ("reached", "reached"), ("fell", "fell"),
+                 ("mean_time_s", "mean time s"), ("worst_time_s", "worst time s"), ("mean_speed", "mean speed m/s"),
+                 ("worst_speed", "worst speed m/s"), ("paper_time_s", "time s (paper)"),
+                 ("paper_speed", "speed m/s (paper)")],
+                "Table 3: turning test (gaitswarm-agent goto with the layered gait, gaitswarm-sim)",
+                f"{repeats} seeded walks per angle (start heading +-3 deg around it, up to 0.3 s more standing, GYR "
+                "noise of one last digit) with goto's default flags, from (-7.5, 3) to a target 15 m away; speed = 15 m "
+                "/ time, as the paper's (15 / 21.27 = 0.705). Every walk: turning-layered/turning.jsonl; paths: "
+                "fig-turning-paths.png. On rcssserver3d: scripts/experiments/turning-test.py --gait "
+                "results/exp3/runs/layer-" + layer_runs[-1][0] + "/best.json --server rcss --out "
+                "results/exp3/turning-layered-rcss (docs/omni-walk.md).")
+    write_table(out, "table-layers", layer_rows,
+                [("layer", "layer"), ("objective", "objective"), ("walks", "walks per evaluation"),
+                 ("parameters", "parameters searched"), ("positions", "positions"), ("evaluations", "evaluations"),
+                 ("gbest_F", "gBest F"), ("gbest_speed", "gBest speed m/s"), ("run", "run")],
+                "Experiment 3: the layers",
+                "a walk_targets layer's F is its walks' mean target score: distance / time for a walk that reached "
+                "its target (and, with stop_radius, stood within it) in time, else distance made good / time allowed, "
+                "less the fall penalty after a fall (agent/runtime/fitness.hpp)")
+    if os.path.exists(os.path.join(tdir, "turning-paths.png")):
+        shutil.copyfile(os.path.join(tdir, "turning-paths.png"), os.path.join(out, "fig-turning-paths.png"))
     write_json(os.path.join(out, "meta.json"), {"experiment": 3, "quick": quick, "walk_config": os.path.relpath(walk_path, ROOT),
-                                                "iterations": iterations,
-                                                "base_gait_from": os.path.relpath(base_run, ROOT) if base_run else "walk config"})
+                                                "iterations": iterations, "turning_repeats": repeats,
+                                                "layers": [name for name, _ in layer_runs],
+                                                "base_gait_from": os.path.relpath(base_file or base_run, ROOT) if (base_file or base_run) else "walk config"})
 
 
 

@@ -13,21 +13,24 @@
 #      evaluations with bands over seeds, evaluations to 0.74 m/s.
 #   2  constant against variable CoM height and ZMP ramp (Eq. 1 a1-a4, Eq. 2), PCLPSO 2 x 4, from
 #      experiment 1's best gait: Figs. 8-9, speeds (paper 0.74 m/s), Table 2 beside the paper's.
-#   3  layered learning of the omnidirectional walk (a sidestepping, a curving and a two-target-
-#      points layer, from experiment 2's best gait), then Table 3's turning test with
-#      gaitswarm-agent goto: a target 15 m away, initial angles 30 45 60 90 deg, beside the paper's.
+#   3  layered learning of the omnidirectional walk from configs/gaits/omni.json: three layers of
+#      seeded walks to target points with goto's controller (start-up turned away at the test's
+#      angles, curved paths through via points, stopping on a point), then Table 3's turning test
+#      with 5 seeded walks per angle (turning-test.py): a target 15 m away, 30 45 60 90 deg, beside
+#      the paper's.
 #
-#   Every evaluation is the fast walk's (configs/transfer/walk_fast_issue12.json, issue 12): the mean F of 3 seeded
+#   Every evaluation of experiments 1-2 is the fast walk's (configs/transfer/walk_fast_issue12.json, issue 12): the mean F of 3 seeded
 #   perturbed 10 s trials, a fall ending a trial; about 0.5 s of wall time per position with 8
 #   robots on one gaitswarm-sim on this 2-core machine.
 #   --quick     small budgets; each experiment takes a few minutes
 #               exp1: 3 seeds x 2 arms x 5 iterations x 8 particles (48 positions a run), ~3 min
 #               exp2: 3 seeds x 2 arms x 4 iterations x 8 (40 positions a run), ~3 min
-#               exp3: 3 layers x 3 iterations x 8 (32 positions a layer) + 4 goto walks, ~3 min
+#               exp3: 3 layers x 3 iterations x 8 (32 positions a layer) + 4 goto walks, ~4 min
 #               exp1b: 3 seeds x 6 arms x 48 positions; seed 1 alone (6 runs): 9 min measured
 #   (full)      exp1: 3 seeds x 2 arms x 60 iterations x 8 (488 positions a run): 28 min measured
 #               exp2: 3 seeds x 2 arms x 60 iterations x 8: 21 min measured
-#               exp3: 3 layers x 60 iterations x 8 + 4 goto walks: 7 min measured
+#               exp3: 3 layers x 100 iterations x 8 (808 a layer) + 20 goto walks: 34 min measured
+#               (2026-12-25, a quiet machine; each evaluation 4 walks of 6-8 m)
 #               exp1b: 3 seeds x 6 arms x 488 positions: 9-14 min a run measured (2026-12-20,
 #               two runs at a time on a machine shared with builds): about 1.8 h for all 18
 #               with two invocations at once (--seeds, --arms), longer one after another

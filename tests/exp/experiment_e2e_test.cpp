@@ -13,6 +13,7 @@
 #include <string>
 #include <sys/wait.h>
 #include <unistd.h>
+#include <utility>
 #include <vector>
 
 using nlohmann::json;
@@ -102,9 +103,9 @@ TEST_CASE("experiment 1 --quick writes tables, figures and runs with equal budge
   std::filesystem::remove_all(dir);
 }
 
-TEST_CASE("experiment 3 --quick: three layers chained, Table 3 and the turning paths", "[e2e][experiment]") {
-  // from the walk config's own gait (an empty results folder: no earlier experiment to build on),
-  // one iteration per layer
+TEST_CASE("experiment 3 --quick: three walk-to-targets layers chained, Table 3 with repeats", "[e2e][experiment]") {
+  // from the config's base gait (configs/gaits/omni.json; an empty results folder: no earlier
+  // experiment is read), one iteration per layer, one turning-test walk per angle
   const std::string dir = fresh_dir("experiment3");
   const std::string empty = fresh_dir("experiment3-results");
   const int rc = shell("BUILD_DIR=" GS_BUILD_DIR " " GS_EXPERIMENT_SCRIPT " 3 --quick --iterations 1 --results " + empty +
@@ -113,13 +114,18 @@ TEST_CASE("experiment 3 --quick: three layers chained, Table 3 and the turning p
   INFO(log);
   REQUIRE(rc == 0);
 
-  // the layers, in order, each a run of its own with 8 particles x (the initial one + 1 iteration)
+  // the layers, in order, each a run of its own with 8 particles x (the initial one + 1 iteration),
+  // each walking to targets, each searching what the one before searched and more
   const json layers = json::parse(read_text(dir + "/table-layers.json"));
   REQUIRE(layers.size() == 3);
-  const std::vector<std::string> names{"lateral", "turn", "targets"};
+  const std::vector<std::string> names{"start", "curves", "stop"};
+  const std::vector<int> searched{9, 11, 12};
   for (std::size_t i = 0; i < layers.size(); ++i) {
     INFO(layers[i].dump());
     CHECK(layers[i]["layer"] == names[i]);
+    CHECK(layers[i]["objective"] == "walk_targets");
+    CHECK(layers[i]["parameters"] == searched[i]);
+    CHECK(layers[i]["walks"] == 4);
     const std::string run = dir + "/" + layers[i]["run"].get<std::string>();
     const auto h = history(run);
     REQUIRE_FALSE(h.empty());
@@ -128,13 +134,40 @@ TEST_CASE("experiment 3 --quick: three layers chained, Table 3 and the turning p
     CHECK(layers[i]["gbest_F"].get<double>() == Approx(h.back()["gbest_fitness"].get<double>()));
     CHECK(std::filesystem::exists(run + "/best.json"));
   }
-  // each layer starts from the one before: the later layers' base gait is the earlier's best
-  const json turn_config = json::parse(read_text(dir + "/runs/layer-turn/run_config.json"));
-  const json lateral_best = json::parse(read_text(dir + "/runs/layer-lateral/best.json"));
-  CHECK(turn_config["objective_config"]["gait"]["Ds"] == lateral_best["gait"]["Ds"]);
+  // each layer starts from the one before: its base gait is the earlier's best, and the inherited
+  // parameters are searched in the layer's box (0.3 of the range) around it, the new ones whole
+  const json curves = json::parse(read_text(dir + "/runs/layer-curves/run_config.json"));
+  const json start_best = json::parse(read_text(dir + "/runs/layer-start/best.json"));
+  const json stop = json::parse(read_text(dir + "/runs/layer-stop/run_config.json"));
+  CHECK(curves["objective_config"]["gait"]["Ds"] == start_best["gait"]["Ds"]);
+  CHECK(curves["objective_config"]["trial"]["targets"][0]["via"].size() == 1);
+  CHECK(stop["objective_config"]["trial"]["stop_radius"].get<double>() == Approx(0.15));
+  auto range = [](const json& config, const std::string& name) {
+    for (const json& p : config["parameters"])
+      if (p["name"] == name) return std::pair{p["lower"].get<double>(), p["upper"].get<double>()};
+    FAIL("no parameter " << name);
+    return std::pair{0.0, 0.0};
+  };
+  const auto [ds_lo, ds_hi] = range(curves, "Ds");
+  CHECK(ds_hi - ds_lo == Approx(0.3 * (0.14 - 0.06)));
+  CHECK(start_best["gait"]["Ds"].get<double>() >= ds_lo);
+  CHECK(start_best["gait"]["Ds"].get<double>() <= ds_hi);
+  CHECK(range(curves, "k_ankle_pitch") == std::pair{0.1, 0.35});
+  CHECK(range(stop, "D_lat") == std::pair{0.01, 0.04});
+  // the first layer searches in its box around the base gait's values, its own S_theta whole
+  const json start = json::parse(read_text(dir + "/runs/layer-start/run_config.json"));
+  const std::string script = GS_EXPERIMENT_SCRIPT;  // SOURCE/scripts/experiments/experiment.sh
+  const std::string source = script.substr(0, script.rfind("/scripts/"));
+  const json omni = json::parse(read_text(source + "/configs/gaits/omni.json"));
+  const auto [start_lo, start_hi] = range(start, "Ds");
+  CHECK(start_hi - start_lo == Approx(0.3 * (0.14 - 0.06)));
+  CHECK(omni["gait"]["Ds"].get<double>() > start_lo);
+  CHECK(omni["gait"]["Ds"].get<double>() < start_hi);
+  CHECK(start["objective_config"]["gait"]["Ds"] == omni["gait"]["Ds"]);
+  CHECK(range(start, "S_theta").second == Approx(15.0 * 3.14159265 / 180.0).epsilon(1e-4));
 
-  // Table 3: the four angles of the paper, beside its times; a walk that reached has a time and a
-  // speed of 15 m over it, one that did not has neither
+  // Table 3: the four angles of the paper, beside its times, one seeded walk each; a mean speed is
+  // 15 m over the mean time of the walks that reached
   const json table = json::parse(read_text(dir + "/table3.json"));
   REQUIRE(table.size() == 4);
   const std::vector<int> angles{30, 45, 60, 90};
@@ -144,24 +177,25 @@ TEST_CASE("experiment 3 --quick: three layers chained, Table 3 and the turning p
     INFO(r.dump());
     CHECK(r["angle_deg"] == angles[i]);
     CHECK(r["paper_time_s"].get<double>() == Approx(paper[i]));
-    CHECK(r["distance_m"].get<double>() == Approx(15.0));
-    if (r["reached"].get<bool>()) {
-      CHECK(r["speed"].get<double>() == Approx(15.0 / r["time_s"].get<double>()).epsilon(0.02));
-      CHECK(r["to_go_m"].get<double>() < 0.5);
+    CHECK(r["walks"] == 1);
+    if (r["reached"].get<int>() == 1) {
+      CHECK(r["mean_speed"].get<double>() == Approx(15.0 / r["mean_time_s"].get<double>()).epsilon(0.001));
     } else {
-      CHECK(r["time_s"].is_null());
-      CHECK(r["speed"].is_null());
+      CHECK(r["reached"] == 0);
+      CHECK(r["mean_time_s"].is_null());
+      CHECK(r["mean_speed"].is_null());
     }
-    const std::string path_csv = read_text(dir + "/turning-" + std::to_string(angles[i]) + ".csv");
-    CHECK(path_csv.rfind("t,x,y,heading_deg,distance,forward,lateral,turn_deg", 0) == 0);
-    CHECK(std::count(path_csv.begin(), path_csv.end(), '\n') > 5);
   }
-  CHECK(read_text(dir + "/table3.md").find("| 90 |") != std::string::npos);
+  // every walk's line, as turning-test.py writes it
+  const std::string walks = read_text(dir + "/turning-layered/turning.jsonl");
+  CHECK(std::count(walks.begin(), walks.end(), '\n') == 4);
+  CHECK(read_text(dir + "/table3.md").find("| 90 | 1 |") != std::string::npos);
   CHECK(read_text(dir + "/fig-turning-paths.png").substr(1, 3) == "PNG");
   const json meta = json::parse(read_text(dir + "/meta.json"));
   CHECK(meta["experiment"] == 3);
   CHECK(meta["quick"] == true);
-  CHECK(meta["base_gait_from"] == "walk config");
+  CHECK(meta["turning_repeats"] == 1);
+  CHECK(meta["base_gait_from"] == "configs/gaits/omni.json");
   std::filesystem::remove_all(dir);
   std::filesystem::remove_all(empty);
 }
