@@ -137,13 +137,6 @@ class Sim:
     def trial(self, gait):
         return gs_formats.trial(self.json_lines("trial", ["--gait", gait])[-1])
 
-    def goto(self, gait, target, start, heading_deg, max_time, turn_gain=0.5, lateral_range=0.5):
-        lines = self.json_lines("goto", ["--gait", gait, "--target", str(target[0]), str(target[1]),
-                                         "--x", str(start[0]), "--y", str(start[1]), "--heading", str(heading_deg),
-                                         "--max-time", str(max_time), "--turn-gain", str(turn_gain),
-                                         "--lateral-range", str(lateral_range)], ok=(0, 3))
-        return lines[:-1], lines[-1]
-
     def close(self):
         if self.proc.poll() is None:
             self.proc.send_signal(signal.SIGTERM)
