@@ -62,7 +62,7 @@ def main():
     if second is not None:
         ax.axvline(second["evaluations"], color="tab:gray", ls=":", lw=1.2, label="refine stage starts")
     # a first stage of several starts (refine.starts): where each later start's search begins
-    starts = [r for k, r in enumerate(rows) if r.get("start", 1) > 1 and rows[k - 1].get("start") != r.get("start")]
+    starts = [r for before, r in zip(rows, rows[1:]) if r.get("start", 1) > 1 and before.get("start") != r.get("start")]
     for k, r in enumerate(starts):
         ax.axvline(r["evaluations"], color="tab:olive", ls="--", lw=1.0, label="next start" if k == 0 else None)
     ax.set_xlabel("evaluations")

@@ -387,13 +387,13 @@ def experiment3(cfg, cfg_path, out, quick, build, results):
         over["objective_config"] = oc
         c = arm_config(walk, over, cfg["seed"], iterations)
         r = run_optimisation(f"exp3 layer {layer['name']}", c, os.path.join(out, "runs", f"layer-{layer['name']}"), build)
-        layer_runs.append((layer["name"], r))
-        gait = read_best(r)["gait"]
+        best = read_best(r)
+        layer_runs.append((layer["name"], r, best))
+        gait = best["gait"]
     final = os.path.join(layer_runs[-1][1], "best.json")
     layer_rows = []
-    for (name, r), layer in zip(layer_runs, cfg["layers"]):
+    for (name, r, best), layer in zip(layer_runs, cfg["layers"]):
         h = read_history(r)[-1]
-        best = read_best(r)
         layer_rows.append({"layer": name, "objective": layer.get("objective", walk.get("objective")),
                            "walks": len(layer["trial"].get("targets", [])) * layer["trial"].get("repeats", 1),
                            "parameters": len(best["names"]), "positions": h["positions"],
@@ -443,7 +443,7 @@ def experiment3(cfg, cfg_path, out, quick, build, results):
         shutil.copyfile(os.path.join(tdir, "turning-paths.png"), os.path.join(out, "fig-turning-paths.png"))
     write_json(os.path.join(out, "meta.json"), {"experiment": 3, "quick": quick, "walk_config": os.path.relpath(walk_path, ROOT),
                                                 "iterations": iterations, "turning_repeats": repeats,
-                                                "layers": [name for name, _ in layer_runs],
+                                                "layers": [name for name, _, _ in layer_runs],
                                                 "base_gait_from": os.path.relpath(base_file or base_run, ROOT) if (base_file or base_run) else "walk config"})
 
 
