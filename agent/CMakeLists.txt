@@ -20,11 +20,12 @@ gs_library(agent_runtime
   SOURCES runtime/fitness.cpp runtime/robot_state.cpp runtime/joint_control.cpp runtime/session.cpp
           runtime/walk_diagnostics.cpp
           runtime/trainer.cpp runtime/walk_driver.cpp runtime/walk_measures.cpp runtime/trial.cpp
-          runtime/monitor_recorder.cpp
+          runtime/monitor_recorder.cpp runtime/goto_steer.cpp runtime/walk_controller.cpp
   DEPS gs::walk gs::proto gs::net gs::robot_model Eigen3::Eigen nlohmann_json::nlohmann_json)
 
-# walking to a target point (goto): steering and the walk loop
-gs_library(agent_goto SOURCES runtime/goto_steer.cpp runtime/goto_walk.cpp DEPS gs::agent_runtime gs::walk)
+# walking to a target point (goto): its course (via points, facing, stopping on a point) on the
+# walk controller and the steering of the runtime
+gs_library(agent_goto SOURCES runtime/goto_walk.cpp DEPS gs::agent_runtime gs::walk)
 
 # the walk as an optimizer objective: straight trials or walks to target points
 gs_library(agent_objective SOURCES runtime/walk_objective.cpp DEPS gs::formats gs::agent_goto gs::agent_runtime

@@ -120,6 +120,14 @@ void add_trial_options(po::options_description& opts) {
       ("forward", po::value<double>(), "forward motion per step, m (default: the gait's Ds)")
       ("lateral", po::value<double>()->default_value(0.0), "sideways motion per step, m, + to the left")
       ("turn", po::value<double>()->default_value(0.0), "turn per step, degrees, + counter-clockwise")
+      ("hold-line",
+       "steer the walk to hold its start line (through the settled start along --heading): at every step goto's "
+       "controller turns toward the point --line-lookahead ahead on the line (a forward walk only; needs myorien). "
+       "Without it the trial walks its fixed request, as the paper's")
+      ("line-lookahead", po::value<double>()->default_value(runtime::LineHold{}.lookahead),
+       "with --hold-line: how far ahead on the line the walk aims, m")
+      ("line-gain", po::value<double>()->default_value(runtime::LineHold{}.turn_gain),
+       "with --hold-line: the fraction of the bearing error turned per step")
       ("gamma1", po::value<double>()->default_value(f.gamma1), "Eq. 23 weight of f_dis")
       ("gamma2", po::value<double>()->default_value(f.gamma2), "Eq. 23 weight of f_zmp")
       ("gamma3", po::value<double>()->default_value(f.gamma3), "Eq. 23 weight of f_shake")
@@ -170,6 +178,8 @@ runtime::TrialOptions trial_options(const po::variables_map& vm) {
   if (vm.count("forward")) o.request.forward = vm["forward"].as<double>();
   o.request.lateral = vm["lateral"].as<double>();
   o.request.turn = vm["turn"].as<double>() * deg;
+  if (vm.count("hold-line"))
+    o.hold_line = runtime::LineHold{vm["line-lookahead"].as<double>(), vm["line-gain"].as<double>()};
   o.fitness.gamma1 = vm["gamma1"].as<double>();
   o.fitness.gamma2 = vm["gamma2"].as<double>();
   o.fitness.gamma3 = vm["gamma3"].as<double>();

@@ -29,7 +29,7 @@ nlohmann::json to_json(const runtime::TrialResult& r) {
                    {"feasible", r.feasible},     {"cycles", r.cycles},       {"plan_speed", r.plan_speed},
                    {"f_infeasible", r.terms.f_infeasible}, {"f_overspeed", r.terms.f_overspeed},
                    {"f_model", r.terms.f_model}, {"plan_outside", r.plan_outside}, {"plan_zmp_miss", r.plan_zmp_miss},       {"start", {r.start.x(), r.start.y()}},
-                   {"end", {r.end.x(), r.end.y()}}};
+                   {"end", {r.end.x(), r.end.y()}}, {"line_offset", r.line_offset}};
   if (!r.infeasible_reason.empty()) j["infeasible_reason"] = r.infeasible_reason;
   if (!r.error.empty()) j["error"] = r.error;
   j["server_clock"] = {{"start", r.server_clock}, {"irregular_steps", r.clock_irregular}};

@@ -3,11 +3,11 @@
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
-#include <deque>
 #include <numbers>
 #include <optional>
 #include <stdexcept>
 
+#include "agent/runtime/walk_controller.hpp"
 #include "agent/runtime/walk_driver.hpp"
 
 namespace gs::agent::runtime {
@@ -21,22 +21,6 @@ constexpr double kLat = 0.25;
 // 20 seeded stops on a point fell (each after overshooting by a few cm and reversing)
 constexpr double kBack = 0.2;
 constexpr double kNear = 0.75;
-
-// the plan's body pose now: the torso's position and heading
-walk::Pose2 plan_pose(const walk::WalkTargets& tg) { return {tg.torso.x(), tg.torso.y(), tg.torso_yaw}; }
-
-// the plan's body pose once the steps the engine keeps on a change are walked: set_request keeps
-// those lifting off before the committed CoM's end plus change_delay steps; at a lift-off the CoM
-// is committed to the middle of that step's single support
-walk::Pose2 plan_pose_committed(const walk::WalkEngine& engine, const walk::WalkTargets& now, double t) {
-  const walk::GaitParams& g = engine.params();
-  const double horizon = t + 0.5 * g.step_period + engine.options().change_delay * (g.step_period + g.double_support);
-  const auto& steps = engine.footsteps().steps;
-  std::optional<std::size_t> last;
-  for (std::size_t k = 0; k < steps.size() && steps[k].lift <= horizon; ++k) last = k;
-  if (!last || steps[*last].land <= t) return plan_pose(now);
-  return body_after_step(engine.footsteps(), *last);
-}
 
 // the distance from p to the segment a-b
 double segment_distance(const Eigen::Vector2d& p, const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
@@ -168,13 +152,12 @@ GotoResult walk_to(RobotLink& robot, TrainerLink* trainer, const walk::GaitParam
   result.start_bearing = first.bearing_error;
   for (std::size_t i = 1; i < course.size(); ++i) result.course_length += (course[i] - course[i - 1]).norm();
 
-  // walk: one engine per walk from a stand; each step re-steers the steps not committed yet
+  // walk: one walk from a stand at a time (the walk controller); each step re-steers the steps not
+  // committed yet
   const double t0 = robot.state().time;
   double t = 0.0, walk_t0 = 0.0;
-  std::optional<walk::WalkEngine> engine;
-  walk::StepRequest request;
-  int last_step = -2, steps_before = 0;
-  bool stopping = false;
+  WalkController controller(gait, geometry, walk_options, options.steps_ahead, options.speedup);
+  int steps_before = 0;
   bool facing = false;  // at the target: turning in place to options.face, stepping onto it (stop_radius)
   // the walks at the target: `pose` faces options.face within tolerance (or none was asked), and
   // stands within `share` of stop_radius of the target (or none was asked)
@@ -202,8 +185,7 @@ GotoResult walk_to(RobotLink& robot, TrainerLink* trainer, const walk::GaitParam
   const bool finish = options.face || options.stop_radius;
   Eigen::Vector2d path_mark = Eigen::Vector2d::Zero();
   walk::SupportPhase last_phase = walk::SupportPhase::stand;
-  const double stride = 2.0 * (gait.step_period + gait.double_support);
-  std::deque<std::pair<double, double>> yaw_offsets;  // (walk time, measured minus planned heading)
+  walk::StepRequest shown;  // the latest request given to the walk (the samples')
   driver->control().reset();
   while (true) {
     const RobotState& s = robot.state();
@@ -212,19 +194,15 @@ GotoResult walk_to(RobotLink& robot, TrainerLink* trainer, const walk::GaitParam
     if (!pose) throw std::runtime_error("goto: ground truth of the pose stopped");
 
     // a new walk from the stand when there is none (or the last one closed short of the target)
-    if (!engine) {
+    if (!controller.walking()) {
       if (t >= options.max_time) break;
       if (result.reached) {
         // at the target: done, or turn in place to the heading asked for and step onto the spot
         if (!finish || at_goal(*pose, 1.0)) break;
         facing = true;
-        request = face_request(*pose);
-        engine.emplace(gait, geometry, request, options.steps_ahead, walk_options);
-        yaw_offsets.clear();
+        shown = face_request(*pose);
+        controller.begin(shown, options.steps_ahead);
         walk_t0 = t;
-        last_step = -2;
-        stopping = false;
-        ++result.walks;
         continue;
       }
       // from a stand a target left behind is turned to, not passed again
@@ -235,27 +213,18 @@ GotoResult walk_to(RobotLink& robot, TrainerLink* trainer, const walk::GaitParam
         turn_to.lateral_range = 0.0;
         c = steer(*pose, options.target, gait, turn_to);
       }
-      request = c.request;
+      shown = c.request;
       const bool stop = c.arrived || c.passed;
-      engine.emplace(gait, geometry, stop ? walk::StepRequest{} : request, stop ? 0 : options.steps_ahead,
-                     walk_options);
-      yaw_offsets.clear();
+      controller.begin(stop ? walk::StepRequest{} : c.request, stop ? 0 : options.steps_ahead);
       walk_t0 = t;
-      last_step = -2;
-      stopping = stop;
-      ++result.walks;
     }
     const double tw = t - walk_t0;
-    const walk::WalkTargets now = engine->targets_at(tw);
-    // the torso yaws to and fro within a stride (by 10 deg in a fast walk): steer from the
-    // measured heading's offset to the plan's, averaged over the last stride
-    yaw_offsets.emplace_back(tw, walk::wrap_angle(pose->theta - now.torso_yaw));
-    while (yaw_offsets.front().first < tw - stride + 1e-9) yaw_offsets.pop_front();
+    const walk::WalkTargets& now = controller.observe(tw, pose->theta);
 
     // the sample (once per cycle: a new walk starts in the cycle the last one ended), the arrival, a fall
     pass_via(*pose, t);
     GotoSample sample{t, {pose->x, pose->y}, pose->theta, (aim() - Eigen::Vector2d(pose->x, pose->y)).norm(),
-                      static_cast<int>(leg), request};
+                      static_cast<int>(leg), shown};
     result.deviation = std::max(result.deviation, course_distance(sample.xy, course));
     // the path's length counts moves of 25 cm or more (not the torso's sway from step to step)
     if (result.path.empty()) {
@@ -283,15 +252,9 @@ GotoResult walk_to(RobotLink& robot, TrainerLink* trainer, const walk::GaitParam
     last_phase = now.phase;
 
     // each new step: steer the steps not committed yet from the pose the committed ones lead to
-    if (now.step != last_step && now.step >= 0 && !stopping) {
-      last_step = now.step;
-      double sin_sum = 0.0, cos_sum = 0.0;
-      for (const auto& [when, offset] : yaw_offsets) {
-        sin_sum += std::sin(offset);
-        cos_sum += std::cos(offset);
-      }
-      const walk::Pose2 steady{pose->x, pose->y, walk::wrap_angle(now.torso_yaw + std::atan2(sin_sum, cos_sum))};
-      const walk::Pose2 ahead = predict_pose(steady, plan_pose(now), plan_pose_committed(*engine, now, tw));
+    if (controller.step_due()) {
+      const walk::Pose2 steady = controller.steady({pose->x, pose->y});
+      const walk::Pose2 ahead = controller.ahead(steady);
       pass_via(ahead, t);
       SteerCommand c = steer_to(ahead);
       // a short walk (a restart close to the target) is not closed inside its start ramp on the
@@ -313,35 +276,32 @@ GotoResult walk_to(RobotLink& robot, TrainerLink* trainer, const walk::GaitParam
         c.arrived = (at_goal(ahead, 0.5) && (now.step >= walk_options.timing.ramp_steps + 2 || at_goal(steady, 0.5))) ||
                     (options.stop_radius && now.step >= 1 && at_goal(steady, kNear));
       }
-      // speeding up again (after a corner or a turn) by at most speedup of Ds a step
-      if (options.speedup > 0.0 && !facing)
-        c.request.forward = std::min(c.request.forward, request.forward + options.speedup * gait.step_length);
+      // speeding up again (after a corner or a turn) by at most speedup of Ds a step (not when
+      // turning in place)
       if (c.arrived || c.passed || (result.reached && !facing) || t >= options.max_time) {
-        (void)engine->set_request(walk::StepRequest{}, 0);  // false: the walk closes already
-        stopping = true;
-      } else if (engine->set_request(c.request, options.steps_ahead)) {
-        request = c.request;
+        controller.decide(StepDecision::close());
+      } else if (controller.decide(StepDecision::to(c.request, !facing))) {
+        shown = controller.request();
       }
     }
 
     // the walk's end: count its steps; stop when reached, else walk again
-    if (tw >= engine->end_time()) {
-      steps_before += static_cast<int>(engine->footsteps().steps.size());
-      engine.reset();
+    if (controller.ended(tw)) {
+      steps_before += static_cast<int>(controller.engine().footsteps().steps.size());
+      controller.end();
       if ((result.reached && !finish) || t >= options.max_time) break;
       continue;
     }
 
     // the targets one latency ahead with the gait's feedback, as a trial sends them
-    driver->aim(driver->command(*engine, now, tw));
+    driver->aim(driver->command(controller.engine(), now, tw));
     if (jitter.active()) robot.estimator().nudge_next_gyro(jitter.next());
     driver->step();
   }
   result.walked = t;
-  if (engine)
-    for (const auto& st : engine->footsteps().steps)
-      if (st.lift <= t - walk_t0) ++steps_before;
+  if (controller.walking()) steps_before += controller.steps_lifted(t - walk_t0);
   result.steps = steps_before;
+  result.walks = controller.walks();
   if (!result.reached) result.time = t;
   if (const auto last = measured()) {
     result.end_heading = last->theta;

@@ -16,9 +16,10 @@
 // With `perturb` the start heading and the settle take the seeded draws and the GYR its noise,
 // as in a perturbed trial (the heading reported as start_bearing is the one walked from).
 //
-// The walk is the trial's (walk_driver.hpp): the same placement, the targets one command latency
-// ahead with the gait's feedback, the gait's joint gain and start timing, so a gait walks here as
-// it was optimized.
+// The walk is the trial's: the same walk controller (walk_controller.hpp: one walk from a stand at
+// a time, each step re-planned by this course, the speed-up limit, the pose to steer from) and the
+// same walk driver (walk_driver.hpp: the placement, the targets one command latency ahead with the
+// gait's feedback, the gait's joint gain and start timing), so a gait walks here as it was optimized.
 //
 // x_f of Eq. 21 (the measured CoM ahead of the feet centre at each double-support start, in
 // the levelled torso frame) is recorded along the way, as the walk trial does (trial.hpp).

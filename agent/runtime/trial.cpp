@@ -4,11 +4,30 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "agent/runtime/goto_steer.hpp"
+#include "agent/runtime/walk_controller.hpp"
 #include "agent/runtime/walk_measures.hpp"
 #include "common/units.hpp"
 
 namespace gs::agent::runtime {
 namespace {
+
+// a trial's line: the request that steers from `from` toward the point `hold.lookahead` ahead of
+// its projection on the line through `start` along `heading` (goto's rule, forward `forward` at most)
+walk::StepRequest hold_line_request(const walk::Pose2& from, const Eigen::Vector2d& start, double heading,
+                                    double forward, const LineHold& hold, const walk::GaitParams& gait) {
+  const Eigen::Vector2d dir(std::cos(heading), std::sin(heading));
+  const double along = (Eigen::Vector2d(from.x, from.y) - start).dot(dir);
+  const Eigen::Vector2d aim = start + (along + hold.lookahead) * dir;
+  walk::GaitParams g = gait;
+  g.step_length = forward;
+  SteerOptions through;  // toward a point that moves on with the robot: no arrival, no slowing, no side steps
+  through.turn_gain = hold.turn_gain;
+  through.lateral_range = 0.0;
+  through.slow_time = 0.0;
+  through.arrive_radius = 1e-6;
+  return steer(from, aim, g, through).request;
+}
 
 }  // namespace
 
@@ -16,6 +35,17 @@ void TrialOptions::validate() const {
   if (!(duration > 0.0 && duration <= 600.0))
     throw std::invalid_argument("trial option duration = " + std::to_string(duration) + " must be in (0, 600] s");
   WalkSetup::validate("trial");
+  if (hold_line) {
+    if (!(hold_line->lookahead >= 0.2 && hold_line->lookahead <= 20.0))
+      throw std::invalid_argument("trial option hold_line.lookahead = " + std::to_string(hold_line->lookahead) +
+                                  " must be in [0.2, 20] m");
+    if (!(hold_line->turn_gain > 0.0 && hold_line->turn_gain <= 1.0))
+      throw std::invalid_argument("trial option hold_line.turn_gain = " + std::to_string(hold_line->turn_gain) +
+                                  " must be in (0, 1]");
+    if (request.lateral != 0.0 || request.turn != 0.0 || request.forward <= 0.0)
+      throw std::invalid_argument("trial option hold_line holds a straight forward walk: the request's lateral and turn "
+                                  "must be 0 and its forward > 0");
+  }
   fitness.validate();
   perturb.validate();
 }
@@ -69,12 +99,13 @@ TrialResult run_trial(RobotLink& robot, TrainerLink* trainer, const walk::GaitPa
   if (std::isnan(request.forward)) request.forward = gait.step_length;
   const double step_time = gait.step_period + gait.double_support;
   const int steps = static_cast<int>(std::ceil((options.duration + gait.lead) / step_time)) + 2;
-  std::optional<walk::WalkEngine> engine;
+  std::optional<WalkController> controller;
   std::optional<WalkDriver> driver;
   try {
     options.control_for(gait).validate();
     driver.emplace(robot, trainer, gait, options);
-    engine.emplace(gait, driver->geometry(), request, steps, driver->timing());
+    controller.emplace(gait, driver->geometry(), driver->timing());
+    controller->begin(request, steps);
   } catch (const std::invalid_argument& e) {
     result.error = std::string("gait rejected: ") + e.what();
     result.fell = true;
@@ -82,11 +113,18 @@ TrialResult run_trial(RobotLink& robot, TrainerLink* trainer, const walk::GaitPa
     result.terms.F = -options.fitness.fall_penalty;
     return result;
   }
+  walk::WalkEngine* engine = &controller->engine();
   result.feasible = engine->feasibility().feasible;
   result.infeasible_reason = engine->feasibility().reason;
   const PlanCheck plan = check_plan(*engine, options.duration);
   result.plan_outside = plan.outside;
   result.plan_zmp_miss = plan.zmp_miss;
+  // the check planned the CoM over the whole trial, which commits every step of it: a trial that
+  // re-plans its steps walks a fresh plan (the paper's trial keeps the one checked: the same walk)
+  if (options.hold_line) {
+    controller->begin(request, steps);
+    engine = &controller->engine();
+  }
   const walk::LegGeometry& geometry = driver->geometry();
   ZmpMeasure zmp(type, geometry);
 
@@ -128,7 +166,7 @@ TrialResult run_trial(RobotLink& robot, TrainerLink* trainer, const walk::GaitPa
     if (options.observer) options.observer(robot, t);
 
     // what the plan expects now, what the robot measures, and the measurements' look at both
-    const walk::WalkTargets now = engine->targets_at(t);
+    const walk::WalkTargets now = controller->observe(t, s.heading);
     const MeasuredLegs legs = measure_legs(geometry, idx, s);
     const Eigen::Matrix3d level = robot.estimator().levelling();
     const WalkCycle cycle{t, s, now, legs, level};
@@ -175,6 +213,17 @@ TrialResult run_trial(RobotLink& robot, TrainerLink* trainer, const walk::GaitPa
     if (draws.clock_at >= 0.0 && !clock_stepped && t >= draws.clock_at) {
       clock_nudge += draws.clock_step;
       clock_stepped = true;
+    }
+    // the course: the paper's trial keeps its steps; one that holds its line steers each step
+    if (options.hold_line && controller->step_due()) {
+      const auto xy = robot.estimator().torso_xy();
+      if (!xy || !s.heading) {
+        result.error = "trial: hold_line needs the torso's position and heading from ground truth (mypos and myorien)";
+        return result;
+      }
+      controller->decide(StepDecision::to(hold_line_request(controller->ahead(controller->steady(*xy)), placed.start,
+                                                      options.start_heading, request.forward, *options.hold_line, gait),
+                                    false));
     }
     Eigen::Vector2d com_error = Eigen::Vector2d::Zero();
     walk::WalkTargets cmd = driver->command(*engine, now, t, options.keep_trace ? &com_error : nullptr);
@@ -225,6 +274,10 @@ TrialResult run_trial(RobotLink& robot, TrainerLink* trainer, const walk::GaitPa
   record.shake_xf = shake.x_f();
   record.plan_speed = plan_rate.worst();
   result.end = record.end;
+  {
+    const Eigen::Vector2d d = record.end - record.start;
+    result.line_offset = -std::sin(options.start_heading) * d.x() + std::cos(options.start_heading) * d.y();
+  }
   result.fell = record.fell;
   result.x_f = record.shake_xf;
   result.plan_speed = record.plan_speed;

@@ -2,8 +2,10 @@
 // still for a settle time, walk with the given gait for the trial time, and score the walk
 // with the fitness of Eq. 19-23.
 //
-// A trial is a composition of the walk driver (walk_driver.hpp: the placement, the joint side,
-// the command lead and the commands in flight) and the walk's measurements as observers of its
+// A trial is a composition of the walk controller (walk_controller.hpp, goto's too: the paper's
+// trial keeps every planned step of its request, a trial with hold_line steers each step), the
+// walk driver (walk_driver.hpp: the placement, the joint side, the command lead and the commands
+// in flight) and the walk's measurements as observers of its
 // cycles (walk_measures.hpp: the ZMP of Eq. 20, x_f of Eq. 21, the plan's rate and model check;
 // walk_diagnostics.hpp; the trace). f_dis needs ground truth: the server must send `mypos`
 // (gaitswarm-sim --sense-mypos; rcssserver3d with its vision perceptor's SenseMyPos on). A fall
@@ -59,11 +61,26 @@ struct TraceSample {
   int phase = 0;                     ///< 0 stand, 1 double support, 2 single support
 };
 
+/// A trial that holds its line (TrialOptions::hold_line): the walk controller's course steers, at
+/// the start of every step, toward the point `lookahead` ahead of the robot on the line through
+/// the start (the torso after the settle) along start_heading, with goto's rule (steer(): turn
+/// turn_gain of the bearing error per step, up to S_theta; forward the request's, times the
+/// cosine of that error). A drawn start heading (Perturbation::heading) starts the robot off that
+/// line's direction; a plain trial walks on where it points.
+struct LineHold {
+  double lookahead = 1.0;   ///< m, [0.2, 20]
+  double turn_gain = 0.15;  ///< (0, 1] (goto's SteerOptions::turn_gain)
+};
+
 /// How a trial runs: where it starts and how its joints are driven (WalkSetup), and the walk.
 struct TrialOptions : WalkSetup {
   double duration = 10.0;  ///< walking time, s (the paper's 10 s)
-  /// The walk per step; a forward of NaN means "the gait's own step length Ds".
+  /// The walk per step; a forward of NaN means "the gait's own step length Ds". The walk
+  /// controller (walk_controller.hpp) walks it: the paper's trial keeps every planned step.
   walk::StepRequest request{std::numeric_limits<double>::quiet_NaN(), 0.0, 0.0};
+  /// When set, the walk holds its start line instead (a forward request only: lateral and turn 0).
+  /// Needs the torso's heading from ground truth (`myorien`).
+  std::optional<LineHold> hold_line;
   Perturbation perturb;         ///< seeded perturbations (none by default)
   Nudge nudge;                  ///< one small difference in one cycle (none by default)
   bool keep_trace = false;      ///< keep every walk cycle in TrialResult::trace
@@ -94,6 +111,8 @@ struct TrialResult {
   std::string infeasible_reason;
   Eigen::Vector2d start = Eigen::Vector2d::Zero();  ///< ground-truth torso (x, y) at the start, m
   Eigen::Vector2d end = Eigen::Vector2d::Zero();    ///< and at the end
+  /// The end's distance from the line through the start along start_heading, + to the left, m.
+  double line_offset = 0.0;
   std::string error;      ///< non-empty when the trial could not run (bad gait, lost server)
   double server_clock = 0.0;   ///< the server's `now` when the walk began, s (its origin shows here)
   long clock_irregular = 0;    ///< steps of the server's `now` off the 20 ms grid during the trial (counted, not used)

@@ -81,7 +81,7 @@ WalkObjectiveConfig walk_objective_config(const std::vector<std::string>& names,
                  {"duration", "settle", "x", "y", "heading_deg", "forward", "lateral", "turn_deg", "gamma1", "gamma2",
                   "gamma3", "shake_threshold", "shake_penalty", "fall_penalty", "infeasible_penalty",
                   "overspeed_penalty", "overspeed_limit", "limit_penalty", "zmp_miss_penalty", "zmp_miss_allowed", "kp", "start_hold", "start_shift", "ramp_steps", "repeats",
-                  "perturb", "targets", "target_time", "steer", "stop_radius", "placement"},
+                  "perturb", "targets", "target_time", "steer", "stop_radius", "placement", "hold_line"},
                  "objective_config.trial", "trial key");
   TrialOptions& o = c.trial;
   o.duration = number(t, "duration", o.duration);
@@ -113,6 +113,20 @@ WalkObjectiveConfig walk_objective_config(const std::vector<std::string>& names,
   o.start_hold = optional("start_hold");
   o.start_shift = optional("start_shift");
   o.ramp_steps = optional("ramp_steps");
+  if (t.contains("hold_line") && !t["hold_line"].is_null() && t["hold_line"] != false) {
+    // true, or {"lookahead": m, "turn_gain": g}: the straight trial holds its start line (LineHold)
+    const json& h = t["hold_line"];
+    if (!h.is_boolean() && !h.is_object())
+      throw std::invalid_argument("objective_config.trial.hold_line must be true, false or {\"lookahead\", \"turn_gain\"}, not " + h.dump());
+    LineHold hold;
+    if (h.is_object()) {
+      reject_unknown(h, {"lookahead", "turn_gain"}, "objective_config.trial.hold_line", "key");
+      hold.lookahead = number(h, "lookahead", hold.lookahead);
+      hold.turn_gain = number(h, "turn_gain", hold.turn_gain);
+    }
+    if (t.contains("targets")) throw std::invalid_argument("objective_config.trial.hold_line is a straight trial's: walks to targets steer themselves");
+    o.hold_line = hold;
+  }
   const double repeats = number(t, "repeats", 1.0);
   if (!(repeats >= 1.0 && repeats <= 20.0 && repeats == std::floor(repeats)))
     throw std::invalid_argument("objective_config.trial.repeats = " + t["repeats"].dump() + " must be a whole number in 1..20");

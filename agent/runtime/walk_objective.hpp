@@ -77,7 +77,8 @@ struct WalkObjectiveConfig {
 /// "lateral": 0, "turn_deg": 0, "gamma1": ..., "gamma2": ..., "gamma3": ..., "shake_threshold": ...,
 /// "shake_penalty": ..., "fall_penalty": ..., "infeasible_penalty": 0, "overspeed_penalty": 0,
 /// "overspeed_limit": 1.2, "kp", "start_hold", "start_shift", "ramp_steps" (when given they replace the gait's own),
-/// "repeats": 1, "perturb": {"seed": 0, "heading_deg": 0, "delay": 0, "jolt": 0,
+/// "hold_line": false | true | {"lookahead": 1, "turn_gain": 0.15} (the straight trial steers to hold
+/// its start line: TrialOptions::hold_line), "repeats": 1, "perturb": {"seed": 0, "heading_deg": 0, "delay": 0, "jolt": 0,
 /// "jolt_length": 0.1}, "targets": [{"distance": m, "bearing_deg": deg,
 /// "via": [{"distance", "bearing_deg"}, ...]}, ...], "target_time": 15, "stop_radius": m,
 /// "placement": {"seed": 1, "distance": m, "bearing_deg": deg} (TargetPlacement),

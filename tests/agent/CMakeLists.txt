@@ -17,6 +17,7 @@ gs_add_test(cli_publish_test SOURCES cli_publish_test.cpp DEPS gs::walk nlohmann
 target_sources(cli_publish_test PRIVATE ${PROJECT_SOURCE_DIR}/agent/cli_publish.cpp)
 # the placement and the command flow of the walk driver against a scripted robot (no server)
 gs_add_test(walk_driver_test SOURCES walk_driver_test.cpp DEPS gs::agent_runtime LABELS unit)
+gs_add_test(walk_controller_test SOURCES walk_controller_test.cpp DEPS gs::agent_runtime LABELS unit)
 # the seeded placement of a walk-to-targets evaluation's points and its config (no server)
 gs_add_test(target_placement_test SOURCES target_placement_test.cpp DEPS gs::agent_objective LABELS unit)
 # a replay server on loopback, no simulator: the agent's commands whatever the server's clock reads

@@ -446,6 +446,67 @@ TEST_CASE("disturbed trials (GYR jitter, one clock step) repeat for a seed and c
   CHECK_THROWS_WITH(Nudge::parse("gyro:abc@2"), Catch::Contains("'abc'"));
 }
 
+TEST_CASE("a trial that holds its line steers back onto it, the paper's trial walks on where it points", "[e2e][trial]") {
+  using namespace gs::agent::runtime;
+  SimFixture sim(gs::testing::training_server(), gs::testing::training_world());
+  AgentSession session(session_to(sim));
+  Trainer trainer("127.0.0.1", sim.monitor_port(), 2s);
+  const auto gait = gs::agent::walk::gait_preset("default");
+  constexpr double deg = std::numbers::pi / 180.0;
+  // a start turned off the line (along heading 0) by a drawn 5-8 deg
+  TrialOptions plain;
+  plain.settle = 1.0;
+  plain.perturb.heading = 8.0 * deg;
+  plain.perturb.delay = 0.0;
+  double drawn = 0.0;
+  for (plain.perturb.seed = 1; std::abs(drawn) < 5.0 * deg; ++plain.perturb.seed)
+    drawn = draw_perturbation(plain.perturb, plain.duration).heading;
+  --plain.perturb.seed;
+  REQUIRE(draw_perturbation(plain.perturb, plain.duration).heading == drawn);
+  const TrialResult a = run_trial(session, &trainer, gait, plain);
+  TrialOptions held = plain;
+  held.hold_line = LineHold{};
+  const TrialResult b = run_trial(session, &trainer, gait, held);
+  REQUIRE(a.error.empty());
+  REQUIRE(b.error.empty());
+  CHECK_FALSE(a.fell);
+  CHECK_FALSE(b.fell);
+  // the line offset is the end's lateral distance from the start along heading 0
+  CHECK(a.line_offset == Approx(a.end.y() - a.start.y()).margin(1e-12));
+  // the plain trial: off the line on the drawn side, by about f_dis sin(drawn)
+  CHECK(a.line_offset * drawn > 0.0);
+  CHECK(std::abs(a.line_offset) > 0.5 * a.terms.f_dis * std::sin(std::abs(drawn)));
+  // holding the line: back on it, having walked about as far
+  CHECK(std::abs(b.line_offset) < 0.3 * std::abs(a.line_offset));
+  CHECK(b.terms.f_dis > 0.9 * a.terms.f_dis);
+}
+
+TEST_CASE("hold_line in a run config and in trial options: its keys, and what it refuses, named", "[unit]") {
+  using gs::agent::runtime::walk_objective_config;
+  nlohmann::json oc = {{"gait", "default"}, {"trial", {{"hold_line", true}}}};
+  auto c = walk_objective_config({"Ds"}, oc);
+  REQUIRE(c.trial.hold_line);
+  CHECK(c.trial.hold_line->lookahead == gs::agent::runtime::LineHold{}.lookahead);
+  oc["trial"]["hold_line"] = {{"lookahead", 2.5}, {"turn_gain", 0.3}};
+  c = walk_objective_config({"Ds"}, oc);
+  CHECK(c.trial.hold_line->lookahead == 2.5);
+  CHECK(c.trial.hold_line->turn_gain == 0.3);
+  oc["trial"]["hold_line"] = false;
+  CHECK_FALSE(walk_objective_config({"Ds"}, oc).trial.hold_line);
+  oc["trial"]["hold_line"] = {{"lookahead", 0.1}};
+  CHECK_THROWS_WITH(walk_objective_config({"Ds"}, oc), Catch::Contains("hold_line.lookahead"));
+  oc["trial"]["hold_line"] = {{"look", 1.0}};
+  CHECK_THROWS_WITH(walk_objective_config({"Ds"}, oc), Catch::Contains("hold_line.look"));
+  oc["trial"]["hold_line"] = "yes";
+  CHECK_THROWS_WITH(walk_objective_config({"Ds"}, oc), Catch::Contains("hold_line must be"));
+  oc["trial"]["hold_line"] = true;
+  oc["trial"]["lateral"] = 0.02;
+  CHECK_THROWS_WITH(walk_objective_config({"Ds"}, oc), Catch::Contains("straight forward walk"));
+  oc["trial"].erase("lateral");
+  oc["trial"]["targets"] = {{{"distance", 3.0}, {"bearing_deg", 30.0}}};
+  CHECK_THROWS_WITH(walk_objective_config({"Ds"}, oc), Catch::Contains("walks to targets steer themselves"));
+}
+
 TEST_CASE("a run config's base gait may be a best.json of an older format version, a newer one is refused", "[unit]") {
   // results/walk_fast's best.json (format version 1): its gait's Ds is 0.1243536327902078
   const std::string old = std::string(GS_TEST_DATA_DIR) + "/formats/best_v1_walk.json";
