@@ -124,7 +124,7 @@ RunConfig make_run_config(const json& file, const std::string& config_dir) {
   static const std::set<std::string> known = {
       "swarms", "particles", "migration_period", "iterations", "seed", "algorithm", "variant", "c1", "c2", "w0", "w1",
       "refresh_gap", "vmax_fraction", "adopt_migrant", "boundary", "objective", "dim", "rotation_seed", "parameters",
-      "objective_config", "stop", "timeouts", "comment", "algorithm_config", "refine"};
+      "objective_config", "stop", "timeouts", "comment", "algorithm_config", "refine", "start_position"};
   for (const auto& [key, value] : f.items())
     if (!known.count(key)) bad(key, "unknown key");
   // the second stage of scripts/run.sh (scripts/lib/refine.py checks its keys): one master runs one stage
@@ -220,7 +220,32 @@ RunConfig make_run_config(const json& file, const std::string& config_dir) {
     swarm::apply_ranges(p, swarm::make_benchmark(cluster::benchmark_of(objective), dim, rotation));
     objective_config["rotation_seed"] = rotation;
   }
-  swarm::validate(p);
+  // where particle 0 of swarm 0 starts: {"name": value} for every parameter, or a list in their order
+  if (f.contains("start_position") && !f["start_position"].is_null()) {
+    const json& sp = f["start_position"];
+    const std::size_t dim = p.lower.size();
+    p.start_position.clear();
+    if (sp.is_array()) {
+      if (sp.size() != dim) bad("start_position", "has " + std::to_string(sp.size()) + " values for " + std::to_string(dim) + " dimensions");
+      for (std::size_t d = 0; d < dim; ++d) {
+        if (!sp[d].is_number()) bad("start_position[" + std::to_string(d) + "]", "expected a number, got " + sp[d].dump());
+        p.start_position.push_back(sp[d].get<double>());
+      }
+    } else if (sp.is_object()) {
+      if (p.names.size() != dim) bad("start_position", "an object needs named parameters (give a list instead)");
+      for (const auto& [name, value] : sp.items())
+        if (std::find(p.names.begin(), p.names.end(), name) == p.names.end())
+          bad("start_position." + name, "not one of the run's parameters");
+      for (const auto& name : p.names) {
+        if (!sp.contains(name)) bad("start_position", "lacks parameter '" + name + "'");
+        if (!sp[name].is_number()) bad("start_position." + name, "expected a number, got " + sp[name].dump());
+        p.start_position.push_back(sp[name].get<double>());
+      }
+    } else {
+      bad("start_position", "expected {\"name\": value, ...} or a list of numbers, got " + sp.dump());
+    }
+  }
+  swarm::validate(p);  // names start_position[d] outside the range
   swarm::check_generational_settings(p);
 
   // what only a distributed run has: the objective's name and config, the wall budget, the timeouts

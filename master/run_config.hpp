@@ -17,12 +17,15 @@
 //                   the params file); either may add "init_lower" and "init_upper", the range the
 //                   first positions are drawn from (default: lower and upper; inside them), e.g.
 //                   to start near a released parameter set,
+//    "start_position": {"Ds": 0.12, ...} | [0.12, ...]   (every parameter: where particle 0 of
+//                  swarm 0 starts, inside the bounds; the refine stage's is the first stage's best),
 //    "objective_config": {"gait": "default" | "runs/prev/best.json" | {gait json}, "trial": {...}}
 //                  (walks), or the command objective's (common/command/command_config.hpp:
 //                   command, workdir, env, time_limit_s, params, fitness, sense, server),
 //    "stop": {"target_fitness": null, "wall_seconds": null, "max_evaluations": 0},
 //    "timeouts": {"client_s": 120, "swap_s": 300, "master_s": 600},
-//    "refine": {"after": 0.45, "box": 0.3, "iterations": 150, "seed": 2}}
+//    "refine": {"after": 0.45, "box": 0.3, "iterations": 150, "seed": 2, "starts": 1, "start_seconds": 0,
+//               "keep_best": true}}
 //                  (scripts/run.sh's second stage, scripts/lib/refine.py; a master runs one stage
 //                   and accepts the key, an object, without acting on it)
 //

@@ -201,6 +201,7 @@ Result<Params> read_params_object(const json& j) {
   }
   if (j.contains("init_lower")) GS_TRY(s.init_lower, get_doubles(j, "params", "init_lower"));
   if (j.contains("init_upper")) GS_TRY(s.init_upper, get_doubles(j, "params", "init_upper"));
+  if (j.contains("start_position")) GS_TRY(s.start_position, get_doubles(j, "params", "start_position"));
   if (j.contains("timeouts")) {
     const json& t = j["timeouts"];
     if (!t.is_object()) return field_error("params.timeouts", "expected an object, got " + shown(t));
@@ -602,6 +603,7 @@ std::string to_json(const ClusterMessage& message) {
       if (s.boundary != swarm::Boundary::skip) j["boundary"] = swarm::to_string(s.boundary);
       if (!s.init_lower.empty()) j["init_lower"] = s.init_lower;
       if (!s.init_upper.empty()) j["init_upper"] = s.init_upper;
+      if (!s.start_position.empty()) j["start_position"] = s.start_position;
       j["objective_config"] = json::parse(p.objective_config);
       j["timeouts"] = {{"client_s", p.client_timeout_s}, {"swap_s", p.swap_timeout_s}, {"master_s", p.master_timeout_s}};
     }

@@ -87,6 +87,14 @@ void validate(const Params& p) {
       if (p.init_upper[d] > p.upper[d]) reject(indexed("init_upper", d), p.init_upper[d], allowed);
     }
   }
+  if (!p.start_position.empty()) {
+    if (p.start_position.size() != dim)
+      reject("start_position.size()", p.start_position.size(), "0 or " + std::to_string(dim) + ", one per dimension");
+    for (std::size_t d = 0; d < dim; ++d)
+      if (!(p.start_position[d] >= p.lower[d] && p.start_position[d] <= p.upper[d]))
+        reject(indexed("start_position", d), p.start_position[d],
+               "inside the search range " + text(p.lower[d]) + " to " + text(p.upper[d]));
+  }
   if (!p.names.empty() && p.names.size() != dim)
     reject("names.size()", p.names.size(), "0 or " + std::to_string(dim) + ", one per dimension");
 

@@ -96,6 +96,11 @@ struct Params {
   std::vector<double> upper;       ///< search range, upper bound per dimension
   std::vector<double> init_lower;  ///< initialisation range (empty: the search range)
   std::vector<double> init_upper;  ///< initialisation range (empty: the search range)
+  /// When set (one value per dimension, inside the search range): particle 0 of swarm 0 starts
+  /// there instead of at its drawn point (its velocity is drawn as without it, the other particles
+  /// are as without it): a search that refines around an earlier best keeps that best among its
+  /// particles (scripts/run.sh's refine stage, scripts/lib/refine.py).
+  std::vector<double> start_position;
   std::vector<std::string> names;  ///< dimension names (empty, or one per dimension)
   std::uint64_t seed = 1;          ///< the run seed; every random stream derives from it
   std::int64_t max_iterations = 0;   ///< stop after this many moves (0: no limit)

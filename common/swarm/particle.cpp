@@ -53,6 +53,8 @@ Particle::Particle(const Params& params, ParticleId id)
     const double v = vmax(params, d);
     velocity_[static_cast<std::size_t>(d)] = rng_.uniform(-v, v);
   }
+  // a given start (after the draws: every stream stays as it would be without it)
+  if (!params.start_position.empty() && id.swarm == 0 && id.index == 0) position_ = params.start_position;
   // pbest starts at the initial position with fitness +inf: the first finite value improves it
   pbest_.position = position_;
 }

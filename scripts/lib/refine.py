@@ -22,7 +22,7 @@ box around the first stage's best, with fresh particles, after the first has con
                                                each line with "stage" (and "start", of several);
                                                OUT/best.json: the best of them (with "stage")
 
-"refine": {"after": 0.45, "box": 0.3, "iterations": 150, "seed": 2, "starts": 1, "start_seconds": 0}
+"refine": {"after": 0.45, "box": 0.3, "iterations": 150, "seed": 2, "starts": 1, "start_seconds": 0, "keep_best": true}
   after       the first stage's share of the wall budget (stop.wall_seconds or run.sh --minutes), (0, 1)
   box         the second stage's range per parameter, as a fraction of the first's, (0, 1]
   iterations  the second stage's iterations (its inertia falls w0 -> w1 over them)
@@ -32,12 +32,14 @@ box around the first stage's best, with fresh particles, after the first has con
               best of them (1..6, default 1: a run's first minutes decide much of where it converges)
   start_seconds  the least time a start gets: fewer starts when the first stage is shorter than
               starts * start_seconds (run.sh --minutes 5 with configs/walk_fast.json: one), default 0
+  keep_best   the second stage's particle 0 of swarm 0 starts at the first stage's best (the run
+              config's "start_position"), the others fresh in the box (default true; false: all fresh)
 """
 import json
 import os
 import sys
 
-KEYS = {"after", "box", "iterations", "seed", "starts", "start_seconds", "comment"}
+KEYS = {"after", "box", "iterations", "seed", "starts", "start_seconds", "keep_best", "comment"}
 
 
 def fail(msg):
@@ -53,7 +55,7 @@ def read_refine(config):
         fail("\"refine\" must be an object {after, box, iterations[, seed]}")
     for k in r:
         if k not in KEYS:
-            fail(f"refine.{k}: unknown key (after, box, iterations, seed, starts, start_seconds, comment)")
+            fail(f"refine.{k}: unknown key (after, box, iterations, seed, starts, start_seconds, keep_best, comment)")
     num = lambda v: isinstance(v, (int, float)) and not isinstance(v, bool)
     if not (num(r.get("after")) and 0 < r["after"] < 1):
         fail(f"refine.after = {r.get('after')!r} must be a number in (0, 1): the first stage's share of the wall time")
@@ -67,6 +69,8 @@ def read_refine(config):
         fail(f"refine.starts = {r['starts']!r} must be a whole number in 1..6")
     if "start_seconds" in r and not (num(r["start_seconds"]) and r["start_seconds"] >= 0):
         fail(f"refine.start_seconds = {r['start_seconds']!r} must be a number of seconds >= 0")
+    if "keep_best" in r and not isinstance(r["keep_best"], bool):
+        fail(f"refine.keep_best = {r['keep_best']!r} must be true or false")
     if config.get("algorithm", "clpso") not in ("clpso", "pso"):
         fail(f"refine works with the particle algorithms (clpso, pso), not '{config.get('algorithm')}'")
     return r
@@ -100,6 +104,9 @@ def stage2(config, stage1, seconds):
     c["parameters"] = []
     for p in config["parameters"]:
         c["parameters"].append(box_around(p, at[p["name"]], r["box"]))
+    if r.get("keep_best", True):
+        # inside its box by construction (box_around keeps x within it), so the master takes it
+        c["start_position"] = {p["name"]: at[p["name"]] for p in config["parameters"]}
     c["iterations"] = r["iterations"]
     c["seed"] = r.get("seed", config.get("seed", 1) + 1)
     c["stop"] = dict(config.get("stop", {}))

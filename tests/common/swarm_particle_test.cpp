@@ -59,6 +59,26 @@ TEST_CASE("a particle starts in the initialisation range from its own stream", "
   CHECK_THROWS_WITH(sw::Particle(p, {0, 40}), Catch::Contains("outside 1 swarms of 40"));
 }
 
+TEST_CASE("a start position puts particle 0 of swarm 0 there, every stream as without it", "[unit][particle]") {
+  sw::Params p = box(3, 4);
+  p.swarms = 2;
+  p.seed = 5;
+  sw::Params at = p;
+  at.start_position = {1.5, -2.0, 9.0};
+  auto vec = [](std::span<const double> s) { return std::vector<double>(s.begin(), s.end()); };
+  const sw::Particle a(at, {0, 0}), plain(p, {0, 0});
+  CHECK(vec(a.position()) == at.start_position);
+  CHECK(vec(a.pbest().position) == at.start_position);
+  CHECK(vec(a.velocity()) == vec(plain.velocity()));  // drawn as without the start
+  CHECK(vec(plain.position()) != at.start_position);
+  // every other particle, of either swarm, is where it would be
+  for (int s = 0; s < 2; ++s)
+    for (int j = 0; j < 4; ++j) {
+      if (s == 0 && j == 0) continue;
+      CHECK(vec(sw::Particle(at, {s, j}).position()) == vec(sw::Particle(p, {s, j}).position()));
+    }
+}
+
 TEST_CASE("record keeps the best value and counts rounds without improvement", "[unit][particle]") {
   sw::Params p = sw::with_variant(box(3, 4), sw::Variant::paper);
   sw::Particle a(p, {0, 0});

@@ -268,6 +268,21 @@ TEST_CASE("a command config names and bounds every parameter, and the shipped on
   CHECK_THAT(refused(R"({"objective": "command", "objective_config": {"command": "a"},
                          "parameters": [{"name": "a", "lower": 0, "upper": 1, "init_upper": 1.5}]})"),
              Catch::Contains("init_upper"));
+
+  // a start position (the refine stage's: the first stage's best), by name in any order or as a list
+  const std::string two = R"("objective": "command", "objective_config": {"command": "a"},
+    "parameters": [{"name": "a", "lower": 0, "upper": 2}, {"name": "b", "lower": -1, "upper": 1}])";
+  CHECK(make_run_config(json::parse("{" + two + R"(, "start_position": {"b": -0.5, "a": 1.5}})")).wire.swarm.start_position ==
+        std::vector<double>{1.5, -0.5});
+  CHECK(make_run_config(json::parse("{" + two + R"(, "start_position": [0.25, 0.75]})")).wire.swarm.start_position ==
+        std::vector<double>{0.25, 0.75});
+  CHECK(make_run_config(json::parse("{" + two + "}")).wire.swarm.start_position.empty());
+  CHECK_THAT(refused("{" + two + R"(, "start_position": {"a": 1}})"), Catch::Contains("start_position: lacks parameter 'b'"));
+  CHECK_THAT(refused("{" + two + R"(, "start_position": {"a": 1, "b": 0, "c": 2}})"),
+             Catch::Contains("start_position.c: not one of the run's parameters"));
+  CHECK_THAT(refused("{" + two + R"(, "start_position": [1]})"), Catch::Contains("has 1 values for 2 dimensions"));
+  CHECK_THAT(refused("{" + two + R"(, "start_position": {"a": 3, "b": 0}})"), Catch::Contains("start_position[0] = 3"));
+  CHECK_THAT(refused("{" + two + R"(, "start_position": {"a": "x", "b": 0}})"), Catch::Contains("start_position.a: expected a number"));
   CHECK_THAT(refused(R"({"objective": "command", "objective_config": {"command": "a"},
                          "parameters": [{"name": "a", "lower": 0, "upper": 1, "init": 0.5}]})"),
              Catch::Contains("parameters[0].init: unknown key"));

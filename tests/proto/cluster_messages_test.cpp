@@ -38,6 +38,7 @@ Params sample_params() {
   p.swarm.boundary = gs::swarm::Boundary::clamp;
   p.swarm.init_lower = {0.0, 0.01, 0.3};
   p.swarm.init_upper = {0.05, 0.02, 0.5};
+  p.swarm.start_position = {0.04, 0.015, 0.4};
   p.swarm.max_evaluations = 123456789012LL;
   p.objective_config = R"({"gait":{"Ds":0.07},"trial":{"duration":10}})";
   return p;
@@ -247,6 +248,7 @@ TEST_CASE("params are validated field by field", "[unit][cluster]") {
          p.swarm.init_lower = {0.0, 0.01, 0.2};
          p.swarm.init_upper = {0.5, 0.05, 1.0};
        }},
+      {"params", "start_position[2] = 9 is out of range", [](Params& p) { p.swarm.start_position[2] = 9.0; }},
       {"params", "names.size() = 2", [](Params& p) { p.swarm.names.pop_back(); }},
       // what the wire adds
       {"params.dimensions", "has 0 names for 3 dimensions", [](Params& p) { p.swarm.names.clear(); }},

@@ -71,6 +71,16 @@ class Refine(unittest.TestCase):
             self.assertAlmostEqual(p["a2"]["upper"], -4.2, places=12)
             self.assertEqual((c["iterations"], c["seed"], c["stop"]["wall_seconds"]), (150, 2, 900.0))
             self.assertEqual(c["swarms"], 2)
+            # the first stage's best is where the second's particle 0 of swarm 0 starts (inside its box)
+            self.assertEqual(c["start_position"], {"Ds": 0.138, "kp": 40.0, "a2": -6.0})
+            for name, x in c["start_position"].items():
+                self.assertTrue(p[name]["lower"] <= x <= p[name]["upper"], name)
+            # keep_best false: all particles fresh
+            write(os.path.join(d, "config.json"), dict(CONFIG, refine=dict(CONFIG["refine"], keep_best=False)))
+            r = run("stage2", os.path.join(d, "config.json"), os.path.join(d, "s1"), os.path.join(d, "s2.json"), 900)
+            self.assertEqual(r.returncode, 0, r.stderr)
+            self.assertNotIn("start_position", read(os.path.join(d, "s2.json")))
+            write(os.path.join(d, "config.json"), CONFIG)
             # no wall budget: none in the second stage either
             r = run("stage2", os.path.join(d, "config.json"), os.path.join(d, "s1"), os.path.join(d, "s2.json"), 0)
             self.assertIsNone(read(os.path.join(d, "s2.json"))["stop"]["wall_seconds"])
@@ -171,6 +181,7 @@ class Refine(unittest.TestCase):
                                  ({"after": 0.5, "box": 0.3, "iterations": 5, "starts": 0}, "refine.starts = 0"),
                                  ({"after": 0.5, "box": 0.3, "iterations": 5, "starts": 2.0}, "refine.starts = 2.0"),
                                  ({"after": 0.5, "box": 0.3, "iterations": 5, "start_seconds": -1}, "refine.start_seconds = -1"),
+                                 ({"after": 0.5, "box": 0.3, "iterations": 5, "keep_best": 1}, "refine.keep_best = 1"),
                                  ("yes", "must be an object")):
                 write(path, dict(CONFIG, refine=refine))
                 r = run("check", path)
