@@ -53,6 +53,8 @@ class RunStarts(unittest.TestCase):
                 self.assertAlmostEqual(p["upper"] - p["lower"], 0.3 * width, places=9)
                 self.assertLessEqual(p["lower"], at[p["name"]] + 1e-12)
                 self.assertGreaterEqual(p["upper"], at[p["name"]] - 1e-12)
+            # and its particle 0 of swarm 0 starts at that best (the master took the config: the stage ran)
+            self.assertEqual(s2["start_position"], at)
             # one history: start 1, start 2, the refine stage, counters rising throughout
             with open(os.path.join(out, "history.jsonl")) as f:
                 h = [json.loads(l) for l in f]
