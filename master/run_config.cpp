@@ -106,6 +106,33 @@ void read_parameters(const json& f, swarm::Params& p, const std::string& what,
   }
 }
 
+// the run's "start_position", where particle 0 of swarm 0 starts: {"name": value} for every
+// parameter, or a list in their order (swarm::validate checks it lies inside the bounds)
+void read_start_position(const json& f, swarm::Params& p) {
+  p.start_position.clear();
+  if (!f.contains("start_position") || f["start_position"].is_null()) return;
+  const json& sp = f["start_position"];
+  const std::size_t dim = p.lower.size();
+  auto value = [&](const json& v, const std::string& key) {
+    if (!v.is_number()) bad(key, "expected a number, got " + v.dump());
+    p.start_position.push_back(v.get<double>());
+  };
+  if (sp.is_array()) {
+    if (sp.size() != dim) bad("start_position", "has " + std::to_string(sp.size()) + " values for " + std::to_string(dim) + " dimensions");
+    for (std::size_t d = 0; d < dim; ++d) value(sp[d], "start_position[" + std::to_string(d) + "]");
+    return;
+  }
+  if (!sp.is_object()) bad("start_position", "expected {\"name\": value, ...} or a list of numbers, got " + sp.dump());
+  if (p.names.size() != dim) bad("start_position", "an object needs named parameters (give a list instead)");
+  for (const auto& [name, v] : sp.items())
+    if (std::find(p.names.begin(), p.names.end(), name) == p.names.end())
+      bad("start_position." + name, "not one of the run's parameters");
+  for (const auto& name : p.names) {
+    if (!sp.contains(name)) bad("start_position", "lacks parameter '" + name + "'");
+    value(sp[name], "start_position." + name);
+  }
+}
+
 agent::walk::GaitParams base_gait(const json& gait) {
   if (gait.is_string()) return agent::walk::gait_preset(gait.get<std::string>());
   if (gait.is_object()) return agent::walk::gait_from_json(gait);
@@ -220,31 +247,7 @@ RunConfig make_run_config(const json& file, const std::string& config_dir) {
     swarm::apply_ranges(p, swarm::make_benchmark(cluster::benchmark_of(objective), dim, rotation));
     objective_config["rotation_seed"] = rotation;
   }
-  // where particle 0 of swarm 0 starts: {"name": value} for every parameter, or a list in their order
-  if (f.contains("start_position") && !f["start_position"].is_null()) {
-    const json& sp = f["start_position"];
-    const std::size_t dim = p.lower.size();
-    p.start_position.clear();
-    if (sp.is_array()) {
-      if (sp.size() != dim) bad("start_position", "has " + std::to_string(sp.size()) + " values for " + std::to_string(dim) + " dimensions");
-      for (std::size_t d = 0; d < dim; ++d) {
-        if (!sp[d].is_number()) bad("start_position[" + std::to_string(d) + "]", "expected a number, got " + sp[d].dump());
-        p.start_position.push_back(sp[d].get<double>());
-      }
-    } else if (sp.is_object()) {
-      if (p.names.size() != dim) bad("start_position", "an object needs named parameters (give a list instead)");
-      for (const auto& [name, value] : sp.items())
-        if (std::find(p.names.begin(), p.names.end(), name) == p.names.end())
-          bad("start_position." + name, "not one of the run's parameters");
-      for (const auto& name : p.names) {
-        if (!sp.contains(name)) bad("start_position", "lacks parameter '" + name + "'");
-        if (!sp[name].is_number()) bad("start_position." + name, "expected a number, got " + sp[name].dump());
-        p.start_position.push_back(sp[name].get<double>());
-      }
-    } else {
-      bad("start_position", "expected {\"name\": value, ...} or a list of numbers, got " + sp.dump());
-    }
-  }
+  read_start_position(f, p);
   swarm::validate(p);  // names start_position[d] outside the range
   swarm::check_generational_settings(p);
 

@@ -19,8 +19,8 @@
 #   --out DIR         output folder (default runs/walk-YYYYmmdd-HHMMSS)
 #   --view            also start gaitswarm-view and print its address (VIEW_HTTP=HOST:PORT, default 127.0.0.1:8080)
 # A config with "refine" (configs/walk_fast.json has one) runs two stages: the search for refine.after
-#   of the wall budget (--minutes or stop.wall_seconds), then fresh particles in a box of refine.box of
-#   each range around its best for the rest (DIR/stage-1/, DIR/stage-2/, DIR/stage-2.json; DIR/history.jsonl
+#   of the wall budget (--minutes or stop.wall_seconds), then particles in a box of refine.box of each
+#   range around its best for the rest (one starting at that best, refine.keep_best; the others fresh) (DIR/stage-1/, DIR/stage-2/, DIR/stage-2.json; DIR/history.jsonl
 #   and DIR/best.json hold both: scripts/lib/refine.py, docs/transfer.md section 6). With refine.starts
 #   K > 1 the first stage is K searches of its time / K each, with seeds seed, seed + 100, ...
 #   (DIR/stage-1/start-k/), and the refine stage starts from the best of them.
@@ -213,7 +213,7 @@ run_stage() {
 }
 
 # the refine stage (the config's "refine", scripts/lib/refine.py): a first search for its share of
-# the wall time, then a second with fresh particles in a smaller box around the first's best
+# the wall time, then a second in a smaller box around the first's best (one particle there, the rest fresh)
 refine=0
 /usr/bin/python3 scripts/lib/refine.py check "$config" && refine=1 || { rc=$?; [[ $rc -eq 1 ]] || exit 2; }
 if [[ $refine -eq 0 ]]; then

@@ -175,9 +175,7 @@ TrialResult run_trial(RobotLink& robot, TrainerLink* trainer, const walk::GaitPa
     diag.zmp(z.measured, z.expected);
     diag.attitude(s.pitch, s.roll, gait.torso_pitch);
     shake.observe(cycle);
-    result.steps = 0;
-    for (const auto& st : engine->footsteps().steps)
-      if (st.lift <= t) ++result.steps;
+    result.steps = controller->steps_lifted(t);
 
     // tracking: the measured legs against the targets that were meant for this instant
     std::array<double, 12> measured{};

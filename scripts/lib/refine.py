@@ -1,6 +1,7 @@
 #!/usr/bin/python3
 """The refine stage of scripts/run.sh (a run config's "refine" key): a second search in a smaller
-box around the first stage's best, with fresh particles, after the first has converged.
+box around the first stage's best (that best one of its particles, the others fresh), after the first
+has converged.
 
   refine.py check CONFIG                       exit 0 when CONFIG has a valid "refine", 1 when it has
                                                none; a bad one: exit 2 naming the key
