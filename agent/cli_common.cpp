@@ -163,7 +163,10 @@ void add_trial_options(po::options_description& opts) {
        "of the cycle at walk time T s times 1 + REL), gyro:RATE@T (rad/s, or e.g. 0.01deg for deg/s, added to the "
        "roll and pitch rates of the next GYR) or clock:S@T (the walk's clock S s ahead from T on); "
        "scripts/experiments/walk-divergence.py compares the traces")
-      ("no-trainer", "place the robot with beam instead of the monitor port's trainer commands");
+      ("no-trainer", "place the robot with beam instead of the monitor port's trainer commands")
+      ("move-start",
+       "place the robot with the trainer's move even where the server offers a reset (gaitswarm-sim does): the "
+       "start a real rcssserver3d gives, set down just above its standing height while its joints still move");
 }
 
 runtime::TrialOptions trial_options(const po::variables_map& vm) {
@@ -172,6 +175,7 @@ runtime::TrialOptions trial_options(const po::variables_map& vm) {
   if (vm.count("nudge")) o.nudge = runtime::Nudge::parse(vm["nudge"].as<std::string>());
   o.duration = vm["duration"].as<double>();
   o.settle = vm["settle"].as<double>();
+  o.move_start = vm.count("move-start") > 0;
   o.start_x = vm["x"].as<double>();
   o.start_y = vm["y"].as<double>();
   o.start_heading = vm["heading"].as<double>() * deg;

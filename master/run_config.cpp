@@ -151,11 +151,13 @@ RunConfig make_run_config(const json& file, const std::string& config_dir) {
   static const std::set<std::string> known = {
       "swarms", "particles", "migration_period", "iterations", "seed", "algorithm", "variant", "c1", "c2", "w0", "w1",
       "refresh_gap", "vmax_fraction", "adopt_migrant", "boundary", "objective", "dim", "rotation_seed", "parameters",
-      "objective_config", "stop", "timeouts", "comment", "algorithm_config", "refine", "start_position"};
+      "objective_config", "stop", "timeouts", "comment", "algorithm_config", "refine", "start_position", "validate"};
   for (const auto& [key, value] : f.items())
     if (!known.count(key)) bad(key, "unknown key");
   // the second stage of scripts/run.sh (scripts/lib/refine.py checks its keys): one master runs one stage
   if (f.contains("refine") && !f["refine"].is_object()) bad("refine", "expected an object (scripts/lib/refine.py)");
+  // what scripts/run.sh does after the search (scripts/lib/validate.py checks its keys)
+  if (f.contains("validate") && !f["validate"].is_object()) bad("validate", "expected an object (scripts/lib/validate.py)");
 
   // the algorithm's defaults, the variant, then every key, then the flags
   swarm::Algorithm algorithm = swarm::Algorithm::clpso;

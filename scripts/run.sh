@@ -24,6 +24,10 @@
 #   and DIR/best.json hold both: scripts/lib/refine.py, docs/transfer.md section 6). With refine.starts
 #   K > 1 the first stage is K searches of its time / K each, with seeds seed, seed + 100, ...
 #   (DIR/stage-1/start-k/), and the refine stage starts from the best of them.
+# A config with "validate" (configs/walk_fast.json has one) then walks the run's best few gaits again
+#   in many disturbed trials on new seeds, set down as a real server sets a robot down, and keeps the
+#   one that walks best there as DIR/validated.json (DIR/validation.jsonl: every candidate's figures;
+#   scripts/lib/validate.py, docs/transfer.md section 6): the gait to take to a real server.
 #   BUILD_DIR=...     where to build (default build/)
 #   SIM_ARGS=...      extra gaitswarm-sim flags (e.g. "--threads 1")
 # Ctrl-C stops every process it started. A master that stopped while its swaps and clients still run
@@ -287,6 +291,15 @@ if [[ $status -ne 0 || ! -f $out/best.json ]]; then
   exit 1
 fi
 /usr/bin/python3 scripts/analysis/plot-run.py "$out" >/dev/null 2>&1 || echo "run.sh: the plot failed (python3-matplotlib?)"
+# the validation stage (the config's "validate", scripts/lib/validate.py)
+validated=0
+if /usr/bin/python3 scripts/lib/validate.py check "$config"; then
+  echo "run.sh: validation: the run's best gaits again, on seeds the search did not see"
+  /usr/bin/python3 scripts/lib/validate.py run "$config" "$out" "$bin" && validated=1 \
+    || echo "run.sh: the validation failed; $out/best.json is the search's best" >&2
+else
+  rc=$?; [[ $rc -eq 1 ]] || exit 2
+fi
 echo "run.sh: done."
 # gBest's figures, from best.json (the master's last round line says the same)
 /usr/bin/python3 - "$out/best.json" <<'PY' || true
@@ -313,6 +326,14 @@ else
 fi
 echo "  history:     $out/history.jsonl"
 echo "  best gait:   $out/best.json"
+if [[ $validated -eq 1 ]]; then
+  /usr/bin/python3 - "$out/validated.json" <<'PY' || true
+import json, sys
+v = json.load(open(sys.argv[1]))["validation"]
+print(f"  validated:   {sys.argv[1]} (candidate {v['candidate']} of {v['of']}: F {v['F']:.4g}, {v['speed']:.3f} m/s, "
+      f"falls {v['falls']}/{v['trials']} on new seeds; take this one to a real server)")
+PY
+fi
 ls "$out"/*.png >/dev/null 2>&1 && echo "  plot:        $(ls "$out"/*.png | head -n1)"
 if grep -q '"objective": "command"' "$out/best.json"; then
   echo "  score it again: $bin/agent/gaitswarm-agent evaluate --config $config --position $out/best.json --repeats 3"

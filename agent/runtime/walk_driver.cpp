@@ -231,7 +231,7 @@ Placed place_robot(WalkDriver& driver, const WalkSetup& setup, double heading, d
   // the monitor's move and reset measure the yaw from +y; the walk's heading from +x
   const double monitor_yaw = heading - std::numbers::pi / 2;
   std::fill(targets.begin(), targets.end(), 0.0);
-  if (trainer && trainer->supports_reset()) {
+  if (trainer && trainer->supports_reset() && !setup.move_start) {
     proto::AgentCommand reset;
     reset.unum = unum;
     reset.team = side;

@@ -81,11 +81,19 @@ WalkObjectiveConfig walk_objective_config(const std::vector<std::string>& names,
                  {"duration", "settle", "x", "y", "heading_deg", "forward", "lateral", "turn_deg", "gamma1", "gamma2",
                   "gamma3", "shake_threshold", "shake_penalty", "fall_penalty", "infeasible_penalty",
                   "overspeed_penalty", "overspeed_limit", "limit_penalty", "zmp_miss_penalty", "zmp_miss_allowed", "kp", "start_hold", "start_shift", "ramp_steps", "repeats",
-                  "perturb", "targets", "target_time", "steer", "stop_radius", "placement", "hold_line"},
+                  "perturb", "targets", "target_time", "steer", "stop_radius", "placement", "hold_line", "start"},
                  "objective_config.trial", "trial key");
   TrialOptions& o = c.trial;
   o.duration = number(t, "duration", o.duration);
   o.settle = number(t, "settle", o.settle);
+  if (t.contains("start")) {
+    // how the robot is put at its start: "reset" (standing still, where the server offers it:
+    // gaitswarm-sim) or "move" (set down while it moves, as every real rcssserver3d does)
+    const json& st = t["start"];
+    if (!st.is_string() || (st != "reset" && st != "move"))
+      throw std::invalid_argument("objective_config.trial.start must be \"reset\" or \"move\", not " + st.dump());
+    o.move_start = st == "move";
+  }
   o.start_x = number(t, "x", o.start_x);
   o.start_y = number(t, "y", o.start_y);
   o.start_heading = number(t, "heading_deg", 0.0) * deg;
