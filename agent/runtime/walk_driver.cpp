@@ -231,7 +231,8 @@ Placed place_robot(WalkDriver& driver, const WalkSetup& setup, double heading, d
   // the monitor's move and reset measure the yaw from +y; the walk's heading from +x
   const double monitor_yaw = heading - std::numbers::pi / 2;
   std::fill(targets.begin(), targets.end(), 0.0);
-  if (trainer && trainer->supports_reset() && !setup.move_start) {
+  const bool reset_first = trainer && trainer->supports_reset();
+  if (reset_first) {
     proto::AgentCommand reset;
     reset.unum = unum;
     reset.team = side;
@@ -249,15 +250,19 @@ Placed place_robot(WalkDriver& driver, const WalkSetup& setup, double heading, d
     robot.step(still);
     control.reset();
     driver.blend_to_stand(setup.prepare);
-  } else if (trainer) {
-    driver.blend_to_stand(setup.prepare);
+  }
+  if (trainer && (!reset_first || setup.move_start)) {
+    // a real server has no reset: the robot is set down where it is moved to while its joints still
+    // move (after a reset too with move_start: the start of a fresh robot on rcssserver3d, whatever
+    // the walk before left behind)
+    if (!reset_first) driver.blend_to_stand(setup.prepare);
     proto::AgentCommand move;
     move.unum = unum;
     move.team = side;
     move.move = proto::AgentMove{{setup.start_x, setup.start_y, driver.stand().torso.z() + 0.005}, monitor_yaw};
     trainer->send({move});
     driver.step();
-  } else {
+  } else if (!trainer) {
     driver.blend_to_stand(setup.prepare);
     driver.step({proto::BeamCommand{setup.start_x, setup.start_y, heading}});
   }

@@ -102,10 +102,10 @@ struct WalkSetup {
   double start_heading = 0.0;  ///< rad; 0 faces +x (the opponent's goal)
   double settle = 2.0;         ///< standing still at the start pose before walking, s
   double prepare = 0.6;        ///< driving the joints to the standing pose before placing, s
-  /// Place the robot with the trainer's `move` even where the server offers a reset: the start a
-  /// real rcssserver3d gives (it has no reset): the robot set down just above its standing height
-  /// at the end of `prepare`, while its joints still move, and left to settle. A reset (the
-  /// default where offered) puts it down standing still, a calmer start than any real server's.
+  /// Where the server offers a reset (gaitswarm-sim), follow it with the trainer's `move`: the start
+  /// a real rcssserver3d gives a fresh robot (it has no reset): set down just above its standing
+  /// height at the end of `prepare`, while its joints still move, and left to settle. The reset
+  /// alone puts it down standing still, a calmer start than any real server's.
   bool move_start = false;
   JointControlOptions control; ///< gains; `kp` and `predict` are taken from the gait (unless kp is set below)
   /// When set, these replace the gait's own start_hold, start_shift, ramp_steps and kp.
