@@ -6,7 +6,9 @@ format of tests/data/walk_forward_rcss073.jsonl: {"cycle", "dir", "text"}, dir a
   scripts/analysis/proxy-record.py --server-port 3100 --server-mport 3200 --port 3300 --mport 3400 \
       --out session.jsonl [--cycles N] [--meta '{"agent": "..."}']
 
-`cycle` is the count of perceptions (s2a) so far. A monitor message (m2s) is held until the agent's
+`cycle` is the count of perceptions (s2a) so far; `t` (on s2a and a2s) the seconds since the proxy
+started, when the message passed it (in real-time mode: when the agent answered, against the
+server's 20 ms cycle). A monitor message (m2s) is held until the agent's
 next message and delivered just before it, so that a replay that sends each message at its cycle
 gives the server the same order (sync mode: the server waits for the agent's (syn)). s2m is counted
 in the header, not written. It stops after --cycles perceptions or when either side closes.
@@ -75,11 +77,13 @@ def main():
     rows, meta = [], {"format": "proxy_record v1",
                       "cycle": "count of s2a messages so far (s2a line: its own index)",
                       "m2s_rule": "delivered before the agent's next a2s (held by the proxy until then)",
+                      "t": "s2a and a2s: monotonic seconds since the proxy started, when the message passed it",
                       "proxy_ports": [a.port, a.mport], "server_ports": [a.server_port, a.server_mport],
                       "started": time.strftime("%Y-%m-%dT%H:%M:%S%z")}
     meta.update(json.loads(a.meta))
     streams = {}  # socket -> (Stream, its peer Stream, kind)
     cycle, held, s2m = 0, [], 0
+    t0 = time.monotonic()
     listeners = [listen_a, listen_m]
     done = False
     while not done:
@@ -118,7 +122,8 @@ def main():
                 if d == "s2m":
                     s2m += 1
                 else:
-                    rows.append({"cycle": cycle, "dir": d, "text": m.decode("ascii", "replace")})
+                    rows.append({"cycle": cycle, "dir": d, "t": round(time.monotonic() - t0, 6),
+                                 "text": m.decode("ascii", "replace")})
                 dst.send(m)
             if a.cycles and cycle >= a.cycles:
                 done = True

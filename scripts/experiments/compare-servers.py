@@ -2,7 +2,7 @@
 """Walks the same gaits on gaitswarm-sim and on a real rcssserver3d, side by side, in each server setting.
 
 usage: scripts/experiments/compare-servers.py [--rcss DIR | --other HOST:AGENT_PORT:MONITOR_PORT]
-                                  [--modes free,sync-rt,rt] [--ours exact,float32] [--gait FILE ...]
+                                  [--modes free,sync-rt,rt] [--ours exact,float32] [--start reset|move] [--gait FILE ...]
                                   [--trials N] [--duration S] [--agent EXE] [--build DIR]
                                   [--jsonl FILE] [--markdown]
 
@@ -36,9 +36,9 @@ import gs_formats
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 
 
-def one_trial(agent, gait, server, duration, timeout):
+def one_trial(agent, gait, server, duration, timeout, extra=()):
     cmd = [agent, "trial", "--gait", gait, "--json", "--duration", str(duration), "--log-level", "warn",
-           *server.agent_flags()]
+           *extra, *server.agent_flags()]
     try:
         out = subprocess.run(cmd, capture_output=True, text=True, timeout=timeout, check=False)
     except subprocess.TimeoutExpired:
@@ -87,6 +87,10 @@ def main():
                     help="seconds a fresh real server runs before the agent connects, or MIN-MAX drawn per trial "
                          "(seeded); a free-running one spins idle meanwhile and its float clock reaches "
                          "100-600 s per idle second here, as when a user starts the server and then the agent")
+    ap.add_argument("--start", choices=("reset", "move"), default="reset",
+                    help="how a trial on gaitswarm-sim puts the robot down: its trainer's reset (standing still), or "
+                         "the reset and then a move while the joints still move (--move-start: the start a real "
+                         "rcssserver3d gives, which has no reset; docs/transfer.md section 6)")
     ap.add_argument("--jsonl", help="append every trial's result as a JSON line to this file")
     ap.add_argument("--markdown", action="store_true")
     a = ap.parse_args()
@@ -144,12 +148,15 @@ def main():
             else:
                 srv = servers.start_rcss(rdir, m, idle=idle_for(a.idle, i))
             try:
-                r = one_trial(agent, g, srv, a.duration, timeout)
+                extra = ["--move-start"] if side == "gaitswarm-sim" and a.start == "move" else []
+                r = one_trial(agent, g, srv, a.duration, timeout, extra)
             finally:
                 if srv.proc is not None:
                     srv.stop()
             r_meta = {"gait": os.path.relpath(g, ROOT), "server": side, "mode": m, "clock": c, "trial": i + 1,
                       "wall_s": round(time.time() - t0, 1)}
+            if side == "gaitswarm-sim":
+                r_meta["start"] = a.start
             rows.append(r)
             if log:
                 keep = ("speed", "fell", "walked", "F", "error", "server_clock")

@@ -35,12 +35,15 @@ has converged.
               starts * start_seconds (run.sh --minutes 5 with configs/walk_fast.json: one), default 0
   keep_best   the second stage's particle 0 of swarm 0 starts at the first stage's best (the run
               config's "start_position"), the others fresh in the box (default true; false: all fresh)
+  trial       objective_config.trial keys of the second stage's own (perturb's merged key by key),
+              e.g. {"repeats": 6, "perturb": {"seed": 2000}}: more trials on seeds the first stage's
+              best was not chosen on, so that the refine stage climbs walks, not lucky scores
 """
 import json
 import os
 import sys
 
-KEYS = {"after", "box", "iterations", "seed", "starts", "start_seconds", "keep_best", "comment"}
+KEYS = {"after", "box", "iterations", "seed", "starts", "start_seconds", "keep_best", "trial", "comment"}
 
 
 def fail(msg):
@@ -56,7 +59,7 @@ def read_refine(config):
         fail("\"refine\" must be an object {after, box, iterations[, seed]}")
     for k in r:
         if k not in KEYS:
-            fail(f"refine.{k}: unknown key (after, box, iterations, seed, starts, start_seconds, keep_best, comment)")
+            fail(f"refine.{k}: unknown key (after, box, iterations, seed, starts, start_seconds, keep_best, trial, comment)")
     num = lambda v: isinstance(v, (int, float)) and not isinstance(v, bool)
     if not (num(r.get("after")) and 0 < r["after"] < 1):
         fail(f"refine.after = {r.get('after')!r} must be a number in (0, 1): the first stage's share of the wall time")
@@ -72,6 +75,11 @@ def read_refine(config):
         fail(f"refine.start_seconds = {r['start_seconds']!r} must be a number of seconds >= 0")
     if "keep_best" in r and not isinstance(r["keep_best"], bool):
         fail(f"refine.keep_best = {r['keep_best']!r} must be true or false")
+    if "trial" in r:
+        if not isinstance(r["trial"], dict):
+            fail(f"refine.trial = {r['trial']!r} must be an object of objective_config.trial keys")
+        if "perturb" in r["trial"] and not isinstance(r["trial"]["perturb"], dict):
+            fail(f"refine.trial.perturb = {r['trial']['perturb']!r} must be an object")
     if config.get("algorithm", "clpso") not in ("clpso", "pso"):
         fail(f"refine works with the particle algorithms (clpso, pso), not '{config.get('algorithm')}'")
     return r
@@ -110,6 +118,17 @@ def stage2(config, stage1, seconds):
         c["start_position"] = {p["name"]: at[p["name"]] for p in config["parameters"]}
     c["iterations"] = r["iterations"]
     c["seed"] = r.get("seed", config.get("seed", 1) + 1)
+    if "trial" in r:
+        # the refine stage's own trials (e.g. more repeats on other seeds): its keys over
+        # objective_config.trial's, perturb's key by key (the master checks them)
+        oc = json.loads(json.dumps(config.get("objective_config") or {}))
+        trial = oc.setdefault("trial", {})
+        for k, v in r["trial"].items():
+            if k == "perturb":
+                trial["perturb"] = {**(trial.get("perturb") or {}), **v}
+            else:
+                trial[k] = v
+        c["objective_config"] = oc
     c["stop"] = dict(config.get("stop", {}))
     c["stop"]["wall_seconds"] = seconds if seconds > 0 else None
     c["comment"] = (f"the refine stage of {config.get('comment', 'a run')[:60]}...: each range {r['box']} of the "

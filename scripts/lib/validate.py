@@ -7,9 +7,9 @@ its walk on a real server starts in states the search did not try.
 
   validate.py check CONFIG            exit 0 when CONFIG has a valid "validate", 1 when it has none;
                                       a bad one: exit 2 naming the key
-  validate.py run CONFIG RUN BUILD    the candidates of RUN (its history.jsonl's distinct gBests,
-                                      the best by F first; with several stages and starts each
-                                      one's best among them), their trials on fresh gaitswarm-sims
+  validate.py run CONFIG RUN BUILD    the candidates of RUN (the distinct gBests of its searches:
+                                      each stage's and start's best first, then the rest by F),
+                                      their trials on fresh gaitswarm-sims
                                       of BUILD, RUN/validation/ (a gait file per candidate and its
                                       trials), RUN/validation.jsonl (a line per candidate) and
                                       RUN/validated.json (the chosen one, gaitswarm.best with
@@ -85,24 +85,40 @@ def read_validate(config):
     return {"candidates": 12, "trials": 30, "seed": 5000, "start": "move", "jobs": 2, **v}
 
 
+def histories(run):
+    """RUN's searches as (stage, start, history path): a refine run's stage-1/start-k/ (or stage-1/)
+    and stage-2/ folders, each its own search (the merged history.jsonl carries an earlier start's
+    gBest on over a later start's own); else RUN/history.jsonl."""
+    found = []
+    s1 = os.path.join(run, "stage-1")
+    if os.path.isdir(s1):
+        starts = sorted((int(d[len("start-"):]), d) for d in os.listdir(s1)
+                        if d.startswith("start-") and d[len("start-"):].isdigit())
+        if starts:
+            found += [(1, k, os.path.join(s1, d, "history.jsonl")) for k, d in starts]
+        else:
+            found.append((1, None, os.path.join(s1, "history.jsonl")))
+        found.append((2, None, os.path.join(run, "stage-2", "history.jsonl")))
+    else:
+        found.append((None, None, os.path.join(run, "history.jsonl")))
+    return [f for f in found if os.path.exists(f[2])]
+
+
 def candidates(run, n):
-    """The distinct gBests of RUN/history.jsonl, best first: each stage's and start's best among
-    them first (so that a refine stage's chain of near copies does not crowd out the other starts),
-    then the rest by F, n in all. Each: {"position", "F", "speed", "falls", "stage", "start", "round"}."""
+    """The distinct gBests of RUN's searches, n in all: each search's best first (so that a refine
+    stage's chain of near copies does not crowd out the other starts), best by F first, then the
+    rest by F. Each: {"position", "F", "speed", "falls", "stage", "start", "round"}."""
     seen = {}
-    for line in open(os.path.join(run, "history.jsonl")):
-        if not line.strip():
-            continue
-        h = json.loads(line)
-        pos = h.get("gbest_position")
-        if not pos:
-            continue
-        key = tuple(pos)
-        if key in seen:
-            continue
-        m = h.get("gbest_measures") or {}
-        seen[key] = {"position": pos, "F": h["gbest_fitness"], "speed": m.get("speed"), "falls": m.get("falls"),
-                     "stage": h.get("stage"), "start": h.get("start"), "round": h.get("round")}
+    for stage, start, path in histories(run):
+        with open(path) as f:
+            rows = [json.loads(l) for l in f if l.strip()]
+        for h in rows:
+            pos = h.get("gbest_position")
+            if not pos or tuple(pos) in seen:
+                continue
+            m = h.get("gbest_measures") or {}
+            seen[tuple(pos)] = {"position": pos, "F": h["gbest_fitness"], "speed": m.get("speed"),
+                                "falls": m.get("falls"), "stage": stage, "start": start, "round": h.get("round")}
     ranked = sorted(seen.values(), key=lambda c: -c["F"])
     heads, rest, groups = [], [], set()
     for c in ranked:
@@ -150,11 +166,13 @@ def walk(build, gait, flags, v, out):
 
 
 def run(config_path, run_dir, build):
-    config = json.load(open(config_path))
+    with open(config_path) as f:
+        config = json.load(f)
     v = read_validate(config)
     if v is None:
         fail(f"{config_path} has no \"validate\"")
-    best = json.load(open(os.path.join(run_dir, "best.json")))
+    with open(os.path.join(run_dir, "best.json")) as f:
+        best = json.load(f)
     names = best["names"]
     cands = candidates(run_dir, v["candidates"])
     if not cands:
@@ -205,7 +223,8 @@ def run(config_path, run_dir, build):
     c = cands[chosen["candidate"] - 1]
     out = dict(best)
     out["position"] = c["position"]
-    out["gait"] = json.load(open(gaits[chosen["candidate"] - 1]))["gait"]
+    with open(gaits[chosen["candidate"] - 1]) as f:
+        out["gait"] = json.load(f)["gait"]
     out["fitness"] = c["F"]
     out["measures"] = {"speed": c["speed"], "falls": c["falls"]}
     for key in ("stage", "start", "round"):
@@ -224,7 +243,9 @@ def run(config_path, run_dir, build):
 
 def main():
     if len(sys.argv) == 3 and sys.argv[1] == "check":
-        sys.exit(0 if read_validate(json.load(open(sys.argv[2]))) else 1)
+        with open(sys.argv[2]) as f:
+            config = json.load(f)
+        sys.exit(0 if read_validate(config) else 1)
     if len(sys.argv) == 5 and sys.argv[1] == "run":
         run(*sys.argv[2:])
         return

@@ -507,6 +507,46 @@ TEST_CASE("hold_line in a run config and in trial options: its keys, and what it
   CHECK_THROWS_WITH(walk_objective_config({"Ds"}, oc), Catch::Contains("walks to targets steer themselves"));
 }
 
+TEST_CASE("a move start (rcssserver3d's start) reaches the walk and does not depend on the walk before it",
+          "[e2e][trial]") {
+  using gs::agent::runtime::walk_objective_config;
+  nlohmann::json oc = {{"gait", "default"}, {"trial", {{"duration", 3.0}, {"settle", 0.5}, {"start", "move"}}}};
+  const auto options = walk_objective_config({"Ds"}, oc).trial;
+  REQUIRE(options.move_start);
+  auto fresh = [](const gs::agent::runtime::TrialOptions& o) {
+    SimFixture sim(gs::testing::training_server(), gs::testing::training_world());
+    gs::agent::runtime::AgentSession session(session_to(sim));
+    gs::agent::runtime::Trainer trainer("127.0.0.1", sim.monitor_port(), 2s);
+    const auto r = gs::agent::runtime::run_trial(session, &trainer, gs::agent::walk::gait_preset("default"), o);
+    REQUIRE(r.error.empty());
+    return r;
+  };
+  const auto moved = fresh(options);
+  auto reset_only = options;
+  reset_only.move_start = false;
+  const auto reset = fresh(reset_only);
+  // set down while moving is another start than standing still: another walk
+  CHECK(moved.terms.F != reset.terms.F);
+  CHECK(moved.end != reset.end);
+  // after a turning walk that ends elsewhere on the same connection, the same move start walks the same walk
+  SimFixture sim(gs::testing::training_server(), gs::testing::training_world());
+  gs::agent::runtime::AgentSession session(session_to(sim));
+  gs::agent::runtime::Trainer trainer("127.0.0.1", sim.monitor_port(), 2s);
+  auto turning = options;
+  turning.request.turn = 0.2;
+  const auto before = gs::agent::runtime::run_trial(session, &trainer, gs::agent::walk::gait_preset("default"), turning);
+  REQUIRE(before.error.empty());
+  const auto after = gs::agent::runtime::run_trial(session, &trainer, gs::agent::walk::gait_preset("default"), options);
+  REQUIRE(after.error.empty());
+  CHECK(after.terms.F == moved.terms.F);
+  CHECK(after.end == moved.end);
+
+  oc["trial"]["start"] = "drop";
+  CHECK_THROWS_WITH(walk_objective_config({"Ds"}, oc), Catch::Contains("objective_config.trial.start must be"));
+  oc["trial"]["start"] = "reset";
+  CHECK_FALSE(walk_objective_config({"Ds"}, oc).trial.move_start);
+}
+
 TEST_CASE("a run config's base gait may be a best.json of an older format version, a newer one is refused", "[unit]") {
   // results/walk_fast's best.json (format version 1): its gait's Ds is 0.1243536327902078
   const std::string old = std::string(GS_TEST_DATA_DIR) + "/formats/best_v1_walk.json";

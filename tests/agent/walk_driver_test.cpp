@@ -203,6 +203,35 @@ TEST_CASE("place_robot with rcssserver3d's trainer: the joints to the stand firs
   CHECK(trainer.drains > 0);
 }
 
+TEST_CASE("place_robot with move_start and the reset trainer: reset, the blend to the stand, then move as rcssserver3d's start",
+          "[walk_driver]") {
+  ScriptedRobot robot(3);
+  RecordingTrainer trainer(robot, true);
+  const auto gait = gs::agent::walk::gait_preset("default");
+  auto setup = setup_at(-4.0, 1.5);
+  setup.move_start = true;
+  gs::agent::runtime::WalkDriver driver(robot, &trainer, gait, setup);
+  const gs::agent::runtime::Placed placed = gs::agent::runtime::place_robot(driver, setup, 0.25, 1.0);
+  REQUIRE(placed.error.empty());
+  // two commands: the reset once the robot is named (3 empty replies), the move after the 30 blend cycles
+  REQUIRE(trainer.sent.size() == 2);
+  const auto& reset = std::get<gs::proto::AgentCommand>(trainer.sent[0]);
+  const auto& move = std::get<gs::proto::AgentCommand>(trainer.sent[1]);
+  REQUIRE(reset.reset);
+  REQUIRE(move.move);
+  CHECK_FALSE(move.reset);
+  CHECK(trainer.sent_at[0] == 3);
+  CHECK(trainer.sent_at[1] >= trainer.sent_at[0] + 1 + 30);
+  CHECK(move.unum == 7);
+  CHECK(move.team == gs::proto::Side::right);
+  CHECK(move.move->pos[0] == -4.0);
+  CHECK(move.move->pos[1] == 1.5);
+  CHECK(move.move->pos[2] == Approx(driver.stand().torso.z() + 0.005));
+  CHECK(move.move->yaw == Approx(0.25 - kPi / 2));
+  CHECK(placed.start.x() == Approx(-4.0).margin(1e-9));
+  CHECK(off_stand(robot, driver) < 0.01);
+}
+
 TEST_CASE("place_robot without a trainer beams, in the same message as the hinge commands", "[walk_driver]") {
   ScriptedRobot robot(1);
   const auto gait = gs::agent::walk::gait_preset("default");

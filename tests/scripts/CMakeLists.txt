@@ -14,7 +14,10 @@ if(GS_PYTHON3)
   # scripts/lib/refine.py: run.sh's refine stage on hand-made run folders
   add_test(NAME scripts_refine COMMAND ${GS_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/refine_test.py)
   set_tests_properties(scripts_refine PROPERTIES LABELS unit TIMEOUT 60)
-  # scripts/run.sh with a refine stage after two starts (refine.starts), the fast walk cut small
+  # scripts/lib/validate.py: run.sh's validation stage's candidates, flags and keys
+  add_test(NAME scripts_validate COMMAND ${GS_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/validate_test.py)
+  set_tests_properties(scripts_validate PROPERTIES LABELS unit TIMEOUT 60)
+  # scripts/run.sh with a refine stage after two starts (refine.starts) and the validation stage, the fast walk cut small
   add_test(NAME scripts_run_starts COMMAND ${GS_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/run_starts_test.py ${CMAKE_BINARY_DIR})
   set_tests_properties(scripts_run_starts PROPERTIES LABELS e2e TIMEOUT 900)
 endif()

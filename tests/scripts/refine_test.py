@@ -85,6 +85,31 @@ class Refine(unittest.TestCase):
             r = run("stage2", os.path.join(d, "config.json"), os.path.join(d, "s1"), os.path.join(d, "s2.json"), 0)
             self.assertIsNone(read(os.path.join(d, "s2.json"))["stop"]["wall_seconds"])
 
+    def test_stage2_trials_of_its_own(self):
+        with tempfile.TemporaryDirectory() as d:
+            base = dict(CONFIG, objective_config={"trial": {"repeats": 3, "duration": 10,
+                                                            "perturb": {"seed": 1000, "heading_deg": 3}}})
+            write(os.path.join(d, "config.json"),
+                  dict(base, refine=dict(CONFIG["refine"], trial={"repeats": 6, "perturb": {"seed": 2000}})))
+            os.makedirs(os.path.join(d, "s1"))
+            write(os.path.join(d, "s1", "best.json"), {"names": ["Ds", "kp", "a2"], "position": [0.1, 40.0, -3.0],
+                                                        "fitness": 8.0, "sense": "maximised"})
+            r = run("stage2", os.path.join(d, "config.json"), os.path.join(d, "s1"), os.path.join(d, "s2.json"), 900)
+            self.assertEqual(r.returncode, 0, r.stderr)
+            # its keys over the first stage's, perturb's key by key; the rest as the first stage's
+            self.assertEqual(read(os.path.join(d, "s2.json"))["objective_config"],
+                             {"trial": {"repeats": 6, "duration": 10, "perturb": {"seed": 2000, "heading_deg": 3}}})
+            # without it the second stage's trials are the first's
+            write(os.path.join(d, "config.json"), dict(base, refine=CONFIG["refine"]))
+            r = run("stage2", os.path.join(d, "config.json"), os.path.join(d, "s1"), os.path.join(d, "s2.json"), 900)
+            self.assertEqual(read(os.path.join(d, "s2.json"))["objective_config"], base["objective_config"])
+            for bad, named in (([6], "refine.trial = [6] must be an object"),
+                               ({"perturb": 2000}, "refine.trial.perturb = 2000 must be an object")):
+                write(os.path.join(d, "config.json"), dict(base, refine=dict(CONFIG["refine"], trial=bad)))
+                r = run("check", os.path.join(d, "config.json"))
+                self.assertEqual(r.returncode, 2)
+                self.assertIn(named, r.stderr)
+
     def test_merge_counts_on_and_keeps_the_better(self):
         with tempfile.TemporaryDirectory() as d:
             s1, s2 = os.path.join(d, "s1"), os.path.join(d, "s2")

@@ -1,9 +1,11 @@
 #!/usr/bin/python3
 """scripts/run.sh end to end with a refine stage whose first stage has two starts (refine.starts):
 the fast walk cut to 2 x 2 particles, 2 s trials and a few iterations, no wall budget (each stage
-runs its iterations). What must hold: each start its own folder and seed, the refine box around
-the better start's best, one history over all three searches counted on from one to the next,
-and the run's best the best of them.
+runs its iterations), then the validation stage. What must hold: each start its own folder and
+seed, the refine box around the better start's best, one history over all three searches counted
+on from one to the next, the run's best the best of them; and the validation's trials, on the
+evaluation's own seeds here, give the run's best its evaluation's F again on a fresh server (the
+move start included), validated.json the better-walking candidate.
 usage: run_starts_test.py BUILD_DIR"""
 import json
 import os
@@ -27,8 +29,10 @@ class RunStarts(unittest.TestCase):
             c = read(os.path.join(ROOT, "configs", "walk_fast.json"))
             c.update({"swarms": 2, "particles": 2, "iterations": 2, "seed": 5,
                       "stop": {"target_fitness": None, "wall_seconds": None},
-                      "refine": {"after": 0.5, "box": 0.3, "iterations": 1, "seed": 9, "starts": 2}})
-            c["objective_config"]["trial"].update({"duration": 2, "repeats": 1, "settle": 0.5})
+                      "refine": {"after": 0.5, "box": 0.3, "iterations": 1, "seed": 9, "starts": 2},
+                      "validate": {"candidates": 2, "trials": 1, "seed": 1000, "start": "move", "jobs": 1}})
+            c["objective_config"]["trial"].update({"duration": 2, "repeats": 1, "settle": 0.5, "start": "move"})
+            self.assertEqual(c["objective_config"]["trial"]["perturb"]["seed"], 1000)
             config = os.path.join(d, "config.json")
             with open(config, "w") as f:
                 json.dump(c, f)
@@ -74,6 +78,21 @@ class RunStarts(unittest.TestCase):
             for k in (1, 2):
                 self.assertTrue(os.path.exists(os.path.join(out, "logs", f"master-stage-1-start-{k}.log")))
             self.assertTrue(os.path.exists(os.path.join(out, "convergence.png")))
+            # the validation stage: the run's best first (the best of its search), then another search's best
+            with open(os.path.join(out, "validation.jsonl")) as f:
+                v = [json.loads(l) for l in f]
+            self.assertEqual(sorted(x["candidate"] for x in v), [1, 2])
+            first = next(x for x in v if x["candidate"] == 1)
+            self.assertEqual(read(os.path.join(out, first["gait"]))["position"], run_best["position"])
+            # its one trial on seed 1000 is the evaluation's trial: the same F
+            self.assertAlmostEqual(first["F"], run_best["fitness"], places=9)
+            chosen = read(os.path.join(out, "validated.json"))
+            best_v = max(v, key=lambda x: x["F"])
+            self.assertEqual(chosen["validation"]["candidate"], best_v["candidate"])
+            self.assertEqual(chosen["validation"]["F"], best_v["F"])
+            self.assertEqual(chosen["position"], read(os.path.join(out, best_v["gait"]))["position"])
+            self.assertEqual(chosen["format"]["name"], "gaitswarm.best")
+            self.assertIn("validated:", r.stdout)
 
 
 if __name__ == "__main__":
