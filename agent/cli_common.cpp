@@ -165,8 +165,9 @@ void add_trial_options(po::options_description& opts) {
        "scripts/experiments/walk-divergence.py compares the traces")
       ("no-trainer", "place the robot with beam instead of the monitor port's trainer commands")
       ("move-start",
-       "place the robot with the trainer's move even where the server offers a reset (gaitswarm-sim does): the "
-       "start a real rcssserver3d gives, set down just above its standing height while its joints still move");
+       "start as a real rcssserver3d starts a fresh robot: after gaitswarm-sim's reset the joints blend to the "
+       "stand and the trainer's move sets the robot down just above its standing height while they still move "
+       "(without it the reset puts it down standing still; a real server has no reset and always moves it)");
 }
 
 runtime::TrialOptions trial_options(const po::variables_map& vm) {

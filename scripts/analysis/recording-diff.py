@@ -3,7 +3,7 @@
 proxy_record v1; e.g. one gait on rcssserver3d in real-time mode and in paced sync mode, or a real
 server's recording and its open-loop replay on gaitswarm-sim by ../shared/tools/replay_walk.py).
 
-usage: scripts/analysis/recording-diff.py A.jsonl B.jsonl [--every 10] [--upto C]
+usage: scripts/analysis/recording-diff.py A.jsonl[.gz] B.jsonl[.gz] [--every 10] [--upto C] [--lag-from C]
 
 Prints, perceptions counted from 1 in each file:
   - how each agent answered: answers per perception (a real-time agent that fell behind answers a
@@ -17,6 +17,7 @@ Prints, perceptions counted from 1 in each file:
   - every --every perceptions: the largest joint difference (deg), GYR and mypos of both.
 """
 import argparse
+import gzip
 import json
 import math
 import re
@@ -35,7 +36,7 @@ LEG = {f"{s}le{k}": f"{s}lj{k}" for s in "lr" for k in range(1, 7)}
 
 
 def load(path):
-    with open(path) as f:
+    with (gzip.open(path, "rt") if path.endswith(".gz") else open(path)) as f:
         rows = [json.loads(l) for l in f if l.strip()]
     rows = [r for r in rows if "dir" in r]
     per = [r for r in rows if r["dir"] == "s2a"]
@@ -82,8 +83,13 @@ def lag_rms(per, answers, from_cycle):
     return out
 
 
+NEGZERO = re.compile(r"-(0\.0+)(?![0-9])")
+
+
 def plain(text):
-    return TIMES.sub("", SEE.sub("", text))
+    """A perception without its time fields and vision, -0.00 read as 0.00 (the servers print the
+    sign of a value rounded to zero as their arithmetic left it)."""
+    return NEGZERO.sub(r"\1", TIMES.sub("", SEE.sub("", text)))
 
 
 def main():

@@ -528,18 +528,27 @@ TEST_CASE("a move start (rcssserver3d's start) reaches the walk and does not dep
   // set down while moving is another start than standing still: another walk
   CHECK(moved.terms.F != reset.terms.F);
   CHECK(moved.end != reset.end);
-  // after a turning walk that ends elsewhere on the same connection, the same move start walks the same walk
-  SimFixture sim(gs::testing::training_server(), gs::testing::training_world());
-  gs::agent::runtime::AgentSession session(session_to(sim));
-  gs::agent::runtime::Trainer trainer("127.0.0.1", sim.monitor_port(), 2s);
+  // a trial after a turning walk that ended elsewhere walks as one after a straight walk (the first
+  // trial on a connection differs from later ones in the last digits, with either start: each
+  // series begins with one). Without the reset first, the move set the robot down as the walk
+  // before left its joints: a start that differed by millimetres
+  auto series = [&](const gs::agent::runtime::TrialOptions& between) {
+    SimFixture sim(gs::testing::training_server(), gs::testing::training_world());
+    gs::agent::runtime::AgentSession session(session_to(sim));
+    gs::agent::runtime::Trainer trainer("127.0.0.1", sim.monitor_port(), 2s);
+    const auto gait = gs::agent::walk::gait_preset("default");
+    for (const auto* o : {&options, &between}) REQUIRE(gs::agent::runtime::run_trial(session, &trainer, gait, *o).error.empty());
+    const auto r = gs::agent::runtime::run_trial(session, &trainer, gait, options);
+    REQUIRE(r.error.empty());
+    return r;
+  };
   auto turning = options;
   turning.request.turn = 0.2;
-  const auto before = gs::agent::runtime::run_trial(session, &trainer, gs::agent::walk::gait_preset("default"), turning);
-  REQUIRE(before.error.empty());
-  const auto after = gs::agent::runtime::run_trial(session, &trainer, gs::agent::walk::gait_preset("default"), options);
-  REQUIRE(after.error.empty());
-  CHECK(after.terms.F == moved.terms.F);
-  CHECK(after.end == moved.end);
+  const auto after_turn = series(turning);
+  const auto after_straight = series(options);
+  CHECK(after_turn.terms.F == Approx(after_straight.terms.F).margin(1e-9));
+  CHECK((after_turn.end - after_straight.end).norm() < 1e-9);
+  CHECK(after_turn.terms.F == Approx(moved.terms.F).margin(0.01));  // and near the first trial's walk
 
   oc["trial"]["start"] = "drop";
   CHECK_THROWS_WITH(walk_objective_config({"Ds"}, oc), Catch::Contains("objective_config.trial.start must be"));

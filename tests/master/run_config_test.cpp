@@ -183,6 +183,9 @@ TEST_CASE("bad run configs name the key", "[unit][cluster]") {
   // run.sh's refine stage: a master accepts the object and runs one stage; anything else is named
   CHECK_NOTHROW(make_run_config(json{{"refine", {{"after", 0.45}, {"box", 0.3}, {"iterations", 150}}}}));
   CHECK_THROWS_WITH(make_run_config(json{{"refine", 0.3}}), Catch::Contains("refine: expected an object"));
+  // run.sh's validation stage: its keys are scripts/lib/validate.py's to check
+  CHECK_NOTHROW(make_run_config(json{{"validate", {{"candidates", 12}, {"trials", 30}}}}));
+  CHECK_THROWS_WITH(make_run_config(json{{"validate", true}}), Catch::Contains("validate: expected an object"));
   CHECK_THROWS_WITH(make_run_config(json{{"swarms", "two"}}), Catch::Contains("swarms: wrong type"));
   CHECK_THROWS_WITH(make_run_config(json{{"objective", "walk_forward"}}), Catch::Contains("parameters"));
   CHECK_THROWS_WITH(make_run_config(json{{"objective", "walk_forward"}, {"parameters", {{{"name", "Zz"}}}}}),
