@@ -290,7 +290,6 @@ if [[ $status -ne 0 || ! -f $out/best.json ]]; then
   echo "run.sh: the master ended with status $status; see $out/logs/master.log (a refine run: $out/stage-*/logs/)" >&2
   exit 1
 fi
-/usr/bin/python3 scripts/analysis/plot-run.py "$out" >/dev/null 2>&1 || echo "run.sh: the plot failed (python3-matplotlib?)"
 # the validation stage (the config's "validate", scripts/lib/validate.py)
 validated=0
 if /usr/bin/python3 scripts/lib/validate.py check "$config"; then
@@ -300,6 +299,7 @@ if /usr/bin/python3 scripts/lib/validate.py check "$config"; then
 else
   rc=$?; [[ $rc -eq 1 ]] || exit 2
 fi
+/usr/bin/python3 scripts/analysis/plot-run.py "$out" >/dev/null 2>&1 || echo "run.sh: the plot failed (python3-matplotlib?)"
 echo "run.sh: done."
 # gBest's figures, from best.json (the master's last round line says the same)
 /usr/bin/python3 - "$out/best.json" <<'PY' || true
@@ -334,7 +334,8 @@ print(f"  validated:   {sys.argv[1]} (candidate {v['candidate']} of {v['of']}: F
       f"falls {v['falls']}/{v['trials']} on new seeds; take this one to a real server)")
 PY
 fi
-ls "$out"/*.png >/dev/null 2>&1 && echo "  plot:        $(ls "$out"/*.png | head -n1)"
+[[ -f $out/convergence.png ]] && echo "  plot:        $out/convergence.png"
+[[ -f $out/validation.png ]] && echo "  validation:  $out/validation.png (each candidate on new seeds against the search)"
 if grep -q '"objective": "command"' "$out/best.json"; then
   echo "  score it again: $bin/agent/gaitswarm-agent evaluate --config $config --position $out/best.json --repeats 3"
   echo "                  (a real rcssserver3d instead: its --help)"

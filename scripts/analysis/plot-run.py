@@ -10,7 +10,9 @@ log scale). Older versions of the history are converted as they are read (script
 version 1 held a walk's -F); a newer one is refused, naming its version. Writes DIR/convergence.png
 unless --out says otherwise. A run of scripts/run.sh's refine stage (lines with "stage") gets a
 dotted line where the second stage starts (and a dashed one where each later start of its first
-stage begins).
+stage begins). A run with a validation stage (DIR/validation.jsonl, scripts/lib/validate.py) also
+gets DIR/validation.png: each candidate's speed in its validation trials against its speed in the
+search, its falls and both F, the one chosen (DIR/validated.json) marked.
 Uses Debian's matplotlib (/usr/bin/python3).
 """
 import argparse
@@ -87,6 +89,54 @@ def main():
     out = args.out or os.path.join(args.dir, "convergence.png")
     fig.savefig(out, dpi=120)
     print(out)
+    validation = os.path.join(args.dir, "validation.jsonl")
+    if os.path.exists(validation) and not args.out:
+        print(plot_validation(args.dir, validation))
+
+
+def plot_validation(run, path):
+    """DIR/validation.png: per candidate, its speed in the validation trials (bar) beside its speed
+    in the search (tick), its falls and both F; the chosen one marked."""
+    import json
+    with open(path) as f:
+        rows = sorted((json.loads(l) for l in f if l.strip()), key=lambda r: r["candidate"])
+    chosen = None
+    vpath = os.path.join(run, "validated.json")
+    if os.path.exists(vpath):
+        with open(vpath) as f:
+            chosen = json.load(f).get("validation", {}).get("candidate")
+    fig, ax = plt.subplots(figsize=(8, 0.6 + 0.32 * len(rows)))
+    ys = list(range(len(rows)))[::-1]
+    worst = max(1, max(r["falls"] for r in rows))
+    for y, r in zip(ys, rows):
+        share = r["falls"] / worst
+        color = "tab:green" if r["falls"] == 0 else (0.85, 0.55 - 0.35 * share, 0.2 - 0.15 * share)
+        ax.barh(y, r["speed"], color=color, height=0.7, edgecolor="k" if r["candidate"] == chosen else "none",
+                lw=1.5)
+        if isinstance(r["search"].get("speed"), (int, float)):
+            ax.plot([r["search"]["speed"]] * 2, [y - 0.35, y + 0.35], color="k", lw=1.5)
+        mark = "  <- validated.json" if r["candidate"] == chosen else ""
+        ax.text(0.01, y, f"F {r['F']:.2f} (search {r['search']['F']:.2f}), {r['falls']}/{r['trials']} fell{mark}",
+                va="center", fontsize=7, transform=ax.get_yaxis_transform(), color="white" if r["speed"] > 0.2 else "k")
+    labels = []
+    for r in rows:
+        sr = r["search"]
+        where = (f"stage {sr['stage']}" + (f" start {sr['start']}" if sr.get("start") else "")) if sr.get("stage") else "search"
+        labels.append(f"{r['candidate']}: {where}, round {sr.get('round')}")
+    ax.set_yticks(ys)
+    ax.set_yticklabels(labels, fontsize=7)
+    speeds = [r["speed"] for r in rows] + [r["search"]["speed"] for r in rows if isinstance(r["search"].get("speed"), (int, float))]
+    ax.set_xlim(0, max(speeds) * 1.05)
+    t = rows[0]
+    ax.set_xlabel(f"speed, m/s: bar = mean of {t['trials']} trials on new seeds ({t['start']} start), "
+                  "tick = in the search's trials")
+    ax.set_title(f"{os.path.basename(os.path.normpath(run))}: the run's best gaits walked again "
+                 "(green: none fell)", fontsize=10)
+    ax.grid(alpha=0.3, axis="x")
+    fig.tight_layout()
+    out = os.path.join(run, "validation.png")
+    fig.savefig(out, dpi=120)
+    return out
 
 
 if __name__ == "__main__":

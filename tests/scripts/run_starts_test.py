@@ -93,6 +93,7 @@ class RunStarts(unittest.TestCase):
             self.assertEqual(chosen["position"], read(os.path.join(out, best_v["gait"]))["position"])
             self.assertEqual(chosen["format"]["name"], "gaitswarm.best")
             self.assertIn("validated:", r.stdout)
+            self.assertTrue(os.path.exists(os.path.join(out, "validation.png")))
 
 
 if __name__ == "__main__":
