@@ -215,6 +215,9 @@ def merge(out, firsts, s2):
 
 
 def main():
+    if len(sys.argv) == 2 and sys.argv[1] in ("-h", "--help"):
+        print(__doc__)
+        return
     if len(sys.argv) < 3:
         print(__doc__, file=sys.stderr)
         sys.exit(2)

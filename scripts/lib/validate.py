@@ -242,6 +242,9 @@ def run(config_path, run_dir, build):
 
 
 def main():
+    if len(sys.argv) == 2 and sys.argv[1] in ("-h", "--help"):
+        print(__doc__)
+        return
     if len(sys.argv) == 3 and sys.argv[1] == "check":
         with open(sys.argv[2]) as f:
             config = json.load(f)
