@@ -336,13 +336,16 @@ PY
 fi
 [[ -f $out/convergence.png ]] && echo "  plot:        $out/convergence.png"
 [[ -f $out/validation.png ]] && echo "  validation:  $out/validation.png (each candidate on new seeds against the search)"
+# the gait to walk: the validated one when the run has it
+gait=$out/best.json
+[[ $validated -eq 1 ]] && gait=$out/validated.json
 if grep -q '"objective": "command"' "$out/best.json"; then
   echo "  score it again: $bin/agent/gaitswarm-agent evaluate --config $config --position $out/best.json --repeats 3"
   echo "                  (a real rcssserver3d instead: its --help)"
 else
-  echo "  replay it:   $bin/agent/gaitswarm-agent trial --gait $out/best.json   (against a running gaitswarm-sim --sync --sense-mypos)"
+  echo "  replay it:   $bin/agent/gaitswarm-agent trial --gait $gait   (against a running gaitswarm-sim --sync --sense-mypos; --move-start: as a real server starts it)"
 fi
 if grep -q '"gait"' "$out/best.json"; then
   echo "  watch it walk (a simulator and an agent of its own, in a loop; open the address it prints in a browser):"
-  echo "    $bin/view/gaitswarm-view --gait $out/best.json"
+  echo "    $bin/view/gaitswarm-view --gait $gait"
 fi
