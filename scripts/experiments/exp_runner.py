@@ -98,6 +98,7 @@ def arm_config(walk, overrides, seed, iterations):
         for k in CLPSO_KEYS:
             c.pop(k, None)
     c.pop("refine", None)  # run.sh's second stage: an experiment's budget is its iterations alone
+    c.pop("validate", None)  # run.sh's validation stage: an experiment reports its search's best
     c["seed"] = seed
     c["iterations"] = iterations
     # equal budgets: the iterations alone end a run (the walk config's own wall-clock stop, if any, is dropped)

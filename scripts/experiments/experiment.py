@@ -379,6 +379,9 @@ def experiment3(cfg, cfg_path, out, quick, build, results):
         oc = copy.deepcopy(walk["objective_config"])
         oc["gait"] = gait
         trial = oc.setdefault("trial", {})
+        # walk_fast.json's trials start as a real server's (issue 20's "start": "move"); experiment 3's
+        # figures were measured with gaitswarm-sim's reset start, and keep it unless a layer asks
+        trial.pop("start", None)
         if over["objective"] == "walk_targets":
             # a walk to targets takes the start disturbances only, and none of a straight trial's keys
             for k in ("duration", "repeats", "perturb"):
