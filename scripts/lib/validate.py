@@ -227,6 +227,7 @@ def run(config_path, run_dir, build):
         out["gait"] = json.load(f)["gait"]
     out["fitness"] = c["F"]
     out["measures"] = {"speed": c["speed"], "falls": c["falls"]}
+    out["speed"] = c["speed"]  # its speed in the search's trials, as best.json's (the validation's below)
     for key in ("stage", "start", "round"):
         out.pop(key, None)
         if c[key] is not None:

@@ -94,6 +94,7 @@ class RunStarts(unittest.TestCase):
             self.assertEqual(chosen["validation"]["F"], best_v["F"])
             self.assertEqual(chosen["position"], read(os.path.join(out, best_v["gait"]))["position"])
             self.assertEqual(chosen["format"]["name"], "gaitswarm.best")
+            self.assertEqual(chosen["speed"], chosen["measures"]["speed"])  # its own, not the search best's
             self.assertIn("validated:", r.stdout)
             self.assertTrue(os.path.exists(os.path.join(out, "validation.png")))
 
