@@ -20,6 +20,18 @@ using gs::testing::SimFixture;
 using gs::testing::server_torso;
 using gs::testing::session_to;
 
+namespace {
+// one trial of the default gait on a fresh server and connection
+auto default_gait_on_a_fresh_server(const gs::agent::runtime::TrialOptions& options) {
+    SimFixture sim(gs::testing::training_server(), gs::testing::training_world());
+    gs::agent::runtime::AgentSession session(session_to(sim));
+    gs::agent::runtime::Trainer trainer("127.0.0.1", sim.monitor_port(), 2s);
+  const auto r = gs::agent::runtime::run_trial(session, &trainer, gs::agent::walk::gait_preset("default"), options);
+  REQUIRE(r.error.empty());
+  return r;
+}
+}  // namespace
+
 TEST_CASE("a robot holding the standing pose stands for 10 simulated seconds", "[e2e][trial]") {
   SimFixture sim(gs::testing::training_server(), gs::testing::training_world());
   gs::agent::runtime::AgentSession session(session_to(sim));
@@ -409,14 +421,7 @@ TEST_CASE("disturbed trials (GYR jitter, one clock step) repeat for a seed and c
   CHECK(config.trial.perturb.clock_step == 0.01);
   // one trial on a fresh server and connection is deterministic (an objective's idle thread
   // between evaluations is not: it steps the world as long as the thread runs)
-  auto trial = [](const gs::agent::runtime::TrialOptions& options) {
-    SimFixture sim(gs::testing::training_server(), gs::testing::training_world());
-    gs::agent::runtime::AgentSession session(session_to(sim));
-    gs::agent::runtime::Trainer trainer("127.0.0.1", sim.monitor_port(), 2s);
-    const auto r = gs::agent::runtime::run_trial(session, &trainer, gs::agent::walk::gait_preset("default"), options);
-    REQUIRE(r.error.empty());
-    return r;
-  };
+  const auto trial = default_gait_on_a_fresh_server;
   const auto a = trial(config.trial);
   const auto again = trial(config.trial);
   CHECK(again.terms.F == a.terms.F);  // the same draws, the same walk, bit for bit
@@ -513,14 +518,7 @@ TEST_CASE("a move start (rcssserver3d's start) reaches the walk and does not dep
   nlohmann::json oc = {{"gait", "default"}, {"trial", {{"duration", 3.0}, {"settle", 0.5}, {"start", "move"}}}};
   const auto options = walk_objective_config({"Ds"}, oc).trial;
   REQUIRE(options.move_start);
-  auto fresh = [](const gs::agent::runtime::TrialOptions& o) {
-    SimFixture sim(gs::testing::training_server(), gs::testing::training_world());
-    gs::agent::runtime::AgentSession session(session_to(sim));
-    gs::agent::runtime::Trainer trainer("127.0.0.1", sim.monitor_port(), 2s);
-    const auto r = gs::agent::runtime::run_trial(session, &trainer, gs::agent::walk::gait_preset("default"), o);
-    REQUIRE(r.error.empty());
-    return r;
-  };
+  const auto fresh = default_gait_on_a_fresh_server;
   const auto moved = fresh(options);
   auto reset_only = options;
   reset_only.move_start = false;
